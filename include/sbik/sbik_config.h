@@ -1,0 +1,77 @@
+/*
+ * sbik_config.h - compile-time limits of sbik.
+ *
+ * Every buffer of the library is sized from these numbers, so they are the
+ * whole memory budget: change them with -D on the compiler command line or
+ * by naming a header of your own in SBIK_USER_CONFIG (it is included first).
+ * Contradictions stop the build.
+ */
+#ifndef SBIK_CONFIG_H
+#define SBIK_CONFIG_H
+
+#ifdef SBIK_USER_CONFIG
+#include SBIK_USER_CONFIG
+#endif
+
+/* Largest number of joints (degrees of freedom) a solver can have. */
+#ifndef SBIK_MAX_JOINTS
+#define SBIK_MAX_JOINTS 12
+#endif
+
+/* Largest number of tasks (equality and set-based together) of a solver. */
+#ifndef SBIK_MAX_TASKS
+#define SBIK_MAX_TASKS 16
+#endif
+
+/* Largest number of rows of one equality task (a set-based task has one). */
+#ifndef SBIK_MAX_TASK_ROWS
+#define SBIK_MAX_TASK_ROWS 6
+#endif
+
+/*
+ * K of SPEC §5: at most this many active set-based tasks are enumerated
+ * (2^K candidates); further active ones are always included. Bounds the
+ * worst-case work of a step.
+ */
+#ifndef SBIK_MAX_ENUMERATED
+#define SBIK_MAX_ENUMERATED 8
+#endif
+
+/* Largest number of rows of a stacked Jacobian (SPEC §4's J_<t); the SVD's
+ * row cap. The default is every row of every task. */
+#ifndef SBIK_MAX_STACK_ROWS
+#define SBIK_MAX_STACK_ROWS (SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS)
+#endif
+
+/* Cap on the sweeps of the one-sided Jacobi SVD: bounds its work. Small
+ * matrices converge in well under ten sweeps. */
+#ifndef SBIK_SVD_MAX_SWEEPS
+#define SBIK_SVD_MAX_SWEEPS 30
+#endif
+
+/* C99 compile-time assertion. */
+#define SBIK_STATIC_ASSERT(name, cond) typedef char sbik_check_##name[(cond) ? 1 : -1]
+
+#if SBIK_MAX_JOINTS < 1
+#error "SBIK_MAX_JOINTS must be at least 1"
+#endif
+#if SBIK_MAX_TASKS < 1 || SBIK_MAX_TASKS > 32
+#error "SBIK_MAX_TASKS must be within 1..32 (task masks are 32-bit)"
+#endif
+#if SBIK_MAX_TASK_ROWS < 1
+#error "SBIK_MAX_TASK_ROWS must be at least 1"
+#endif
+#if SBIK_MAX_ENUMERATED < 0 || SBIK_MAX_ENUMERATED > 16
+#error "SBIK_MAX_ENUMERATED (K) must be within 0..16"
+#endif
+#if SBIK_MAX_ENUMERATED > SBIK_MAX_TASKS
+#error "SBIK_MAX_ENUMERATED cannot exceed SBIK_MAX_TASKS"
+#endif
+#if SBIK_MAX_STACK_ROWS < SBIK_MAX_TASK_ROWS
+#error "SBIK_MAX_STACK_ROWS must hold at least one task"
+#endif
+#if SBIK_SVD_MAX_SWEEPS < 1
+#error "SBIK_SVD_MAX_SWEEPS must be at least 1"
+#endif
+
+#endif /* SBIK_CONFIG_H */

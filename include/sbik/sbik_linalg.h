@@ -1,0 +1,112 @@
+/*
+ * sbik_linalg.h - small dense linear algebra: the bounded one-sided Jacobi
+ * SVD, the damped pseudoinverse and null-space projector of SPEC §2, and the
+ * few kernels they need.
+ *
+ * Matrices are row-major with explicit dimensions: element (i, j) of an
+ * m x n matrix A is A[i * n + j]. Storage is the caller's; inputs are const
+ * and come first, outputs last. Nothing here allocates or keeps state.
+ */
+#ifndef SBIK_LINALG_H
+#define SBIK_LINALG_H
+
+#include "sbik_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Largest matrix the SVD accepts: m <= SBIK_SVD_MAX_ROWS, n <= SBIK_MAX_JOINTS,
+ * or the transpose of such a matrix. */
+#define SBIK_SVD_MAX_ROWS SBIK_MAX_STACK_ROWS
+#define SBIK_SVD_MAX_COLS SBIK_MAX_JOINTS
+
+/* Scratch for one SVD; keep it in a static or in your own struct, it is too
+ * large for a microcontroller stack at big limits. */
+typedef struct {
+    sbik_real w[SBIK_SVD_MAX_ROWS * SBIK_SVD_MAX_COLS]; /* columns being orthogonalised */
+    sbik_real v[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_COLS]; /* accumulated rotations */
+} sbik_svd_work;
+
+/*
+ * Thin SVD A = U diag(s) V^T of the m x n matrix A, r = min(m, n):
+ *   U  m x r  (row-major), orthonormal columns
+ *   s  r      singular values, sorted descending, >= 0
+ *   V  n x r  (row-major), orthonormal columns
+ * Columns of U for zero singular values are completed to an orthonormal set.
+ * max_sweeps bounds the work (1..SBIK_SVD_MAX_SWEEPS; 0 means the cap).
+ * sweeps (may be NULL) receives the number of sweeps made.
+ * U or V may be NULL when not wanted.
+ *
+ * Returns SBIK_OK; SBIK_WARN_NOT_CONVERGED with the best result after
+ * max_sweeps sweeps; SBIK_ERR_NULL, SBIK_ERR_SIZE, SBIK_ERR_PARAM (max_sweeps),
+ * or SBIK_ERR_NONFINITE (NaN/Inf anywhere in A, checked before any work), in
+ * which case no output is written.
+ */
+sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
+                     sbik_real *U, sbik_real *s, sbik_real *V,
+                     int *sweeps, sbik_svd_work *work);
+
+/*
+ * Parameters of the damping law of SPEC §2:
+ *   g(s) = 0                   if s <= tol
+ *   g(s) = 1/s                 if s >= eps
+ *   g(s) = s / (s^2 + l(s)^2)  otherwise, l(s)^2 = (1 - (s/eps)^2) lambda_max^2
+ * Valid when 0 <= tol, 0 < eps, 0 <= lambda_max, all finite.
+ */
+typedef struct {
+    sbik_real eps;        /* singular values below this are damped */
+    sbik_real lambda_max; /* damping at s -> 0 */
+    sbik_real tol;        /* singular values at or below this count as zero */
+} sbik_damping;
+
+/* SBIK_OK when the damping parameters are valid, else SBIK_ERR_PARAM. */
+sbik_status sbik_damping_check(const sbik_damping *d);
+
+/* The gain g(s) of SPEC §2 for one singular value s >= 0. */
+sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s);
+
+/* What a pseudoinverse met: its smallest singular value (of the r = min(m, n)),
+ * whether damping changed any gain (s < eps), whether any value was dropped
+ * (s <= tol), and the SVD's sweeps. */
+typedef struct {
+    sbik_real min_singular;
+    int damped;
+    int sweeps;
+} sbik_pinv_info;
+
+/*
+ * Damped pseudoinverse Aplus (n x m) of the m x n matrix A (SPEC §2).
+ * info may be NULL. Returns SBIK_OK, SBIK_WARN_DAMPED when a singular value
+ * was damped or dropped, SBIK_WARN_NOT_CONVERGED (takes precedence) when the
+ * SVD hit its cap, or an error of sbik_svd / SBIK_ERR_PARAM with Aplus untouched.
+ */
+sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
+                      sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work);
+
+/*
+ * Null-space projector N = I - A^+ A (n x n) of the m x n matrix A with the
+ * damped pseudoinverse of SPEC §2; m = 0 gives the identity (A unused).
+ * Statuses as sbik_pinv.
+ */
+sbik_status sbik_nullspace(int m, int n, const sbik_real *A, const sbik_damping *d,
+                           sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work);
+
+/* ---- kernels (no checks: internal sizes, used in the hot path) ---- */
+
+/* y (m) = A (m x n) x (n) */
+void sbik_mat_vec(int m, int n, const sbik_real *A, const sbik_real *x, sbik_real *y);
+/* C (m x p) = A (m x n) B (n x p); C must not alias A or B */
+void sbik_mat_mul(int m, int n, int p, const sbik_real *A, const sbik_real *B, sbik_real *C);
+/* x . y over n */
+sbik_real sbik_dot(int n, const sbik_real *x, const sbik_real *y);
+/* Euclidean norm of x (n), without overflow for large entries */
+sbik_real sbik_norm(int n, const sbik_real *x);
+/* 1 when all n values are finite */
+int sbik_all_finite(int n, const sbik_real *x);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SBIK_LINALG_H */

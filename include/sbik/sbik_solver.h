@@ -1,0 +1,215 @@
+/*
+ * sbik_solver.h - the set-based task-priority solver (SPEC §3-§7).
+ *
+ * Life of a solver:
+ *   configure once:  sbik_solver_init, then tasks in priority order
+ *                    (sbik_solver_add_equality / _add_set / _add_joint_limits),
+ *                    optionally _set_safety, _set_speed_limits, _set_trace;
+ *   every period:    feed every task (sbik_solver_feed_*), then
+ *                    sbik_solver_step -> qdot and a report.
+ * The solver is a caller-owned struct sized by sbik_config.h; it holds all
+ * the memory a step needs and no pointer to anything outside but the trace
+ * callback. Two solvers never interfere. Nothing allocates, prints or blocks.
+ *
+ * Every configuration call validates its input and changes nothing when it
+ * refuses. A failed step writes qdot = 0 (a safe stop) and leaves the solver
+ * as it was before the step, ready for the next one.
+ */
+#ifndef SBIK_SOLVER_H
+#define SBIK_SOLVER_H
+
+#include <stdint.h>
+#include "sbik_linalg.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Solver parameters (SPEC §2-§3). */
+typedef struct {
+    sbik_real eps;        /* damping threshold on singular values, > 0 */
+    sbik_real lambda_max; /* damping at a zero singular value, >= 0 */
+    sbik_real tol;        /* singular values <= tol are dropped, 0 <= tol < eps */
+    sbik_real vtol;       /* validity slack of a set-based task: side*(J qdot) <= vtol, >= 0 */
+} sbik_params;
+
+/* Defaults: eps 1e-2, lambda_max 5e-2, tol = vtol = 1e-9 (1e-5 in the float
+ * build, where a frozen task's J qdot is zero only to float rounding). */
+void sbik_params_default(sbik_params *params);
+
+/* A scalar set-based task (SPEC §3.2): hard bounds, activation thresholds,
+ * gain and hysteresis band, all in the task's own units. */
+typedef struct {
+    sbik_real min;   /* sigma_min, may be -INFINITY */
+    sbik_real max;   /* sigma_max, may be +INFINITY; min <= amin < amax <= max */
+    sbik_real amin;  /* lower activation threshold (= min: no lower bearing area) */
+    sbik_real amax;  /* upper activation threshold (= max: no upper bearing area) */
+    sbik_real gain;  /* lambda >= 0; 0 freezes the task when it is included */
+    sbik_real hyst;  /* hysteresis band h >= 0 */
+} sbik_set_spec;
+
+/* How candidates are built (SPEC §4). */
+typedef enum {
+    /* Depth-first over the priority list, sharing every prefix; projectors by
+     * the recursive form N' = N (I - (J N)^+ (J N)). The default. */
+    SBIK_METHOD_SHARED_PREFIX = 0,
+    /* Every candidate from scratch by SPEC §4's definition: the stacked
+     * Jacobian J_<t and its SVD at every level. Slow; the reference. */
+    SBIK_METHOD_REFERENCE = 1
+} sbik_method;
+
+/* Called once per candidate during a step when set (for explaining and
+ * logging; keep it NULL in the control loop). mask: the candidate (bit b: the
+ * b-th enumerated active task is included); qdot: its n velocities (before
+ * SPEC §6 scaling); violated: bit t set when the candidate is not valid for
+ * task t (task indices, as in sbik_report). */
+typedef void (*sbik_trace_fn)(void *user, uint32_t mask, int n, const sbik_real *qdot,
+                              sbik_real norm, uint32_t violated);
+
+/* What a step did (SPEC §7). Task masks have bit t for task t (priority
+ * order, from 0, the order they were added in). */
+typedef struct {
+    uint32_t active;       /* active set-based tasks */
+    uint32_t included;     /* active tasks included in the chosen candidate */
+    uint32_t violated;     /* active tasks the chosen candidate does not keep valid */
+    uint32_t mask;         /* chosen candidate over the enumerated tasks */
+    int enumerated;        /* min(k, K): active tasks enumerated */
+    int candidates;        /* candidates evaluated, 2^enumerated */
+    int saturated;         /* 1: more than K active tasks; the extras were included */
+    sbik_real alpha;       /* SPEC §6 scale applied (1 when off) */
+    sbik_real min_singular;/* smallest singular value met by any SVD of the step */
+    int damped;            /* 1: some pseudoinverse of the step damped or dropped a value */
+    signed char side[SBIK_MAX_TASKS]; /* -1, 0, +1 for set-based tasks; 0 for equality */
+} sbik_report;
+
+/* Worst-case work of a configuration: every set-based task active. */
+typedef struct {
+    long candidates;       /* leaves of the candidate tree */
+    long pinvs;            /* pseudoinverses (SVDs) of one step */
+    long projector_rows;   /* task rows folded into projectors, summed over the tree */
+} sbik_work_bound;
+
+/* ---- private: a task's record (fields may change; use the functions) ---- */
+typedef struct {
+    int kind;                       /* 0 equality, 1 set-based */
+    int rows;
+    sbik_real gain;
+    sbik_set_spec set;
+    sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS];
+    sbik_real error[SBIK_MAX_TASK_ROWS];
+    sbik_real ff[SBIK_MAX_TASK_ROWS];
+    sbik_real sigma;
+    int fed;                        /* given its data since the last step */
+    int nonfinite;                  /* the data it was given holds NaN or Inf */
+    int side;                       /* activation side kept for hysteresis */
+} sbik_task_record;
+
+/* The solver. Treat every field as private. */
+typedef struct {
+    int n;                          /* joints; 0 = not initialised */
+    int ntasks;
+    sbik_params params;
+    int method;
+    int safety;
+    int has_speed_limits;
+    sbik_real qdmax[SBIK_MAX_JOINTS];
+    sbik_trace_fn trace;
+    void *trace_user;
+    sbik_task_record task[SBIK_MAX_TASKS];
+
+    /* step scratch: everything a step needs, so the stack stays small */
+    sbik_real y[SBIK_MAX_TASKS][SBIK_MAX_JOINTS];           /* J_t^+ sigma_ref,t */
+    sbik_real level_qdot[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS];
+    sbik_real level_N[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS * SBIK_MAX_JOINTS];
+    sbik_real jq[SBIK_MAX_TASKS];                           /* J_t qdot of active tasks */
+    sbik_real best_qdot[SBIK_MAX_JOINTS];
+    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];
+    sbik_real U[SBIK_SVD_MAX_ROWS * SBIK_SVD_MAX_COLS];
+    sbik_real sv[SBIK_SVD_MAX_COLS];
+    sbik_real V[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_COLS];
+    sbik_real pinv[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_ROWS];
+    sbik_svd_work svd;
+} sbik_solver;
+
+/* ---- configuration ---- */
+
+/* Start a solver for n joints (1..SBIK_MAX_JOINTS) with params (NULL: the
+ * defaults), no tasks, safety on, no speed limits, the shared-prefix method. */
+sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *params);
+
+/* Replace the parameters (validated as in sbik_params). */
+sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params);
+
+/* Append an equality task of rows (1..SBIK_MAX_TASK_ROWS) rows with gain > 0
+ * (SPEC §3.1). id (may be NULL) receives its task index. */
+sbik_status sbik_solver_add_equality(sbik_solver *solver, int rows, sbik_real gain, int *id);
+
+/* Append a scalar set-based task (SPEC §3.2). id may be NULL. */
+sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, int *id);
+
+/* Append n joint-limit set-based tasks, joint 0 first: bounds qmin[i] <=
+ * qmax[i], bearing areas of width margin (>= 0, thresholds qmin+margin and
+ * qmax-margin, which must stay ordered), gain and hysteresis for all.
+ * Either all are added or none. first_id (may be NULL) receives the index of
+ * joint 0's task; feed them with sbik_solver_feed_joint_limits. */
+sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *qmin,
+                                         const sbik_real *qmax, sbik_real margin,
+                                         sbik_real gain, sbik_real hyst, int *first_id);
+
+/* SPEC §6 step safety on (1, the default) or off (0: exactly the paper). */
+sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled);
+
+/* Joint speed limits for SPEC §6 (n values > 0, may be INFINITY), or NULL
+ * for none. Act only while safety is on. */
+sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *qdmax);
+
+/* Candidate construction (sbik_method). */
+sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method);
+
+/* Per-candidate callback, or NULL (the default). */
+sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *user);
+
+/* Seed the hysteresis state of set-based task id (-1, 0, +1), e.g. to replay
+ * a logged step. sbik_solver_reset_sides clears every side to 0. */
+sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side);
+sbik_status sbik_solver_reset_sides(sbik_solver *solver);
+
+/* Worst-case work of one step of this configuration (every set-based task
+ * active), for reasoning about the WCET before the robot moves. */
+sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *bound);
+
+/* ---- every period ---- */
+
+/* Equality task id: J (rows x n, row-major), error sigma_des - sigma (rows),
+ * feed-forward sigma_dot_des (rows) or NULL for zero. The data is copied.
+ * NaN or Inf returns SBIK_ERR_NONFINITE and makes the next step refuse too. */
+sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_real *J,
+                                      const sbik_real *error, const sbik_real *ff);
+
+/* Set-based task id: its Jacobian row J (n) and value sigma. */
+sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J,
+                                 sbik_real sigma);
+
+/* The n joint-limit tasks starting at first_id: J = unit rows, sigma = q[i]. */
+sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
+                                          const sbik_real *q);
+
+/*
+ * One control step of length dt > 0 (seconds; used by SPEC §6). Writes the
+ * n joint velocities to qdot and fills report (may be NULL).
+ * Returns SBIK_OK or SBIK_WARN_NOT_CONVERGED (an SVD hit its cap; the
+ * result is still used); on SBIK_ERR_* qdot is all zero, the report says
+ * nothing was chosen, and the solver is unchanged but for the fed flags:
+ * every task must be fed again before the next step.
+ */
+sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
+                             sbik_report *report);
+
+/* q <- q + dt * qdot over n joints (explicit Euler, paper eq. 4's integral). */
+void sbik_integrate(int n, sbik_real dt, const sbik_real *qdot, sbik_real *q);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SBIK_SOLVER_H */

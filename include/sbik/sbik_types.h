@@ -1,0 +1,64 @@
+/*
+ * sbik_types.h - the scalar type and the status codes shared by all modules.
+ */
+#ifndef SBIK_TYPES_H
+#define SBIK_TYPES_H
+
+#include "sbik_config.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/*
+ * One scalar type for the whole library: double by default, float when built
+ * with -DSBIK_USE_FLOAT (the Makefile's SBIK_REAL=float).
+ */
+#ifdef SBIK_USE_FLOAT
+typedef float sbik_real;
+#define SBIK_REAL_EPSILON 1.1920928955078125e-07f /* FLT_EPSILON */
+#define SBIK_R(x) x##f
+#else
+typedef double sbik_real;
+#define SBIK_REAL_EPSILON 2.220446049250313e-16 /* DBL_EPSILON */
+#define SBIK_R(x) x
+#endif
+
+/*
+ * Every function returns one of these. 0 is success, negative values are
+ * errors (nothing usable was produced, outputs are zeroed where documented),
+ * positive values are usable results that come with a warning.
+ */
+typedef enum {
+    SBIK_OK = 0,
+
+    /* "You called it wrong": API and configuration errors. */
+    SBIK_ERR_NULL = -1,          /* a required pointer is NULL */
+    SBIK_ERR_SIZE = -2,          /* a dimension is zero, negative or over its cap */
+    SBIK_ERR_NONFINITE = -3,     /* NaN or Inf in an input */
+    SBIK_ERR_BOUNDS = -4,        /* set bounds or thresholds out of order */
+    SBIK_ERR_GAIN = -5,          /* a gain or band is negative, zero or not finite where it must not be */
+    SBIK_ERR_PARAM = -6,         /* a solver parameter is out of its range */
+    SBIK_ERR_TOO_MANY_TASKS = -7,/* more tasks than SBIK_MAX_TASKS */
+    SBIK_ERR_TASK_ID = -8,       /* no such task, or a task of the other kind */
+    SBIK_ERR_MISSING_DATA = -9,  /* a task was not given its data this step */
+    SBIK_ERR_DT = -10,           /* step length not finite and positive */
+    SBIK_ERR_STATE = -11,        /* call out of order (e.g. no joints configured) */
+
+    /* Usable but degraded outcomes. */
+    SBIK_WARN_NOT_CONVERGED = 1, /* an SVD hit its sweep cap; its best result was used */
+    SBIK_WARN_DAMPED = 2         /* a pseudoinverse damped or dropped a singular value */
+} sbik_status;
+
+/* True for the statuses after which outputs must not be used. */
+#define SBIK_FAILED(status) ((status) < 0)
+
+/* A static, human-readable name for a status ("ok", "nonfinite", ...).
+ * Unknown values give "unknown". Never NULL. */
+const char *sbik_status_str(sbik_status status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SBIK_TYPES_H */
