@@ -16,16 +16,19 @@
 extern "C" {
 #endif
 
-/* Largest matrix the SVD accepts: m <= SBIK_SVD_MAX_ROWS, n <= SBIK_MAX_JOINTS,
- * or the transpose of such a matrix. */
-#define SBIK_SVD_MAX_ROWS SBIK_MAX_STACK_ROWS
+/* Largest matrix the SVD accepts: max(m, n) <= SBIK_SVD_MAX_ROWS and
+ * min(m, n) <= SBIK_SVD_MAX_COLS. */
+#define SBIK_SVD_MAX_ROWS (SBIK_MAX_STACK_ROWS > SBIK_MAX_JOINTS ? SBIK_MAX_STACK_ROWS : SBIK_MAX_JOINTS)
 #define SBIK_SVD_MAX_COLS SBIK_MAX_JOINTS
 
 /* Scratch for one SVD; keep it in a static or in your own struct, it is too
- * large for a microcontroller stack at big limits. */
+ * large for a microcontroller stack at big limits. After a call it holds the
+ * factorisation in the layout src/svd_internal.h describes. */
 typedef struct {
     sbik_real w[SBIK_SVD_MAX_ROWS * SBIK_SVD_MAX_COLS]; /* columns being orthogonalised */
     sbik_real v[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_COLS]; /* accumulated rotations */
+    sbik_real s[SBIK_SVD_MAX_COLS];                     /* singular values, descending */
+    int m, n, rows, cols, transposed;
 } sbik_svd_work;
 
 /*

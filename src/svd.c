@@ -1,0 +1,293 @@
+/*
+ * svd.c - bounded one-sided Jacobi SVD (Hestenes), the damped pseudoinverse
+ * and the null-space projector of SPEC §2.
+ *
+ * One-sided Jacobi rotates pairs of columns of W until every pair is
+ * orthogonal to working precision; the column norms are then the singular
+ * values. It is short, needs no recursion, is accurate on the small matrices
+ * of inverse kinematics, and every sweep costs a known amount, so a cap on
+ * the sweeps bounds the work.
+ */
+#include "sbik/sbik_linalg.h"
+#include "svd_internal.h"
+#include "real_math.h"
+
+static int dims_ok(int m, int n)
+{
+    int big = m > n ? m : n;
+    int small = m > n ? n : m;
+    return small >= 1 && big <= SBIK_SVD_MAX_ROWS && small <= SBIK_SVD_MAX_COLS;
+}
+
+static void swap_columns(sbik_real *a, sbik_real *b, int len)
+{
+    for (int i = 0; i < len; i++) {
+        sbik_real t = a[i];
+        a[i] = b[i];
+        b[i] = t;
+    }
+}
+
+/* Rotate the column pair (p, q) so that they become orthogonal. Returns 0
+ * when they already are, to working precision. */
+static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
+                              int rows, int cols, sbik_real threshold)
+{
+    sbik_real alpha = sbik_dot(rows, wp, wp);
+    sbik_real beta = sbik_dot(rows, wq, wq);
+    sbik_real gamma = sbik_dot(rows, wp, wq);
+    if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha) * sbik_sqrt(beta))) return 0;
+
+    /* tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0.
+     * For huge |zeta| the square would overflow; t -> 1/(2 zeta) there. */
+    sbik_real zeta = (beta - alpha) / (2 * gamma);
+    sbik_real t;
+    if (sbik_fabs(zeta) > 1 / SBIK_REAL_EPSILON) {
+        t = 1 / (2 * zeta);
+    } else {
+        t = 1 / (sbik_fabs(zeta) + sbik_sqrt(1 + zeta * zeta));
+        if (zeta < 0) t = -t;
+    }
+    sbik_real c = 1 / sbik_sqrt(1 + t * t);
+    sbik_real s = c * t;
+    for (int i = 0; i < rows; i++) {
+        sbik_real a = wp[i], b = wq[i];
+        wp[i] = c * a - s * b;
+        wq[i] = s * a + c * b;
+    }
+    for (int i = 0; i < cols; i++) {
+        sbik_real a = vp[i], b = vq[i];
+        vp[i] = c * a - s * b;
+        vq[i] = s * a + c * b;
+    }
+    return 1;
+}
+
+sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
+                            sbik_svd_work *work, int *sweeps)
+{
+    if (!A || !work) return SBIK_ERR_NULL;
+    if (!dims_ok(m, n)) return SBIK_ERR_SIZE;
+    if (max_sweeps == 0) max_sweeps = SBIK_SVD_MAX_SWEEPS;
+    if (max_sweeps < 1 || max_sweeps > SBIK_SVD_MAX_SWEEPS) return SBIK_ERR_PARAM;
+    if (!sbik_all_finite(m * n, A)) return SBIK_ERR_NONFINITE;
+
+    int transposed = m < n;
+    int rows = transposed ? n : m;
+    int cols = transposed ? m : n;
+    sbik_real *w = work->w;
+    sbik_real *v = work->v;
+    work->m = m;
+    work->n = n;
+    work->rows = rows;
+    work->cols = cols;
+    work->transposed = transposed;
+
+    /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
+     * storage as it stands. */
+    if (transposed) {
+        for (int i = 0; i < m * n; i++) w[i] = A[i];
+    } else {
+        for (int i = 0; i < m; i++) {
+            for (int j = 0; j < n; j++) w[j * rows + i] = A[i * n + j];
+        }
+    }
+    for (int i = 0; i < cols * cols; i++) v[i] = 0;
+    for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
+
+    /* A pair counts as orthogonal when |cos| of its angle is below this; the
+     * factor rows allows for the rounding of a dot product of that length. */
+    sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)rows;
+    int sweep = 0;
+    int rotated = 1;
+    while (rotated && sweep < max_sweeps) {
+        rotated = 0;
+        sweep++;
+        for (int p = 0; p < cols - 1; p++) {
+            for (int q = p + 1; q < cols; q++) {
+                rotated |= orthogonalise_pair(w + p * rows, w + q * rows, v + p * cols,
+                                              v + q * cols, rows, cols, threshold);
+            }
+        }
+    }
+    if (sweeps) *sweeps = sweep;
+
+    /* Singular values are the column norms; sort descending (selection sort:
+     * at most SBIK_SVD_MAX_COLS columns). */
+    sbik_real *s = work->s;
+    for (int j = 0; j < cols; j++) s[j] = sbik_norm(rows, w + j * rows);
+    for (int j = 0; j < cols - 1; j++) {
+        int best = j;
+        for (int k = j + 1; k < cols; k++) {
+            if (s[k] > s[best]) best = k;
+        }
+        if (best != j) {
+            sbik_real t = s[j];
+            s[j] = s[best];
+            s[best] = t;
+            swap_columns(w + j * rows, w + best * rows, rows);
+            swap_columns(v + j * cols, v + best * cols, cols);
+        }
+    }
+    for (int j = 0; j < cols; j++) {
+        if (s[j] > SBIK_REAL_MIN) {
+            sbik_real inv = 1 / s[j];
+            for (int i = 0; i < rows; i++) w[j * rows + i] *= inv;
+        } else {
+            s[j] = 0;
+            for (int i = 0; i < rows; i++) w[j * rows + i] = 0;
+        }
+    }
+    return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
+}
+
+/* Replace the zero columns of W (those of zero singular values, at the end)
+ * by unit vectors orthogonal to all the others: Gram-Schmidt of the
+ * coordinate vectors, twice for accuracy, keeping the first that survives. */
+static void complete_basis(sbik_svd_work *work)
+{
+    int rows = work->rows;
+    for (int j = 0; j < work->cols; j++) {
+        if (work->s[j] > 0) continue;
+        sbik_real *u = work->w + j * rows;
+        for (int e = 0; e < rows; e++) {
+            for (int i = 0; i < rows; i++) u[i] = (i == e) ? 1 : 0;
+            for (int pass = 0; pass < 2; pass++) {
+                for (int k = 0; k < j; k++) {
+                    const sbik_real *b = work->w + k * rows;
+                    sbik_real d = sbik_dot(rows, b, u);
+                    for (int i = 0; i < rows; i++) u[i] -= d * b[i];
+                }
+            }
+            sbik_real len = sbik_norm(rows, u);
+            if (len > SBIK_R(0.5)) {
+                for (int i = 0; i < rows; i++) u[i] /= len;
+                break;
+            }
+        }
+    }
+}
+
+sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
+                     sbik_real *U, sbik_real *s, sbik_real *V,
+                     int *sweeps, sbik_svd_work *work)
+{
+    if (!s) return SBIK_ERR_NULL;
+    sbik_status st = sbik_svd_factor(m, n, A, max_sweeps, work, sweeps);
+    if (SBIK_FAILED(st)) return st;
+    complete_basis(work);
+    int r = work->cols;
+    for (int j = 0; j < r; j++) {
+        s[j] = work->s[j];
+        const sbik_real *u = sbik_svd_ucol(work, j);
+        const sbik_real *v = sbik_svd_vcol(work, j);
+        if (U) {
+            for (int i = 0; i < m; i++) U[i * r + j] = u[i];
+        }
+        if (V) {
+            for (int i = 0; i < n; i++) V[i * r + j] = v[i];
+        }
+    }
+    return st;
+}
+
+sbik_status sbik_damping_check(const sbik_damping *d)
+{
+    if (!d) return SBIK_ERR_NULL;
+    if (!(d->eps > 0) || !isfinite(d->eps)) return SBIK_ERR_PARAM;
+    if (!(d->lambda_max >= 0) || !isfinite(d->lambda_max)) return SBIK_ERR_PARAM;
+    if (!(d->tol >= 0) || !(d->tol < d->eps)) return SBIK_ERR_PARAM;
+    return SBIK_OK;
+}
+
+sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s)
+{
+    if (!(s > d->tol)) return 0;
+    if (s >= d->eps) return 1 / s;
+    sbik_real ratio = s / d->eps;
+    sbik_real lambda2 = (1 - ratio * ratio) * d->lambda_max * d->lambda_max;
+    return s / (s * s + lambda2);
+}
+
+/* Whether the gain of s differs from the plain 1/s. */
+static int is_damped(const sbik_damping *d, sbik_real s)
+{
+    return s < d->eps && (!(s > d->tol) || d->lambda_max > 0);
+}
+
+/* Fill info from the factorisation in work and turn st into the pinv's status. */
+static sbik_status summarise(const sbik_damping *d, const sbik_svd_work *work, int sweeps,
+                             sbik_status st, sbik_pinv_info *info)
+{
+    int damped = 0;
+    for (int j = 0; j < work->cols; j++) damped |= is_damped(d, work->s[j]);
+    if (info) {
+        info->min_singular = work->s[work->cols - 1];
+        info->damped = damped;
+        info->sweeps = sweeps;
+    }
+    if (st == SBIK_OK && damped) st = SBIK_WARN_DAMPED;
+    return st;
+}
+
+sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
+                      sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work)
+{
+    if (!Aplus) return SBIK_ERR_NULL;
+    sbik_status st = sbik_damping_check(d);
+    if (SBIK_FAILED(st)) return st;
+    int sweeps = 0;
+    st = sbik_svd_factor(m, n, A, 0, work, &sweeps);
+    if (SBIK_FAILED(st)) return st;
+
+    /* A^+ = sum_j g(s_j) v_j u_j^T, n x m. */
+    for (int i = 0; i < n * m; i++) Aplus[i] = 0;
+    for (int j = 0; j < work->cols; j++) {
+        sbik_real g = sbik_damping_gain(d, work->s[j]);
+        if (g == 0) continue;
+        const sbik_real *u = sbik_svd_ucol(work, j);
+        const sbik_real *v = sbik_svd_vcol(work, j);
+        for (int i = 0; i < n; i++) {
+            sbik_real gv = g * v[i];
+            for (int k = 0; k < m; k++) Aplus[i * m + k] += gv * u[k];
+        }
+    }
+    return summarise(d, work, sweeps, st, info);
+}
+
+sbik_status sbik_nullspace(int m, int n, const sbik_real *A, const sbik_damping *d,
+                           sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work)
+{
+    if (!N || !work) return SBIK_ERR_NULL;
+    sbik_status st = sbik_damping_check(d);
+    if (SBIK_FAILED(st)) return st;
+    if (m == 0 && n >= 1 && n <= SBIK_SVD_MAX_ROWS) {
+        for (int i = 0; i < n; i++) {
+            for (int j = 0; j < n; j++) N[i * n + j] = (i == j) ? 1 : 0;
+        }
+        if (info) {
+            info->min_singular = 0;
+            info->damped = 0;
+            info->sweeps = 0;
+        }
+        return SBIK_OK;
+    }
+    int sweeps = 0;
+    st = sbik_svd_factor(m, n, A, 0, work, &sweeps);
+    if (SBIK_FAILED(st)) return st;
+
+    /* N = I - V diag(s_j g(s_j)) V^T. */
+    for (int i = 0; i < n; i++) {
+        for (int k = 0; k < n; k++) N[i * n + k] = (i == k) ? 1 : 0;
+    }
+    for (int j = 0; j < work->cols; j++) {
+        sbik_real c = work->s[j] * sbik_damping_gain(d, work->s[j]);
+        if (c == 0) continue;
+        const sbik_real *v = sbik_svd_vcol(work, j);
+        for (int i = 0; i < n; i++) {
+            sbik_real cv = c * v[i];
+            for (int k = 0; k < n; k++) N[i * n + k] -= cv * v[k];
+        }
+    }
+    return summarise(d, work, sweeps, st, info);
+}

@@ -1,0 +1,31 @@
+/*
+ * svd_internal.h - the factorisation left in sbik_svd_work, for the library's
+ * own users (pinv, projector, solver) that read it without copying.
+ *
+ * The Jacobi iteration runs on the `rows x cols` matrix W (column-major,
+ * column j at w + j*rows), rows = max(m, n), cols = min(m, n) = r:
+ *   m >= n:  W = A,    afterwards  W = U S  and  v = V   (A = U S V^T)
+ *   m <  n:  W = A^T,  afterwards  W = V S  and  v = U
+ * After sbik_svd_factor the columns of W are normalised (zero columns stay
+ * zero) and s holds the singular values in descending order.
+ */
+#ifndef SBIK_SVD_INTERNAL_H
+#define SBIK_SVD_INTERNAL_H
+
+#include "sbik/sbik_linalg.h"
+
+/* Checks, factors A into work; statuses as sbik_svd. */
+sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
+                            sbik_svd_work *work, int *sweeps);
+
+/* Column j of U (length m) and of V (length n) of the last factorisation. */
+static inline const sbik_real *sbik_svd_ucol(const sbik_svd_work *w, int j)
+{
+    return w->transposed ? w->v + j * w->cols : w->w + j * w->rows;
+}
+static inline const sbik_real *sbik_svd_vcol(const sbik_svd_work *w, int j)
+{
+    return w->transposed ? w->w + j * w->rows : w->v + j * w->cols;
+}
+
+#endif /* SBIK_SVD_INTERNAL_H */
