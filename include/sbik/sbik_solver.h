@@ -118,16 +118,13 @@ typedef struct {
     sbik_task_record task[SBIK_MAX_TASKS];
 
     /* step scratch: everything a step needs, so the stack stays small */
+    signed char step_side[SBIK_MAX_TASKS];                  /* sides of this step */
+    sbik_real sigma_ref[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS];/* sigma_dot_ref,t */
     sbik_real y[SBIK_MAX_TASKS][SBIK_MAX_JOINTS];           /* J_t^+ sigma_ref,t */
     sbik_real level_qdot[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS];
     sbik_real level_N[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS * SBIK_MAX_JOINTS];
-    sbik_real jq[SBIK_MAX_TASKS];                           /* J_t qdot of active tasks */
     sbik_real best_qdot[SBIK_MAX_JOINTS];
-    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];
-    sbik_real U[SBIK_SVD_MAX_ROWS * SBIK_SVD_MAX_COLS];
-    sbik_real sv[SBIK_SVD_MAX_COLS];
-    sbik_real V[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_COLS];
-    sbik_real pinv[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_ROWS];
+    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];  /* stacked / projected Jacobian */
     sbik_svd_work svd;
 } sbik_solver;
 

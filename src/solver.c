@@ -1,0 +1,481 @@
+/*
+ * solver.c - configuration, per-step validation and the orchestration of one
+ * step (SPEC §3, §7): sides, references, per-task pseudoinverses, then the
+ * enumeration (enumerate.c) and the step safety (safety.c).
+ */
+#include <string.h>
+#include "solver_internal.h"
+#include "svd_internal.h"
+#include "real_math.h"
+
+void sbik_params_default(sbik_params *params)
+{
+    if (!params) return;
+    params->eps = SBIK_R(1e-2);
+    params->lambda_max = SBIK_R(5e-2);
+#ifdef SBIK_USE_FLOAT
+    params->tol = SBIK_R(1e-5);
+    params->vtol = SBIK_R(1e-5);
+#else
+    params->tol = SBIK_R(1e-9);
+    params->vtol = SBIK_R(1e-9);
+#endif
+}
+
+static sbik_status check_params(const sbik_params *p)
+{
+    sbik_damping d = {p->eps, p->lambda_max, p->tol};
+    if (sbik_damping_check(&d) != SBIK_OK) return SBIK_ERR_PARAM;
+    if (!(p->vtol >= 0) || !isfinite(p->vtol)) return SBIK_ERR_PARAM;
+    return SBIK_OK;
+}
+
+sbik_damping sbik_solver_damping(const sbik_solver *s)
+{
+    sbik_damping d = {s->params.eps, s->params.lambda_max, s->params.tol};
+    return d;
+}
+
+sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *params)
+{
+    if (!solver) return SBIK_ERR_NULL;
+    if (n < 1 || n > SBIK_MAX_JOINTS) return SBIK_ERR_SIZE;
+    sbik_params p;
+    if (params) {
+        p = *params;
+        if (check_params(&p) != SBIK_OK) return SBIK_ERR_PARAM;
+    } else {
+        sbik_params_default(&p);
+    }
+    memset(solver, 0, sizeof *solver);
+    solver->n = n;
+    solver->params = p;
+    solver->method = SBIK_METHOD_SHARED_PREFIX;
+    solver->safety = 1;
+    return SBIK_OK;
+}
+
+/* Common guard of every configuration call. */
+static sbik_status check_solver(const sbik_solver *s)
+{
+    if (!s) return SBIK_ERR_NULL;
+    if (s->n < 1 || s->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!params) return SBIK_ERR_NULL;
+    if (check_params(params) != SBIK_OK) return SBIK_ERR_PARAM;
+    solver->params = *params;
+    return SBIK_OK;
+}
+
+/* Rows of all tasks so far: the stacked Jacobian of SPEC §4 must fit. */
+static int total_rows(const sbik_solver *s)
+{
+    int rows = 0;
+    for (int t = 0; t < s->ntasks; t++) rows += s->task[t].rows;
+    return rows;
+}
+
+sbik_status sbik_solver_add_equality(sbik_solver *solver, int rows, sbik_real gain, int *id)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (rows < 1 || rows > SBIK_MAX_TASK_ROWS) return SBIK_ERR_SIZE;
+    if (!(gain > 0) || !isfinite(gain)) return SBIK_ERR_GAIN;
+    if (solver->ntasks >= SBIK_MAX_TASKS) return SBIK_ERR_TOO_MANY_TASKS;
+    if (total_rows(solver) + rows > SBIK_MAX_STACK_ROWS) return SBIK_ERR_SIZE;
+    sbik_task_record *t = &solver->task[solver->ntasks];
+    memset(t, 0, sizeof *t);
+    t->kind = SBIK_KIND_EQUALITY;
+    t->rows = rows;
+    t->gain = gain;
+    if (id) *id = solver->ntasks;
+    solver->ntasks++;
+    return SBIK_OK;
+}
+
+static sbik_status check_set_spec(const sbik_set_spec *sp)
+{
+    /* Bounds may be infinite, never NaN; thresholds sit inside them. */
+    if (isnan(sp->min) || isnan(sp->max) || isnan(sp->amin) || isnan(sp->amax)) {
+        return SBIK_ERR_BOUNDS;
+    }
+    if (!(sp->min <= sp->amin && sp->amin < sp->amax && sp->amax <= sp->max)) {
+        return SBIK_ERR_BOUNDS;
+    }
+    if (!(sp->gain >= 0) || !isfinite(sp->gain)) return SBIK_ERR_GAIN;
+    if (!(sp->hyst >= 0) || !isfinite(sp->hyst)) return SBIK_ERR_GAIN;
+    return SBIK_OK;
+}
+
+static void append_set(sbik_solver *s, const sbik_set_spec *spec)
+{
+    sbik_task_record *t = &s->task[s->ntasks];
+    memset(t, 0, sizeof *t);
+    t->kind = SBIK_KIND_SET;
+    t->rows = 1;
+    t->gain = spec->gain;
+    t->set = *spec;
+    s->ntasks++;
+}
+
+sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, int *id)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!spec) return SBIK_ERR_NULL;
+    st = check_set_spec(spec);
+    if (st != SBIK_OK) return st;
+    if (solver->ntasks >= SBIK_MAX_TASKS) return SBIK_ERR_TOO_MANY_TASKS;
+    if (total_rows(solver) + 1 > SBIK_MAX_STACK_ROWS) return SBIK_ERR_SIZE;
+    if (id) *id = solver->ntasks;
+    append_set(solver, spec);
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *qmin,
+                                         const sbik_real *qmax, sbik_real margin,
+                                         sbik_real gain, sbik_real hyst, int *first_id)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!qmin || !qmax) return SBIK_ERR_NULL;
+    if (!(margin >= 0) || !isfinite(margin)) return SBIK_ERR_BOUNDS;
+    int n = solver->n;
+    /* Validate all before adding any, so that a refusal changes nothing. */
+    for (int i = 0; i < n; i++) {
+        sbik_set_spec sp = {qmin[i], qmax[i], qmin[i] + margin, qmax[i] - margin, gain, hyst};
+        st = check_set_spec(&sp);
+        if (st != SBIK_OK) return st;
+    }
+    if (solver->ntasks + n > SBIK_MAX_TASKS) return SBIK_ERR_TOO_MANY_TASKS;
+    if (total_rows(solver) + n > SBIK_MAX_STACK_ROWS) return SBIK_ERR_SIZE;
+    if (first_id) *first_id = solver->ntasks;
+    for (int i = 0; i < n; i++) {
+        sbik_set_spec sp = {qmin[i], qmax[i], qmin[i] + margin, qmax[i] - margin, gain, hyst};
+        append_set(solver, &sp);
+    }
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
+    solver->safety = enabled;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *qdmax)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!qdmax) {
+        solver->has_speed_limits = 0;
+        return SBIK_OK;
+    }
+    for (int i = 0; i < solver->n; i++) {
+        if (!(qdmax[i] > 0)) return SBIK_ERR_PARAM; /* NaN fails too; +inf is allowed */
+    }
+    for (int i = 0; i < solver->n; i++) solver->qdmax[i] = qdmax[i];
+    solver->has_speed_limits = 1;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (method != SBIK_METHOD_SHARED_PREFIX && method != SBIK_METHOD_REFERENCE) {
+        return SBIK_ERR_PARAM;
+    }
+    solver->method = (int)method;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *user)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    solver->trace = fn;
+    solver->trace_user = user;
+    return SBIK_OK;
+}
+
+static sbik_status check_task(const sbik_solver *s, int id, int kind)
+{
+    sbik_status st = check_solver(s);
+    if (st != SBIK_OK) return st;
+    if (id < 0 || id >= s->ntasks || s->task[id].kind != kind) return SBIK_ERR_TASK_ID;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side)
+{
+    sbik_status st = check_task(solver, id, SBIK_KIND_SET);
+    if (st != SBIK_OK) return st;
+    if (side < -1 || side > 1) return SBIK_ERR_PARAM;
+    solver->task[id].side = side;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_reset_sides(sbik_solver *solver)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    for (int t = 0; t < solver->ntasks; t++) solver->task[t].side = 0;
+    return SBIK_OK;
+}
+
+/* ---- feeding ---- */
+
+sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_real *J,
+                                      const sbik_real *error, const sbik_real *ff)
+{
+    sbik_status st = check_task(solver, id, SBIK_KIND_EQUALITY);
+    if (st != SBIK_OK) return st;
+    if (!J || !error) return SBIK_ERR_NULL;
+    sbik_task_record *t = &solver->task[id];
+    int m = t->rows, n = solver->n;
+    memcpy(t->J, J, (size_t)(m * n) * sizeof *J);
+    memcpy(t->error, error, (size_t)m * sizeof *error);
+    if (ff) {
+        memcpy(t->ff, ff, (size_t)m * sizeof *ff);
+    } else {
+        memset(t->ff, 0, sizeof t->ff);
+    }
+    t->fed = 1;
+    t->nonfinite = !(sbik_all_finite(m * n, t->J) && sbik_all_finite(m, t->error) &&
+                     sbik_all_finite(m, t->ff));
+    return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
+}
+
+sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J,
+                                 sbik_real sigma)
+{
+    sbik_status st = check_task(solver, id, SBIK_KIND_SET);
+    if (st != SBIK_OK) return st;
+    if (!J) return SBIK_ERR_NULL;
+    sbik_task_record *t = &solver->task[id];
+    int n = solver->n;
+    memcpy(t->J, J, (size_t)n * sizeof *J);
+    t->sigma = sigma;
+    t->fed = 1;
+    t->nonfinite = !(sbik_all_finite(n, t->J) && isfinite(sigma));
+    return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
+}
+
+sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
+                                          const sbik_real *q)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!q) return SBIK_ERR_NULL;
+    int n = solver->n;
+    if (first_id < 0 || first_id + n > solver->ntasks) return SBIK_ERR_TASK_ID;
+    for (int i = 0; i < n; i++) {
+        if (solver->task[first_id + i].kind != SBIK_KIND_SET) return SBIK_ERR_TASK_ID;
+    }
+    st = SBIK_OK;
+    for (int i = 0; i < n; i++) {
+        sbik_task_record *t = &solver->task[first_id + i];
+        for (int j = 0; j < n; j++) t->J[j] = (i == j) ? 1 : 0;
+        t->sigma = q[i];
+        t->fed = 1;
+        t->nonfinite = !isfinite(q[i]);
+        if (t->nonfinite) st = SBIK_ERR_NONFINITE;
+    }
+    return st;
+}
+
+/* ---- the step ---- */
+
+/* SPEC §3.2: the side of a set-based task from its value and last side. */
+static int activation_side(const sbik_set_spec *sp, sbik_real sigma, int prev)
+{
+    if (sigma >= sp->amax) return 1;
+    if (sigma <= sp->amin) return -1;
+    if (prev == 1 && sigma > sp->amax - sp->hyst) return 1;
+    if (prev == -1 && sigma < sp->amin + sp->hyst) return -1;
+    return 0;
+}
+
+/* Append task t to the tree as a level; an active set-based task is
+ * enumerated while fewer than K are. */
+static void tree_add(sbik_tree *tree, int t, int active)
+{
+    int branch = -1;
+    if (active) {
+        tree->active_task[tree->nactive++] = t;
+        if (tree->nenumerated < SBIK_MAX_ENUMERATED) {
+            branch = tree->nenumerated++;
+            tree->branch_level[branch] = tree->nlevels;
+        }
+    }
+    tree->level_task[tree->nlevels] = t;
+    tree->level_branch[tree->nlevels] = branch;
+    tree->nlevels++;
+}
+
+/* The tree of this step: sides into s->step_side, levels, active list. */
+static void build_tree(sbik_solver *s, sbik_tree *tree)
+{
+    memset(tree, 0, sizeof *tree);
+    for (int t = 0; t < s->ntasks; t++) {
+        const sbik_task_record *task = &s->task[t];
+        int side = 0;
+        if (task->kind == SBIK_KIND_SET) side = activation_side(&task->set, task->sigma, task->side);
+        s->step_side[t] = (signed char)side;
+        if (task->kind == SBIK_KIND_EQUALITY || side != 0) tree_add(tree, t, side != 0);
+    }
+}
+
+/* sigma_dot_ref of a task that takes part (SPEC §3.1, §3.2). */
+static void reference_velocity(sbik_solver *s, int t)
+{
+    const sbik_task_record *task = &s->task[t];
+    sbik_real *ref = s->sigma_ref[t];
+    if (task->kind == SBIK_KIND_EQUALITY) {
+        for (int i = 0; i < task->rows; i++) ref[i] = task->ff[i] + task->gain * task->error[i];
+        return;
+    }
+    /* Push back to the threshold when past it, freeze inside the band. */
+    sbik_real past = s->step_side[t] > 0 ? task->set.amax - task->sigma
+                                         : task->set.amin - task->sigma;
+    if (s->step_side[t] > 0) {
+        ref[0] = task->gain * (past < 0 ? past : 0);
+    } else {
+        ref[0] = task->gain * (past > 0 ? past : 0);
+    }
+}
+
+void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_real *rhs,
+                     sbik_real *y, sbik_outcome *out)
+{
+    int n = s->n;
+    sbik_damping d = sbik_solver_damping(s);
+    sbik_status st = sbik_svd_factor(rows, n, J, 0, &s->svd, NULL);
+    for (int i = 0; i < n; i++) y[i] = 0;
+    if (SBIK_FAILED(st)) return; /* cannot happen: sizes and finiteness are checked */
+    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    for (int j = 0; j < s->svd.cols; j++) {
+        sbik_real sv = s->svd.s[j];
+        if (sv < out->min_singular) out->min_singular = sv;
+        if (sv < d.eps && (!(sv > d.tol) || d.lambda_max > 0)) out->damped = 1;
+        sbik_real g = sbik_damping_gain(&d, sv);
+        if (g == 0) continue;
+        sbik_real c = g * sbik_dot(rows, sbik_svd_ucol(&s->svd, j), rhs);
+        const sbik_real *v = sbik_svd_vcol(&s->svd, j);
+        for (int i = 0; i < n; i++) y[i] += c * v[i];
+    }
+}
+
+static void fail_step(sbik_solver *s, sbik_real *qdot, sbik_report *report)
+{
+    for (int i = 0; i < s->n; i++) qdot[i] = 0;
+    if (report) memset(report, 0, sizeof *report);
+}
+
+static void clear_fed(sbik_solver *s)
+{
+    for (int t = 0; t < s->ntasks; t++) s->task[t].fed = 0;
+}
+
+/* First error among the inputs of a step, or SBIK_OK. */
+static sbik_status validate_step(const sbik_solver *s, sbik_real dt)
+{
+    if (!isfinite(dt)) return SBIK_ERR_NONFINITE;
+    if (!(dt > 0)) return SBIK_ERR_DT;
+    for (int t = 0; t < s->ntasks; t++) {
+        if (!s->task[t].fed) return SBIK_ERR_MISSING_DATA;
+    }
+    for (int t = 0; t < s->ntasks; t++) {
+        if (s->task[t].nonfinite) return SBIK_ERR_NONFINITE;
+    }
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
+                             sbik_report *report)
+{
+    if (!solver || !qdot) return SBIK_ERR_NULL;
+    if (solver->n < 1 || solver->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
+    sbik_solver *s = solver;
+    sbik_status st = validate_step(s, dt);
+    if (st != SBIK_OK) {
+        fail_step(s, qdot, report);
+        clear_fed(s);
+        return st;
+    }
+
+    sbik_tree tree;
+    build_tree(s, &tree);
+
+    sbik_outcome out;
+    memset(&out, 0, sizeof out);
+    out.min_singular = SBIK_R(1e30);
+    for (int l = 0; l < tree.nlevels; l++) {
+        int t = tree.level_task[l];
+        reference_velocity(s, t);
+        sbik_apply_pinv(s, s->task[t].rows, s->task[t].J, s->sigma_ref[t], s->y[t], &out);
+    }
+    sbik_enumerate(s, &tree, &out);
+
+    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt) : 1;
+    for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
+
+    /* The step succeeded: keep its sides for the hysteresis of the next. */
+    for (int t = 0; t < s->ntasks; t++) s->task[t].side = s->step_side[t];
+    clear_fed(s);
+
+    if (report) {
+        memset(report, 0, sizeof *report);
+        for (int i = 0; i < tree.nactive; i++) {
+            int t = tree.active_task[i];
+            report->active |= (uint32_t)1 << t;
+            int b = i < tree.nenumerated ? i : -1;
+            if (b < 0 || ((out.best_mask >> b) & 1u)) report->included |= (uint32_t)1 << t;
+        }
+        for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
+        report->violated = out.best_violated;
+        report->mask = out.best_mask;
+        report->enumerated = tree.nenumerated;
+        report->candidates = out.candidates;
+        report->saturated = tree.nactive > tree.nenumerated;
+        report->alpha = alpha;
+        report->min_singular = out.min_singular;
+        report->damped = out.damped;
+    }
+    return out.not_converged ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
+}
+
+sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *bound)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!bound) return SBIK_ERR_NULL;
+    /* The worst case: every set-based task active. */
+    sbik_tree tree;
+    memset(&tree, 0, sizeof tree);
+    for (int t = 0; t < solver->ntasks; t++) {
+        tree_add(&tree, t, solver->task[t].kind == SBIK_KIND_SET);
+    }
+    long svds = 0, rows = 0, candidates = 0;
+    sbik_enumeration_work(solver, &tree, &candidates, &svds, &rows);
+    bound->candidates = candidates;
+    bound->pinvs = (long)tree.nlevels + svds;
+    bound->projector_rows = rows;
+    return SBIK_OK;
+}
+
+void sbik_integrate(int n, sbik_real dt, const sbik_real *qdot, sbik_real *q)
+{
+    if (!qdot || !q) return;
+    for (int i = 0; i < n; i++) q[i] += dt * qdot[i];
+}
