@@ -64,11 +64,12 @@ $(LIB): $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
 .SECONDEXPANSION:
-$(BUILD)/sbik-%: $$(patsubst %.c,$(BUILD)/obj/%.o,$$(wildcard tools/$$*/*.c) $$(TOOL_EXTRA_$$*)) $(LIB)
+# (no % inside the prerequisites: make would replace it by the stem)
+$(BUILD)/sbik-%: $$(addsuffix .o,$$(addprefix $(BUILD)/obj/,$$(basename $$(wildcard tools/$$*/*.c) $$(TOOL_EXTRA_$$*)))) $(LIB)
 	$(CC) $(CFLAGS) -o $@ $(filter %.o,$^) $(LIB) $(LDLIBS)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(patsubst %.c,$(BUILD)/obj/%.o,$(TEST_SUPPORT)) \
-                  $$(patsubst %.c,$(BUILD)/obj/%.o,$$(TEST_EXTRA_$$*)) $(LIB)
+                  $$(addsuffix .o,$$(addprefix $(BUILD)/obj/,$$(basename $$(TEST_EXTRA_$$*)))) $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -o $@ $(filter %.o,$^) $(LIB) -lcmocka $(LDLIBS)
 
