@@ -1,0 +1,193 @@
+/*
+ * sbik_rate.h - a fixed-rate runner and a controller that drives the solver
+ * with it.
+ *
+ * The runner calls a function once per period on absolute deadlines
+ * (release k = origin + k * period, computed in integers, so millions of
+ * cycles do not drift), measures every cycle, handles overruns by a chosen
+ * policy, and trips a watchdog after too many overruns in a row. It reaches
+ * the platform only through port/sbik_port.h, whose functions the
+ * application links in (port/posix/, port/cortex-m/, or its own port).
+ *
+ * The controller is one cycle of closed-loop inverse kinematics on top:
+ * update tasks (the user's callback) -> sbik_solver_step -> q_des += dt * qdot
+ * -> actuate (the user's callback). A failed update or step actuates
+ * qdot = 0 at the unchanged q_des; so does the runner's watchdog.
+ *
+ * Nothing here allocates, prints or keeps global state; all memory is the
+ * caller's struct. Times are nanoseconds on the port's monotonic clock.
+ */
+#ifndef SBIK_RATE_H
+#define SBIK_RATE_H
+
+#include <stdint.h>
+#include "sbik_solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ */
+/* Runner                                                              */
+/* ------------------------------------------------------------------ */
+
+/* What happens after a cycle ends past its deadline (an overrun). */
+typedef enum {
+    /* Drop the releases that have already passed and resume on the next
+     * future one, counting the dropped ones in stats.missed. Every release
+     * that runs is on the original grid; time between runs grows. */
+    SBIK_OVERRUN_SKIP = 0,
+    /* Run every release, late ones back to back, until the schedule is
+     * caught up. No release is dropped; the late ones may overrun too. */
+    SBIK_OVERRUN_CATCH_UP = 1
+} sbik_overrun_policy;
+
+typedef struct {
+    uint64_t period_ns;          /* > 0 */
+    sbik_overrun_policy policy;
+    /* Trip the watchdog when this many consecutive cycles overran (>= 1);
+     * 0 disables it. On tripping, the runner calls the stop callback once
+     * (command a safe stop there) and returns. */
+    uint32_t watchdog_overruns;
+} sbik_rate_config;
+
+/* Why sbik_rate_run returned. */
+typedef enum {
+    SBIK_RATE_NOT_RUN = 0,   /* not run yet */
+    SBIK_RATE_DONE = 1,      /* ran the number of cycles asked for */
+    SBIK_RATE_CALLBACK = 2,  /* the cycle callback asked to stop */
+    SBIK_RATE_WATCHDOG = 3   /* the watchdog tripped; the stop callback was called */
+} sbik_rate_outcome;
+
+/* What the cycle callback is told about its cycle. */
+typedef struct {
+    uint64_t cycle;      /* release index k since the origin (skipped ones count) */
+    uint64_t release_ns; /* origin + k * period: when the cycle was due */
+    uint64_t start_ns;   /* when the runner entered the callback (>= release_ns) */
+    uint64_t elapsed_ns; /* release_ns - origin: the cycle's nominal time */
+    uint64_t missed;     /* releases skipped just before this one (SKIP policy) */
+} sbik_rate_tick;
+
+/* Measurements since sbik_rate_init. Lateness is start - release of a
+ * cycle; compute time is end - start; jitter is how much the time between
+ * two consecutive starts differs from the time between their releases. */
+typedef struct {
+    uint64_t cycles;                /* cycles run (callback calls) */
+    uint64_t overruns;              /* cycles that ended after release + period */
+    uint64_t missed;                /* releases dropped by the SKIP policy */
+    uint64_t worst_lateness_ns;
+    uint64_t sum_lateness_ns;       /* sum over cycles, for the mean */
+    uint64_t worst_compute_ns;
+    uint64_t worst_jitter_ns;
+    uint32_t worst_compute_cycles;  /* by sbik_port_cycles; 0 when the port has none */
+    uint32_t consecutive_overruns;  /* current run of overruns */
+    uint32_t worst_consecutive_overruns;
+    int watchdog_tripped;           /* 1 once the watchdog has tripped */
+    sbik_rate_outcome outcome;      /* of the last sbik_rate_run */
+} sbik_rate_stats;
+
+/* The runner. Treat every field as private; read stats with
+ * sbik_rate_get_stats. */
+typedef struct {
+    sbik_rate_config config;
+    int initialised;
+    int started;             /* the origin is set */
+    uint64_t origin_ns;      /* release 0 */
+    uint64_t next;           /* index of the next release */
+    uint64_t last_start_ns;  /* start of the previous cycle, for jitter */
+    uint64_t last_release_ns;
+    int have_last;
+    sbik_rate_stats stats;
+} sbik_rate;
+
+/* Called once per cycle. Return 0 to go on, nonzero to make sbik_rate_run
+ * return (outcome SBIK_RATE_CALLBACK) after this cycle is accounted. */
+typedef int (*sbik_rate_cycle_fn)(void *user, const sbik_rate_tick *tick);
+
+/* Called once when the watchdog trips: command the safe stop here. */
+typedef void (*sbik_rate_stop_fn)(void *user);
+
+/* Check config (SBIK_ERR_NULL, SBIK_ERR_PARAM for period 0 or an unknown
+ * policy) and reset rate: zero statistics, no origin yet. */
+sbik_status sbik_rate_init(sbik_rate *rate, const sbik_rate_config *config);
+
+/*
+ * Run up to cycles cycles of fn (cycles >= 1). The first call sets the
+ * origin to the port's current time, so release 0 is due at once; later
+ * calls continue the same grid (a gap between calls shows as lateness, and
+ * under SKIP as missed releases). stop (may be NULL) is the watchdog's
+ * callback; user goes to both. After a trip, further calls return
+ * SBIK_ERR_STATE until sbik_rate_init is called again.
+ * Returns SBIK_OK when cycles ran (why they ended: stats.outcome),
+ * SBIK_ERR_NULL, SBIK_ERR_SIZE (cycles = 0) or SBIK_ERR_STATE.
+ */
+sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn fn,
+                          sbik_rate_stop_fn stop, void *user);
+
+/* A consistent copy of the statistics, taken inside the port's critical
+ * section (callable from another context than the runner's). */
+void sbik_rate_get_stats(const sbik_rate *rate, sbik_rate_stats *stats);
+
+/* ------------------------------------------------------------------ */
+/* Controller                                                          */
+/* ------------------------------------------------------------------ */
+
+/*
+ * Feed every task of solver for this cycle from the joint positions q (n)
+ * (the controller's reference q_des; a callback that reads measured joints
+ * may use those instead) at the cycle's time (tick->elapsed_ns). Return
+ * SBIK_OK, or an error status to make the cycle actuate qdot = 0.
+ */
+typedef sbik_status (*sbik_controller_update_fn)(void *user, sbik_solver *solver,
+                                                 const sbik_real *q,
+                                                 const sbik_rate_tick *tick);
+
+/* Send the joint reference q_des (n) and velocity qdot (n) to the robot.
+ * qdot is all zero (and q_des unchanged) on a safe stop. */
+typedef void (*sbik_controller_actuate_fn)(void *user, int n, const sbik_real *q_des,
+                                           const sbik_real *qdot);
+
+typedef struct {
+    sbik_solver *solver;
+    int n;
+    sbik_real dt;                        /* step length, seconds */
+    sbik_controller_update_fn update;
+    sbik_controller_actuate_fn actuate;
+    void *user;
+    sbik_real q_des[SBIK_MAX_JOINTS];    /* integrated joint reference */
+    sbik_real qdot[SBIK_MAX_JOINTS];     /* last commanded velocity */
+    sbik_report report;                  /* of the last step */
+    sbik_status last_status;             /* of the last update or step */
+    uint64_t failures;                   /* cycles that actuated qdot = 0 */
+    int safe_stops;                      /* watchdog stops */
+} sbik_controller;
+
+/*
+ * Bind a configured solver (its n joints), the initial reference q0 (n,
+ * finite), the step dt (> 0, finite, seconds: the runner's period) and the
+ * two callbacks (both required); user goes to both. The solver stays the
+ * caller's; the controller keeps a pointer to it.
+ * Returns SBIK_OK, SBIK_ERR_NULL, SBIK_ERR_STATE (solver not initialised),
+ * SBIK_ERR_DT or SBIK_ERR_NONFINITE.
+ */
+sbik_status sbik_controller_init(sbik_controller *ctl, sbik_solver *solver,
+                                 const sbik_real *q0, sbik_real dt,
+                                 sbik_controller_update_fn update,
+                                 sbik_controller_actuate_fn actuate, void *user);
+
+/* One cycle: update, step, integrate, actuate. Returns the update's or the
+ * step's status (after SBIK_FAILED ones qdot = 0 was actuated). */
+sbik_status sbik_controller_cycle(sbik_controller *ctl, const sbik_rate_tick *tick);
+
+/* Actuate qdot = 0 at the current q_des. */
+void sbik_controller_safe_stop(sbik_controller *ctl);
+
+/* Run the controller on rate for up to cycles cycles, the watchdog wired
+ * to sbik_controller_safe_stop. Statuses as sbik_rate_run. */
+sbik_status sbik_controller_run(sbik_controller *ctl, sbik_rate *rate, uint64_t cycles);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SBIK_RATE_H */

@@ -1,0 +1,113 @@
+/*
+ * controller.c - one cycle of closed-loop inverse kinematics (paper eq. 4):
+ * update tasks -> solver step -> q_des += dt * qdot -> actuate, and its
+ * binding to the fixed-rate runner.
+ */
+#include <stddef.h>
+#include "sbik/sbik_rate.h"
+
+sbik_status sbik_controller_init(sbik_controller *ctl, sbik_solver *solver,
+                                 const sbik_real *q0, sbik_real dt,
+                                 sbik_controller_update_fn update,
+                                 sbik_controller_actuate_fn actuate, void *user)
+{
+    int i;
+    int n;
+
+    if (ctl == NULL || solver == NULL || q0 == NULL || update == NULL || actuate == NULL) {
+        return SBIK_ERR_NULL;
+    }
+    /* The solver's joint count is the one private field read here: the
+     * public API has no getter and the controller lives in the library. */
+    n = solver->n;
+    if (n < 1 || n > SBIK_MAX_JOINTS) {
+        return SBIK_ERR_STATE;
+    }
+    if (!(dt > 0) || !sbik_all_finite(1, &dt)) {
+        return SBIK_ERR_DT;
+    }
+    if (!sbik_all_finite(n, q0)) {
+        return SBIK_ERR_NONFINITE;
+    }
+    ctl->solver = solver;
+    ctl->n = n;
+    ctl->dt = dt;
+    ctl->update = update;
+    ctl->actuate = actuate;
+    ctl->user = user;
+    for (i = 0; i < SBIK_MAX_JOINTS; ++i) {
+        ctl->q_des[i] = i < n ? q0[i] : SBIK_R(0.0);
+        ctl->qdot[i] = SBIK_R(0.0);
+    }
+    ctl->last_status = SBIK_OK;
+    ctl->failures = 0;
+    ctl->safe_stops = 0;
+    {
+        sbik_report zero = {0};
+        ctl->report = zero;
+    }
+    return SBIK_OK;
+}
+
+void sbik_controller_safe_stop(sbik_controller *ctl)
+{
+    int i;
+
+    if (ctl == NULL || ctl->actuate == NULL) {
+        return;
+    }
+    for (i = 0; i < ctl->n; ++i) {
+        ctl->qdot[i] = SBIK_R(0.0);
+    }
+    ctl->actuate(ctl->user, ctl->n, ctl->q_des, ctl->qdot);
+}
+
+sbik_status sbik_controller_cycle(sbik_controller *ctl, const sbik_rate_tick *tick)
+{
+    sbik_status st;
+
+    if (ctl == NULL || tick == NULL) {
+        return SBIK_ERR_NULL;
+    }
+    if (ctl->solver == NULL) {
+        return SBIK_ERR_STATE;
+    }
+    st = ctl->update(ctl->user, ctl->solver, ctl->q_des, tick);
+    if (!SBIK_FAILED(st)) {
+        /* The step's status replaces a warning of the update: it is the
+         * one that says whether qdot is usable. */
+        st = sbik_solver_step(ctl->solver, ctl->dt, ctl->qdot, &ctl->report);
+    }
+    ctl->last_status = st;
+    if (SBIK_FAILED(st)) {
+        ctl->failures += 1;
+        sbik_controller_safe_stop(ctl);
+        return st;
+    }
+    sbik_integrate(ctl->n, ctl->dt, ctl->qdot, ctl->q_des);
+    ctl->actuate(ctl->user, ctl->n, ctl->q_des, ctl->qdot);
+    return st;
+}
+
+static int controller_cycle_fn(void *user, const sbik_rate_tick *tick)
+{
+    /* A failed cycle has already actuated qdot = 0; the loop goes on so the
+     * next good cycle resumes control. */
+    (void)sbik_controller_cycle((sbik_controller *)user, tick);
+    return 0;
+}
+
+static void controller_stop_fn(void *user)
+{
+    sbik_controller *ctl = (sbik_controller *)user;
+    ctl->safe_stops += 1;
+    sbik_controller_safe_stop(ctl);
+}
+
+sbik_status sbik_controller_run(sbik_controller *ctl, sbik_rate *rate, uint64_t cycles)
+{
+    if (ctl == NULL) {
+        return SBIK_ERR_NULL;
+    }
+    return sbik_rate_run(rate, cycles, controller_cycle_fn, controller_stop_fn, ctl);
+}

@@ -1,0 +1,185 @@
+/*
+ * rate.c - the fixed-rate runner: absolute deadlines, overrun policies,
+ * statistics, watchdog. Platform independent; time comes from the port
+ * contract only.
+ */
+#include <stddef.h>
+#include "sbik/sbik_rate.h"
+#include "../port/sbik_port.h"
+
+sbik_status sbik_rate_init(sbik_rate *rate, const sbik_rate_config *config)
+{
+    sbik_rate_stats zero = {0};
+
+    if (rate == NULL || config == NULL) {
+        return SBIK_ERR_NULL;
+    }
+    if (config->period_ns == 0 ||
+        (config->policy != SBIK_OVERRUN_SKIP && config->policy != SBIK_OVERRUN_CATCH_UP)) {
+        return SBIK_ERR_PARAM;
+    }
+    rate->config = *config;
+    rate->initialised = 1;
+    rate->started = 0;
+    rate->origin_ns = 0;
+    rate->next = 0;
+    rate->last_start_ns = 0;
+    rate->last_release_ns = 0;
+    rate->have_last = 0;
+    rate->stats = zero;
+    return SBIK_OK;
+}
+
+static uint64_t diff_or_zero(uint64_t later, uint64_t earlier)
+{
+    return later > earlier ? later - earlier : 0;
+}
+
+/* Everything a finished cycle changes in the statistics, done inside the
+ * port's critical section so that a reader never sees half of it. */
+static void account(sbik_rate *rate, const sbik_rate_tick *tick, uint64_t end_ns,
+                    int have_cycles, uint32_t cycles_used, int overrun)
+{
+    sbik_rate_stats *s = &rate->stats;
+    const uint64_t lateness = diff_or_zero(tick->start_ns, tick->release_ns);
+    const uint64_t compute = diff_or_zero(end_ns, tick->start_ns);
+    sbik_port_state state = sbik_port_critical_enter();
+
+    s->cycles += 1;
+    s->missed += tick->missed;
+    s->sum_lateness_ns += lateness;
+    if (lateness > s->worst_lateness_ns) {
+        s->worst_lateness_ns = lateness;
+    }
+    if (compute > s->worst_compute_ns) {
+        s->worst_compute_ns = compute;
+    }
+    if (have_cycles && cycles_used > s->worst_compute_cycles) {
+        s->worst_compute_cycles = cycles_used;
+    }
+    if (rate->have_last) {
+        /* The gap between starts against the gap between their releases:
+         * the same formula whether or not releases were skipped between. */
+        const uint64_t gap = tick->start_ns - rate->last_start_ns;
+        const uint64_t nominal = tick->release_ns - rate->last_release_ns;
+        const uint64_t jitter = gap > nominal ? gap - nominal : nominal - gap;
+        if (jitter > s->worst_jitter_ns) {
+            s->worst_jitter_ns = jitter;
+        }
+    }
+    if (overrun) {
+        s->overruns += 1;
+        s->consecutive_overruns += 1;
+        if (s->consecutive_overruns > s->worst_consecutive_overruns) {
+            s->worst_consecutive_overruns = s->consecutive_overruns;
+        }
+    } else {
+        s->consecutive_overruns = 0;
+    }
+    sbik_port_critical_exit(state);
+
+    rate->last_start_ns = tick->start_ns;
+    rate->last_release_ns = tick->release_ns;
+    rate->have_last = 1;
+}
+
+static void set_outcome(sbik_rate *rate, sbik_rate_outcome outcome, int tripped)
+{
+    sbik_port_state state = sbik_port_critical_enter();
+    rate->stats.outcome = outcome;
+    if (tripped) {
+        rate->stats.watchdog_tripped = 1;
+    }
+    sbik_port_critical_exit(state);
+}
+
+sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn fn,
+                          sbik_rate_stop_fn stop, void *user)
+{
+    uint64_t done;
+    uint64_t period;
+
+    if (rate == NULL || fn == NULL) {
+        return SBIK_ERR_NULL;
+    }
+    if (!rate->initialised || rate->stats.watchdog_tripped) {
+        return SBIK_ERR_STATE;
+    }
+    if (cycles == 0) {
+        return SBIK_ERR_SIZE;
+    }
+    period = rate->config.period_ns;
+    if (!rate->started) {
+        rate->origin_ns = sbik_port_now_ns();
+        rate->next = 0;
+        rate->started = 1;
+    }
+
+    for (done = 0; done < cycles; ++done) {
+        sbik_rate_tick tick;
+        uint64_t release = rate->origin_ns + rate->next * period;
+        uint64_t end;
+        uint32_t c0 = 0, c1 = 0;
+        int have_cycles;
+        int stop_asked;
+        int overrun;
+
+        tick.missed = 0;
+        if (rate->config.policy == SBIK_OVERRUN_SKIP) {
+            /* Past due means the previous cycle overran (or the caller
+             * paused between runs): resume on the first release that has
+             * not passed, as a timer counting expirations would. */
+            const uint64_t now = sbik_port_now_ns();
+            if (now > release) {
+                const uint64_t k = (now - rate->origin_ns + period - 1) / period;
+                tick.missed = k - rate->next;
+                rate->next = k;
+                release = rate->origin_ns + k * period;
+            }
+        }
+        sbik_port_wait_until_ns(release);
+
+        tick.cycle = rate->next;
+        tick.release_ns = release;
+        tick.elapsed_ns = release - rate->origin_ns;
+        tick.start_ns = sbik_port_now_ns();
+        have_cycles = sbik_port_cycles(&c0);
+
+        stop_asked = fn(user, &tick);
+
+        end = sbik_port_now_ns();
+        if (have_cycles) {
+            have_cycles = sbik_port_cycles(&c1);
+        }
+        overrun = end > release + period;
+        account(rate, &tick, end, have_cycles, c1 - c0, overrun);
+        rate->next += 1;
+
+        if (overrun && rate->config.watchdog_overruns > 0 &&
+            rate->stats.consecutive_overruns >= rate->config.watchdog_overruns) {
+            set_outcome(rate, SBIK_RATE_WATCHDOG, 1);
+            if (stop != NULL) {
+                stop(user);
+            }
+            return SBIK_OK;
+        }
+        if (stop_asked) {
+            set_outcome(rate, SBIK_RATE_CALLBACK, 0);
+            return SBIK_OK;
+        }
+    }
+    set_outcome(rate, SBIK_RATE_DONE, 0);
+    return SBIK_OK;
+}
+
+void sbik_rate_get_stats(const sbik_rate *rate, sbik_rate_stats *stats)
+{
+    sbik_port_state state;
+
+    if (rate == NULL || stats == NULL) {
+        return;
+    }
+    state = sbik_port_critical_enter();
+    *stats = rate->stats;
+    sbik_port_critical_exit(state);
+}
