@@ -49,14 +49,18 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TESTS := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 TEST_SUPPORT := $(wildcard tests/support/*.c)
 
-.PHONY: all lib tools test check check-one clean install cortex-m4 help
+# Keep every object: they are intermediates of pattern rules, which make
+# would otherwise delete and rebuild on every run.
+.SECONDARY:
+
+.PHONY: all lib tools test check clean install cortex-m4 help
 all: lib tools
 lib: $(LIB)
 tools: $(TOOLS)
 
 $(BUILD)/obj/%.o: %.c $(wildcard include/sbik/*.h src/*.h tools/*/*.h tests/support/*.h port/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -Isrc -c $< -o $@
+	$(CC) $(CFLAGS) -Isrc -Itests/support -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
