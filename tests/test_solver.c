@@ -314,7 +314,7 @@ static void test_safety_respects_speed_limits(void **state)
     fast_joint(qdmax, qdot, &rep);
     assert_near(rep.alpha, 0.05, TOL);
     assert_near(qdot[0], 5, TOL);
-    assert_true(qdot[0] <= 5 * (1 + 4 * TEST_EPS));
+    assert_true((double)qdot[0] <= 5 * (1 + 4 * TEST_EPS));
 }
 
 /* ---- the NSB composition against an implementation from the formulas ---- */
@@ -535,7 +535,7 @@ static void test_configuration_errors_change_nothing(void **state)
     assert_int_equal(sbik_solver_add_set(&solver, &gain_bad, &id), SBIK_ERR_GAIN);
     assert_int_equal(sbik_solver_add_set(&solver, NULL, &id), SBIK_ERR_NULL);
 
-    const sbik_real qmin[3] = {-1, -1, -1}, qmax[3] = {1, 1, SBIK_R(-2)};
+    const sbik_real qmin[3] = {-1, -1, -1}, qmax[3] = {1, 1, -2};
     assert_int_equal(sbik_solver_add_joint_limits(&solver, qmin, qmax, SBIK_R(0.1), 1, 0, &id),
                      SBIK_ERR_BOUNDS);
     const sbik_real qmax_ok[3] = {1, 1, 1};
@@ -703,7 +703,7 @@ static void test_failed_step_keeps_hysteresis_state(void **state)
     assert_int_equal(rep.side[0], 1);
     /* A refused step at a value outside the band must not release it. */
     assert_int_equal(sbik_solver_feed_set(&solver, 0, J, SBIK_R(0.5)), SBIK_OK);
-    assert_int_equal(sbik_solver_step(&solver, SBIK_R(-1), qdot, &rep), SBIK_ERR_DT);
+    assert_int_equal(sbik_solver_step(&solver, -1, qdot, &rep), SBIK_ERR_DT);
     assert_int_equal(sbik_solver_feed_set(&solver, 0, J, SBIK_R(0.87)), SBIK_OK);
     assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_OK);
     assert_int_equal(rep.side[0], 1); /* held by the band */
