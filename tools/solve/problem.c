@@ -468,6 +468,9 @@ int sbik_solve_parse(FILE *in, const char *name, sbik_solve_problem *problem, FI
 
 #define LOG_SLOTS (1L << SBIK_MAX_ENUMERATED)
 
+/* The commented account lists candidates one by one up to this many. */
+#define EXPLAIN_LIST_MAX 16
+
 /* Every candidate the solver traced, at the slot of its mask. */
 typedef struct {
     int filled[LOG_SLOTS];
@@ -563,18 +566,18 @@ static int compare_violations(uint32_t a, uint32_t b, const int *act, int k)
     return 0;
 }
 
+/* A set of tasks, "{1,4}". */
 static void print_task_list(FILE *out, uint32_t bits, int ntasks)
 {
     int any = 0;
+    fputc('{', out);
     for (int t = 0; t < ntasks; t++) {
         if ((bits >> t) & 1u) {
             fprintf(out, "%s%d", any ? "," : "", t);
             any = 1;
         }
     }
-    if (!any) {
-        fputs("none", out);
-    }
+    fputc('}', out);
 }
 
 static void explain_task(FILE *out, const sbik_solve_problem *pb, const sbik_report *rep, int t,
@@ -625,8 +628,7 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
     int slots = rep->candidates;
     int kept = 0;
     int follows = 1;
-    uint32_t ties = 0; /* task bits of kept candidates with the chosen norm */
-    int nties = 0;
+    int nties = 0; /* kept candidates with the chosen norm, the chosen aside */
 
     if (slots > LOG_SLOTS) {
         slots = (int)LOG_SLOTS;
@@ -649,6 +651,10 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
         if (!log->filled[m]) {
             continue;
         }
+        if (slots > EXPLAIN_LIST_MAX) {
+            fprintf(out, "#   (%d candidates: see the candidate lines above)\n", rep->candidates);
+            break;
+        }
         bits = task_bits((uint32_t)m, act, k, rep->enumerated);
         fprintf(out, "#   candidate %lu: includes ", (unsigned long)bits);
         print_task_list(out, bits, pb->ntasks);
@@ -657,7 +663,7 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
         if ((log->violated[m] & active) == 0) {
             fprintf(out, ": valid");
         } else {
-            fprintf(out, ": violates ");
+            fprintf(out, ": violates tasks ");
             print_task_list(out, log->violated[m] & active, pb->ntasks);
         }
         fprintf(out, ", norm %.6g\n", (double)log->norm[m]);
@@ -681,7 +687,6 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
                 follows = 0;
             }
             if ((uint32_t)m != chosen && log->norm[m] == log->norm[chosen]) {
-                ties |= task_bits((uint32_t)m, act, k, rep->enumerated);
                 nties++;
                 if ((uint32_t)m < chosen) {
                     follows = 0;
@@ -704,9 +709,21 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
     } else {
         fprintf(out, "#   the largest norm among them wins: %.6g", (double)log->norm[chosen]);
         if (nties > 0) {
-            fprintf(out, " (equal to candidate%s ", nties == 1 ? "" : "s");
-            print_task_list(out, ties, pb->ntasks);
-            fprintf(out, " as task bits; the smallest mask wins)");
+            int listed = 0;
+            fprintf(out, " (tied with candidate%s", nties == 1 ? "" : "s");
+            for (int m = 0; m < slots && listed < EXPLAIN_LIST_MAX; m++) {
+                if (log->filled[m] && (uint32_t)m != chosen &&
+                    compare_violations(log->violated[m], log->violated[chosen], act, k) == 0 &&
+                    log->norm[m] == log->norm[chosen]) {
+                    fprintf(out, "%s %lu", listed == 0 ? "" : ",",
+                            (unsigned long)task_bits((uint32_t)m, act, k, rep->enumerated));
+                    listed++;
+                }
+            }
+            if (nties > listed) {
+                fprintf(out, " and %d more", nties - listed);
+            }
+            fprintf(out, ";\n#   the smallest mask wins)");
         }
         fputc('\n', out);
     }
