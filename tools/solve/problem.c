@@ -883,7 +883,7 @@ static void usage(FILE *f)
 "\n"
 "Input, one item per line, '#' starts a comment, numbers in strtod syntax\n"
 "(inf, -inf, nan included); keywords of a line in any order, each once:\n"
-"  dof N                                   required, first of dof/step/tasks\n"
+"  dof N                                   required, before step and tasks\n"
 "  param [eps E] [lambda L] [tol T] [vtol V]   optional, over the defaults\n"
 "  step dt DT [qdmax v1 .. vN]             optional: SPEC §6 safety on\n"
 "  eq  gain G error e1 .. em [ff f1 .. fm] J j11 .. jmN   (row-major)\n"
