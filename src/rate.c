@@ -98,6 +98,7 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
 {
     uint64_t done;
     uint64_t period;
+    uint64_t last_end;
 
     if (rate == NULL || fn == NULL) {
         return SBIK_ERR_NULL;
@@ -113,6 +114,11 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
         rate->origin_ns = sbik_port_now_ns();
         rate->next = 0;
         rate->started = 1;
+        last_end = rate->origin_ns;
+    } else {
+        /* Resuming: the time since the previous call counts as if the last
+         * cycle had run until now. */
+        last_end = sbik_port_now_ns();
     }
 
     for (done = 0; done < cycles; ++done) {
@@ -125,17 +131,16 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
         int overrun;
 
         tick.missed = 0;
-        if (rate->config.policy == SBIK_OVERRUN_SKIP) {
-            /* Past due means the previous cycle overran (or the caller
-             * paused between runs): resume on the first release that has
-             * not passed, as a timer counting expirations would. */
-            const uint64_t now = sbik_port_now_ns();
-            if (now > release) {
-                const uint64_t k = (now - rate->origin_ns + period - 1) / period;
-                tick.missed = k - rate->next;
-                rate->next = k;
-                release = rate->origin_ns + k * period;
-            }
+        if (rate->config.policy == SBIK_OVERRUN_SKIP && last_end > release) {
+            /* The previous cycle ended past its deadline (this release), or
+             * the caller paused between runs: resume on the first release
+             * not yet passed, as a timer counting expirations would. The
+             * decision uses the cycle's end, not a fresh clock read, so a
+             * cycle that met its deadline never causes a drop. */
+            const uint64_t k = (last_end - rate->origin_ns + period - 1) / period;
+            tick.missed = k - rate->next;
+            rate->next = k;
+            release = rate->origin_ns + k * period;
         }
         sbik_port_wait_until_ns(release);
 
@@ -152,6 +157,7 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
             have_cycles = sbik_port_cycles(&c1);
         }
         overrun = end > release + period;
+        last_end = end;
         account(rate, &tick, end, have_cycles, c1 - c0, overrun);
         rate->next += 1;
 
