@@ -29,14 +29,19 @@ static void swap_columns(sbik_real *a, sbik_real *b, int len)
 }
 
 /* Rotate the column pair (p, q) so that they become orthogonal. Returns 0
- * when they already are, to working precision. */
+ * when they already are, to working precision, or when either column is no
+ * more than its own rounding error (its direction is noise: rotating it
+ * would only chase that noise through every sweep). */
 static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
-                              int rows, int cols, sbik_real threshold)
+                              sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
+                              sbik_real threshold)
 {
     sbik_real alpha = sbik_dot(rows, wp, wp);
     sbik_real beta = sbik_dot(rows, wq, wq);
+    sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
+    if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
     sbik_real gamma = sbik_dot(rows, wp, wq);
-    if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha) * sbik_sqrt(beta))) return 0;
+    if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
 
     /* tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0.
      * For huge |zeta| the square would overflow; t -> 1/(2 zeta) there. */
@@ -60,6 +65,9 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
         vp[i] = c * a - s * b;
         vq[i] = s * a + c * b;
     }
+    sbik_real np = *noise_p, nq = *noise_q;
+    *noise_p = sbik_fabs(c) * np + sbik_fabs(s) * nq;
+    *noise_q = sbik_fabs(s) * np + sbik_fabs(c) * nq;
     return 1;
 }
 
@@ -94,6 +102,8 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
     }
     for (int i = 0; i < cols * cols; i++) v[i] = 0;
     for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
+    sbik_real *noise = work->noise;
+    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * sbik_norm(rows, w + j * rows);
 
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
      * factor rows allows for the rounding of a dot product of that length. */
@@ -106,7 +116,8 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
         for (int p = 0; p < cols - 1; p++) {
             for (int q = p + 1; q < cols; q++) {
                 rotated |= orthogonalise_pair(w + p * rows, w + q * rows, v + p * cols,
-                                              v + q * cols, rows, cols, threshold);
+                                              v + q * cols, noise + p, noise + q, rows, cols,
+                                              threshold);
             }
         }
     }
@@ -114,8 +125,12 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
 
     /* Singular values are the column norms; sort descending (selection sort:
      * at most SBIK_SVD_MAX_COLS columns). */
+    /* A column down to its rounding error is a zero singular value. */
     sbik_real *s = work->s;
-    for (int j = 0; j < cols; j++) s[j] = sbik_norm(rows, w + j * rows);
+    for (int j = 0; j < cols; j++) {
+        s[j] = sbik_norm(rows, w + j * rows);
+        if (!(s[j] > noise[j])) s[j] = 0;
+    }
     for (int j = 0; j < cols - 1; j++) {
         int best = j;
         for (int k = j + 1; k < cols; k++) {

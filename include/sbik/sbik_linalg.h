@@ -28,6 +28,7 @@ typedef struct {
     sbik_real w[SBIK_SVD_MAX_ROWS * SBIK_SVD_MAX_COLS]; /* columns being orthogonalised */
     sbik_real v[SBIK_SVD_MAX_COLS * SBIK_SVD_MAX_COLS]; /* accumulated rotations */
     sbik_real s[SBIK_SVD_MAX_COLS];                     /* singular values, descending */
+    sbik_real noise[SBIK_SVD_MAX_COLS];                 /* rounding error carried by each column */
     int m, n, rows, cols, transposed;
 } sbik_svd_work;
 
