@@ -1,0 +1,23 @@
+# sbik-bench (tools/bench, issue 6) and the tests of its scenarios.
+#
+#   make bench   build and run $(BUILD)/sbik-bench (the build's own limits),
+#                then the `wide` scenario and the 6x30 pinv from a second
+#                build with room for 30 joints, $(BENCH_WIDE_BUILD)
+#
+# The wide build is the whole library and bench again with larger limits in
+# its own folder (K stays at its default), so the default build's timings
+# are those of the default limits.
+BENCH_WIDE_BUILD ?= $(BUILD)/bench-wide
+BENCH_WIDE_FLAGS := -DSBIK_MAX_JOINTS=30 -DSBIK_MAX_TASKS=24
+BENCH_ARGS ?=
+
+TOOL_EXTRA_bench = tools/gym/gym.c
+TEST_EXTRA_test_bench_scenarios = tools/bench/scenarios.c tools/gym/gym.c
+TEST_EXTRA_test_equivalence = tools/gym/gym.c
+
+.PHONY: bench
+bench: $(BUILD)/sbik-bench
+	$(BUILD)/sbik-bench $(BENCH_ARGS)
+	$(MAKE) --no-print-directory BUILD=$(BENCH_WIDE_BUILD) CFLAGS="$(BENCH_WIDE_FLAGS)" \
+	  $(BENCH_WIDE_BUILD)/sbik-bench
+	$(BENCH_WIDE_BUILD)/sbik-bench --only wide,pinv-6x30 $(BENCH_ARGS)

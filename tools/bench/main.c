@@ -1,0 +1,376 @@
+/*
+ * sbik-bench - time the solver (issue 6): the shared-prefix default against
+ * the naive reference path on fixed steps, the whole gym run, and the damped
+ * pseudoinverse alone.
+ *
+ *   sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] [--once NAME]
+ *
+ * Each timed scenario repeats one solve until MS milliseconds of solving
+ * (default 600) or 20000 repetitions have passed, whichever comes first (at
+ * least 5), timing every solve alone with CLOCK_MONOTONIC; feeding the tasks
+ * is outside the timed span. A human table comes first, then one
+ * machine-readable line per scenario:
+ *
+ *   bench NAME median_ns=... min_ns=... max_ns=... candidates=...
+ *
+ * NAME in gym-worst, gym-worst-naive, gym-run, arm7, arm7-naive, wide,
+ * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30 (candidates: per solve; the most
+ * met in one step for gym-run; 0 for pinv). Scenarios whose sizes exceed the
+ * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
+ * as skipped; mk/bench.mk builds a second binary with those limits.
+ *
+ * --once NAME runs exactly one solve of NAME (gym-worst, arm7, wide, with
+ * -naive for the reference path) and prints its result, for instruction
+ * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step
+ *          build/sbik-bench --once gym-worst
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "scenarios.h"
+
+#define MAX_REPS 20000
+#define MIN_REPS 5
+
+static double samples[GYM_STEPS + 1 > MAX_REPS ? GYM_STEPS + 1 : MAX_REPS];
+static sbik_solver solver;
+static sbik_solver helper;
+static bench_scene scene;
+
+typedef struct {
+    double median, min, max, mean;
+    long reps;
+    int candidates;
+} stats;
+
+static double now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void summarise(long count, int candidates, stats *out)
+{
+    double sum = 0;
+    for (long i = 0; i < count; i++) sum += samples[i];
+    qsort(samples, (size_t)count, sizeof samples[0], cmp_double);
+    out->reps = count;
+    out->min = samples[0];
+    out->max = samples[count - 1];
+    out->median = count % 2 ? samples[count / 2]
+                            : 0.5 * (samples[count / 2 - 1] + samples[count / 2]);
+    out->mean = sum / (double)count;
+    out->candidates = candidates;
+}
+
+static int fail(const char *what, sbik_status st)
+{
+    fprintf(stderr, "sbik-bench: %s: %s\n", what, sbik_status_str(st));
+    return 1;
+}
+
+/* Time the solve of scene id by method; its velocity and report of the last
+ * solve into qdot, report. */
+static int time_scene(bench_id id, sbik_method method, double budget_ns, stats *out,
+                      sbik_real *qdot, sbik_report *report)
+{
+    sbik_status st = bench_setup(&scene, &solver, id);
+    if (SBIK_FAILED(st)) return fail(bench_name(id), st);
+    st = sbik_solver_set_method(&solver, method);
+    if (SBIK_FAILED(st)) return fail("set_method", st);
+    double spent = 0;
+    long count = 0;
+    while (count < MAX_REPS && (count < MIN_REPS || spent < budget_ns)) {
+        st = bench_feed(&scene, &solver);
+        if (SBIK_FAILED(st)) return fail("feed", st);
+        double t0 = now_ns();
+        st = sbik_solver_step(&solver, SBIK_R(0.001), qdot, report);
+        double t1 = now_ns();
+        if (SBIK_FAILED(st)) return fail("step", st);
+        samples[count++] = t1 - t0;
+        spent += t1 - t0;
+    }
+    summarise(count, report->candidates, out);
+    return 0;
+}
+
+/* Work of a step in which the tasks of active (and the position task) take
+ * part: the bound of a configuration of just those tasks (work bounds count
+ * every set-based task as active and depend on nothing but kinds and rows). */
+static int met_work(uint32_t active, sbik_work_bound *w)
+{
+    static const sbik_set_spec any = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), 1, 0};
+    sbik_status st = sbik_solver_init(&helper, GYM_DOF, NULL);
+    for (int t = 0; t < GYM_TASKS && !SBIK_FAILED(st); t++) {
+        if (t == GYM_TASK_POSITION) {
+            st = sbik_solver_add_equality(&helper, 2, 1, NULL);
+        } else if ((active >> t) & 1u) {
+            st = sbik_solver_add_set(&helper, &any, NULL);
+        }
+    }
+    if (!SBIK_FAILED(st)) st = sbik_solver_work_bound(&helper, w);
+    return SBIK_FAILED(st) ? fail("met_work", st) : 0;
+}
+
+/* The whole 15 s safe gym run, every step timed. */
+static int time_gym_run(sbik_method method, stats *out, sbik_work_bound *bound,
+                        sbik_work_bound *met)
+{
+    gym_world w;
+    sbik_real q[GYM_DOF], qd[GYM_DOF];
+    sbik_report rep;
+    sbik_status st = gym_setup(&w, &solver, GYM_SCENARIO_PAPER, GYM_MODE_SAFE);
+    if (SBIK_FAILED(st)) return fail("gym_setup", st);
+    st = sbik_solver_set_method(&solver, method);
+    if (SBIK_FAILED(st)) return fail("set_method", st);
+    st = sbik_solver_work_bound(&solver, bound);
+    if (SBIK_FAILED(st)) return fail("work_bound", st);
+    memset(met, 0, sizeof *met);
+    int seen[1 << GYM_TASKS] = {0};
+    int most = 0;
+    gym_initial_q(&w, q);
+    for (long k = 0; k <= GYM_STEPS; k++) {
+        st = gym_feed(&w, &solver, q, gym_time(k));
+        if (SBIK_FAILED(st)) return fail("gym_feed", st);
+        double t0 = now_ns();
+        st = sbik_solver_step(&solver, GYM_DT, qd, &rep);
+        double t1 = now_ns();
+        if (SBIK_FAILED(st)) return fail("step", st);
+        samples[k] = t1 - t0;
+        if (rep.candidates > most) most = rep.candidates;
+        if (!seen[rep.active & ((1u << GYM_TASKS) - 1)]) {
+            seen[rep.active & ((1u << GYM_TASKS) - 1)] = 1;
+            sbik_work_bound wb;
+            if (met_work(rep.active, &wb)) return 1;
+            if (wb.candidates > met->candidates) met->candidates = wb.candidates;
+            if (wb.pinvs > met->pinvs) met->pinvs = wb.pinvs;
+            if (wb.projector_rows > met->projector_rows) met->projector_rows = wb.projector_rows;
+        }
+        sbik_integrate(GYM_DOF, GYM_DT, qd, q);
+    }
+    summarise(GYM_STEPS + 1, most, out);
+    return 0;
+}
+
+/* Deterministic entries in [-1, 1) (a 64-bit LCG, high bits). */
+static sbik_real lcg(unsigned long long *x)
+{
+    *x = *x * 6364136223846793005ull + 1442695040888963407ull;
+    return (sbik_real)((double)(*x >> 11) / 4503599627370496.0 - 1.0);
+}
+
+static sbik_svd_work pinv_work;
+
+/* The damped pseudoinverse of a seeded random m x n matrix. */
+static int time_pinv(int m, int n, double budget_ns, stats *out)
+{
+    static sbik_real A[6 * BENCH_ARM_MAX_DOF], Ap[6 * BENCH_ARM_MAX_DOF];
+    unsigned long long x = 12345u + (unsigned long long)(m * 100 + n);
+    for (int i = 0; i < m * n; i++) A[i] = lcg(&x);
+    sbik_damping d = {SBIK_R(1e-2), SBIK_R(5e-2), SBIK_R(1e-9)};
+    double spent = 0;
+    long count = 0;
+    while (count < MAX_REPS && (count < MIN_REPS || spent < budget_ns)) {
+        double t0 = now_ns();
+        sbik_status st = sbik_pinv(m, n, A, &d, Ap, NULL, &pinv_work);
+        double t1 = now_ns();
+        if (SBIK_FAILED(st)) return fail("pinv", st);
+        samples[count++] = t1 - t0;
+        spent += t1 - t0;
+    }
+    summarise(count, 0, out);
+    return 0;
+}
+
+/* ---- output ---- */
+
+typedef struct {
+    const char *name;
+    int done;
+    stats st;
+} result;
+
+enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_ARM7, R_ARM7_NAIVE, R_WIDE, R_WIDE_NAIVE,
+       R_PINV24, R_PINV67, R_PINV630, R_COUNT };
+
+static const char *const result_names[R_COUNT] = {
+    "gym-worst", "gym-worst-naive", "gym-run", "gym-run-naive", "arm7", "arm7-naive",
+    "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30"};
+static result results[R_COUNT];
+
+static void print_row(const result *r)
+{
+    if (!r->done) {
+        printf("%-16s %s\n", r->name, "skipped (outside this build's limits or --only)");
+        return;
+    }
+    printf("%-16s %11.0f %11.0f %11.0f %11.0f %7ld %6d\n", r->name, r->st.median, r->st.min,
+           r->st.max, r->st.mean, r->st.reps, r->st.candidates);
+}
+
+static void print_ratio(const char *name, int fast, int naive)
+{
+    if (!results[fast].done || !results[naive].done) return;
+    printf("  %-12s naive/fast = %.1fx (median)\n", name,
+           results[naive].st.median / results[fast].st.median);
+}
+
+static int selected(const char *only, const char *name)
+{
+    if (!only) return 1;
+    size_t len = strlen(name);
+    const char *p = only;
+    while ((p = strstr(p, name)) != NULL) {
+        int starts = p == only || p[-1] == ',';
+        int ends = p[len] == '\0' || p[len] == ',';
+        if (starts && ends) return 1;
+        p += len;
+    }
+    return 0;
+}
+
+static double max_diff(int n, const sbik_real *a, const sbik_real *b)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++) {
+        double d = fabs((double)a[i] - (double)b[i]);
+        if (d > m) m = d;
+    }
+    return m;
+}
+
+/* A fixed scene, fast and naive, with a check that both chose the same. */
+static int run_pair(bench_id id, int fast, int naive, double budget_ns, const char *only)
+{
+    sbik_real qf[BENCH_ARM_MAX_DOF], qn[BENCH_ARM_MAX_DOF];
+    sbik_report rf, rn;
+    if (!selected(only, results[fast].name)) return 0;
+    if (id == BENCH_WIDE && (SBIK_MAX_JOINTS < BENCH_WIDE_DOF || SBIK_MAX_TASKS < 17)) return 0;
+    if (time_scene(id, SBIK_METHOD_SHARED_PREFIX, budget_ns, &results[fast].st, qf, &rf)) {
+        return 1;
+    }
+    results[fast].done = 1;
+    if (time_scene(id, SBIK_METHOD_REFERENCE, budget_ns, &results[naive].st, qn, &rn)) return 1;
+    results[naive].done = 1;
+    printf("# %s: %d candidates, chosen mask 0x%x (naive 0x%x), max |qdot_fast - qdot_naive| "
+           "= %.3g, qdot =", results[fast].name, rf.candidates, (unsigned)rf.mask,
+           (unsigned)rn.mask, max_diff(scene.n, qf, qn));
+    for (int i = 0; i < scene.n && i < 8; i++) printf(" %.6g", (double)qf[i]);
+    printf("%s\n", scene.n > 8 ? " ..." : "");
+    return 0;
+}
+
+static int run_once(const char *name)
+{
+    static const struct { const char *name; bench_id id; sbik_method method; } once[] = {
+        {"gym-worst", BENCH_GYM_WORST, SBIK_METHOD_SHARED_PREFIX},
+        {"gym-worst-naive", BENCH_GYM_WORST, SBIK_METHOD_REFERENCE},
+        {"arm7", BENCH_ARM7, SBIK_METHOD_SHARED_PREFIX},
+        {"arm7-naive", BENCH_ARM7, SBIK_METHOD_REFERENCE},
+        {"wide", BENCH_WIDE, SBIK_METHOD_SHARED_PREFIX},
+        {"wide-naive", BENCH_WIDE, SBIK_METHOD_REFERENCE}};
+    for (size_t i = 0; i < sizeof once / sizeof once[0]; i++) {
+        if (strcmp(name, once[i].name) != 0) continue;
+        sbik_status st = bench_setup(&scene, &solver, once[i].id);
+        if (SBIK_FAILED(st)) return fail(name, st);
+        st = sbik_solver_set_method(&solver, once[i].method);
+        if (!SBIK_FAILED(st)) st = bench_feed(&scene, &solver);
+        if (SBIK_FAILED(st)) return fail(name, st);
+        sbik_real qd[BENCH_ARM_MAX_DOF];
+        sbik_report rep;
+        st = sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep);
+        if (SBIK_FAILED(st)) return fail("step", st);
+        printf("%s: status %s candidates %d mask 0x%x qdot", name, sbik_status_str(st),
+               rep.candidates, (unsigned)rep.mask);
+        for (int j = 0; j < scene.n; j++) printf(" %.17g", (double)qd[j]);
+        printf("\n");
+        return 0;
+    }
+    fprintf(stderr, "sbik-bench: --once: unknown scenario %s\n", name);
+    return 2;
+}
+
+int main(int argc, char **argv)
+{
+    const char *only = NULL;
+    double budget_ms = 600;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
+            only = argv[++i];
+        } else if (strcmp(argv[i], "--budget-ms") == 0 && i + 1 < argc) {
+            budget_ms = atof(argv[++i]);
+        } else if (strcmp(argv[i], "--once") == 0 && i + 1 < argc) {
+            return run_once(argv[++i]);
+        } else {
+            fprintf(stderr, "usage: sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] "
+                            "[--once NAME]\n");
+            return 2;
+        }
+    }
+    double budget = budget_ms * 1e6;
+    for (int i = 0; i < R_COUNT; i++) results[i].name = result_names[i];
+    printf("# sbik-bench: %s build, SBIK_MAX_JOINTS %d, SBIK_MAX_TASKS %d, K %d\n",
+#ifdef SBIK_USE_FLOAT
+           "float",
+#else
+           "double",
+#endif
+           SBIK_MAX_JOINTS, SBIK_MAX_TASKS, SBIK_MAX_ENUMERATED);
+
+    if (run_pair(BENCH_GYM_WORST, R_GYM, R_GYM_NAIVE, budget, only)) return 1;
+    sbik_work_bound bound, met;
+    int have_run = 0;
+    if (selected(only, "gym-run")) {
+        if (time_gym_run(SBIK_METHOD_SHARED_PREFIX, &results[R_RUN].st, &bound, &met)) return 1;
+        results[R_RUN].done = 1;
+        if (time_gym_run(SBIK_METHOD_REFERENCE, &results[R_RUN_NAIVE].st, &bound, &met)) {
+            return 1;
+        }
+        results[R_RUN_NAIVE].done = 1;
+        have_run = 1;
+    }
+    if (run_pair(BENCH_ARM7, R_ARM7, R_ARM7_NAIVE, budget, only)) return 1;
+    if (run_pair(BENCH_WIDE, R_WIDE, R_WIDE_NAIVE, budget, only)) return 1;
+    static const int pm[3] = {2, 6, 6}, pn[3] = {4, 7, 30}, pr[3] = {R_PINV24, R_PINV67,
+                                                                   R_PINV630};
+    for (int i = 0; i < 3; i++) {
+        if (!selected(only, results[pr[i]].name) || pn[i] > SBIK_MAX_JOINTS) continue;
+        if (time_pinv(pm[i], pn[i], budget / 4, &results[pr[i]].st)) return 1;
+        results[pr[i]].done = 1;
+    }
+
+    printf("%-16s %11s %11s %11s %11s %7s %6s\n", "scenario", "median_ns", "min_ns", "max_ns",
+           "mean_ns", "reps", "cand.");
+    for (int i = 0; i < R_COUNT; i++) {
+        if (only && !results[i].done) continue;
+        print_row(&results[i]);
+    }
+    print_ratio("gym-worst", R_GYM, R_GYM_NAIVE);
+    print_ratio("gym-run", R_RUN, R_RUN_NAIVE);
+    print_ratio("arm7", R_ARM7, R_ARM7_NAIVE);
+    print_ratio("wide", R_WIDE, R_WIDE_NAIVE);
+    if (have_run) {
+        printf("  gym work bound (every set-based task active): %ld candidates, %ld pinvs, "
+               "%ld projector rows\n", bound.candidates, bound.pinvs, bound.projector_rows);
+        printf("  gym-run met at most:                          %ld candidates, %ld pinvs, "
+               "%ld projector rows (per step)\n", met.candidates, met.pinvs,
+               met.projector_rows);
+    }
+    for (int i = 0; i < R_COUNT; i++) {
+        if (!results[i].done || i == R_RUN_NAIVE) continue;
+        printf("bench %s median_ns=%.0f min_ns=%.0f max_ns=%.0f candidates=%d\n",
+               results[i].name, results[i].st.median, results[i].st.min, results[i].st.max,
+               results[i].st.candidates);
+    }
+    return 0;
+}
