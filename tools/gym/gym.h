@@ -45,6 +45,7 @@ extern "C" {
 #define GYM_TASK_POSITION 5
 #define GYM_TASK_ORIENTATION 6
 #define GYM_JOINT_MASK 0x0Fu      /* the four joint-limit tasks */
+#define GYM_ABOVE_POSITION_MASK 0x1Fu /* set-based tasks above the position task */
 
 /* GYM.md's modes: SPEC §6 safety, joint speed limit, hysteresis. */
 typedef enum {

@@ -1,0 +1,28 @@
+# The gym (issue 4): shared/GYM.md's case study and the block scenario.
+#
+#   make gym    build sbik-gym, run the paper, safe and hyst modes and the block
+#               scenario into $(BUILD)/gym/ (CSV, summary, SVG figures) and print
+#               the summaries. Needs only a C compiler and make.
+
+GYM_SRC := tools/gym/gym.c tools/gym/run.c tools/gym/svg.c tools/gym/figures.c
+GYM_OUT := $(BUILD)/gym
+
+# The test links everything of the tool but its main.
+TEST_EXTRA_test_gym := $(GYM_SRC)
+
+# Keep the tool's objects (make would delete them as intermediates of the
+# pattern rule and rebuild them on every run).
+.SECONDARY: $(patsubst %.c,$(BUILD)/obj/%.o,$(GYM_SRC) tools/gym/main.c)
+
+.PHONY: gym
+gym: $(BUILD)/sbik-gym
+	@mkdir -p $(GYM_OUT)
+	@set -e; for m in paper safe hyst; do \
+	  $(BUILD)/sbik-gym --mode $$m --csv $(GYM_OUT)/$$m.csv --summary $(GYM_OUT)/$$m.txt \
+	    --svg $(GYM_OUT)/$$m; \
+	  cat $(GYM_OUT)/$$m.txt; echo; \
+	done
+	@$(BUILD)/sbik-gym --scenario block --mode safe --csv $(GYM_OUT)/block.csv \
+	  --summary $(GYM_OUT)/block.txt --svg $(GYM_OUT)/block
+	@cat $(GYM_OUT)/block.txt
+	@echo; echo "CSV, summaries and SVG figures in $(GYM_OUT)/ (open $(GYM_OUT)/safe/arm.svg)"

@@ -1,0 +1,149 @@
+/*
+ * sbik-gym - run shared/GYM.md's case study (or the block scenario of
+ * tools/gym/README.md): CSV, summary, SVG figures.
+ *
+ *   sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]
+ *            [--csv FILE] [--summary FILE] [--svg DIR] [--no-csv]
+ *
+ * CSV to standard output unless --csv names a file ("-" is standard output);
+ * the summary to standard error unless --summary names a file, so it never
+ * mixes with the CSV. Exit 0 on success, 1 when the run or a write fails,
+ * 2 on a bad command line.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "run.h"
+#include "figures.h"
+
+static void usage(FILE *f)
+{
+    fputs("usage: sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]\n"
+          "                [--csv FILE|-] [--no-csv] [--summary FILE|-] [--svg DIR]\n"
+          "  --mode      GYM.md's mode (default safe)\n"
+          "  --scenario  paper: GYM.md's run (default); block: tools/gym/README.md\n"
+          "  --csv       write the CSV there (default: standard output)\n"
+          "  --no-csv    write no CSV\n"
+          "  --summary   write the summary there (default: standard error)\n"
+          "  --svg       write the figures into DIR (created if missing)\n",
+          f);
+}
+
+static FILE *open_out(const char *path)
+{
+    if (strcmp(path, "-") == 0)
+        return stdout;
+    return fopen(path, "w");
+}
+
+static int close_out(FILE *f)
+{
+    if (f == stdout)
+        return fflush(f) == 0 && !ferror(f) ? 0 : -1;
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+int main(int argc, char **argv)
+{
+    gym_mode mode = GYM_MODE_SAFE;
+    gym_scenario sc = GYM_SCENARIO_PAPER;
+    const char *csv = "-", *summary = NULL, *svg = NULL;
+    gym_trace tr;
+    gym_summary sum;
+    sbik_status st;
+    int i, rc = 0;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--no-csv") == 0) {
+            csv = NULL;
+            continue;
+        }
+        if (!v) {
+            fprintf(stderr, "sbik-gym: %s needs a value\n", a);
+            usage(stderr);
+            return 2;
+        }
+        if (strcmp(a, "--mode") == 0) {
+            if (strcmp(v, "paper") == 0)
+                mode = GYM_MODE_PAPER;
+            else if (strcmp(v, "safe") == 0)
+                mode = GYM_MODE_SAFE;
+            else if (strcmp(v, "hyst") == 0)
+                mode = GYM_MODE_HYST;
+            else {
+                fprintf(stderr, "sbik-gym: unknown mode '%s'\n", v);
+                return 2;
+            }
+        } else if (strcmp(a, "--scenario") == 0) {
+            if (strcmp(v, "paper") == 0)
+                sc = GYM_SCENARIO_PAPER;
+            else if (strcmp(v, "block") == 0)
+                sc = GYM_SCENARIO_BLOCK;
+            else {
+                fprintf(stderr, "sbik-gym: unknown scenario '%s'\n", v);
+                return 2;
+            }
+        } else if (strcmp(a, "--csv") == 0) {
+            csv = v;
+        } else if (strcmp(a, "--summary") == 0) {
+            summary = v;
+        } else if (strcmp(a, "--svg") == 0) {
+            svg = v;
+        } else {
+            fprintf(stderr, "sbik-gym: unknown option '%s'\n", a);
+            usage(stderr);
+            return 2;
+        }
+        i++;
+    }
+
+    st = gym_run(sc, mode, &tr);
+    if (SBIK_FAILED(st)) {
+        fprintf(stderr, "sbik-gym: setup failed: %s\n", sbik_status_str(st));
+        return 1;
+    }
+
+    if (csv) {
+        FILE *f = open_out(csv);
+        if (!f) {
+            fprintf(stderr, "sbik-gym: cannot write %s: %s\n", csv, strerror(errno));
+            rc = 1;
+        } else if (gym_write_csv(f, &tr) != 0 || close_out(f) != 0) {
+            fprintf(stderr, "sbik-gym: write error on %s\n", csv);
+            rc = 1;
+        }
+    }
+
+    gym_summarize(&tr, &sum);
+    {
+        FILE *f = summary ? open_out(summary) : stderr;
+        if (!f) {
+            fprintf(stderr, "sbik-gym: cannot write %s: %s\n", summary, strerror(errno));
+            rc = 1;
+        } else {
+            if (gym_print_summary(f, &tr, &sum) != 0)
+                rc = 1;
+            if (f != stderr && close_out(f) != 0)
+                rc = 1;
+        }
+    }
+
+    if (svg) {
+        if (mkdir(svg, 0777) != 0 && errno != EEXIST) {
+            fprintf(stderr, "sbik-gym: cannot create %s: %s\n", svg, strerror(errno));
+            rc = 1;
+        } else if (gym_write_figures(&tr, svg) != 0) {
+            fprintf(stderr, "sbik-gym: failed writing the figures into %s\n", svg);
+            rc = 1;
+        }
+    }
+    gym_trace_free(&tr);
+    return rc;
+}
