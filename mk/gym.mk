@@ -10,9 +10,6 @@ GYM_OUT := $(BUILD)/gym
 # The test links everything of the tool but its main.
 TEST_EXTRA_test_gym := $(GYM_SRC)
 
-# Keep the tool's objects (make would delete them as intermediates of the
-# pattern rule and rebuild them on every run).
-.SECONDARY: $(patsubst %.c,$(BUILD)/obj/%.o,$(GYM_SRC) tools/gym/main.c)
 
 .PHONY: gym
 gym: $(BUILD)/sbik-gym
