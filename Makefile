@@ -113,8 +113,9 @@ $(ARM_BUILD)/libsbik.a: $(ARM_OBJ)
 # undefined, never the allocator or stdio.
 cortex-m4: $(ARM_BUILD)/libsbik.a
 	$(ARM_SIZE) -t $<
-	@undef=$$($(ARM_NM) -u $< | awk 'NF==2{print $$2}' | sort -u); \
-	 echo "undefined symbols: $$(echo $$undef | tr '\n' ' ')"; \
+	@$(ARM_NM) --defined-only $< | awk 'NF==3{print $$3}' | sort -u > $(ARM_BUILD)/defined.txt; \
+	 undef=$$($(ARM_NM) -u $< | awk 'NF==2{print $$2}' | sort -u | comm -23 - $(ARM_BUILD)/defined.txt); \
+	 echo "symbols the archive needs from outside: $$(echo $$undef | tr '\n' ' ')"; \
 	 bad=$$(echo "$$undef" | grep -E '^(malloc|calloc|realloc|free|printf|fprintf|sprintf|snprintf|puts|putchar|fwrite|fputs|_sbrk|_write|abort|exit)$$' || true); \
 	 if [ -n "$$bad" ]; then echo "error: the library pulls in: $$bad"; exit 1; fi
 
