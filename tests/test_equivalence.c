@@ -1,0 +1,354 @@
+/*
+ * test_equivalence.c - the shared-prefix default (SBIK_METHOD_SHARED_PREFIX)
+ * gives the same steps as SPEC §4's definition (SBIK_METHOD_REFERENCE): on
+ * seeded random well-conditioned problems and along the whole gym run.
+ *
+ * SPEC §4: where every singular value involved is >= eps the recursive and
+ * the augmented projector are both exact, so the two must agree to
+ * rounding; steps where either damped (report.damped) are counted and
+ * skipped. The chosen masks must be identical away from ties: a candidate
+ * whose validity margin side*J*qdot - vtol is within rounding of 0, or two
+ * best norms within rounding of each other, makes the choice a coin toss
+ * between the methods, so the mask comparison is skipped there (counted).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "sbik_test.h"
+#include "../tools/gym/gym.h"
+
+#define MAXN SBIK_MAX_JOINTS
+#define NPROBLEMS 300
+
+/* Agreement of velocities: rounding of a handful of SVDs and products, on
+ * velocities amplified by at most 1/eps (singular values >= eps). */
+#define QD_TOL(scale) (2e4 * TEST_EPS * (1.0 + (scale)))
+/* A validity margin or a norm gap this small is a tie. */
+#define TIE_TOL(scale) (64 * TEST_EPS * (1.0 + (scale)))
+
+static sbik_solver fast, ref;
+
+/* Every candidate the reference solver traced, by mask. */
+typedef struct {
+    int count;
+    uint32_t mask[1 << SBIK_MAX_ENUMERATED];
+    sbik_real qdot[1 << SBIK_MAX_ENUMERATED][MAXN];
+} trace_log;
+static trace_log tlog, flog;
+
+static void trace(void *user, uint32_t mask, int n, const sbik_real *qdot, sbik_real norm,
+                  uint32_t violated)
+{
+    trace_log *log = user;
+    (void)norm;
+    (void)violated;
+    if (log->count >= (1 << SBIK_MAX_ENUMERATED)) return;
+    log->mask[log->count] = mask;
+    memcpy(log->qdot[log->count], qdot, (size_t)n * sizeof *qdot);
+    log->count++;
+}
+
+/* The set-based rows of a step, for the tie test. */
+typedef struct {
+    int n, nactive;
+    sbik_real J[SBIK_MAX_TASKS][MAXN];
+    int side[SBIK_MAX_TASKS];
+    sbik_real vtol;
+} rows_info;
+
+static double norm_inf(int n, const sbik_real *x)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++) m = fmax(m, fabs((double)x[i]));
+    return m;
+}
+
+/* Whether the reference's candidates hold a near-tie (SPEC §5 decisions
+ * that rounding could flip). */
+static int near_tie(const rows_info *ri)
+{
+    uint32_t best_key = UINT32_MAX;
+    uint32_t keys[1 << SBIK_MAX_ENUMERATED];
+    double norms[1 << SBIK_MAX_ENUMERATED];
+    for (int c = 0; c < tlog.count; c++) {
+        const sbik_real *qd = tlog.qdot[c];
+        double scale = norm_inf(ri->n, qd);
+        uint32_t key = 0;
+        for (int i = 0; i < ri->nactive; i++) {
+            double rate = 0, jn = 0;
+            for (int j = 0; j < ri->n; j++) {
+                rate += (double)ri->J[i][j] * (double)qd[j];
+                jn += fabs((double)ri->J[i][j]);
+            }
+            double margin = ri->side[i] * rate - (double)ri->vtol;
+            if (fabs(margin) <= TIE_TOL(jn * scale)) return 1; /* validity */
+            if (margin > 0) key |= 1u << (ri->nactive - 1 - i);
+        }
+        keys[c] = key;
+        double n2 = 0;
+        for (int j = 0; j < ri->n; j++) n2 += (double)qd[j] * (double)qd[j];
+        norms[c] = sqrt(n2);
+        if (key < best_key) best_key = key;
+    }
+    double top = -1, second = -1;
+    for (int c = 0; c < tlog.count; c++) {
+        if (keys[c] != best_key) continue;
+        if (norms[c] > top) {
+            second = top;
+            top = norms[c];
+        } else if (norms[c] > second) {
+            second = norms[c];
+        }
+    }
+    return second >= 0 && top - second <= TIE_TOL(top) ? 2 : 0; /* norms */
+}
+
+typedef struct {
+    int compared, damped_skipped, tie_skipped;
+    long candidates; /* candidate velocities compared */
+    double worst; /* largest |qdot diff| / QD_TOL seen */
+} tally;
+
+/* Every candidate of the fast solver against the reference's candidate of
+ * the same mask; worst ratio to the tolerance into t. */
+static void compare_candidates(int n, tally *t)
+{
+    assert_int_equal(flog.count, tlog.count);
+    for (int c = 0; c < flog.count; c++) {
+        int r = 0;
+        while (r < tlog.count && tlog.mask[r] != flog.mask[c]) r++;
+        assert_true(r < tlog.count);
+        double scale = norm_inf(n, tlog.qdot[r]);
+        for (int i = 0; i < n; i++) {
+            double d = fabs((double)flog.qdot[c][i] - (double)tlog.qdot[r][i]);
+            t->worst = fmax(t->worst, d / QD_TOL(scale));
+        }
+        assert_vec_near(n, flog.qdot[c], tlog.qdot[r], QD_TOL(scale));
+        t->candidates++;
+    }
+}
+
+/* Both solvers stepped on identical inputs: compare what they did. qf, qr
+ * and the reports are their outputs. */
+static void compare_outcome(const rows_info *ri, const sbik_real *qf, const sbik_real *qr,
+                            const sbik_report *rf, const sbik_report *rr, tally *t)
+{
+    assert_int_equal(rf->active, rr->active);
+    assert_int_equal(rf->candidates, rr->candidates);
+    assert_int_equal(rf->candidates, tlog.count);
+    if (rf->damped || rr->damped) {
+        t->damped_skipped++;
+        return;
+    }
+    t->compared++;
+    compare_candidates(ri->n, t);
+    if (near_tie(ri)) {
+        t->tie_skipped++;
+        return;
+    }
+    assert_int_equal(rf->mask, rr->mask);
+    assert_int_equal(rf->included, rr->included);
+    assert_int_equal(rf->violated, rr->violated);
+    double scale = norm_inf(ri->n, qr);
+    assert_vec_near(ri->n, qf, qr, QD_TOL(scale));
+}
+
+/* One step of both solvers (already fed identically), compared. */
+static void compare_step(const rows_info *ri, sbik_real dt, tally *t)
+{
+    sbik_real qf[MAXN], qr[MAXN];
+    sbik_report rf, rr;
+    tlog.count = 0;
+    flog.count = 0;
+    assert_false(SBIK_FAILED(sbik_solver_step(&fast, dt, qf, &rf)));
+    assert_false(SBIK_FAILED(sbik_solver_step(&ref, dt, qr, &rr)));
+    compare_outcome(ri, qf, qr, &rf, &rr, t);
+}
+
+static void report(const char *what, int total, const tally *t)
+{
+    printf("%s: %d, compared %d (%ld candidates), damped (skipped) %d, near-tie masks "
+           "(skipped) %d, worst candidate diff %.3g of the tolerance\n", what, total,
+           t->compared, t->candidates, t->damped_skipped, t->tie_skipped, t->worst);
+}
+
+/* ---- random problems ---- */
+
+static sbik_real default_vtol(void)
+{
+    sbik_params p;
+    sbik_params_default(&p);
+    return p.vtol;
+}
+
+static void configure_both(int n)
+{
+    assert_int_equal(sbik_solver_init(&fast, n, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_init(&ref, n, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_method(&ref, SBIK_METHOD_REFERENCE), SBIK_OK);
+    assert_int_equal(sbik_solver_set_trace(&ref, trace, &tlog), SBIK_OK);
+    assert_int_equal(sbik_solver_set_trace(&fast, trace, &flog), SBIK_OK);
+    assert_int_equal(sbik_solver_set_safety(&fast, 0), SBIK_OK);
+    assert_int_equal(sbik_solver_set_safety(&ref, 0), SBIK_OK);
+}
+
+/*
+ * One problem: n joints; one or two equality tasks of 1..3 rows and up to
+ * seven scalar set-based tasks, shuffled, all rows together at most n (so
+ * every stack has full row rank); Gaussian Jacobians. Each set-based task
+ * is, at random, pushed back (past a threshold, either side), frozen (in the
+ * hysteresis band with the side kept from the previous step) or inactive.
+ */
+static void random_problem(test_rng *rng, tally *t)
+{
+    int n = 3 + (int)(test_rng_uniform(rng) * (MAXN < 10 ? MAXN - 2 : 8));
+    int kind[SBIK_MAX_TASKS], rows[SBIK_MAX_TASKS], ntasks = 0, total = 0;
+    int neq = 1 + (test_rng_uniform(rng) < 0.4);
+    for (int e = 0; e < neq && total < n; e++) {
+        int r = 1 + (int)(test_rng_uniform(rng) * 3);
+        if (total + r > n) r = n - total;
+        kind[ntasks] = 0;
+        rows[ntasks++] = r;
+        total += r;
+    }
+    int nset = (int)(test_rng_uniform(rng) * 8);
+    for (int k = 0; k < nset && total < n; k++) {
+        kind[ntasks] = 1;
+        rows[ntasks++] = 1;
+        total++;
+    }
+    for (int i = ntasks - 1; i > 0; i--) { /* Fisher-Yates */
+        int j = (int)(test_rng_uniform(rng) * (i + 1));
+        int tk = kind[i], tr = rows[i];
+        kind[i] = kind[j];
+        rows[i] = rows[j];
+        kind[j] = tk;
+        rows[j] = tr;
+    }
+
+    configure_both(n);
+    rows_info ri;
+    memset(&ri, 0, sizeof ri);
+    ri.n = n;
+    ri.vtol = default_vtol();
+    sbik_real J[SBIK_MAX_TASK_ROWS * MAXN], err[SBIK_MAX_TASK_ROWS], ff[SBIK_MAX_TASK_ROWS];
+    for (int k = 0; k < ntasks; k++) {
+        for (int i = 0; i < rows[k] * n; i++) J[i] = (sbik_real)test_rng_normal(rng);
+        int id;
+        if (kind[k] == 0) {
+            sbik_real gain = (sbik_real)test_rng_range(rng, 0.5, 5);
+            assert_int_equal(sbik_solver_add_equality(&fast, rows[k], gain, &id), SBIK_OK);
+            assert_int_equal(sbik_solver_add_equality(&ref, rows[k], gain, &id), SBIK_OK);
+            for (int i = 0; i < rows[k]; i++) {
+                err[i] = (sbik_real)test_rng_range(rng, -0.1, 0.1);
+                ff[i] = (sbik_real)test_rng_range(rng, -0.2, 0.2);
+            }
+            int use_ff = test_rng_uniform(rng) < 0.5;
+            assert_int_equal(sbik_solver_feed_equality(&fast, id, J, err, use_ff ? ff : NULL),
+                             SBIK_OK);
+            assert_int_equal(sbik_solver_feed_equality(&ref, id, J, err, use_ff ? ff : NULL),
+                             SBIK_OK);
+            continue;
+        }
+        sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5),
+                            (sbik_real)test_rng_range(rng, 0.5, 3), SBIK_R(0.2)};
+        assert_int_equal(sbik_solver_add_set(&fast, &sp, &id), SBIK_OK);
+        assert_int_equal(sbik_solver_add_set(&ref, &sp, &id), SBIK_OK);
+        double u = test_rng_uniform(rng), sgn = test_rng_uniform(rng) < 0.5 ? -1 : 1;
+        double sigma;
+        int prev = 0;
+        if (u < 0.45) {
+            sigma = sgn * test_rng_range(rng, 0.52, 0.95); /* pushed back */
+        } else if (u < 0.7) {
+            sigma = sgn * test_rng_range(rng, 0.32, 0.48); /* frozen */
+            prev = (int)sgn;
+        } else {
+            sigma = test_rng_range(rng, -0.25, 0.25); /* inactive */
+        }
+        assert_int_equal(sbik_solver_set_side(&fast, id, prev), SBIK_OK);
+        assert_int_equal(sbik_solver_set_side(&ref, id, prev), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_set(&fast, id, J, (sbik_real)sigma), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_set(&ref, id, J, (sbik_real)sigma), SBIK_OK);
+        if (prev != 0 || fabs(sigma) >= 0.5) {
+            memcpy(ri.J[ri.nactive], J, (size_t)n * sizeof *J);
+            ri.side[ri.nactive++] = sigma > 0 ? 1 : -1;
+        }
+    }
+    compare_step(&ri, SBIK_R(0.001), t);
+}
+
+static void test_random_problems_agree(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 6);
+    tally t = {0, 0, 0, 0, 0};
+    for (int p = 0; p < NPROBLEMS; p++) random_problem(&rng, &t);
+    report("random problems", NPROBLEMS, &t);
+    /* The construction keeps most steps away from damping and ties. */
+    assert_true(t.compared >= NPROBLEMS * 3 / 4);
+    /* In float, vtol (1e-5) is ~100 eps: a frozen task's rate is rounding
+     * noise of that size, so its validity is a tie more often. */
+    assert_true(t.tie_skipped <= t.compared / (TEST_EPS < 1e-10 ? 4 : 2));
+}
+
+/* ---- the gym run ---- */
+
+/* Both solvers fed the states of the fast solver's trajectory. */
+static void test_gym_run_agrees(void **state)
+{
+    (void)state;
+    gym_world w;
+    sbik_real q[GYM_DOF], qd[GYM_DOF];
+    assert_int_equal(gym_setup(&w, &fast, GYM_SCENARIO_PAPER, GYM_MODE_SAFE), SBIK_OK);
+    assert_int_equal(gym_setup(&w, &ref, GYM_SCENARIO_PAPER, GYM_MODE_SAFE), SBIK_OK);
+    assert_int_equal(sbik_solver_set_method(&ref, SBIK_METHOD_REFERENCE), SBIK_OK);
+    assert_int_equal(sbik_solver_set_trace(&ref, trace, &tlog), SBIK_OK);
+    assert_int_equal(sbik_solver_set_trace(&fast, trace, &flog), SBIK_OK);
+    tally t = {0, 0, 0, 0, 0};
+    gym_initial_q(&w, q);
+    rows_info ri;
+    memset(&ri, 0, sizeof ri);
+    ri.n = GYM_DOF;
+    ri.vtol = default_vtol();
+    for (long k = 0; k <= GYM_STEPS; k++) {
+        sbik_real t_k = gym_time(k);
+        assert_int_equal(gym_feed(&w, &fast, q, t_k), SBIK_OK);
+        assert_int_equal(gym_feed(&w, &ref, q, t_k), SBIK_OK);
+        /* The set-based rows, in priority order; the tie test uses those
+         * of the active tasks, which the step reports. */
+        sbik_real rowsJ[GYM_TASKS][GYM_DOF];
+        for (int i = 0; i < GYM_DOF; i++) {
+            for (int j = 0; j < GYM_DOF; j++) rowsJ[i][j] = (i == j) ? 1 : 0;
+        }
+        gym_obstacle_distance(&w, q, rowsJ[GYM_TASK_OBSTACLE]);
+        for (int j = 0; j < GYM_DOF; j++) rowsJ[GYM_TASK_ORIENTATION][j] = 1;
+
+        sbik_real qf[GYM_DOF], qr[GYM_DOF];
+        sbik_report rf, rr;
+        tlog.count = 0;
+        flog.count = 0;
+        assert_false(SBIK_FAILED(sbik_solver_step(&fast, GYM_DT, qf, &rf)));
+        assert_false(SBIK_FAILED(sbik_solver_step(&ref, GYM_DT, qr, &rr)));
+        ri.nactive = 0;
+        for (int task = 0; task < GYM_TASKS; task++) {
+            if (!((rf.active >> task) & 1u)) continue;
+            memcpy(ri.J[ri.nactive], rowsJ[task], sizeof rowsJ[task]);
+            ri.side[ri.nactive++] = rf.side[task];
+        }
+        compare_outcome(&ri, qf, qr, &rf, &rr, &t);
+        memcpy(qd, qf, sizeof qd);
+        sbik_integrate(GYM_DOF, GYM_DT, qd, q);
+    }
+    report("gym run steps", GYM_STEPS + 1, &t);
+    assert_true(t.compared >= GYM_STEPS / 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_random_problems_agree),
+        cmocka_unit_test(test_gym_run_agrees),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
