@@ -1,13 +1,44 @@
 /*
  * safety.c - SPEC §6 step safety: one scale alpha in [0, 1] for the chosen
  * velocity, so that the discrete step respects the joint speed limits and
- * does not carry any set-based task across a bound (to first order), which
+ * does not carry a set-based task across a bound (to first order), which
  * the continuous-time method alone cannot promise at a finite dt.
+ *
+ * Three readings of SPEC §6 that its text leaves open, chosen so that the
+ * scale corrects the discretisation and never the priorities:
+ * - A task that the chosen candidate already violates (SPEC §5: no
+ *   candidate could keep it valid together with the tasks above it) has
+ *   been let go by the method; scaling for it would stop every task above
+ *   it. It is not a constraint here. An inactive task is one, always.
+ * - A rate within the validity slack vtol counts as zero, as it does for
+ *   validity (SPEC §3.2), so that a valid velocity never stops the arm.
+ * Together they leave SPEC §6 exactly as written for every task that the
+ * chosen velocity keeps valid, inactive tasks included, which is what it is
+ * for: the paper's gym, where a task that has just become inactive meets a
+ * high gain and jumps its set in one step.
  */
 #include "solver_internal.h"
 #include "real_math.h"
 
-sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt)
+/* The largest alpha keeping task's sigma + alpha * dt * rate inside its set. */
+static sbik_real set_scale(const sbik_set_spec *set, sbik_real sigma, sbik_real rate,
+                           sbik_real dt, sbik_real vtol)
+{
+    /* A task already outside its set is left to its push-back. */
+    if (!(sigma >= set->min && sigma <= set->max)) return 1;
+    sbik_real room;
+    if (rate > vtol && isfinite(set->max)) {
+        room = set->max - sigma;
+    } else if (rate < -vtol && isfinite(set->min)) {
+        room = set->min - sigma;
+    } else {
+        return 1;
+    }
+    return room / (dt * rate);
+}
+
+sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt,
+                            uint32_t violated)
 {
     sbik_real alpha = 1;
     int n = s->n;
@@ -22,20 +53,9 @@ sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_re
     }
     for (int t = 0; t < s->ntasks; t++) {
         const sbik_task_record *task = &s->task[t];
-        if (task->kind != SBIK_KIND_SET) continue;
-        sbik_real sigma = task->sigma;
-        /* A task already outside its set is left to its push-back. */
-        if (!(sigma >= task->set.min && sigma <= task->set.max)) continue;
-        sbik_real change = dt * sbik_dot(n, task->J, qdot);
-        sbik_real room = 0;
-        if (change > 0 && isfinite(task->set.max)) {
-            room = task->set.max - sigma;
-        } else if (change < 0 && isfinite(task->set.min)) {
-            room = task->set.min - sigma;
-        } else {
-            continue;
-        }
-        sbik_real a = room / change;
+        if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
+        sbik_real rate = sbik_dot(n, task->J, qdot);
+        sbik_real a = set_scale(&task->set, task->sigma, rate, dt, s->params.vtol);
         if (a < alpha) alpha = a;
     }
     return alpha > 0 ? alpha : 0;

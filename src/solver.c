@@ -427,7 +427,7 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
     }
     sbik_enumerate(s, &tree, &out);
 
-    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt) : 1;
+    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated) : 1;
     for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
 
     /* The step succeeded: keep its sides for the hysteresis of the next. */

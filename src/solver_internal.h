@@ -52,7 +52,9 @@ void sbik_enumeration_work(const sbik_solver *s, const sbik_tree *tree, long *ca
                            long *projector_svds, long *projector_rows);
 
 /* SPEC §6: the largest alpha in [0, 1] keeping qdot within the speed limits
- * and every set-based task inside its bounds to first order over dt. */
-sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt);
+ * and every set-based task but the violated ones (task bits) inside its
+ * bounds to first order over dt; safety.c says how its text is read. */
+sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt,
+                            uint32_t violated);
 
 #endif /* SBIK_SOLVER_INTERNAL_H */

@@ -317,6 +317,51 @@ static void test_safety_respects_speed_limits(void **state)
     assert_true((double)qdot[0] <= 5 * (1 + 4 * TEST_EPS));
 }
 
+/* SPEC §6 as safety.c reads it: a set-based task below an equality task,
+ * violated by every candidate, does not scale the velocity down (that would
+ * hand it the priority of the task above). */
+static void test_safety_does_not_protect_a_task_the_method_let_go(void **state)
+{
+    (void)state;
+    assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+    sbik_set_spec sp = {-1, 1, SBIK_R(-0.9), SBIK_R(0.9), 1, 0};
+    assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_set(&solver, &sp, NULL), SBIK_OK);
+    const sbik_real J[2] = {1, 0}, e = 1;
+    assert_int_equal(sbik_solver_feed_equality(&solver, 0, J, &e, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_set(&solver, 1, J, SBIK_R(0.95)), SBIK_OK);
+    sbik_real qdot[2];
+    sbik_report rep;
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.1), qdot, &rep), SBIK_OK);
+    /* The equality task owns joint 0: both candidates move it at +1. */
+    assert_int_equal(rep.violated, 2u);
+    assert_near(rep.alpha, 1, 0);
+    assert_near(qdot[0], 1, TOL);
+}
+
+/* A rate within vtol is valid (SPEC §3.2) and does not stop the arm at the
+ * bound either. */
+static void test_safety_accepts_a_valid_rate_at_the_bound(void **state)
+{
+    (void)state;
+    sbik_params p;
+    sbik_params_default(&p);
+    p.vtol = SBIK_R(0.01);
+    assert_int_equal(sbik_solver_init(&solver, 2, &p), SBIK_OK);
+    sbik_set_spec sp = {-1, 1, SBIK_R(-0.9), SBIK_R(0.9), 0, 0};
+    assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_set(&solver, &sp, NULL), SBIK_OK);
+    const sbik_real J[2] = {1, 0}, e = SBIK_R(0.005);
+    assert_int_equal(sbik_solver_feed_equality(&solver, 0, J, &e, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_set(&solver, 1, J, 1), SBIK_OK); /* on its bound */
+    sbik_real qdot[2];
+    sbik_report rep;
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.1), qdot, &rep), SBIK_OK);
+    assert_int_equal(rep.violated, 0u);
+    assert_near(rep.alpha, 1, 0);
+    assert_near(qdot[0], 0.005, TOL);
+}
+
 /* ---- the NSB composition against an implementation from the formulas ---- */
 
 /* Solve G x = b for the k x k symmetric positive definite G (Gaussian
@@ -752,6 +797,8 @@ int main(void)
         cmocka_unit_test(test_hysteresis_holds_then_releases),
         cmocka_unit_test(test_safety_stops_joint_at_its_limit),
         cmocka_unit_test(test_safety_respects_speed_limits),
+        cmocka_unit_test(test_safety_does_not_protect_a_task_the_method_let_go),
+        cmocka_unit_test(test_safety_accepts_a_valid_rate_at_the_bound),
         cmocka_unit_test(test_nsb_matches_formulas_on_random_problems),
         cmocka_unit_test(test_configuration_errors_change_nothing),
         cmocka_unit_test(test_step_errors_stop_safely_and_recover),
