@@ -63,6 +63,16 @@ static sbik_status check_solver(const sbik_solver *s)
     return SBIK_OK;
 }
 
+int sbik_solver_joints(const sbik_solver *solver)
+{
+    return check_solver(solver) == SBIK_OK ? solver->n : 0;
+}
+
+int sbik_solver_tasks(const sbik_solver *solver)
+{
+    return check_solver(solver) == SBIK_OK ? solver->ntasks : 0;
+}
+
 sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params)
 {
     sbik_status st = check_solver(solver);

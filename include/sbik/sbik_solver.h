@@ -171,6 +171,11 @@ sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *u
 sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side);
 sbik_status sbik_solver_reset_sides(sbik_solver *solver);
 
+/* Number of joints of an initialised solver (0 for NULL or uninitialised),
+ * and of tasks added so far. */
+int sbik_solver_joints(const sbik_solver *solver);
+int sbik_solver_tasks(const sbik_solver *solver);
+
 /* Worst-case work of one step of this configuration (every set-based task
  * active), for reasoning about the WCET before the robot moves. */
 sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *bound);
