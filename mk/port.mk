@@ -10,3 +10,38 @@ TOOL_EXTRA_rt := $(POSIX_PORT) tools/gym/gym.c
 
 .PHONY: rt
 rt: $(BUILD)/sbik-rt
+
+# ---- the Cortex-M4F test image on QEMU (ARM_* come from the top Makefile) ----
+QEMU ?= qemu-system-arm
+TARGET_TIMEOUT ?= 150
+TARGET_ELF := $(ARM_BUILD)/sbik-target.elf
+TARGET_LD := port/cortex-m/mps2_an386.ld
+TARGET_C := $(wildcard tests/target/*.c) port/cortex-m/sbik_port_cortex_m.c tools/gym/gym.c
+TARGET_OBJ := $(patsubst %.c,$(ARM_BUILD)/obj/%.o,$(TARGET_C)) \
+              $(ARM_BUILD)/obj/port/cortex-m/startup.o
+QEMU_RUN := $(QEMU) -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
+            -icount shift=0,sleep=off -kernel
+
+TARGET_HDR := $(wildcard include/sbik/*.h port/*.h tests/target/*.h tools/gym/*.h)
+define target_compile
+$(ARM_BUILD)/obj/$(1)/%.o: $(1)/%.c $(TARGET_HDR)
+	@mkdir -p $$(dir $$@)
+	$$(ARM_CC) $$(ARM_CFLAGS) -c $$< -o $$@
+endef
+$(foreach d,tests/target port/cortex-m tools/gym,$(eval $(call target_compile,$(d))))
+
+$(ARM_BUILD)/obj/port/cortex-m/startup.o: port/cortex-m/startup.S
+	@mkdir -p $(dir $@)
+	$(ARM_CC) $(ARM_FLAGS) -c $< -o $@
+
+$(TARGET_ELF): $(TARGET_OBJ) $(ARM_BUILD)/libsbik.a $(TARGET_LD)
+	$(ARM_CC) $(ARM_FLAGS) --specs=rdimon.specs -T $(TARGET_LD) -Wl,--gc-sections \
+	  -Wl,-Map=$(ARM_BUILD)/sbik-target.map -o $@ $(TARGET_OBJ) $(ARM_BUILD)/libsbik.a -lm
+
+.PHONY: target-test target-elf
+target-elf: $(TARGET_ELF)
+
+# Runs the image; its exit status (0 all checks passed) is the target's.
+target-test: $(TARGET_ELF)
+	$(ARM_SIZE) $<
+	timeout $(TARGET_TIMEOUT) $(QEMU_RUN) $<

@@ -1,0 +1,182 @@
+/*
+ * sbik_port_cortex_m.c - port/sbik_port.h for bare-metal Cortex-M3/M4/M7
+ * (ARMv7-M), checked on QEMU's mps2-an386 (Cortex-M4F, 25 MHz).
+ *
+ * Time base: SysTick on the processor clock, interrupting at
+ * SBIK_PORT_TICK_HZ; its handler counts ticks in 64 bits and the current
+ * count is read between ticks, so the clock has one-processor-clock
+ * resolution and never wraps. Waits sleep with WFI for whole ticks and spin
+ * the last fraction of a tick, so a deadline is met to a few instructions
+ * whatever the period; a part with a spare compare timer can sleep all the
+ * way instead (replace sbik_port_wait_until_ns).
+ * Cycle counter: the DWT's CYCCNT when the core has one that counts (it is
+ * optional on M3/M4; QEMU models none), unlocked first on a Cortex-M7.
+ * Critical section: PRIMASK, saved and restored, so sections nest.
+ *
+ * Configuration (-D): SBIK_PORT_CPU_HZ, the processor clock (default
+ * 25000000, mps2-an386's); SBIK_PORT_TICK_HZ (default 1000).
+ * The application calls sbik_port_init once, with interrupts enabled
+ * afterwards (the default after reset).
+ */
+#include "../sbik_port.h"
+
+#ifndef SBIK_PORT_CPU_HZ
+#define SBIK_PORT_CPU_HZ 25000000u
+#endif
+#ifndef SBIK_PORT_TICK_HZ
+#define SBIK_PORT_TICK_HZ 1000u
+#endif
+
+#define SBIK_PORT_RELOAD (SBIK_PORT_CPU_HZ / SBIK_PORT_TICK_HZ - 1u)
+
+#if SBIK_PORT_CPU_HZ % SBIK_PORT_TICK_HZ != 0
+#error "SBIK_PORT_TICK_HZ must divide SBIK_PORT_CPU_HZ (a tick is whole clocks)"
+#endif
+#if SBIK_PORT_RELOAD < 1 || SBIK_PORT_RELOAD > 0xFFFFFFu
+#error "SysTick reload out of its 24-bit range: change SBIK_PORT_TICK_HZ"
+#endif
+
+/* ---- the few core registers used (ARMv7-M ARM, B3.2 and C1.8) ---- */
+#define REG(addr) (*(volatile uint32_t *)(addr))
+#define SYST_CSR REG(0xE000E010u)   /* SysTick control and status */
+#define SYST_RVR REG(0xE000E014u)   /* reload value */
+#define SYST_CVR REG(0xE000E018u)   /* current value (counts down) */
+#define SCB_CPUID REG(0xE000ED00u)
+#define SCB_ICSR REG(0xE000ED04u)   /* bit 26: SysTick pending */
+#define SCB_DEMCR REG(0xE000EDFCu)  /* bit 24: TRCENA, enables the DWT */
+#define DWT_CTRL REG(0xE0001000u)   /* bit 0: CYCCNTENA; bit 25: NOCYCCNT */
+#define DWT_CYCCNT REG(0xE0001004u)
+#define DWT_LAR REG(0xE0001FB0u)    /* software lock (Cortex-M7) */
+
+#define SYST_ENABLE 1u
+#define SYST_TICKINT 2u
+#define SYST_CLKSOURCE 4u          /* processor clock */
+#define ICSR_PENDSTSET (1u << 26)
+
+static volatile uint64_t tick_count;
+static int has_cycle_counter;
+
+void SysTick_Handler(void);
+void SysTick_Handler(void)
+{
+    tick_count = tick_count + 1u;
+}
+
+static uint32_t irq_save_disable(void)
+{
+    uint32_t primask;
+    __asm__ volatile("mrs %0, primask\n\tcpsid i" : "=r"(primask) : : "memory");
+    return primask;
+}
+
+static void irq_restore(uint32_t primask)
+{
+    __asm__ volatile("msr primask, %0" : : "r"(primask) : "memory");
+}
+
+static void enable_cycle_counter(void)
+{
+    uint32_t a, b;
+    int i;
+
+    SCB_DEMCR |= 1u << 24;
+    if (((SCB_CPUID >> 4) & 0xFFFu) == 0xC27u) { /* Cortex-M7: unlock the DWT */
+        DWT_LAR = 0xC5ACCE55u;
+    }
+    if (DWT_CTRL & (1u << 25)) {
+        return; /* implemented without a cycle counter */
+    }
+    DWT_CYCCNT = 0;
+    DWT_CTRL |= 1u;
+    /* A model or part that reads the DWT as zero has no counter either:
+     * believe it only when it moves. */
+    a = DWT_CYCCNT;
+    for (i = 0; i < 16; ++i) {
+        __asm__ volatile("nop");
+    }
+    b = DWT_CYCCNT;
+    has_cycle_counter = b != a;
+}
+
+int sbik_port_init(void)
+{
+    SYST_CSR = 0;
+    tick_count = 0;
+    SYST_RVR = SBIK_PORT_RELOAD;
+    SYST_CVR = 0; /* any write clears the count: the next clock reloads it */
+    SYST_CSR = SYST_ENABLE | SYST_TICKINT | SYST_CLKSOURCE;
+    enable_cycle_counter();
+    return 0;
+}
+
+/* Processor clocks since sbik_port_init. */
+static uint64_t clocks_now(void)
+{
+    const uint32_t primask = irq_save_disable();
+    uint64_t ticks = tick_count;
+    uint32_t value = SYST_CVR;
+
+    /* The counter reached zero but its interrupt has not run (we masked
+     * it, or it is about to be taken): count that tick here, unless the
+     * reread still shows the zero, the last clock of the old tick. */
+    if (SCB_ICSR & ICSR_PENDSTSET) {
+        value = SYST_CVR;
+        if (value != 0) {
+            ticks += 1u;
+        }
+    }
+    irq_restore(primask);
+    return ticks * (uint64_t)(SBIK_PORT_RELOAD + 1u) + (uint64_t)(SBIK_PORT_RELOAD - value);
+}
+
+uint64_t sbik_port_now_ns(void)
+{
+    const uint64_t c = clocks_now();
+#if 1000000000u % SBIK_PORT_CPU_HZ == 0
+    return c * (uint64_t)(1000000000u / SBIK_PORT_CPU_HZ);
+#else
+    /* split so that nothing overflows 64 bits for any clock below 4.29 GHz */
+    return (c / SBIK_PORT_CPU_HZ) * 1000000000u +
+           (c % SBIK_PORT_CPU_HZ) * 1000000000u / SBIK_PORT_CPU_HZ;
+#endif
+}
+
+void sbik_port_wait_until_ns(uint64_t deadline_ns)
+{
+    const uint64_t tick_ns = 1000000000u / SBIK_PORT_TICK_HZ;
+
+    for (;;) {
+        /* Interrupts masked from the check to the WFI: a tick that comes in
+         * between stays pending and makes WFI return at once, so no sleep
+         * can miss the tick that would have woken it. */
+        const uint32_t primask = irq_save_disable();
+        const uint64_t now = sbik_port_now_ns();
+        if (now >= deadline_ns) {
+            irq_restore(primask);
+            return;
+        }
+        if (deadline_ns - now > tick_ns) {
+            __asm__ volatile("dsb\n\twfi" : : : "memory");
+        }
+        irq_restore(primask); /* the pending tick is taken here */
+    }
+}
+
+int sbik_port_cycles(uint32_t *cycles)
+{
+    if (!has_cycle_counter) {
+        return 0;
+    }
+    *cycles = DWT_CYCCNT;
+    return 1;
+}
+
+sbik_port_state sbik_port_critical_enter(void)
+{
+    return irq_save_disable();
+}
+
+void sbik_port_critical_exit(sbik_port_state state)
+{
+    irq_restore(state);
+}

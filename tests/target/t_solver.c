@@ -1,0 +1,191 @@
+/*
+ * t_solver.c - the solver on the target: the paper's case study (SPEC §8)
+ * and cases whose answer follows by hand from SPEC §3-§5, then the
+ * instruction count and stack depth of the paper's step.
+ */
+#include <math.h>
+#include <stdio.h>
+#include "check.h"
+#include "t_suites.h"
+#include "../../port/sbik_port.h"
+
+#define TOL (20 * CHECK_EPS)
+
+static sbik_solver solver;
+
+static sbik_set_spec upper_set(sbik_real amax, sbik_real max, sbik_real gain)
+{
+    sbik_set_spec sp;
+    sp.min = (sbik_real)-INFINITY;
+    sp.amin = (sbik_real)-INFINITY;
+    sp.amax = amax;
+    sp.max = max;
+    sp.gain = gain;
+    sp.hyst = 0;
+    return sp;
+}
+
+/* SPEC §8: n = 3; a: J = [1 0 1], error 0.01; b: J = [0 1 0], set-based,
+ * sigma = 1.005 above a_max = 1.0 (sigma_max 1.1); c: J = [1 1 0], error
+ * -0.1; unit gains, no damping. */
+static void paper_setup(void)
+{
+    sbik_params p;
+    sbik_set_spec b = upper_set(SBIK_R(1.0), SBIK_R(1.1), SBIK_R(1.0));
+    sbik_params_default(&p);
+    p.lambda_max = 0;
+    CHECK_EQ(sbik_solver_init(&solver, 3, &p), SBIK_OK);
+    CHECK_EQ(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(1.0), NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_set(&solver, &b, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(1.0), NULL), SBIK_OK);
+}
+
+static void paper_feed(void)
+{
+    const sbik_real Ja[3] = {1, 0, 1}, Jb[3] = {0, 1, 0}, Jc[3] = {1, 1, 0};
+    const sbik_real ea = SBIK_R(0.01), ec = SBIK_R(-0.1);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 0, Ja, &ea, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_set(&solver, 1, Jb, SBIK_R(1.005)), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 2, Jc, &ec, NULL), SBIK_OK);
+}
+
+static void paper_case_study(void)
+{
+    const sbik_real expected[3] = {SBIK_R(-0.02), SBIK_R(-0.05), SBIK_R(0.03)};
+    sbik_real qdot[3];
+    sbik_report rep;
+
+    paper_setup();
+    paper_feed();
+    CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), qdot, &rep), SBIK_OK);
+    CHECK_VEC_NEAR(3, qdot, expected, TOL);
+    CHECK_EQ(rep.active, 2);
+    CHECK_EQ(rep.included, 0);
+    CHECK_EQ(rep.mask, 0);
+    CHECK_EQ(rep.candidates, 2);
+    CHECK_EQ(rep.side[1], 1);
+}
+
+/* One 3-row equality task with J = I, gain 2: qdot = 2 * error. */
+static void identity_task(void)
+{
+    const sbik_real J[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const sbik_real e[3] = {SBIK_R(0.1), SBIK_R(-0.2), SBIK_R(0.3)};
+    const sbik_real expected[3] = {SBIK_R(0.2), SBIK_R(-0.4), SBIK_R(0.6)};
+    sbik_real qdot[3];
+    int id = -1;
+
+    CHECK_EQ(sbik_solver_init(&solver, 3, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 3, SBIK_R(2.0), &id), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL), SBIK_OK);
+    CHECK_VEC_NEAR(3, qdot, expected, TOL);
+}
+
+/* Tasks on orthogonal joints do not interact: qdot is the sum. */
+static void orthogonal_tasks_add(void)
+{
+    const sbik_real Ja[3] = {1, 0, 0}, Jb[3] = {0, 1, 0};
+    const sbik_real ea = SBIK_R(0.1), eb = SBIK_R(0.2);
+    const sbik_real expected[3] = {SBIK_R(0.1), SBIK_R(0.2), SBIK_R(0.0)};
+    sbik_real qdot[3];
+
+    CHECK_EQ(sbik_solver_init(&solver, 3, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(1.0), NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(1.0), NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 0, Ja, &ea, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 1, Jb, &eb, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL), SBIK_OK);
+    CHECK_VEC_NEAR(3, qdot, expected, TOL);
+}
+
+/* n = 2: a joint-limit-like set task on q0 sitting on its threshold
+ * (sigma = a_max = 1: active, reference 0), below it an equality task
+ * J = [1 1], error 0.1. Without the set task qdot = J^+ 0.1 = (0.05, 0.05),
+ * which moves q0 outward: invalid. With it, qdot = N([1 0]) (0.05, 0.05)
+ * = (0, 0.05) (NSB: J_t^+, not (J_t N)^+), valid: it is chosen. */
+static void invalid_candidate_is_erased(void)
+{
+    const sbik_real J0[2] = {1, 0}, J1[2] = {1, 1};
+    const sbik_real e = SBIK_R(0.1);
+    const sbik_real expected[2] = {SBIK_R(0.0), SBIK_R(0.05)};
+    sbik_set_spec lim = upper_set(SBIK_R(1.0), SBIK_R(1.2), SBIK_R(1.0));
+    sbik_real qdot[2];
+    sbik_report rep;
+
+    CHECK_EQ(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_set(&solver, &lim, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(1.0), NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_set(&solver, 0, J0, SBIK_R(1.0)), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 1, J1, &e, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), qdot, &rep), SBIK_OK);
+    CHECK_VEC_NEAR(2, qdot, expected, TOL);
+    CHECK_EQ(rep.active, 1);
+    CHECK_EQ(rep.included, 1);
+    CHECK_EQ(rep.candidates, 2);
+}
+
+/* NaN data: refused at the feed, the step refuses with qdot = 0, and the
+ * next good feed gives the right answer again. */
+static void nonfinite_refused_then_recovers(void)
+{
+    const sbik_real J[2] = {1, 0};
+    const sbik_real bad = (sbik_real)NAN, good = SBIK_R(0.25);
+    sbik_real qdot[2] = {SBIK_R(9.0), SBIK_R(9.0)};
+
+    CHECK_EQ(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(2.0), NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 0, J, &bad, NULL), SBIK_ERR_NONFINITE);
+    CHECK(SBIK_FAILED(sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL)));
+    CHECK_NEAR(qdot[0], 0.0, 0.0);
+    CHECK_NEAR(qdot[1], 0.0, 0.0);
+    CHECK_EQ(sbik_solver_feed_equality(&solver, 0, J, &good, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL), SBIK_OK);
+    CHECK_NEAR(qdot[0], 0.5, TOL);
+    CHECK_NEAR(qdot[1], 0.0, TOL);
+}
+
+static void paper_step_thunk(void *ctx)
+{
+    sbik_real qdot[3];
+    (void)ctx;
+    (void)sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL);
+}
+
+/* Printed, not asserted: how long and how deep the paper's step is. */
+static void paper_step_measured(void)
+{
+    sbik_real qdot[3];
+    uint64_t t0, t1, first = 0;
+    const uint64_t overhead = measure_overhead();
+    uint32_t stack;
+    int k;
+
+    paper_setup();
+    for (k = 0; k < 2; ++k) {
+        paper_feed();
+        t0 = sbik_port_now_ns();
+        CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL), SBIK_OK);
+        t1 = sbik_port_now_ns();
+        if (k == 0) {
+            first = t1 - t0 - overhead;
+        }
+    }
+    printf("measure: paper case (SPEC 8) step: %lu instructions (repeat: %lu)\n",
+           (unsigned long)first, (unsigned long)(t1 - t0 - overhead));
+    paper_feed();
+    stack = measure_stack(paper_step_thunk, NULL);
+    printf("measure: paper case step stack: %lu bytes\n", (unsigned long)stack);
+}
+
+void suite_solver(void)
+{
+    check_run("solver: paper case study (SPEC 8)", paper_case_study);
+    check_run("solver: J = I gives gain * error", identity_task);
+    check_run("solver: orthogonal tasks add", orthogonal_tasks_add);
+    check_run("solver: the invalid candidate is erased (SPEC 5)", invalid_candidate_is_erased);
+    check_run("solver: NaN refused, then recovers (SPEC 7)", nonfinite_refused_then_recovers);
+    check_run("solver: paper step measured", paper_step_measured);
+}
