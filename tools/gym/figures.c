@@ -95,6 +95,8 @@ static void draw_arm(svg_plot *p, const gym_row *r, double opacity, int label)
         svg_circle(p->doc, svg_plot_x(p, (double)pts[i][0]), svg_plot_y(p, (double)pts[i][1]),
                    i == GYM_DOF ? 3.2 : 2.2,
                    i == GYM_DOF ? "fill=\"" C_ACTUAL "\"" : "fill=\"#ffffff\" stroke=\"#333333\"");
+    svg_circle(p->doc, svg_plot_x(p, (double)r->st.p_des[0]), svg_plot_y(p, (double)r->st.p_des[1]),
+               3.5, "fill=\"none\" stroke=\"#000000\" stroke-width=\"1\"");
     if (label) {
         char txt[32];
         snprintf(txt, sizeof txt, "%.2f s", (double)r->t);
@@ -153,7 +155,7 @@ static int fig_arm(figdata *fd, const char *path)
     const gym_trace *tr = fd->tr;
     svg_doc d;
     double box[4], tend = (double)tr->row[tr->rows - 1].t;
-    const double pw = 420, ph = 320, W = 1000, H = 2 * (ph + 80) + 150;
+    const double pw = 420, ph = 320, W = 1000, H = 2 * (ph + 80) + 165;
     int panel;
     char title[128];
 
@@ -189,13 +191,26 @@ static int fig_arm(figdata *fd, const char *path)
         svg_plot_path(&p, fd->a, fd->b, k1 - k0 + 1, id,
                       "stroke=\"" C_ACTUAL "\" stroke-width=\"2\"");
         svg_plot_clip_begin(&p);
-        for (ts = ceil(ta / SNAPSHOT_PERIOD - 1e-9) * SNAPSHOT_PERIOD; ts <= tb + 1e-9;
-             ts += SNAPSHOT_PERIOD) {
-            long k = (long)floor(ts / (double)GYM_DT + 0.5);
-            double frac = (tb > ta) ? (ts - ta) / (tb - ta) : 1.0;
-            if (k >= tr->rows)
-                k = tr->rows - 1;
-            draw_arm(&p, &tr->row[k], 0.3 + 0.7 * frac, 1);
+        {
+            /* Label a snapshot only where its e.e. is clear of the last
+             * label: a standing arm would stack its labels. */
+            double lx = -1e9, ly = -1e9;
+            for (ts = ceil(ta / SNAPSHOT_PERIOD - 1e-9) * SNAPSHOT_PERIOD; ts <= tb + 1e-9;
+                 ts += SNAPSHOT_PERIOD) {
+                long k = (long)floor(ts / (double)GYM_DT + 0.5);
+                double frac = (tb > ta) ? (ts - ta) / (tb - ta) : 1.0, X, Y;
+                int label;
+                if (k >= tr->rows)
+                    k = tr->rows - 1;
+                X = svg_plot_x(&p, (double)tr->row[k].st.p[0]);
+                Y = svg_plot_y(&p, (double)tr->row[k].st.p[1]);
+                label = hypot(X - lx, Y - ly) > 14;
+                if (label) {
+                    lx = X;
+                    ly = Y;
+                }
+                draw_arm(&p, &tr->row[k], 0.3 + 0.7 * frac, label);
+            }
         }
         svg_plot_clip_end(&p);
     }
@@ -203,7 +218,7 @@ static int fig_arm(figdata *fd, const char *path)
         static const char *const labels[] = {
             "desired path", "actual path (this time window)", "link, its joint's limit task inactive",
             "link, its joint's limit task active", "obstacle: bound (0.30 m)",
-            "obstacle: activation threshold (0.35 m)"
+            "obstacle: activation threshold (0.35 m)", "desired point at the snapshot"
         };
         static const char *const samples[] = {
             "stroke=\"" C_DESIRED "\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"",
@@ -211,11 +226,12 @@ static int fig_arm(figdata *fd, const char *path)
             "stroke=\"" C_LINK "\" stroke-width=\"2.5\"",
             "stroke=\"" C_ACTIVE_LINK "\" stroke-width=\"3.5\"",
             "fill=\"" C_LIMIT "\" fill-opacity=\"0.12\" stroke=\"" C_LIMIT "\"",
-            "stroke=\"" C_THRESH "\" stroke-width=\"1.2\" stroke-dasharray=\"5 3\""
+            "stroke=\"" C_THRESH "\" stroke-width=\"1.2\" stroke-dasharray=\"5 3\"",
+            "stroke=\"#000000\" stroke-width=\"1\" stroke-dasharray=\"1 2\""
         };
         svg_plot strip;
-        svg_plot_init(&strip, &d, 80, H - 125, W - 160, 115, 0, 1, 0, 1, 0);
-        svg_plot_legend(&strip, 1, 6, labels, samples);
+        svg_plot_init(&strip, &d, 80, H - 140, W - 160, 130, 0, 1, 0, 1, 0);
+        svg_plot_legend(&strip, 1, 7, labels, samples);
         svg_text(&d, W - 80, H - 100, "text-anchor=\"end\" font-size=\"11\" fill=\"#555555\"",
                  "Snapshots every 0.75 s, fainter = earlier; a label gives the time.");
     }
