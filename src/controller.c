@@ -17,9 +17,7 @@ sbik_status sbik_controller_init(sbik_controller *ctl, sbik_solver *solver,
     if (ctl == NULL || solver == NULL || q0 == NULL || update == NULL || actuate == NULL) {
         return SBIK_ERR_NULL;
     }
-    /* The solver's joint count is the one private field read here: the
-     * public API has no getter and the controller lives in the library. */
-    n = solver->n;
+    n = sbik_solver_joints(solver);
     if (n < 1 || n > SBIK_MAX_JOINTS) {
         return SBIK_ERR_STATE;
     }

@@ -15,13 +15,18 @@
 
 static uint64_t fake_now;
 static uint64_t fake_latency;     /* added to a wait that actually sleeps */
+static uint64_t fake_read_cost;   /* each clock read advances the clock by this */
 static int fake_has_cycles;
 static uint32_t fake_cycles;      /* advances by compute / 4 */
 static int fake_depth;            /* critical-section nesting */
 static int fake_depth_bad;
 
 int sbik_port_init(void) { return 0; }
-uint64_t sbik_port_now_ns(void) { return fake_now; }
+uint64_t sbik_port_now_ns(void)
+{
+    fake_now += fake_read_cost;
+    return fake_now;
+}
 
 void sbik_port_wait_until_ns(uint64_t deadline_ns)
 {
@@ -63,6 +68,7 @@ static void fake_reset(uint64_t start)
 {
     fake_now = start;
     fake_latency = 0;
+    fake_read_cost = 0;
     fake_has_cycles = 0;
     fake_cycles = 0;
     fake_depth = 0;
@@ -477,6 +483,34 @@ static void test_rate_second_run_continues_the_grid(void **state)
     assert_int_equal(st.overruns, 1);
 }
 
+/* Clock reads that take time (7 ns each) must not make SKIP drop a release
+ * whose predecessor met its deadline, the first one included: the clock
+ * has moved past release 0 by the time the first cycle starts, and past a
+ * release by the time the next wait begins when compute ends right on it. */
+static void test_rate_skip_never_drops_after_a_deadline_met(void **state)
+{
+    const uint64_t P = 1000;
+    sbik_rate rate;
+    sbik_rate_stats st;
+    script s;
+    (void)state;
+
+    fake_reset(0);
+    fake_read_cost = 7;
+    /* the origin is the first read, 7; start = release + 7 (one read);
+     * end = start + 986 + 7 (the next read) = release + 1000, the deadline */
+    script_init(&s, 986, 7, P);
+    start_rate(&rate, P, SBIK_OVERRUN_SKIP, 0);
+    assert_int_equal(sbik_rate_run(&rate, 20, script_cycle, NULL, &s), SBIK_OK);
+    sbik_rate_get_stats(&rate, &st);
+    assert_int_equal(st.cycles, 20);
+    assert_int_equal(st.missed, 0);
+    assert_int_equal(st.overruns, 0);
+    assert_int_equal(s.log[0].cycle, 0);
+    assert_int_equal(s.log[19].cycle, 19);
+    assert_int_equal(s.off_grid, 0);
+}
+
 static void test_rate_callback_can_stop_the_run(void **state)
 {
     sbik_rate rate;
@@ -680,6 +714,7 @@ int main(void)
         cmocka_unit_test(test_rate_watchdog_off_and_at_one),
         cmocka_unit_test(test_rate_statistics_are_exact),
         cmocka_unit_test(test_rate_second_run_continues_the_grid),
+        cmocka_unit_test(test_rate_skip_never_drops_after_a_deadline_met),
         cmocka_unit_test(test_rate_callback_can_stop_the_run),
         cmocka_unit_test(test_controller_integrates_and_actuates),
         cmocka_unit_test(test_controller_step_failure_actuates_zero),

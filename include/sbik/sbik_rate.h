@@ -33,9 +33,12 @@ extern "C" {
 
 /* What happens after a cycle ends past its deadline (an overrun). */
 typedef enum {
-    /* Drop the releases that have already passed and resume on the next
-     * future one, counting the dropped ones in stats.missed. Every release
-     * that runs is on the original grid; time between runs grows. */
+    /* When a cycle ends past its deadline (or a later sbik_rate_run
+     * starts late), drop every release up to that moment and resume on the
+     * first one not yet passed, counting the dropped ones in stats.missed
+     * (as a timer that counts expirations does). A cycle that met its
+     * deadline never causes a drop. Every release that runs is on the
+     * original grid and starts on time; the gap between runs grows. */
     SBIK_OVERRUN_SKIP = 0,
     /* Run every release, late ones back to back, until the schedule is
      * caught up. No release is dropped; the late ones may overrun too. */
