@@ -56,7 +56,7 @@ sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
  *   g(s) = 0                   if s <= tol
  *   g(s) = 1/s                 if s >= eps
  *   g(s) = s / (s^2 + l(s)^2)  otherwise, l(s)^2 = (1 - (s/eps)^2) lambda_max^2
- * Valid when 0 <= tol, 0 < eps, 0 <= lambda_max, all finite.
+ * Valid when 0 <= tol < eps, 0 <= lambda_max, all finite.
  */
 typedef struct {
     sbik_real eps;        /* singular values below this are damped */
