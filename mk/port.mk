@@ -28,7 +28,7 @@ $(ARM_BUILD)/obj/$(1)/%.o: $(1)/%.c $(TARGET_HDR)
 	@mkdir -p $$(dir $$@)
 	$$(ARM_CC) $$(ARM_CFLAGS) -c $$< -o $$@
 endef
-$(foreach d,tests/target port/cortex-m tools/gym,$(eval $(call target_compile,$(d))))
+$(foreach d,tests/target port/cortex-m port/template tools/gym,$(eval $(call target_compile,$(d))))
 
 $(ARM_BUILD)/obj/port/cortex-m/startup.o: port/cortex-m/startup.S
 	@mkdir -p $(dir $@)
@@ -41,7 +41,12 @@ $(TARGET_ELF): $(TARGET_OBJ) $(ARM_BUILD)/libsbik.a $(TARGET_LD)
 .PHONY: target-test target-elf
 target-elf: $(TARGET_ELF)
 
+# The template port must compile as is (it is not linked anywhere).
+TEMPLATE_OBJ := $(ARM_BUILD)/obj/port/template/sbik_port_template.o
+
 # Runs the image; its exit status (0 all checks passed) is the target's.
-target-test: $(TARGET_ELF)
+# sleep=off: while the core sleeps in WFI, QEMU jumps to the next timer
+# event instead of letting host time pass, so runs are deterministic.
+target-test: $(TARGET_ELF) $(TEMPLATE_OBJ)
 	$(ARM_SIZE) $<
 	timeout $(TARGET_TIMEOUT) $(QEMU_RUN) $<
