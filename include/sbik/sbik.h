@@ -6,6 +6,7 @@
 #include "sbik_types.h"
 #include "sbik_linalg.h"
 #include "sbik_solver.h"
+#include "sbik_rate.h"
 
 #define SBIK_VERSION "0.1.0"
 
