@@ -16,6 +16,21 @@
 #include "svd_internal.h"
 #include "real_math.h"
 
+/* x . y over n for the hot loops: inlined here (linalg.c's sbik_dot is in
+ * another translation unit), with two accumulators so that the additions
+ * of a short dot product are not one chain of dependent latencies. */
+static inline sbik_real dot(int n, const sbik_real *x, const sbik_real *y)
+{
+    sbik_real a0 = 0, a1 = 0;
+    int i = 0;
+    for (; i + 1 < n; i += 2) {
+        a0 += x[i] * y[i];
+        a1 += x[i + 1] * y[i + 1];
+    }
+    if (i < n) a0 += x[i] * y[i];
+    return a0 + a1;
+}
+
 static uint32_t reverse_bits(uint32_t c, int bits)
 {
     uint32_t r = 0;
@@ -23,12 +38,20 @@ static uint32_t reverse_bits(uint32_t c, int bits)
     return r;
 }
 
-/* Index of the highest set bit of x > 0. */
-static int highest_bit(uint32_t x)
+/* Index of the lowest set bit of x > 0 (bounded: x has at most 32 bits). */
+static int lowest_bit(uint32_t x)
 {
     int h = 0;
-    while (x >>= 1) h++;
+    while (h < 31 && !((x >> h) & 1u)) h++;
     return h;
+}
+
+/* The level at which candidate c > 0 first differs from c - 1: the
+ * decisions at and below its lowest set bit changed, the highest of them is
+ * enumerated task e - 1 - lowest_bit(c). */
+static int restart_level(const sbik_tree *tree, uint32_t c)
+{
+    return tree->branch_level[tree->nenumerated - 1 - lowest_bit(c)];
 }
 
 /* Whether level l of tree is included in the candidate of mask. */
@@ -38,23 +61,14 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
     return b < 0 || ((mask >> b) & 1u);
 }
 
-/* SPEC §5: score the candidate qdot of mask and keep it when it beats the
- * best so far (smaller violation vector, then larger norm, then smaller
- * mask). */
-static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
-                     const sbik_real *qdot, sbik_outcome *out)
+/* SPEC §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
+ * significant, and squared norm) when it beats the best so far: smaller
+ * key, then larger norm, then smaller mask. */
+static void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uint32_t violated,
+                         const sbik_real *qdot, sbik_outcome *out)
 {
     int n = s->n;
-    uint32_t key = 0, violated = 0;
-    for (int i = 0; i < tree->nactive; i++) {
-        int t = tree->active_task[i];
-        sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(n, s->task[t].J, qdot);
-        if (!(rate <= s->params.vtol)) {
-            key |= (uint32_t)1 << (tree->nactive - 1 - i);
-            violated |= (uint32_t)1 << t;
-        }
-    }
-    sbik_real norm2 = sbik_dot(n, qdot, qdot);
+    sbik_real norm2 = dot(n, qdot, qdot);
     out->candidates++;
     if (s->trace) s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
 
@@ -70,93 +84,418 @@ static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
     memcpy(s->best_qdot, qdot, (size_t)n * sizeof *qdot);
 }
 
-/* Nout = Nin (I - W^+ W), W = J Nin (rows x n): the recursive projector of
- * SPEC §4. Nin NULL stands for the identity. */
-static void fold_projector(sbik_solver *s, int rows, const sbik_real *J, const sbik_real *Nin,
-                           sbik_real *Nout, sbik_outcome *out)
+/* SPEC §5 step 1 and the rest: the violation vector of candidate qdot over
+ * the active tasks, by their definition (the reference path). */
+static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
+                     const sbik_real *qdot, sbik_outcome *out)
+{
+    uint32_t key = 0, violated = 0;
+    for (int i = 0; i < tree->nactive; i++) {
+        int t = tree->active_task[i];
+        sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(s->n, s->task[t].J, qdot);
+        if (!(rate <= s->params.vtol)) {
+            key |= (uint32_t)1 << (tree->nactive - 1 - i);
+            violated |= (uint32_t)1 << t;
+        }
+    }
+    keep_if_best(s, mask, key, violated, qdot, out);
+}
+
+/*
+ * ---- the shared-prefix method ----
+ *
+ * Projectors by the recursive form of SPEC §4, N' = N (I - W^+ W) with
+ * W = J N, W^+ W = V diag(c_j) V^T and c_j = s_j g(s_j) the damped gains of
+ * W's singular values. Two facts make it cheap:
+ *
+ * - While every fold so far had each c_j equal to 1 (s_j >= eps, or no
+ *   damping) or 0 (dropped), N is the orthogonal projector onto the null
+ *   space of the rows folded so far: symmetric and idempotent. The columns
+ *   of V lie in the row space of W = J N, which is inside N's range, so
+ *   N v_j = v_j and the fold is N' = N - sum_j v_j v_j^T: symmetric rank-one
+ *   updates, no product with N. The flag `exact` of a level says N is such
+ *   a projector; a damped fold (0 < c_j < 1) clears it for the levels below
+ *   it, which then use N' = N - sum_j c_j (N v_j) v_j^T, the recursive form
+ *   as written.
+ * - The SVD of W has closed forms for the common row counts: one row,
+ *   s = ||w||, v = w / s; two rows (n > 2), one Jacobi rotation makes them
+ *   orthogonal, and the rotated rows are s_j v_j. Other shapes go through
+ *   the general SVD.
+ *
+ * Rows with a single nonzero entry (joint limits) make J N a scaled row of
+ * N; a velocity J_t^+ sigma_ref with a single nonzero (the same tasks) makes
+ * N y a scaled column. A level's projector is built only if some later level
+ * contributes a nonzero velocity (a frozen task at the bottom needs none,
+ * and its singular values are then not met: report.min_singular and damped
+ * cover the projectors built).
+ */
+
+/* -2: all n entries of x are zero; k >= 0: only x[k] is nonzero; -1: more. */
+static int single_nonzero(int n, const sbik_real *x)
+{
+    int at = -2;
+    for (int i = 0; i < n; i++) {
+        if (x[i] == 0) continue;
+        if (at != -2) return -1;
+        at = i;
+    }
+    return at;
+}
+
+/* What the levels and active tasks of one step look like, found once per
+ * step. */
+typedef struct {
+    int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
+    int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
+    int last_live;                    /* last level whose y_t is not zero, -1 if none */
+    const sbik_real *rate_J[SBIK_MAX_TASKS]; /* per active task: its row */
+    int rate_single[SBIK_MAX_TASKS];  /* ... single_nonzero of it */
+    sbik_real rate_side[SBIK_MAX_TASKS]; /* ... its side */
+} fast_plan;
+
+static void make_plan(const sbik_solver *s, const sbik_tree *tree, fast_plan *plan)
 {
     int n = s->n;
-    sbik_real *W = s->stack;
-    if (Nin) {
-        sbik_mat_mul(rows, n, n, J, Nin, W);
-    } else {
-        memcpy(W, J, (size_t)(rows * n) * sizeof *J);
+    plan->last_live = -1;
+    for (int l = 0; l < tree->nlevels; l++) {
+        const sbik_task_record *task = &s->task[tree->level_task[l]];
+        plan->row_single[l] = task->rows == 1 ? single_nonzero(n, task->J) : -1;
+        if (plan->row_single[l] == -2) plan->row_single[l] = -1; /* zero row: general path */
+        plan->y_single[l] = single_nonzero(n, s->y[tree->level_task[l]]);
+        if (plan->y_single[l] != -2) plan->last_live = l;
     }
-    sbik_damping d = sbik_solver_damping(s);
-    sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
-    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    for (int i = 0; i < tree->nactive; i++) {
+        int t = tree->active_task[i];
+        plan->rate_J[i] = s->task[t].J;
+        plan->rate_single[i] = single_nonzero(n, s->task[t].J);
+        plan->rate_side[i] = (sbik_real)s->step_side[t];
+    }
+}
 
+/* consider() with the rows classified by the plan. */
+static void consider_fast(sbik_solver *s, const sbik_tree *tree, const fast_plan *plan,
+                          uint32_t mask, const sbik_real *qdot, sbik_outcome *out)
+{
+    int n = s->n, k = tree->nactive;
+    sbik_real vtol = s->params.vtol;
+    uint32_t key = 0, violated = 0;
+    for (int i = 0; i < k; i++) {
+        int at = plan->rate_single[i];
+        const sbik_real *J = plan->rate_J[i];
+        sbik_real Jq = at >= 0 ? J[at] * qdot[at] : at == -2 ? 0 : dot(n, J, qdot);
+        if (!(plan->rate_side[i] * Jq <= vtol)) {
+            key |= (uint32_t)1 << (k - 1 - i);
+            violated |= (uint32_t)1 << tree->active_task[i];
+        }
+    }
+    keep_if_best(s, mask, key, violated, qdot, out);
+}
+
+/* q_out = q_in + N y; N NULL is the identity; ys is single_nonzero(y) != -2;
+ * sym: N is symmetric, so N y is a sum of N's rows (independent per entry,
+ * no chain of additions per dot product). */
+static void add_velocity(int n, const sbik_real *restrict N, int sym,
+                         const sbik_real *restrict y, int ys, const sbik_real *restrict q_in,
+                         sbik_real *restrict q_out)
+{
+    if (!N) {
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + y[i];
+    } else if (ys >= 0) {
+        sbik_real yk = y[ys];
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i * n + ys] * yk;
+    } else if (sym) {
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i] * y[0];
+        for (int k = 1; k < n; k++) {
+            sbik_real yk = y[k];
+            const sbik_real *Nk = N + k * n;
+            for (int i = 0; i < n; i++) q_out[i] += Nk[i] * yk;
+        }
+    } else {
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + dot(n, N + i * n, y);
+    }
+}
+
+/* W (rows x n) = J N; N NULL is the identity; single: the only nonzero of
+ * a 1-row J, or -1. */
+static void project_rows(int n, int rows, const sbik_real *restrict J, int single,
+                         const sbik_real *restrict N, sbik_real *restrict W)
+{
+    if (!N) {
+        memcpy(W, J, (size_t)(rows * n) * sizeof *J);
+        return;
+    }
+    if (single >= 0) {
+        sbik_real a = J[single];
+        const sbik_real *Nk = N + single * n;
+        for (int i = 0; i < n; i++) W[i] = a * Nk[i];
+        return;
+    }
+    for (int r = 0; r < rows; r++) {
+        const sbik_real *Jr = J + r * n;
+        sbik_real *Wr = W + r * n;
+        for (int i = 0; i < n; i++) Wr[i] = Jr[0] * N[i];
+        for (int k = 1; k < n; k++) {
+            sbik_real a = Jr[k];
+            const sbik_real *Nk = N + k * n;
+            for (int i = 0; i < n; i++) Wr[i] += a * Nk[i];
+        }
+    }
+}
+
+/* Record singular value sv of a projector in out and say what its gain
+ * c = sv g(sv) is: 0 (dropped), 1 (exactly one: not damped) or 2 (damped,
+ * 0 < c < 1). The damped flag as sbik_apply_pinv sets it. */
+static int classify(const sbik_damping *d, sbik_real sv, sbik_outcome *out)
+{
+    if (sv < out->min_singular) out->min_singular = sv;
+    if (!(sv > d->tol)) {
+        out->damped = 1;
+        return 0;
+    }
+    if (sv >= d->eps || d->lambda_max == 0) return 1;
+    out->damped = 1;
+    return 2;
+}
+
+#define FOLD_MAX_VECS SBIK_MAX_JOINTS
+
+/* One fold's W^+ W = sum_j coef[j] u_j u_j^T: u_j = s_j v_j (the closed
+ * forms) or v_j (the general SVD), coef[j] = c_j / |u_j|^2. exact: every
+ * c_j is 1 (the dropped ones are left out). */
+typedef struct {
+    int nvec, exact;
+    const sbik_real *vec[FOLD_MAX_VECS];
+    sbik_real coef[FOLD_MAX_VECS];
+} fold_data;
+
+/* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
+ * identity), on the upper triangle and mirrored, so that Nout is exactly
+ * symmetric too. One and two vectors (the closed forms) have their own
+ * loops. */
+static void update_exact(int n, const sbik_real *restrict Nin, const fold_data *f,
+                         sbik_real *restrict Nout)
+{
+    if (Nin && f->nvec == 1) {
+        const sbik_real *u0 = f->vec[0];
+        for (int i = 0; i < n; i++) {
+            sbik_real a = f->coef[0] * u0[i];
+            for (int k = i; k < n; k++) {
+                sbik_real v = Nin[i * n + k] - a * u0[k];
+                Nout[i * n + k] = v;
+                Nout[k * n + i] = v;
+            }
+        }
+        return;
+    }
+    if (Nin && f->nvec == 2) {
+        const sbik_real *u0 = f->vec[0], *u1 = f->vec[1];
+        for (int i = 0; i < n; i++) {
+            sbik_real a = f->coef[0] * u0[i], b = f->coef[1] * u1[i];
+            for (int k = i; k < n; k++) {
+                sbik_real v = Nin[i * n + k] - a * u0[k] - b * u1[k];
+                Nout[i * n + k] = v;
+                Nout[k * n + i] = v;
+            }
+        }
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        for (int k = i; k < n; k++) {
+            sbik_real v = Nin ? Nin[i * n + k] : (sbik_real)(i == k);
+            for (int j = 0; j < f->nvec; j++) v -= f->coef[j] * f->vec[j][i] * f->vec[j][k];
+            Nout[i * n + k] = v;
+            Nout[k * n + i] = v;
+        }
+    }
+}
+
+/* Nout = Nin - sum_j coef[j] (Nin u_j) u_j^T (Nin NULL: identity): the
+ * recursive form as written, for a damped fold or one below it. */
+static void update_general(int n, const sbik_real *Nin, const fold_data *f, sbik_real *Nout)
+{
     if (Nin) {
         memcpy(Nout, Nin, (size_t)(n * n) * sizeof *Nin);
     } else {
         for (int i = 0; i < n * n; i++) Nout[i] = 0;
         for (int i = 0; i < n; i++) Nout[i * n + i] = 1;
     }
-    if (SBIK_FAILED(st)) return;
-    for (int j = 0; j < s->svd.cols; j++) {
-        sbik_real sv = s->svd.s[j];
-        if (sv < out->min_singular) out->min_singular = sv;
-        if (sv < d.eps && (!(sv > d.tol) || d.lambda_max > 0)) out->damped = 1;
-        sbik_real c = sv * sbik_damping_gain(&d, sv);
-        if (c == 0) continue;
-        const sbik_real *v = sbik_svd_vcol(&s->svd, j);
-        /* Nout -= c (Nin v) v^T */
-        sbik_real Nv[SBIK_MAX_JOINTS];
-        if (Nin) {
-            sbik_mat_vec(n, n, Nin, v, Nv);
-        } else {
-            memcpy(Nv, v, (size_t)n * sizeof *v);
-        }
+    for (int j = 0; j < f->nvec; j++) {
+        const sbik_real *u = f->vec[j];
+        sbik_real Nu[SBIK_MAX_JOINTS];
+        for (int i = 0; i < n; i++) Nu[i] = Nin ? dot(n, Nin + i * n, u) : u[i];
         for (int i = 0; i < n; i++) {
-            sbik_real cNv = c * Nv[i];
-            for (int k = 0; k < n; k++) Nout[i * n + k] -= cNv * v[k];
+            sbik_real cNu = f->coef[j] * Nu[i];
+            for (int k = 0; k < n; k++) Nout[i * n + k] -= cNu * u[k];
         }
     }
 }
 
-/* Levels after l that are included in some candidate (every level is: an
- * equality task always, an active task in half of them). */
-static int has_later_level(const sbik_tree *tree, int l)
+/* Make the rows a, b (length n) orthogonal by one plane rotation, the
+ * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
+ * svd.c, whose threshold it shares). */
+static void orthogonalise_rows(int n, sbik_real *a, sbik_real *b)
 {
-    return l + 1 < tree->nlevels;
+    sbik_real alpha = dot(n, a, a), beta = dot(n, b, b), gamma = dot(n, a, b);
+    sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)n;
+    if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha) * sbik_sqrt(beta))) return;
+    sbik_real zeta = (beta - alpha) / (2 * gamma);
+    sbik_real t;
+    if (sbik_fabs(zeta) > 1 / SBIK_REAL_EPSILON) {
+        t = 1 / (2 * zeta);
+    } else {
+        t = 1 / (sbik_fabs(zeta) + sbik_sqrt(1 + zeta * zeta));
+        if (zeta < 0) t = -t;
+    }
+    sbik_real c = 1 / sbik_sqrt(1 + t * t);
+    sbik_real sn = c * t;
+    for (int i = 0; i < n; i++) {
+        sbik_real x = a[i], y = b[i];
+        a[i] = c * x - sn * y;
+        b[i] = sn * x + c * y;
+    }
+}
+
+/* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
+ * s->stack, its singular values (recorded in out) and W^+ W into f. The
+ * vectors live in s->stack or s->svd until the next fold. */
+static void analyse_fold(sbik_solver *s, int rows, const sbik_real *J, int single,
+                         const sbik_real *Nin, fold_data *f, sbik_outcome *out)
+{
+    int n = s->n;
+    sbik_damping d = sbik_solver_damping(s);
+    sbik_real *W = s->stack;
+    f->nvec = 0;
+    f->exact = 1;
+    project_rows(n, rows, J, single, Nin, W);
+
+    if (rows <= 2 && rows < n) {
+        /* Closed forms: the (rotated) rows are s_j v_j. */
+        if (rows == 2) orthogonalise_rows(n, W, W + n);
+        for (int r = 0; r < rows; r++) {
+            sbik_real *w = W + r * n;
+            sbik_real s2 = dot(n, w, w);
+            sbik_real sv = sbik_sqrt(s2);
+            int kind = classify(&d, sv, out);
+            if (kind == 0) continue;
+            f->vec[f->nvec] = w;
+            f->coef[f->nvec] = kind == 1 ? 1 / s2 : sv * sbik_damping_gain(&d, sv) / s2;
+            if (kind == 2) f->exact = 0;
+            f->nvec++;
+        }
+        return;
+    }
+
+    sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
+    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    if (SBIK_FAILED(st)) return; /* cannot happen: sizes and finiteness are checked */
+    for (int j = 0; j < s->svd.cols; j++) {
+        sbik_real sv = s->svd.s[j];
+        int kind = classify(&d, sv, out);
+        if (kind == 0) continue;
+        f->vec[f->nvec] = sbik_svd_vcol(&s->svd, j);
+        f->coef[f->nvec] = kind == 1 ? 1 : sv * sbik_damping_gain(&d, sv);
+        if (kind == 2) f->exact = 0;
+        f->nvec++;
+    }
+}
+
+/* Nout = Nin (I - W^+ W) from f; exact: Nin is an orthogonal projector.
+ * Returns whether Nout is one. */
+static int apply_fold(int n, const sbik_real *Nin, int exact, const fold_data *f,
+                      sbik_real *Nout)
+{
+    if (exact && f->exact) {
+        update_exact(n, Nin, f, Nout);
+        return 1;
+    }
+    update_general(n, Nin, f, Nout);
+    return 0;
+}
+
+/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the exact projector N
+ * (symmetric, NULL the identity) and an exact fold f of it not applied yet:
+ * the last live level needs only this product, not the projector. */
+static void add_velocity_folded(int n, const sbik_real *N, const fold_data *f,
+                                const sbik_real *y, int ys, const sbik_real *q_in,
+                                sbik_real *q_out)
+{
+    add_velocity(n, N, 1, y, ys, q_in, q_out);
+    for (int j = 0; j < f->nvec; j++) {
+        const sbik_real *u = f->vec[j];
+        sbik_real a = f->coef[j] * (ys >= 0 ? u[ys] * y[ys] : dot(n, u, y));
+        for (int i = 0; i < n; i++) q_out[i] -= a * u[i];
+    }
 }
 
 static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
 {
-    int n = s->n, e = tree->nenumerated;
-    /* level_N_of[l]: the projector in force before level l, NULL = identity.
-     * An excluded level passes its projector on unchanged. */
+    int n = s->n, e = tree->nenumerated, last = -1;
+    fast_plan plan;
+    make_plan(s, tree, &plan);
+    last = plan.last_live;
+    /* Per level l, what is in force before it: q_of[l] the velocity sum,
+     * N_of[l] the projector (NULL = identity), exact_of[l] whether that is
+     * an orthogonal projector. An excluded level passes them on unchanged.
+     * The level just above the last live one keeps an exact fold in
+     * pending instead of building the projector (pending_live). */
+    const sbik_real *q_of[SBIK_MAX_TASKS + 1];
     const sbik_real *N_of[SBIK_MAX_TASKS + 1];
-    N_of[0] = NULL;
+    int exact_of[SBIK_MAX_TASKS + 1];
+    fold_data folds[2];
+    fold_data *fold = &folds[0], *pending = &folds[1];
+    int pending_live = 0;
     for (int i = 0; i < n; i++) s->level_qdot[0][i] = 0;
+    q_of[0] = s->level_qdot[0];
+    N_of[0] = NULL;
+    exact_of[0] = 1;
     uint32_t count = (uint32_t)1 << e;
+    uint32_t mask = 0;
     for (uint32_t c = 0; c < count; c++) {
         int start = 0;
-        if (c > 0) start = tree->branch_level[e - 1 - highest_bit(c ^ (c - 1))];
-        uint32_t mask = reverse_bits(c, e);
+        if (c > 0) {
+            /* c's bits 0..h flipped (h its lowest set bit): mask's top h+1 of e */
+            int h = lowest_bit(c);
+            mask ^= (((uint32_t)2 << h) - 1) << (e - 1 - h);
+            start = restart_level(tree, c);
+        }
         for (int l = start; l < tree->nlevels; l++) {
-            int t = tree->level_task[l];
-            const sbik_real *N = N_of[l];
-            sbik_real *q_in = s->level_qdot[l];
-            sbik_real *q_out = s->level_qdot[l + 1];
             if (!level_included(tree, l, mask)) {
-                memcpy(q_out, q_in, (size_t)n * sizeof *q_in);
-                N_of[l + 1] = N;
+                q_of[l + 1] = q_of[l];
+                N_of[l + 1] = N_of[l];
+                exact_of[l + 1] = exact_of[l];
+                if (l + 1 == last) pending_live = 0;
                 continue;
             }
-            /* q_out = q_in + N y_t */
-            const sbik_real *y = s->y[t];
-            if (N) {
-                for (int i = 0; i < n; i++) q_out[i] = q_in[i] + sbik_dot(n, N + i * n, y);
+            int t = tree->level_task[l];
+            const sbik_real *N = N_of[l];
+            if (plan.y_single[l] == -2) {
+                q_of[l + 1] = q_of[l];
+            } else if (l == last && pending_live) {
+                add_velocity_folded(n, N, pending, s->y[t], plan.y_single[l], q_of[l],
+                                    s->level_qdot[l + 1]);
+                q_of[l + 1] = s->level_qdot[l + 1];
             } else {
-                for (int i = 0; i < n; i++) q_out[i] = q_in[i] + y[i];
+                add_velocity(n, N, exact_of[l], s->y[t], plan.y_single[l], q_of[l],
+                             s->level_qdot[l + 1]);
+                q_of[l + 1] = s->level_qdot[l + 1];
             }
-            if (has_later_level(tree, l)) {
-                fold_projector(s, s->task[t].rows, s->task[t].J, N, s->level_N[l + 1], out);
-                N_of[l + 1] = s->level_N[l + 1];
+            N_of[l + 1] = N;
+            exact_of[l + 1] = exact_of[l];
+            if (l >= last) continue; /* nothing below moves: no projector needed */
+            analyse_fold(s, s->task[t].rows, s->task[t].J, plan.row_single[l], N, fold, out);
+            if (l + 1 == last) {
+                pending_live = exact_of[l] && fold->exact;
+                if (pending_live) {
+                    fold_data *swap = pending;
+                    pending = fold;
+                    fold = swap;
+                    continue;
+                }
             }
+            exact_of[l + 1] = apply_fold(n, N, exact_of[l], fold, s->level_N[l + 1]);
+            N_of[l + 1] = s->level_N[l + 1];
         }
-        consider(s, tree, mask, s->level_qdot[tree->nlevels], out);
+        consider_fast(s, tree, &plan, mask, q_of[tree->nlevels], out);
     }
 }
 
@@ -203,6 +542,13 @@ void sbik_enumerate(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
     }
 }
 
+/* Whether level l has levels after it (every level is included in some
+ * candidate: an equality task always, an active task in half of them). */
+static int has_later_level(const sbik_tree *tree, int l)
+{
+    return l + 1 < tree->nlevels;
+}
+
 void sbik_enumeration_work(const sbik_solver *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows)
 {
@@ -211,7 +557,7 @@ void sbik_enumeration_work(const sbik_solver *s, const sbik_tree *tree, long *ca
     uint32_t count = (uint32_t)1 << e;
     for (uint32_t c = 0; c < count; c++) {
         int start = 0;
-        if (c > 0) start = tree->branch_level[e - 1 - highest_bit(c ^ (c - 1))];
+        if (c > 0) start = restart_level(tree, c);
         uint32_t mask = reverse_bits(c, e);
         for (int l = start; l < tree->nlevels; l++) {
             if (level_included(tree, l, mask) && has_later_level(tree, l)) {

@@ -22,7 +22,7 @@
 
 /* Agreement of velocities: rounding of a handful of SVDs and products, on
  * velocities amplified by at most 1/eps (singular values >= eps). */
-#define QD_TOL(scale) (2e4 * TEST_EPS * (1.0 + (scale)))
+#define QD_TOL(scale) (1e3 * TEST_EPS * (1.0 + (scale)))
 /* A validity margin or a norm gap this small is a tie. */
 #define TIE_TOL(scale) (64 * TEST_EPS * (1.0 + (scale)))
 
