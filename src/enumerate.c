@@ -65,10 +65,9 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
  * significant, and squared norm) when it beats the best so far: smaller
  * key, then larger norm, then smaller mask. */
 static void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uint32_t violated,
-                         const sbik_real *qdot, sbik_outcome *out)
+                         const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
     int n = s->n;
-    sbik_real norm2 = dot(n, qdot, qdot);
     out->candidates++;
     if (s->trace) s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
 
@@ -98,7 +97,7 @@ static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
             violated |= (uint32_t)1 << t;
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, out);
+    keep_if_best(s, mask, key, violated, qdot, dot(s->n, qdot, qdot), out);
 }
 
 /*
@@ -148,9 +147,17 @@ typedef struct {
     int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
     int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
     int last_live;                    /* last level whose y_t is not zero, -1 if none */
-    const sbik_real *rate_J[SBIK_MAX_TASKS]; /* per active task: its row */
-    int rate_single[SBIK_MAX_TASKS];  /* ... single_nonzero of it */
-    sbik_real rate_side[SBIK_MAX_TASKS]; /* ... its side */
+    /* The active tasks for the validity test, split by the shape of their
+     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
+     * ndense others (rate = side * J . qdot); rows of zeros are always
+     * valid (0 <= vtol) and left out. */
+    int nunit, ndense;
+    int unit_at[SBIK_MAX_TASKS];
+    sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
+    uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
+    const sbik_real *dense_J[SBIK_MAX_TASKS];
+    sbik_real dense_side[SBIK_MAX_TASKS];
+    uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
 } fast_plan;
 
 static void make_plan(const sbik_solver *s, const sbik_tree *tree, fast_plan *plan)
@@ -164,31 +171,61 @@ static void make_plan(const sbik_solver *s, const sbik_tree *tree, fast_plan *pl
         plan->y_single[l] = single_nonzero(n, s->y[tree->level_task[l]]);
         if (plan->y_single[l] != -2) plan->last_live = l;
     }
+    plan->nunit = 0;
+    plan->ndense = 0;
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
-        plan->rate_J[i] = s->task[t].J;
-        plan->rate_single[i] = single_nonzero(n, s->task[t].J);
-        plan->rate_side[i] = (sbik_real)s->step_side[t];
+        const sbik_real *J = s->task[t].J;
+        sbik_real side = (sbik_real)s->step_side[t];
+        uint32_t key = (uint32_t)1 << (tree->nactive - 1 - i), task = (uint32_t)1 << t;
+        int at = single_nonzero(n, J);
+        if (at >= 0) {
+            int u = plan->nunit++;
+            plan->unit_at[u] = at;
+            plan->unit_coef[u] = side * J[at];
+            plan->unit_key[u] = key;
+            plan->unit_task[u] = task;
+        } else if (at == -1) {
+            int d = plan->ndense++;
+            plan->dense_J[d] = J;
+            plan->dense_side[d] = side;
+            plan->dense_key[d] = key;
+            plan->dense_task[d] = task;
+        }
     }
 }
 
-/* consider() with the rows classified by the plan. */
-static void consider_fast(sbik_solver *s, const sbik_tree *tree, const fast_plan *plan,
-                          uint32_t mask, const sbik_real *qdot, sbik_outcome *out)
+/* consider() with the rows classified by the plan: the first two dense
+ * rows' rates share the pass of the norm. */
+static void consider_fast(sbik_solver *s, const fast_plan *plan, uint32_t mask,
+                          const sbik_real *restrict qdot, sbik_outcome *out)
 {
-    int n = s->n, k = tree->nactive;
+    int n = s->n, nd = plan->ndense;
     sbik_real vtol = s->params.vtol;
+    const sbik_real *J0 = nd > 0 ? plan->dense_J[0] : qdot;
+    const sbik_real *J1 = nd > 1 ? plan->dense_J[1] : qdot;
+    sbik_real norm2 = 0, r0 = 0, r1 = 0;
+    for (int j = 0; j < n; j++) {
+        sbik_real qj = qdot[j];
+        norm2 += qj * qj;
+        r0 += J0[j] * qj;
+        r1 += J1[j] * qj;
+    }
     uint32_t key = 0, violated = 0;
-    for (int i = 0; i < k; i++) {
-        int at = plan->rate_single[i];
-        const sbik_real *J = plan->rate_J[i];
-        sbik_real Jq = at >= 0 ? J[at] * qdot[at] : at == -2 ? 0 : dot(n, J, qdot);
-        if (!(plan->rate_side[i] * Jq <= vtol)) {
-            key |= (uint32_t)1 << (k - 1 - i);
-            violated |= (uint32_t)1 << tree->active_task[i];
+    for (int u = 0; u < plan->nunit; u++) {
+        if (!(plan->unit_coef[u] * qdot[plan->unit_at[u]] <= vtol)) {
+            key |= plan->unit_key[u];
+            violated |= plan->unit_task[u];
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, out);
+    for (int d = 0; d < nd; d++) {
+        sbik_real Jq = d == 0 ? r0 : d == 1 ? r1 : dot(n, plan->dense_J[d], qdot);
+        if (!(plan->dense_side[d] * Jq <= vtol)) {
+            key |= plan->dense_key[d];
+            violated |= plan->dense_task[d];
+        }
+    }
+    keep_if_best(s, mask, key, violated, qdot, norm2, out);
 }
 
 /* q_out = q_in + N y; N NULL is the identity; ys is single_nonzero(y) != -2;
@@ -204,11 +241,27 @@ static void add_velocity(int n, const sbik_real *restrict N, int sym,
         sbik_real yk = y[ys];
         for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i * n + ys] * yk;
     } else if (sym) {
-        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i] * y[0];
-        for (int k = 1; k < n; k++) {
-            sbik_real yk = y[k];
-            const sbik_real *Nk = N + k * n;
-            for (int i = 0; i < n; i++) q_out[i] += Nk[i] * yk;
+        /* q_out += sum_k y_k N_k (rows of N), four entries at a time */
+        int i = 0;
+        for (; i + 4 <= n; i += 4) {
+            sbik_real a0 = q_in[i], a1 = q_in[i + 1], a2 = q_in[i + 2], a3 = q_in[i + 3];
+            for (int k = 0; k < n; k++) {
+                const sbik_real *Nk = N + k * n + i;
+                sbik_real yk = y[k];
+                a0 += Nk[0] * yk;
+                a1 += Nk[1] * yk;
+                a2 += Nk[2] * yk;
+                a3 += Nk[3] * yk;
+            }
+            q_out[i] = a0;
+            q_out[i + 1] = a1;
+            q_out[i + 2] = a2;
+            q_out[i + 3] = a3;
+        }
+        for (; i < n; i++) {
+            sbik_real a = q_in[i];
+            for (int k = 0; k < n; k++) a += N[k * n + i] * y[k];
+            q_out[i] = a;
         }
     } else {
         for (int i = 0; i < n; i++) q_out[i] = q_in[i] + dot(n, N + i * n, y);
@@ -240,6 +293,84 @@ static void project_rows(int n, int rows, const sbik_real *restrict J, int singl
             for (int i = 0; i < n; i++) Wr[i] += a * Nk[i];
         }
     }
+}
+
+/* The level's velocity and the rows of its fold in one pass over the
+ * symmetric N: q_out = q_in + N y and W (rows x n) = J N. */
+static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
+                              const sbik_real *restrict y, const sbik_real *restrict J,
+                              const sbik_real *restrict q_in, sbik_real *restrict q_out,
+                              sbik_real *restrict W)
+{
+    if (rows == 1) {
+        for (int i = 0; i < n; i++) {
+            q_out[i] = q_in[i] + N[i] * y[0];
+            W[i] = J[0] * N[i];
+        }
+        for (int k = 1; k < n; k++) {
+            const sbik_real *Nk = N + k * n;
+            sbik_real yk = y[k], jk = J[k];
+            for (int i = 0; i < n; i++) {
+                q_out[i] += Nk[i] * yk;
+                W[i] += jk * Nk[i];
+            }
+        }
+        return;
+    }
+    if (rows == 2) {
+        /* four columns at a time: q_out, W's two rows */
+        const sbik_real *J1 = J + n;
+        sbik_real *W1 = W + n;
+        int i = 0;
+        for (; i + 4 <= n; i += 4) {
+            sbik_real q0 = q_in[i], q1 = q_in[i + 1], q2 = q_in[i + 2], q3 = q_in[i + 3];
+            sbik_real u0 = 0, u1 = 0, u2 = 0, u3 = 0, v0 = 0, v1 = 0, v2 = 0, v3 = 0;
+            for (int k = 0; k < n; k++) {
+                const sbik_real *Nk = N + k * n + i;
+                sbik_real yk = y[k], ja = J[k], jb = J1[k];
+                sbik_real n0 = Nk[0], n1 = Nk[1], n2 = Nk[2], n3 = Nk[3];
+                q0 += n0 * yk;
+                q1 += n1 * yk;
+                q2 += n2 * yk;
+                q3 += n3 * yk;
+                u0 += ja * n0;
+                u1 += ja * n1;
+                u2 += ja * n2;
+                u3 += ja * n3;
+                v0 += jb * n0;
+                v1 += jb * n1;
+                v2 += jb * n2;
+                v3 += jb * n3;
+            }
+            q_out[i] = q0;
+            q_out[i + 1] = q1;
+            q_out[i + 2] = q2;
+            q_out[i + 3] = q3;
+            W[i] = u0;
+            W[i + 1] = u1;
+            W[i + 2] = u2;
+            W[i + 3] = u3;
+            W1[i] = v0;
+            W1[i + 1] = v1;
+            W1[i + 2] = v2;
+            W1[i + 3] = v3;
+        }
+        for (; i < n; i++) {
+            sbik_real q = q_in[i], u = 0, v = 0;
+            for (int k = 0; k < n; k++) {
+                sbik_real nk = N[k * n + i];
+                q += nk * y[k];
+                u += J[k] * nk;
+                v += J1[k] * nk;
+            }
+            q_out[i] = q;
+            W[i] = u;
+            W1[i] = v;
+        }
+        return;
+    }
+    add_velocity(n, N, 1, y, -1, q_in, q_out);
+    project_rows(n, rows, J, -1, N, W);
 }
 
 /* Record singular value sv of a projector in out and say what its gain
@@ -332,10 +463,18 @@ static void update_general(int n, const sbik_real *Nin, const fold_data *f, sbik
 
 /* Make the rows a, b (length n) orthogonal by one plane rotation, the
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
- * svd.c, whose threshold it shares). */
-static void orthogonalise_rows(int n, sbik_real *a, sbik_real *b)
+ * svd.c, whose threshold it shares); their squared norms into a2, b2. */
+static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
+                               sbik_real *a2, sbik_real *b2)
 {
-    sbik_real alpha = dot(n, a, a), beta = dot(n, b, b), gamma = dot(n, a, b);
+    sbik_real alpha = 0, beta = 0, gamma = 0;
+    for (int i = 0; i < n; i++) {
+        alpha += a[i] * a[i];
+        beta += b[i] * b[i];
+        gamma += a[i] * b[i];
+    }
+    *a2 = alpha;
+    *b2 = beta;
     sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)n;
     if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha) * sbik_sqrt(beta))) return;
     sbik_real zeta = (beta - alpha) / (2 * gamma);
@@ -348,32 +487,45 @@ static void orthogonalise_rows(int n, sbik_real *a, sbik_real *b)
     }
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
     sbik_real sn = c * t;
+    alpha = 0;
+    beta = 0;
     for (int i = 0; i < n; i++) {
         sbik_real x = a[i], y = b[i];
-        a[i] = c * x - sn * y;
-        b[i] = sn * x + c * y;
+        sbik_real ra = c * x - sn * y, rb = sn * x + c * y;
+        a[i] = ra;
+        b[i] = rb;
+        alpha += ra * ra;
+        beta += rb * rb;
     }
+    *a2 = alpha;
+    *b2 = beta;
 }
 
 /* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
  * s->stack, its singular values (recorded in out) and W^+ W into f. The
  * vectors live in s->stack or s->svd until the next fold. */
-static void analyse_fold(sbik_solver *s, int rows, const sbik_real *J, int single,
-                         const sbik_real *Nin, fold_data *f, sbik_outcome *out)
+static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const sbik_real *J,
+                         int single, const sbik_real *Nin, int have_W, fold_data *f,
+                         sbik_outcome *out)
 {
     int n = s->n;
-    sbik_damping d = sbik_solver_damping(s);
+    sbik_damping d = *dp;
     sbik_real *W = s->stack;
     f->nvec = 0;
     f->exact = 1;
-    project_rows(n, rows, J, single, Nin, W);
+    if (!have_W) project_rows(n, rows, J, single, Nin, W);
 
     if (rows <= 2 && rows < n) {
         /* Closed forms: the (rotated) rows are s_j v_j. */
-        if (rows == 2) orthogonalise_rows(n, W, W + n);
+        sbik_real norm2[2];
+        if (rows == 2) {
+            orthogonalise_rows(n, W, W + n, &norm2[0], &norm2[1]);
+        } else {
+            norm2[0] = dot(n, W, W);
+        }
         for (int r = 0; r < rows; r++) {
             sbik_real *w = W + r * n;
-            sbik_real s2 = dot(n, w, w);
+            sbik_real s2 = norm2[r];
             sbik_real sv = sbik_sqrt(s2);
             int kind = classify(&d, sv, out);
             if (kind == 0) continue;
@@ -433,6 +585,7 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
     fast_plan plan;
     make_plan(s, tree, &plan);
     last = plan.last_live;
+    sbik_damping damping = sbik_solver_damping(s);
     /* Per level l, what is in force before it: q_of[l] the velocity sum,
      * N_of[l] the projector (NULL = identity), exact_of[l] whether that is
      * an orthogonal projector. An excluded level passes them on unchanged.
@@ -468,11 +621,19 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             }
             int t = tree->level_task[l];
             const sbik_real *N = N_of[l];
+            const sbik_task_record *task = &s->task[t];
+            int builds = l < last, have_W = 0;
             if (plan.y_single[l] == -2) {
                 q_of[l + 1] = q_of[l];
             } else if (l == last && pending_live) {
                 add_velocity_folded(n, N, pending, s->y[t], plan.y_single[l], q_of[l],
                                     s->level_qdot[l + 1]);
+                q_of[l + 1] = s->level_qdot[l + 1];
+            } else if (builds && N && exact_of[l] && plan.y_single[l] == -1 &&
+                       plan.row_single[l] == -1) {
+                velocity_and_rows(n, task->rows, N, s->y[t], task->J, q_of[l],
+                                  s->level_qdot[l + 1], s->stack);
+                have_W = 1;
                 q_of[l + 1] = s->level_qdot[l + 1];
             } else {
                 add_velocity(n, N, exact_of[l], s->y[t], plan.y_single[l], q_of[l],
@@ -481,8 +642,8 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             }
             N_of[l + 1] = N;
             exact_of[l + 1] = exact_of[l];
-            if (l >= last) continue; /* nothing below moves: no projector needed */
-            analyse_fold(s, s->task[t].rows, s->task[t].J, plan.row_single[l], N, fold, out);
+            if (!builds) continue; /* nothing below moves: no projector needed */
+            analyse_fold(s, &damping, task->rows, task->J, plan.row_single[l], N, have_W, fold, out);
             if (l + 1 == last) {
                 pending_live = exact_of[l] && fold->exact;
                 if (pending_live) {
@@ -495,7 +656,7 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             exact_of[l + 1] = apply_fold(n, N, exact_of[l], fold, s->level_N[l + 1]);
             N_of[l + 1] = s->level_N[l + 1];
         }
-        consider_fast(s, tree, &plan, mask, q_of[tree->nlevels], out);
+        consider_fast(s, &plan, mask, q_of[tree->nlevels], out);
     }
 }
 
