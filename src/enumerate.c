@@ -388,6 +388,22 @@ static int classify(const sbik_damping *d, sbik_real sv, sbik_outcome *out)
     return 2;
 }
 
+/* classify() for a singular value given by its square s2 (the closed forms):
+ * no square root on the way; the smallest square met goes to *min_s2 (its
+ * root joins out->min_singular at the end of the step). */
+static int classify_squared(const sbik_damping *d, sbik_real s2, sbik_real *min_s2,
+                            sbik_outcome *out)
+{
+    if (s2 < *min_s2) *min_s2 = s2;
+    if (!(s2 > d->tol * d->tol)) {
+        out->damped = 1;
+        return 0;
+    }
+    if (s2 >= d->eps * d->eps || d->lambda_max == 0) return 1;
+    out->damped = 1;
+    return 2;
+}
+
 #define FOLD_MAX_VECS SBIK_MAX_JOINTS
 
 /* One fold's W^+ W = sum_j coef[j] u_j u_j^T: u_j = s_j v_j (the closed
@@ -400,42 +416,35 @@ typedef struct {
 } fold_data;
 
 /* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
- * identity), on the upper triangle and mirrored, so that Nout is exactly
- * symmetric too. One and two vectors (the closed forms) have their own
- * loops. */
+ * identity). Entry (i, k) subtracts coef[j] * (u_j[i] * u_j[k]), the same
+ * rounded number as entry (k, i), so Nout is exactly symmetric too. One
+ * vector (the common fold) has its own loop, four entries at a time. */
 static void update_exact(int n, const sbik_real *restrict Nin, const fold_data *f,
                          sbik_real *restrict Nout)
 {
     if (Nin && f->nvec == 1) {
-        const sbik_real *u0 = f->vec[0];
+        const sbik_real *u = f->vec[0];
+        sbik_real c = f->coef[0];
         for (int i = 0; i < n; i++) {
-            sbik_real a = f->coef[0] * u0[i];
-            for (int k = i; k < n; k++) {
-                sbik_real v = Nin[i * n + k] - a * u0[k];
-                Nout[i * n + k] = v;
-                Nout[k * n + i] = v;
+            const sbik_real *Ni = Nin + i * n;
+            sbik_real *Oi = Nout + i * n;
+            sbik_real ui = u[i];
+            int k = 0;
+            for (; k + 4 <= n; k += 4) {
+                Oi[k] = Ni[k] - c * (ui * u[k]);
+                Oi[k + 1] = Ni[k + 1] - c * (ui * u[k + 1]);
+                Oi[k + 2] = Ni[k + 2] - c * (ui * u[k + 2]);
+                Oi[k + 3] = Ni[k + 3] - c * (ui * u[k + 3]);
             }
-        }
-        return;
-    }
-    if (Nin && f->nvec == 2) {
-        const sbik_real *u0 = f->vec[0], *u1 = f->vec[1];
-        for (int i = 0; i < n; i++) {
-            sbik_real a = f->coef[0] * u0[i], b = f->coef[1] * u1[i];
-            for (int k = i; k < n; k++) {
-                sbik_real v = Nin[i * n + k] - a * u0[k] - b * u1[k];
-                Nout[i * n + k] = v;
-                Nout[k * n + i] = v;
-            }
+            for (; k < n; k++) Oi[k] = Ni[k] - c * (ui * u[k]);
         }
         return;
     }
     for (int i = 0; i < n; i++) {
-        for (int k = i; k < n; k++) {
+        for (int k = 0; k < n; k++) {
             sbik_real v = Nin ? Nin[i * n + k] : (sbik_real)(i == k);
-            for (int j = 0; j < f->nvec; j++) v -= f->coef[j] * f->vec[j][i] * f->vec[j][k];
+            for (int j = 0; j < f->nvec; j++) v -= f->coef[j] * (f->vec[j][i] * f->vec[j][k]);
             Nout[i * n + k] = v;
-            Nout[k * n + i] = v;
         }
     }
 }
@@ -476,15 +485,14 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
     *a2 = alpha;
     *b2 = beta;
     sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)n;
-    if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha) * sbik_sqrt(beta))) return;
-    sbik_real zeta = (beta - alpha) / (2 * gamma);
-    sbik_real t;
-    if (sbik_fabs(zeta) > 1 / SBIK_REAL_EPSILON) {
-        t = 1 / (2 * zeta);
-    } else {
-        t = 1 / (sbik_fabs(zeta) + sbik_sqrt(1 + zeta * zeta));
-        if (zeta < 0) t = -t;
-    }
+    /* (alpha * beta stays finite for any row a Jacobian can have) */
+    if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha * beta))) return;
+    /* tan of the angle, the smaller root of t^2 + 2 zeta t - 1 = 0 with
+     * zeta = (beta - alpha) / (2 gamma), written without the quotient zeta:
+     * t = sign(zeta) |2 gamma| / (|beta - alpha| + sqrt((beta - alpha)^2 + (2 gamma)^2)). */
+    sbik_real dif = beta - alpha, g2 = 2 * gamma;
+    sbik_real t = sbik_fabs(g2) / (sbik_fabs(dif) + sbik_sqrt(dif * dif + g2 * g2));
+    if ((dif < 0) != (g2 < 0)) t = -t;
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
     sbik_real sn = c * t;
     alpha = 0;
@@ -506,7 +514,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
  * vectors live in s->stack or s->svd until the next fold. */
 static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const sbik_real *J,
                          int single, const sbik_real *Nin, int have_W, fold_data *f,
-                         sbik_outcome *out)
+                         sbik_real *min_s2, sbik_outcome *out)
 {
     int n = s->n;
     sbik_damping d = *dp;
@@ -526,11 +534,11 @@ static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const
         for (int r = 0; r < rows; r++) {
             sbik_real *w = W + r * n;
             sbik_real s2 = norm2[r];
-            sbik_real sv = sbik_sqrt(s2);
-            int kind = classify(&d, sv, out);
+            int kind = classify_squared(&d, s2, min_s2, out);
             if (kind == 0) continue;
             f->vec[f->nvec] = w;
-            f->coef[f->nvec] = kind == 1 ? 1 / s2 : sv * sbik_damping_gain(&d, sv) / s2;
+            f->coef[f->nvec] = kind == 1 ? 1 / s2
+                                         : sbik_sqrt(s2) * sbik_damping_gain(&d, sbik_sqrt(s2)) / s2;
             if (kind == 2) f->exact = 0;
             f->nvec++;
         }
@@ -586,6 +594,7 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
     make_plan(s, tree, &plan);
     last = plan.last_live;
     sbik_damping damping = sbik_solver_damping(s);
+    sbik_real min_s2 = out->min_singular * out->min_singular;
     /* Per level l, what is in force before it: q_of[l] the velocity sum,
      * N_of[l] the projector (NULL = identity), exact_of[l] whether that is
      * an orthogonal projector. An excluded level passes them on unchanged.
@@ -643,7 +652,8 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             N_of[l + 1] = N;
             exact_of[l + 1] = exact_of[l];
             if (!builds) continue; /* nothing below moves: no projector needed */
-            analyse_fold(s, &damping, task->rows, task->J, plan.row_single[l], N, have_W, fold, out);
+            analyse_fold(s, &damping, task->rows, task->J, plan.row_single[l], N, have_W, fold,
+                         &min_s2, out);
             if (l + 1 == last) {
                 pending_live = exact_of[l] && fold->exact;
                 if (pending_live) {
@@ -658,6 +668,8 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
         }
         consider_fast(s, &plan, mask, q_of[tree->nlevels], out);
     }
+    sbik_real min_sv = sbik_sqrt(min_s2);
+    if (min_sv < out->min_singular) out->min_singular = min_sv;
 }
 
 /* SPEC §4 by its definition, every candidate from scratch: at each level the
