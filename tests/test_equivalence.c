@@ -344,11 +344,127 @@ static void test_gym_run_agrees(void **state)
     assert_true(t.compared >= GYM_STEPS / 2);
 }
 
+
+/* ---- damped steps: the recursive form ---- */
+
+/* SPEC §4's recursive form for one candidate, built from the library's
+ * damped pseudoinverse (SPEC §2): q = sum_t N_t J_t^+ ref_t with
+ * N_{t+1} = N_t (I - (J_t N_t)^+ (J_t N_t)). */
+static void recursive_candidate(int n, int ntasks, const int *included, const int *rows,
+                                sbik_real J[][SBIK_MAX_TASK_ROWS * MAXN],
+                                sbik_real rv[][SBIK_MAX_TASK_ROWS], sbik_real *q)
+{
+    sbik_params p;
+    sbik_params_default(&p);
+    sbik_damping d = {p.eps, p.lambda_max, p.tol};
+    static sbik_svd_work work;
+    sbik_real N[MAXN * MAXN], W[SBIK_MAX_TASK_ROWS * MAXN], Wp[MAXN * SBIK_MAX_TASK_ROWS];
+    sbik_real Jp[MAXN * SBIK_MAX_TASK_ROWS], P[MAXN * MAXN], Nn[MAXN * MAXN], y[MAXN];
+    for (int i = 0; i < n * n; i++) N[i] = (i % (n + 1) == 0) ? 1 : 0;
+    for (int i = 0; i < n; i++) q[i] = 0;
+    for (int t = 0; t < ntasks; t++) {
+        if (!included[t]) continue;
+        int m = rows[t];
+        assert_false(SBIK_FAILED(sbik_pinv(m, n, J[t], &d, Jp, NULL, &work)));
+        sbik_mat_vec(n, m, Jp, rv[t], y);
+        for (int i = 0; i < n; i++) q[i] += sbik_dot(n, N + i * n, y);
+        sbik_mat_mul(m, n, n, J[t], N, W);
+        assert_false(SBIK_FAILED(sbik_pinv(m, n, W, &d, Wp, NULL, &work)));
+        sbik_mat_mul(n, m, n, Wp, W, P);
+        for (int i = 0; i < n; i++) {
+            for (int k = 0; k < n; k++) {
+                sbik_real acc = N[i * n + k];
+                for (int j = 0; j < n; j++) acc -= N[i * n + j] * P[j * n + k];
+                Nn[i * n + k] = acc;
+            }
+        }
+        memcpy(N, Nn, sizeof(sbik_real) * (size_t)(n * n));
+    }
+}
+
+/*
+ * Problems built to be damped: an equality task, then pushed-back set-based
+ * tasks each of whose rows is an earlier row plus a small perturbation, so
+ * that its projected singular value falls below eps. Every candidate of the
+ * shared-prefix path must be the recursive form (the form the library
+ * documents for the damped case; SPEC §4 lets it differ from the stacked
+ * reference there).
+ */
+static void test_damped_steps_follow_recursive_form(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 66);
+    int damped_steps = 0;
+    double worst = 0;
+    for (int p = 0; p < 60; p++) {
+        int n = 4 + (int)(test_rng_uniform(&rng) * 4);
+        int ntasks = 0, rows[SBIK_MAX_TASKS], total = 0;
+        static sbik_real J[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS * MAXN];
+        static sbik_real rv[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS];
+        assert_int_equal(sbik_solver_init(&fast, n, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_safety(&fast, 0), SBIK_OK);
+        assert_int_equal(sbik_solver_set_trace(&fast, trace, &flog), SBIK_OK);
+        int m = 1 + (int)(test_rng_uniform(&rng) * 2);
+        sbik_real gain = 2, err[SBIK_MAX_TASK_ROWS];
+        for (int i = 0; i < m * n; i++) J[0][i] = (sbik_real)test_rng_normal(&rng);
+        for (int i = 0; i < m; i++) {
+            err[i] = (sbik_real)test_rng_range(&rng, -0.1, 0.1);
+            rv[0][i] = gain * err[i];
+        }
+        assert_int_equal(sbik_solver_add_equality(&fast, m, gain, NULL), SBIK_OK);
+        rows[ntasks++] = m;
+        total = m;
+        int nset = 2 + (int)(test_rng_uniform(&rng) * 3);
+        for (int k = 0; k < nset && total < n; k++) {
+            /* a copy of an earlier row (of task 0), nudged */
+            int src = (int)(test_rng_uniform(&rng) * m);
+            double nudge = test_rng_range(&rng, 1e-3, 6e-3);
+            for (int j = 0; j < n; j++) {
+                J[ntasks][j] = J[0][src * n + j] + (sbik_real)(nudge * test_rng_normal(&rng));
+            }
+            sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), 1, 0};
+            assert_int_equal(sbik_solver_add_set(&fast, &sp, NULL), SBIK_OK);
+            sbik_real sigma = (sbik_real)test_rng_range(&rng, 0.55, 0.9);
+            rv[ntasks][0] = SBIK_R(0.5) - sigma; /* gain 1, upper side */
+            rows[ntasks++] = 1;
+            total++;
+        }
+        assert_int_equal(sbik_solver_feed_equality(&fast, 0, J[0], err, NULL), SBIK_OK);
+        for (int t = 1; t < ntasks; t++) {
+            sbik_real sigma = SBIK_R(0.5) - rv[t][0];
+            assert_int_equal(sbik_solver_feed_set(&fast, t, J[t], sigma), SBIK_OK);
+        }
+        sbik_real qd[MAXN];
+        sbik_report rep;
+        flog.count = 0;
+        assert_false(SBIK_FAILED(sbik_solver_step(&fast, SBIK_R(0.001), qd, &rep)));
+        damped_steps += rep.damped;
+        assert_int_equal(flog.count, 1 << (ntasks - 1));
+        for (int c = 0; c < flog.count; c++) {
+            int included[SBIK_MAX_TASKS];
+            included[0] = 1;
+            for (int t = 1; t < ntasks; t++) included[t] = (int)((flog.mask[c] >> (t - 1)) & 1u);
+            sbik_real q[MAXN];
+            recursive_candidate(n, ntasks, included, rows, J, rv, q);
+            double scale = norm_inf(n, q);
+            for (int i = 0; i < n; i++) {
+                worst = fmax(worst, fabs((double)flog.qdot[c][i] - (double)q[i]) / QD_TOL(scale));
+            }
+            assert_vec_near(n, flog.qdot[c], q, QD_TOL(scale));
+        }
+    }
+    printf("damped problems: 60, damped steps %d, worst candidate diff %.3g of the tolerance\n",
+           damped_steps, worst);
+    assert_true(damped_steps >= 45);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_problems_agree),
         cmocka_unit_test(test_gym_run_agrees),
+        cmocka_unit_test(test_damped_steps_follow_recursive_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
