@@ -2,7 +2,8 @@
 #
 #   make bench   build and run $(BUILD)/sbik-bench (the build's own limits),
 #                then the `wide` scenario and the 6x30 pinv from a second
-#                build with room for 30 joints, $(BENCH_WIDE_BUILD)
+#                build with room for 30 joints, $(BENCH_WIDE_BUILD), whose
+#                tests/test_bench_scenarios (the wide checks) runs too
 #
 # The wide build is the whole library and bench again with larger limits in
 # its own folder (K stays at its default), so the default build's timings
@@ -19,5 +20,8 @@ TEST_EXTRA_test_equivalence = tools/gym/gym.c
 bench: $(BUILD)/sbik-bench
 	$(BUILD)/sbik-bench $(BENCH_ARGS)
 	$(MAKE) --no-print-directory BUILD=$(BENCH_WIDE_BUILD) CFLAGS="$(BENCH_WIDE_FLAGS)" \
-	  $(BENCH_WIDE_BUILD)/sbik-bench
+	  $(BENCH_WIDE_BUILD)/sbik-bench $(BENCH_WIDE_BUILD)/tests/test_bench_scenarios
 	$(BENCH_WIDE_BUILD)/sbik-bench --only wide,pinv-6x30 $(BENCH_ARGS)
+	@$(BENCH_WIDE_BUILD)/tests/test_bench_scenarios > $(BENCH_WIDE_BUILD)/test_bench_scenarios.log 2>&1 \
+	  && echo "wide build: test_bench_scenarios passed" \
+	  || { cat $(BENCH_WIDE_BUILD)/test_bench_scenarios.log; exit 1; }

@@ -10,6 +10,12 @@
  * candidate at the level of the first decision that changed: every prefix
  * is computed once. The candidate's mask (bit b: task b included) is c with
  * its e bits reversed.
+ *
+ * The shared-prefix method builds projectors by SPEC §4's recursive form
+ * (see "the shared-prefix method" below for how it is made cheap); where a
+ * singular value lies in the damped band (tol < s < eps) it is that form as
+ * written, which differs from the stacked reference near singularities, as
+ * SPEC §4 allows. The reference method is SPEC §4's definition, unchanged.
  */
 #include <string.h>
 #include "solver_internal.h"
