@@ -386,6 +386,26 @@ void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_re
     }
 }
 
+/* y_t = J_t^+ sigma_ref,t, once per step. A scalar task's 1 x n Jacobian
+ * has the one singular value ||J|| with v = J^T / ||J||, so its
+ * pseudoinverse is J^T g(||J||) / ||J||: the SVD of SPEC §2 in closed form. */
+static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
+{
+    const sbik_task_record *task = &s->task[t];
+    int n = s->n;
+    if (task->rows > 1) {
+        sbik_apply_pinv(s, task->rows, task->J, s->sigma_ref[t], s->y[t], out);
+        return;
+    }
+    sbik_damping d = sbik_solver_damping(s);
+    sbik_real sv = sbik_norm(n, task->J);
+    if (sv < out->min_singular) out->min_singular = sv;
+    if (sv < d.eps && (!(sv > d.tol) || d.lambda_max > 0)) out->damped = 1;
+    sbik_real g = sbik_damping_gain(&d, sv);
+    sbik_real c = g > 0 ? g / sv * s->sigma_ref[t][0] : 0;
+    for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
+}
+
 static void fail_step(sbik_solver *s, sbik_real *qdot, sbik_report *report)
 {
     for (int i = 0; i < s->n; i++) qdot[i] = 0;
@@ -433,7 +453,7 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
     for (int l = 0; l < tree.nlevels; l++) {
         int t = tree.level_task[l];
         reference_velocity(s, t);
-        sbik_apply_pinv(s, s->task[t].rows, s->task[t].J, s->sigma_ref[t], s->y[t], &out);
+        task_velocity(s, t, &out);
     }
     sbik_enumerate(s, &tree, &out);
 
