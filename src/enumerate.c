@@ -147,26 +147,10 @@ static int single_nonzero(int n, const sbik_real *x)
     return at;
 }
 
-/* What the levels and active tasks of one step look like, found once per
- * step. */
-typedef struct {
-    int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
-    int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
-    int last_live;                    /* last level whose y_t is not zero, -1 if none */
-    /* The active tasks for the validity test, split by the shape of their
-     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
-     * ndense others (rate = side * J . qdot); rows of zeros are always
-     * valid (0 <= vtol) and left out. */
-    int nunit, ndense;
-    int unit_at[SBIK_MAX_TASKS];
-    sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
-    uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
-    const sbik_real *dense_J[SBIK_MAX_TASKS];
-    sbik_real dense_side[SBIK_MAX_TASKS];
-    uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
-} fast_plan;
+/* The per-step tables (sbik_prefix_plan, sbik_fold) live in the solver,
+ * not on the stack: see sbik_solver.h. */
 
-static void make_plan(const sbik_solver *s, const sbik_tree *tree, fast_plan *plan)
+static void make_plan(const sbik_solver *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
     plan->last_live = -1;
@@ -203,7 +187,7 @@ static void make_plan(const sbik_solver *s, const sbik_tree *tree, fast_plan *pl
 
 /* consider() with the rows classified by the plan: the first two dense
  * rows' rates share the pass of the norm. */
-static void consider_fast(sbik_solver *s, const fast_plan *plan, uint32_t mask,
+static void consider_fast(sbik_solver *s, const sbik_prefix_plan *plan, uint32_t mask,
                           const sbik_real *restrict qdot, sbik_outcome *out)
 {
     int n = s->n, nd = plan->ndense;
@@ -410,22 +394,12 @@ static int classify_squared(const sbik_damping *d, sbik_real s2, sbik_real *min_
     return 2;
 }
 
-#define FOLD_MAX_VECS SBIK_MAX_JOINTS
-
-/* One fold's W^+ W = sum_j coef[j] u_j u_j^T: u_j = s_j v_j (the closed
- * forms) or v_j (the general SVD), coef[j] = c_j / |u_j|^2. exact: every
- * c_j is 1 (the dropped ones are left out). */
-typedef struct {
-    int nvec, exact;
-    const sbik_real *vec[FOLD_MAX_VECS];
-    sbik_real coef[FOLD_MAX_VECS];
-} fold_data;
 
 /* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
  * identity). Entry (i, k) subtracts coef[j] * (u_j[i] * u_j[k]), the same
  * rounded number as entry (k, i), so Nout is exactly symmetric too. One
  * vector (the common fold) has its own loop, four entries at a time. */
-static void update_exact(int n, const sbik_real *restrict Nin, const fold_data *f,
+static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *f,
                          sbik_real *restrict Nout)
 {
     if (Nin && f->nvec == 1) {
@@ -457,7 +431,7 @@ static void update_exact(int n, const sbik_real *restrict Nin, const fold_data *
 
 /* Nout = Nin - sum_j coef[j] (Nin u_j) u_j^T (Nin NULL: identity): the
  * recursive form as written, for a damped fold or one below it. */
-static void update_general(int n, const sbik_real *Nin, const fold_data *f, sbik_real *Nout)
+static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik_real *Nout)
 {
     if (Nin) {
         memcpy(Nout, Nin, (size_t)(n * n) * sizeof *Nin);
@@ -519,7 +493,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
  * s->stack, its singular values (recorded in out) and W^+ W into f. The
  * vectors live in s->stack or s->svd until the next fold. */
 static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const sbik_real *J,
-                         int single, const sbik_real *Nin, int have_W, fold_data *f,
+                         int single, const sbik_real *Nin, int have_W, sbik_fold *f,
                          sbik_real *min_s2, sbik_outcome *out)
 {
     int n = s->n;
@@ -567,7 +541,7 @@ static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const
 
 /* Nout = Nin (I - W^+ W) from f; exact: Nin is an orthogonal projector.
  * Returns whether Nout is one. */
-static int apply_fold(int n, const sbik_real *Nin, int exact, const fold_data *f,
+static int apply_fold(int n, const sbik_real *Nin, int exact, const sbik_fold *f,
                       sbik_real *Nout)
 {
     if (exact && f->exact) {
@@ -581,7 +555,7 @@ static int apply_fold(int n, const sbik_real *Nin, int exact, const fold_data *f
 /* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the exact projector N
  * (symmetric, NULL the identity) and an exact fold f of it not applied yet:
  * the last live level needs only this product, not the projector. */
-static void add_velocity_folded(int n, const sbik_real *N, const fold_data *f,
+static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
                                 const sbik_real *y, int ys, const sbik_real *q_in,
                                 sbik_real *q_out)
 {
@@ -596,9 +570,9 @@ static void add_velocity_folded(int n, const sbik_real *N, const fold_data *f,
 static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated, last = -1;
-    fast_plan plan;
-    make_plan(s, tree, &plan);
-    last = plan.last_live;
+    sbik_prefix_plan *plan = &s->prefix.plan;
+    make_plan(s, tree, plan);
+    last = plan->last_live;
     sbik_damping damping = sbik_solver_damping(s);
     sbik_real min_s2 = out->min_singular * out->min_singular;
     /* Per level l, what is in force before it: q_of[l] the velocity sum,
@@ -606,11 +580,10 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
      * an orthogonal projector. An excluded level passes them on unchanged.
      * The level just above the last live one keeps an exact fold in
      * pending instead of building the projector (pending_live). */
-    const sbik_real *q_of[SBIK_MAX_TASKS + 1];
-    const sbik_real *N_of[SBIK_MAX_TASKS + 1];
-    int exact_of[SBIK_MAX_TASKS + 1];
-    fold_data folds[2];
-    fold_data *fold = &folds[0], *pending = &folds[1];
+    const sbik_real **q_of = s->prefix.q_of;
+    const sbik_real **N_of = s->prefix.N_of;
+    int *exact_of = s->prefix.exact_of;
+    sbik_fold *fold = &s->prefix.folds[0], *pending = &s->prefix.folds[1];
     int pending_live = 0;
     for (int i = 0; i < n; i++) s->level_qdot[0][i] = 0;
     q_of[0] = s->level_qdot[0];
@@ -638,32 +611,32 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             const sbik_real *N = N_of[l];
             const sbik_task_record *task = &s->task[t];
             int builds = l < last, have_W = 0;
-            if (plan.y_single[l] == -2) {
+            if (plan->y_single[l] == -2) {
                 q_of[l + 1] = q_of[l];
             } else if (l == last && pending_live) {
-                add_velocity_folded(n, N, pending, s->y[t], plan.y_single[l], q_of[l],
+                add_velocity_folded(n, N, pending, s->y[t], plan->y_single[l], q_of[l],
                                     s->level_qdot[l + 1]);
                 q_of[l + 1] = s->level_qdot[l + 1];
-            } else if (builds && N && exact_of[l] && plan.y_single[l] == -1 &&
-                       plan.row_single[l] == -1) {
+            } else if (builds && N && exact_of[l] && plan->y_single[l] == -1 &&
+                       plan->row_single[l] == -1) {
                 velocity_and_rows(n, task->rows, N, s->y[t], task->J, q_of[l],
                                   s->level_qdot[l + 1], s->stack);
                 have_W = 1;
                 q_of[l + 1] = s->level_qdot[l + 1];
             } else {
-                add_velocity(n, N, exact_of[l], s->y[t], plan.y_single[l], q_of[l],
+                add_velocity(n, N, exact_of[l], s->y[t], plan->y_single[l], q_of[l],
                              s->level_qdot[l + 1]);
                 q_of[l + 1] = s->level_qdot[l + 1];
             }
             N_of[l + 1] = N;
             exact_of[l + 1] = exact_of[l];
             if (!builds) continue; /* nothing below moves: no projector needed */
-            analyse_fold(s, &damping, task->rows, task->J, plan.row_single[l], N, have_W, fold,
+            analyse_fold(s, &damping, task->rows, task->J, plan->row_single[l], N, have_W, fold,
                          &min_s2, out);
             if (l + 1 == last) {
                 pending_live = exact_of[l] && fold->exact;
                 if (pending_live) {
-                    fold_data *swap = pending;
+                    sbik_fold *swap = pending;
                     pending = fold;
                     fold = swap;
                     continue;
@@ -672,7 +645,7 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             exact_of[l + 1] = apply_fold(n, N, exact_of[l], fold, s->level_N[l + 1]);
             N_of[l + 1] = s->level_N[l + 1];
         }
-        consider_fast(s, &plan, mask, q_of[tree->nlevels], out);
+        consider_fast(s, plan, mask, q_of[tree->nlevels], out);
     }
     sbik_real min_sv = sbik_sqrt(min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;

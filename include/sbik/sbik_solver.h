@@ -104,6 +104,47 @@ typedef struct {
     int side;                       /* activation side kept for hysteresis */
 } sbik_task_record;
 
+/* ---- private: per-step tables of the shared-prefix method (enumerate.c),
+ * kept in the solver so that a step's stack stays small ---- */
+
+/* One fold's W^+ W = sum_j coef[j] u_j u_j^T: u_j = s_j v_j (the closed
+ * forms) or v_j (the general SVD), coef[j] = c_j / |u_j|^2. exact: every
+ * c_j is 1 (the dropped ones are left out). */
+typedef struct {
+    int nvec, exact;
+    const sbik_real *vec[SBIK_MAX_JOINTS];
+    sbik_real coef[SBIK_MAX_JOINTS];
+} sbik_fold;
+
+/* What the levels and active tasks of one step look like, found once per
+ * step. */
+typedef struct {
+    int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
+    int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
+    int last_live;                    /* last level whose y_t is not zero, -1 if none */
+    /* The active tasks for the validity test, split by the shape of their
+     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
+     * ndense others (rate = side * J . qdot); rows of zeros are always
+     * valid (0 <= vtol) and left out. */
+    int nunit, ndense;
+    int unit_at[SBIK_MAX_TASKS];
+    sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
+    uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
+    const sbik_real *dense_J[SBIK_MAX_TASKS];
+    sbik_real dense_side[SBIK_MAX_TASKS];
+    uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
+} sbik_prefix_plan;
+
+/* Per level l, what is in force before it: the velocity sum, the projector
+ * (NULL = identity) and whether that is an orthogonal projector. */
+typedef struct {
+    sbik_prefix_plan plan;
+    const sbik_real *q_of[SBIK_MAX_TASKS + 1];
+    const sbik_real *N_of[SBIK_MAX_TASKS + 1];
+    int exact_of[SBIK_MAX_TASKS + 1];
+    sbik_fold folds[2];
+} sbik_prefix_scratch;
+
 /* The solver. Treat every field as private. */
 typedef struct {
     int n;                          /* joints; 0 = not initialised */
@@ -125,6 +166,7 @@ typedef struct {
     sbik_real level_N[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS * SBIK_MAX_JOINTS];
     sbik_real best_qdot[SBIK_MAX_JOINTS];
     sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];  /* stacked / projected Jacobian */
+    sbik_prefix_scratch prefix;
     sbik_svd_work svd;
 } sbik_solver;
 
