@@ -377,7 +377,7 @@ void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_re
     for (int j = 0; j < s->svd.cols; j++) {
         sbik_real sv = s->svd.s[j];
         if (sv < out->min_singular) out->min_singular = sv;
-        if (sv < d.eps && (!(sv > d.tol) || d.lambda_max > 0)) out->damped = 1;
+        if (sbik_damping_acts(&d, sv)) out->damped = 1;
         sbik_real g = sbik_damping_gain(&d, sv);
         if (g == 0) continue;
         sbik_real c = g * sbik_dot(rows, sbik_svd_ucol(&s->svd, j), rhs);
@@ -400,7 +400,7 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
     sbik_damping d = sbik_solver_damping(s);
     sbik_real sv = sbik_norm(n, task->J);
     if (sv < out->min_singular) out->min_singular = sv;
-    if (sv < d.eps && (!(sv > d.tol) || d.lambda_max > 0)) out->damped = 1;
+    if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);
     sbik_real c = g > 0 ? g / sv * s->sigma_ref[t][0] : 0;
     for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];

@@ -224,8 +224,7 @@ sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s)
     return s / (s * s + lambda2);
 }
 
-/* Whether the gain of s differs from the plain 1/s. */
-static int is_damped(const sbik_damping *d, sbik_real s)
+int sbik_damping_acts(const sbik_damping *d, sbik_real s)
 {
     return s < d->eps && (!(s > d->tol) || d->lambda_max > 0);
 }
@@ -235,7 +234,7 @@ static sbik_status summarise(const sbik_damping *d, const sbik_svd_work *work, i
                              sbik_status st, sbik_pinv_info *info)
 {
     int damped = 0;
-    for (int j = 0; j < work->cols; j++) damped |= is_damped(d, work->s[j]);
+    for (int j = 0; j < work->cols; j++) damped |= sbik_damping_acts(d, work->s[j]);
     if (info) {
         info->min_singular = work->s[work->cols - 1];
         info->damped = damped;

@@ -70,6 +70,10 @@ sbik_status sbik_damping_check(const sbik_damping *d);
 /* The gain g(s) of SPEC §2 for one singular value s >= 0. */
 sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s);
 
+/* 1 when g(s) differs from 1/s: s is dropped (s <= tol) or damped
+ * (s < eps with lambda_max > 0). What sbik_pinv_info.damped reports. */
+int sbik_damping_acts(const sbik_damping *d, sbik_real s);
+
 /* What a pseudoinverse met: its smallest singular value (of the r = min(m, n)),
  * whether damping changed any gain (s < eps), whether any value was dropped
  * (s <= tol), and the SVD's sweeps. */
