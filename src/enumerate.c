@@ -17,6 +17,7 @@
  * written, which differs from the stacked reference near singularities, as
  * SPEC §4 allows. The reference method is SPEC §4's definition, unchanged.
  */
+#include <limits.h>
 #include <string.h>
 #include "solver_internal.h"
 #include "svd_internal.h"
@@ -44,12 +45,18 @@ static uint32_t reverse_bits(uint32_t c, int bits)
     return r;
 }
 
-/* Index of the lowest set bit of x > 0 (bounded: x has at most 32 bits). */
+/* Index of the lowest set bit of x > 0 (bounded: x has at most 32 bits).
+ * GCC and Clang have it as one or two instructions (rbit + clz on a
+ * Cortex-M4); the loop is the portable form. Called once per candidate. */
 static int lowest_bit(uint32_t x)
 {
+#if defined(__GNUC__) && UINT_MAX == 0xFFFFFFFFu
+    return __builtin_ctz(x);
+#else
     int h = 0;
     while (h < 31 && !((x >> h) & 1u)) h++;
     return h;
+#endif
 }
 
 /* The level at which candidate c > 0 first differs from c - 1: the
@@ -397,34 +404,43 @@ static int classify_squared(const sbik_damping *d, sbik_real s2, sbik_real *min_
 
 /* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
  * identity). Entry (i, k) subtracts coef[j] * (u_j[i] * u_j[k]), the same
- * rounded number as entry (k, i), so Nout is exactly symmetric too. One
- * vector (the common fold) has its own loop, four entries at a time. */
+ * rounded number as entry (k, i), so each entry above the diagonal is
+ * computed once and stored at both places: Nout is exactly symmetric too.
+ * One vector (the common fold) has its own loop. */
 static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *f,
                          sbik_real *restrict Nout)
 {
-    if (Nin && f->nvec == 1) {
+    if (f->nvec == 1) {
         const sbik_real *u = f->vec[0];
         sbik_real c = f->coef[0];
         for (int i = 0; i < n; i++) {
-            const sbik_real *Ni = Nin + i * n;
-            sbik_real *Oi = Nout + i * n;
             sbik_real ui = u[i];
-            int k = 0;
-            for (; k + 4 <= n; k += 4) {
-                Oi[k] = Ni[k] - c * (ui * u[k]);
-                Oi[k + 1] = Ni[k + 1] - c * (ui * u[k + 1]);
-                Oi[k + 2] = Ni[k + 2] - c * (ui * u[k + 2]);
-                Oi[k + 3] = Ni[k + 3] - c * (ui * u[k + 3]);
+            sbik_real *Oi = Nout + i * n;
+            if (Nin) {
+                const sbik_real *Ni = Nin + i * n;
+                Oi[i] = Ni[i] - c * (ui * ui);
+                for (int k = i + 1; k < n; k++) {
+                    sbik_real v = Ni[k] - c * (ui * u[k]);
+                    Oi[k] = v;
+                    Nout[k * n + i] = v;
+                }
+            } else {
+                Oi[i] = 1 - c * (ui * ui);
+                for (int k = i + 1; k < n; k++) {
+                    sbik_real v = 0 - c * (ui * u[k]);
+                    Oi[k] = v;
+                    Nout[k * n + i] = v;
+                }
             }
-            for (; k < n; k++) Oi[k] = Ni[k] - c * (ui * u[k]);
         }
         return;
     }
     for (int i = 0; i < n; i++) {
-        for (int k = 0; k < n; k++) {
+        for (int k = i; k < n; k++) {
             sbik_real v = Nin ? Nin[i * n + k] : (sbik_real)(i == k);
             for (int j = 0; j < f->nvec; j++) v -= f->coef[j] * (f->vec[j][i] * f->vec[j][k]);
             Nout[i * n + k] = v;
+            Nout[k * n + i] = v;
         }
     }
 }
