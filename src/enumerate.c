@@ -77,7 +77,7 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
 /* SPEC §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
  * significant, and squared norm) when it beats the best so far: smaller
  * key, then larger norm, then smaller mask. */
-static void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uint32_t violated,
+static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uint32_t violated,
                          const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
     int n = s->n;
@@ -585,17 +585,20 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
 
 static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
 {
-    int n = s->n, e = tree->nenumerated, last = -1;
+    int n = s->n, e = tree->nenumerated, nlevels = tree->nlevels;
     sbik_prefix_plan *plan = &s->prefix.plan;
     make_plan(s, tree, plan);
-    last = plan->last_live;
+    int last = plan->last_live;
     sbik_damping damping = sbik_solver_damping(s);
     sbik_real min_s2 = out->min_singular * out->min_singular;
-    /* Per level l, what is in force before it: q_of[l] the velocity sum,
-     * N_of[l] the projector (NULL = identity), exact_of[l] whether that is
-     * an orthogonal projector. An excluded level passes them on unchanged.
-     * The level just above the last live one keeps an exact fold in
-     * pending instead of building the projector (pending_live). */
+    /* What is in force before the current level: q the velocity sum, N the
+     * projector (NULL = identity), exact whether that is an orthogonal
+     * projector; an excluded level passes them on unchanged. They are saved
+     * at each branch level (q_of[l], N_of[l], exact_of[l]), where later
+     * candidates restart: a candidate that restarts at l agrees with the
+     * previous one above l. The level just above the last live one keeps
+     * an exact fold in pending instead of building the projector
+     * (pending_live). */
     const sbik_real **q_of = s->prefix.q_of;
     const sbik_real **N_of = s->prefix.N_of;
     int *exact_of = s->prefix.exact_of;
@@ -613,44 +616,44 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
             /* c's bits 0..h flipped (h its lowest set bit): mask's top h+1 of e */
             int h = lowest_bit(c);
             mask ^= (((uint32_t)2 << h) - 1) << (e - 1 - h);
-            start = restart_level(tree, c);
+            start = tree->branch_level[e - 1 - h];
         }
-        for (int l = start; l < tree->nlevels; l++) {
-            if (!level_included(tree, l, mask)) {
-                q_of[l + 1] = q_of[l];
-                N_of[l + 1] = N_of[l];
-                exact_of[l + 1] = exact_of[l];
-                if (l + 1 == last) pending_live = 0;
-                continue;
+        const sbik_real *q = q_of[start], *N = N_of[start];
+        int exact = exact_of[start];
+        for (int l = start; l < nlevels; l++) {
+            int b = tree->level_branch[l];
+            if (b >= 0) {
+                q_of[l] = q;
+                N_of[l] = N;
+                exact_of[l] = exact;
+                if (!((mask >> b) & 1u)) {
+                    if (l + 1 == last) pending_live = 0;
+                    continue;
+                }
             }
             int t = tree->level_task[l];
-            const sbik_real *N = N_of[l];
             const sbik_task_record *task = &s->task[t];
+            int ys = plan->y_single[l];
             int builds = l < last, have_W = 0;
-            if (plan->y_single[l] == -2) {
-                q_of[l + 1] = q_of[l];
+            sbik_real *q_next = s->level_qdot[l + 1];
+            if (ys == -2) {
+                /* no velocity of its own: q passes */
             } else if (l == last && pending_live) {
-                add_velocity_folded(n, N, pending, s->y[t], plan->y_single[l], q_of[l],
-                                    s->level_qdot[l + 1]);
-                q_of[l + 1] = s->level_qdot[l + 1];
-            } else if (builds && N && exact_of[l] && plan->y_single[l] == -1 &&
-                       plan->row_single[l] == -1) {
-                velocity_and_rows(n, task->rows, N, s->y[t], task->J, q_of[l],
-                                  s->level_qdot[l + 1], s->stack);
+                add_velocity_folded(n, N, pending, s->y[t], ys, q, q_next);
+                q = q_next;
+            } else if (builds && N && exact && ys == -1 && plan->row_single[l] == -1) {
+                velocity_and_rows(n, task->rows, N, s->y[t], task->J, q, q_next, s->stack);
                 have_W = 1;
-                q_of[l + 1] = s->level_qdot[l + 1];
+                q = q_next;
             } else {
-                add_velocity(n, N, exact_of[l], s->y[t], plan->y_single[l], q_of[l],
-                             s->level_qdot[l + 1]);
-                q_of[l + 1] = s->level_qdot[l + 1];
+                add_velocity(n, N, exact, s->y[t], ys, q, q_next);
+                q = q_next;
             }
-            N_of[l + 1] = N;
-            exact_of[l + 1] = exact_of[l];
             if (!builds) continue; /* nothing below moves: no projector needed */
             analyse_fold(s, &damping, task->rows, task->J, plan->row_single[l], N, have_W, fold,
                          &min_s2, out);
             if (l + 1 == last) {
-                pending_live = exact_of[l] && fold->exact;
+                pending_live = exact && fold->exact;
                 if (pending_live) {
                     sbik_fold *swap = pending;
                     pending = fold;
@@ -658,10 +661,10 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
                     continue;
                 }
             }
-            exact_of[l + 1] = apply_fold(n, N, exact_of[l], fold, s->level_N[l + 1]);
-            N_of[l + 1] = s->level_N[l + 1];
+            exact = apply_fold(n, N, exact, fold, s->level_N[l + 1]);
+            N = s->level_N[l + 1];
         }
-        consider_fast(s, plan, mask, q_of[tree->nlevels], out);
+        consider_fast(s, plan, mask, q, out);
     }
     sbik_real min_sv = sbik_sqrt(min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
