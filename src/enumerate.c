@@ -299,18 +299,43 @@ static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
                               const sbik_real *restrict q_in, sbik_real *restrict q_out,
                               sbik_real *restrict W)
 {
+    int i = 0;
     if (rows == 1) {
-        for (int i = 0; i < n; i++) {
-            q_out[i] = q_in[i] + N[i] * y[0];
-            W[i] = J[0] * N[i];
-        }
-        for (int k = 1; k < n; k++) {
-            const sbik_real *Nk = N + k * n;
-            sbik_real yk = y[k], jk = J[k];
-            for (int i = 0; i < n; i++) {
-                q_out[i] += Nk[i] * yk;
-                W[i] += jk * Nk[i];
+        /* four columns at a time, in registers: q_out, W's row */
+        for (; i + 4 <= n; i += 4) {
+            sbik_real q0 = q_in[i], q1 = q_in[i + 1], q2 = q_in[i + 2], q3 = q_in[i + 3];
+            sbik_real u0 = 0, u1 = 0, u2 = 0, u3 = 0;
+            for (int k = 0; k < n; k++) {
+                const sbik_real *Nk = N + k * n + i;
+                sbik_real yk = y[k], ja = J[k];
+                sbik_real n0 = Nk[0], n1 = Nk[1], n2 = Nk[2], n3 = Nk[3];
+                q0 += n0 * yk;
+                q1 += n1 * yk;
+                q2 += n2 * yk;
+                q3 += n3 * yk;
+                u0 += ja * n0;
+                u1 += ja * n1;
+                u2 += ja * n2;
+                u3 += ja * n3;
             }
+            q_out[i] = q0;
+            q_out[i + 1] = q1;
+            q_out[i + 2] = q2;
+            q_out[i + 3] = q3;
+            W[i] = u0;
+            W[i + 1] = u1;
+            W[i + 2] = u2;
+            W[i + 3] = u3;
+        }
+        for (; i < n; i++) {
+            sbik_real q = q_in[i], u = 0;
+            for (int k = 0; k < n; k++) {
+                sbik_real nk = N[k * n + i];
+                q += nk * y[k];
+                u += J[k] * nk;
+            }
+            q_out[i] = q;
+            W[i] = u;
         }
         return;
     }
@@ -318,7 +343,6 @@ static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
         /* four columns at a time: q_out, W's two rows */
         const sbik_real *J1 = J + n;
         sbik_real *W1 = W + n;
-        int i = 0;
         for (; i + 4 <= n; i += 4) {
             sbik_real q0 = q_in[i], q1 = q_in[i + 1], q2 = q_in[i + 2], q3 = q_in[i + 3];
             sbik_real u0 = 0, u1 = 0, u2 = 0, u3 = 0, v0 = 0, v1 = 0, v2 = 0, v3 = 0;
