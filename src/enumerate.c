@@ -215,9 +215,16 @@ static void consider_fast(sbik_solver *s, const sbik_prefix_plan *plan, uint32_t
             violated |= plan->unit_task[u];
         }
     }
-    for (int d = 0; d < nd; d++) {
-        sbik_real Jq = d == 0 ? r0 : d == 1 ? r1 : dot(n, plan->dense_J[d], qdot);
-        if (!(plan->dense_side[d] * Jq <= vtol)) {
+    if (nd > 0 && !(plan->dense_side[0] * r0 <= vtol)) {
+        key |= plan->dense_key[0];
+        violated |= plan->dense_task[0];
+    }
+    if (nd > 1 && !(plan->dense_side[1] * r1 <= vtol)) {
+        key |= plan->dense_key[1];
+        violated |= plan->dense_task[1];
+    }
+    for (int d = 2; d < nd; d++) {
+        if (!(plan->dense_side[d] * dot(n, plan->dense_J[d], qdot) <= vtol)) {
             key |= plan->dense_key[d];
             violated |= plan->dense_task[d];
         }
