@@ -398,7 +398,12 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
         return;
     }
     sbik_damping d = sbik_solver_damping(s);
-    sbik_real sv = sbik_norm(n, task->J);
+    /* ||J|| as sqrt(J . J) while the square is a normal number (a Jacobian
+     * row, in any sane units); sbik_norm's scaling only where it could
+     * overflow or lose bits to underflow. */
+    sbik_real sv2 = sbik_dot(n, task->J, task->J);
+    sbik_real sv = sv2 >= SBIK_REAL_MIN && sv2 <= 1 / SBIK_REAL_MIN ? sbik_sqrt(sv2)
+                                                                   : sbik_norm(n, task->J);
     if (sv < out->min_singular) out->min_singular = sv;
     if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);
