@@ -416,18 +416,25 @@ static int classify(const sbik_damping *d, sbik_real sv, sbik_outcome *out)
     return 2;
 }
 
+/* The step's damping parameters and the squares of its thresholds, which
+ * the closed forms compare with: found once per step. */
+typedef struct {
+    sbik_damping d;
+    sbik_real tol2, eps2;
+} fold_limits;
+
 /* classify() for a singular value given by its square s2 (the closed forms):
  * no square root on the way; the smallest square met goes to *min_s2 (its
  * root joins out->min_singular at the end of the step). */
-static int classify_squared(const sbik_damping *d, sbik_real s2, sbik_real *min_s2,
+static int classify_squared(const fold_limits *lim, sbik_real s2, sbik_real *min_s2,
                             sbik_outcome *out)
 {
     if (s2 < *min_s2) *min_s2 = s2;
-    if (!(s2 > d->tol * d->tol)) {
+    if (!(s2 > lim->tol2)) {
         out->damped = 1;
         return 0;
     }
-    if (s2 >= d->eps * d->eps || d->lambda_max == 0) return 1;
+    if (s2 >= lim->eps2 || lim->d.lambda_max == 0) return 1;
     out->damped = 1;
     return 2;
 }
@@ -539,12 +546,12 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
 /* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
  * s->stack, its singular values (recorded in out) and W^+ W into f. The
  * vectors live in s->stack or s->svd until the next fold. */
-static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const sbik_real *J,
+static void analyse_fold(sbik_solver *s, const fold_limits *lim, int rows, const sbik_real *J,
                          int single, const sbik_real *Nin, int have_W, sbik_fold *f,
                          sbik_real *min_s2, sbik_outcome *out)
 {
     int n = s->n;
-    sbik_damping d = *dp;
+    const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
     f->nvec = 0;
     f->exact = 1;
@@ -561,11 +568,11 @@ static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const
         for (int r = 0; r < rows; r++) {
             sbik_real *w = W + r * n;
             sbik_real s2 = norm2[r];
-            int kind = classify_squared(&d, s2, min_s2, out);
+            int kind = classify_squared(lim, s2, min_s2, out);
             if (kind == 0) continue;
             f->vec[f->nvec] = w;
             f->coef[f->nvec] = kind == 1 ? 1 / s2
-                                         : sbik_sqrt(s2) * sbik_damping_gain(&d, sbik_sqrt(s2)) / s2;
+                                         : sbik_sqrt(s2) * sbik_damping_gain(d, sbik_sqrt(s2)) / s2;
             if (kind == 2) f->exact = 0;
             f->nvec++;
         }
@@ -577,10 +584,10 @@ static void analyse_fold(sbik_solver *s, const sbik_damping *dp, int rows, const
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes and finiteness are checked */
     for (int j = 0; j < s->svd.cols; j++) {
         sbik_real sv = s->svd.s[j];
-        int kind = classify(&d, sv, out);
+        int kind = classify(d, sv, out);
         if (kind == 0) continue;
         f->vec[f->nvec] = sbik_svd_vcol(&s->svd, j);
-        f->coef[f->nvec] = kind == 1 ? 1 : sv * sbik_damping_gain(&d, sv);
+        f->coef[f->nvec] = kind == 1 ? 1 : sv * sbik_damping_gain(d, sv);
         if (kind == 2) f->exact = 0;
         f->nvec++;
     }
@@ -620,7 +627,10 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
     sbik_prefix_plan *plan = &s->prefix.plan;
     make_plan(s, tree, plan);
     int last = plan->last_live;
-    sbik_damping damping = sbik_solver_damping(s);
+    fold_limits lim;
+    lim.d = sbik_solver_damping(s);
+    lim.tol2 = lim.d.tol * lim.d.tol;
+    lim.eps2 = lim.d.eps * lim.d.eps;
     sbik_real min_s2 = out->min_singular * out->min_singular;
     /* What is in force before the current level: q the velocity sum, N the
      * projector (NULL = identity), exact whether that is an orthogonal
@@ -681,7 +691,7 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
                 q = q_next;
             }
             if (!builds) continue; /* nothing below moves: no projector needed */
-            analyse_fold(s, &damping, task->rows, task->J, plan->row_single[l], N, have_W, fold,
+            analyse_fold(s, &lim, task->rows, task->J, plan->row_single[l], N, have_W, fold,
                          &min_s2, out);
             if (l + 1 == last) {
                 pending_live = exact && fold->exact;
