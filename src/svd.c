@@ -19,6 +19,17 @@ static int dims_ok(int m, int n)
     return small >= 1 && big <= SBIK_SVD_MAX_ROWS && small <= SBIK_SVD_MAX_COLS;
 }
 
+/* ||x|| as sqrt(x . x) while the square is a normal number (the columns
+ * of the small matrices met here); sbik_norm's scaling, with a division
+ * per entry, only where the square could overflow or underflow. */
+static sbik_real column_norm(int n, const sbik_real *x)
+{
+    sbik_real x2 = 0;
+    for (int i = 0; i < n; i++) x2 += x[i] * x[i];
+    if (x2 >= SBIK_REAL_MIN && x2 <= 1 / SBIK_REAL_MIN) return sbik_sqrt(x2);
+    return sbik_norm(n, x);
+}
+
 static void swap_columns(sbik_real *a, sbik_real *b, int len)
 {
     for (int i = 0; i < len; i++) {
@@ -103,7 +114,7 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
     for (int i = 0; i < cols * cols; i++) v[i] = 0;
     for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
     sbik_real *noise = work->noise;
-    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * sbik_norm(rows, w + j * rows);
+    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * column_norm(rows, w + j * rows);
 
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
      * factor rows allows for the rounding of a dot product of that length. */
@@ -128,7 +139,7 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
     /* A column down to its rounding error is a zero singular value. */
     sbik_real *s = work->s;
     for (int j = 0; j < cols; j++) {
-        s[j] = sbik_norm(rows, w + j * rows);
+        s[j] = column_norm(rows, w + j * rows);
         if (!(s[j] > noise[j])) s[j] = 0;
     }
     for (int j = 0; j < cols - 1; j++) {
