@@ -195,7 +195,11 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *q
                                          const sbik_real *qmax, sbik_real margin,
                                          sbik_real gain, sbik_real hyst, int *first_id);
 
-/* SPEC §6 step safety on (1, the default) or off (0: exactly the paper). */
+/* SPEC §6 step safety on (1, the default) or off (0: exactly the paper).
+ * The scale protects every set-based task that the chosen candidate keeps
+ * valid (inactive ones included) and ignores rates within vtol; a task the
+ * chosen candidate violates was let go by the priorities and does not stop
+ * the tasks above it (src/safety.c says why). */
 sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled);
 
 /* Joint speed limits for SPEC §6 (n values > 0, may be INFINITY), or NULL
