@@ -312,29 +312,37 @@ typedef struct {
 
 static run_data safe_run, hyst_run, block_run;
 
-static char *write_csv_text(const gym_trace *tr, size_t *len)
+/* The rest of stream f from its start, NUL-terminated, and closes f; NULL
+ * if it cannot be read. */
+static char *read_stream(FILE *f, size_t *len)
 {
-    FILE *f = tmpfile();
-    long size;
     char *buf;
-    if (!f)
-        return NULL;
-    if (gym_write_csv(f, tr) != 0 || fflush(f) != 0) {
-        fclose(f);
-        return NULL;
-    }
+    long size;
+    fseek(f, 0, SEEK_END);
     size = ftell(f);
     rewind(f);
-    buf = malloc((size_t)size + 1);
+    buf = size < 0 ? NULL : malloc((size_t)size + 1);
     if (buf && fread(buf, 1, (size_t)size, f) != (size_t)size) {
         free(buf);
         buf = NULL;
     }
     if (buf)
         buf[size] = '\0';
-    *len = (size_t)size;
+    *len = size < 0 ? 0 : (size_t)size;
     fclose(f);
     return buf;
+}
+
+static char *write_csv_text(const gym_trace *tr, size_t *len)
+{
+    FILE *f = tmpfile();
+    if (!f)
+        return NULL;
+    if (gym_write_csv(f, tr) != 0 || fflush(f) != 0) {
+        fclose(f);
+        return NULL;
+    }
+    return read_stream(f, len);
 }
 
 /* Parse the CSV text: exact header, then rows of NCOL numbers. */
@@ -564,23 +572,9 @@ static void test_block_stops_the_arm_while_pulled_outward(void **state)
 static char *slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
-    char *buf;
-    long size;
     if (!f)
         return NULL;
-    fseek(f, 0, SEEK_END);
-    size = ftell(f);
-    rewind(f);
-    buf = malloc((size_t)size + 1);
-    if (buf && fread(buf, 1, (size_t)size, f) != (size_t)size) {
-        free(buf);
-        buf = NULL;
-    }
-    if (buf)
-        buf[size] = '\0';
-    *len = (size_t)size;
-    fclose(f);
-    return buf;
+    return read_stream(f, len);
 }
 
 static void test_tool_runs_are_byte_identical(void **state)
