@@ -16,6 +16,8 @@ const char *sbik_status_str(sbik_status status)
     case SBIK_ERR_MISSING_DATA: return "missing_data";
     case SBIK_ERR_DT: return "dt";
     case SBIK_ERR_STATE: return "state";
+    case SBIK_ERR_CONFIG: return "config";
+    case SBIK_ERR_RANGE: return "range";
     case SBIK_WARN_NOT_CONVERGED: return "not_converged";
     case SBIK_WARN_DAMPED: return "damped";
     }

@@ -44,6 +44,9 @@ typedef enum {
     SBIK_ERR_MISSING_DATA = -9,  /* a task was not given its data this step */
     SBIK_ERR_DT = -10,           /* step length not finite and positive */
     SBIK_ERR_STATE = -11,        /* call out of order (e.g. no joints configured) */
+    SBIK_ERR_CONFIG = -12,       /* the caller was compiled with other limits, scalar type or
+                                  * version than the library: nothing was written */
+    SBIK_ERR_RANGE = -13,        /* a finite input outside the documented magnitude range */
 
     /* Usable but degraded outcomes. */
     SBIK_WARN_NOT_CONVERGED = 1, /* an SVD hit its sweep cap; its best result was used */
