@@ -15,6 +15,7 @@ static const sbik_status all[] = {
     SBIK_WARN_NOT_CONVERGED, SBIK_WARN_DAMPED
 };
 #define COUNT (sizeof all / sizeof all[0])
+#define ERRORS 13 /* SBIK_ERR_NULL .. SBIK_ERR_RANGE, listed after SBIK_OK */
 
 static void test_status_every_value_has_its_own_name(void **state)
 {
@@ -44,14 +45,14 @@ static void test_status_unknown_values(void **state)
     }
 }
 
-/* sbik_types.h: 0 is success, the SBIK_ERR_ values (all[1..11]) are errors,
- * the SBIK_WARN_ values usable results. */
+/* sbik_types.h: 0 is success, the SBIK_ERR_ values (all[1..ERRORS]) are
+ * errors, the SBIK_WARN_ values usable results. */
 static void test_status_sign_convention(void **state)
 {
     (void)state;
     assert_int_equal(SBIK_OK, 0);
     for (size_t i = 0; i < COUNT; i++) {
-        int is_err = i >= 1 && i <= 11;
+        int is_err = i >= 1 && i <= ERRORS;
         assert_int_equal((int)all[i] < 0, is_err);
         assert_int_equal(SBIK_FAILED(all[i]) != 0, is_err);
     }
