@@ -83,6 +83,13 @@ static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uin
     int n = s->n;
     out->candidates++;
     if (s->trace) s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
+    if (mask == out->keep_mask) { /* the previous choice, for continuity (motion.c) */
+        out->have_keep = 1;
+        out->keep_key = key;
+        out->keep_norm2 = norm2;
+        out->keep_violated = violated;
+        memcpy(s->motion.kept_qdot, qdot, (size_t)n * sizeof *qdot);
+    }
 
     int better = !out->have_best || key < out->best_key ||
                  (key == out->best_key &&

@@ -9,10 +9,12 @@
 #ifdef SBIK_USE_FLOAT
 static inline sbik_real sbik_sqrt(sbik_real x) { return sqrtf(x); }
 static inline sbik_real sbik_fabs(sbik_real x) { return fabsf(x); }
+static inline sbik_real sbik_floor(sbik_real x) { return floorf(x); }
 #define SBIK_REAL_MIN 1.17549435e-38f /* FLT_MIN */
 #else
 static inline sbik_real sbik_sqrt(sbik_real x) { return sqrt(x); }
 static inline sbik_real sbik_fabs(sbik_real x) { return fabs(x); }
+static inline sbik_real sbik_floor(sbik_real x) { return floor(x); }
 #define SBIK_REAL_MIN 2.2250738585072014e-308 /* DBL_MIN */
 #endif
 

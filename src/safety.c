@@ -20,17 +20,20 @@
 #include "solver_internal.h"
 #include "real_math.h"
 
-/* The largest alpha keeping task's sigma + alpha * dt * rate inside its set. */
-static sbik_real set_scale(const sbik_set_spec *set, sbik_real sigma, sbik_real rate,
-                           sbik_real dt, sbik_real vtol)
+/* The largest alpha keeping task's sigma + alpha * dt * rate inside its set;
+ * with acceleration limits, within what they can still stop (motion.c). */
+static sbik_real set_scale(const sbik_solver *s, const sbik_task_record *task, sbik_real rate,
+                           sbik_real dt)
 {
+    const sbik_set_spec *set = &task->set;
+    sbik_real sigma = task->sigma, vtol = s->params.vtol;
     /* A task already outside its set is left to its push-back. */
     if (!(sigma >= set->min && sigma <= set->max)) return 1;
     sbik_real room;
     if (rate > vtol && isfinite(set->max)) {
-        room = set->max - sigma;
+        room = sbik_motion_room(s, task->J, set->max - sigma, dt);
     } else if (rate < -vtol && isfinite(set->min)) {
-        room = set->min - sigma;
+        room = -sbik_motion_room(s, task->J, sigma - set->min, dt);
     } else {
         return 1;
     }
@@ -55,7 +58,7 @@ sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_re
         const sbik_task_record *task = &s->task[t];
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
         sbik_real rate = sbik_dot(n, task->J, qdot);
-        sbik_real a = set_scale(&task->set, task->sigma, rate, dt, s->params.vtol);
+        sbik_real a = set_scale(s, task, rate, dt);
         if (a < alpha) alpha = a;
     }
     return alpha > 0 ? alpha : 0;

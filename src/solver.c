@@ -411,6 +411,19 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
     for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
 }
 
+/* The tasks the candidate of mask includes (task bits): the enumerated
+ * ones its bits name and every active one past K. */
+static uint32_t chosen_tasks(const sbik_tree *tree, uint32_t mask)
+{
+    uint32_t bits = 0;
+    for (int i = 0; i < tree->nactive; i++) {
+        if (i >= tree->nenumerated || ((mask >> i) & 1u)) {
+            bits |= (uint32_t)1 << tree->active_task[i];
+        }
+    }
+    return bits;
+}
+
 static void fail_step(sbik_solver *s, sbik_real *qdot, sbik_report *report)
 {
     for (int i = 0; i < s->n; i++) qdot[i] = 0;
@@ -455,30 +468,36 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
     sbik_outcome out;
     memset(&out, 0, sizeof out);
     out.min_singular = SBIK_R(1e30);
+    out.keep_mask = sbik_motion_keep_mask(s, &tree);
     for (int l = 0; l < tree.nlevels; l++) {
         int t = tree.level_task[l];
         reference_velocity(s, t);
         task_velocity(s, t, &out);
     }
     sbik_enumerate(s, &tree, &out);
+    sbik_motion_report motion = {0, 1, 1};
+    if (sbik_motion_select(s, &out)) motion.acted |= SBIK_MOTION_KEPT;
 
     sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated) : 1;
     for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
+    sbik_motion_limit(s, dt, out.best_violated, qdot, &motion);
+    uint32_t violated = motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)
+                            ? sbik_motion_violated(s, &tree, qdot)
+                            : out.best_violated;
+    uint32_t included = chosen_tasks(&tree, out.best_mask);
 
-    /* The step succeeded: keep its sides for the hysteresis of the next. */
+    /* The step succeeded: keep its sides for the hysteresis of the next,
+     * its command and choice for the motion rules. */
     for (int t = 0; t < s->ntasks; t++) s->task[t].side = s->step_side[t];
+    sbik_motion_commit(s, qdot, included);
     clear_fed(s);
 
     if (report) {
         memset(report, 0, sizeof *report);
-        for (int i = 0; i < tree.nactive; i++) {
-            int t = tree.active_task[i];
-            report->active |= (uint32_t)1 << t;
-            int b = i < tree.nenumerated ? i : -1;
-            if (b < 0 || ((out.best_mask >> b) & 1u)) report->included |= (uint32_t)1 << t;
-        }
+        for (int i = 0; i < tree.nactive; i++) report->active |= (uint32_t)1 << tree.active_task[i];
+        report->included = included;
         for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
-        report->violated = out.best_violated;
+        report->violated = violated;
         report->mask = out.best_mask;
         report->enumerated = tree.nenumerated;
         report->candidates = out.candidates;
@@ -486,6 +505,7 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
         report->alpha = alpha;
         report->min_singular = out.min_singular;
         report->damped = out.damped;
+        report->motion = motion;
     }
     return out.not_converged ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }

@@ -20,6 +20,7 @@
 
 #include <stdint.h>
 #include "sbik_linalg.h"
+#include "sbik_motion.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -80,6 +81,8 @@ typedef struct {
     sbik_real min_singular;/* smallest singular value met by any SVD of the step */
     int damped;            /* 1: some pseudoinverse of the step damped or dropped a value */
     signed char side[SBIK_MAX_TASKS]; /* -1, 0, +1 for set-based tasks; 0 for equality */
+    sbik_motion_report motion; /* what the motion rules did (sbik_motion.h); with them,
+                                * violated is recomputed on the final qdot */
 } sbik_report;
 
 /* Worst-case work of a configuration: every set-based task active. */
@@ -168,6 +171,7 @@ typedef struct {
     sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];  /* stacked / projected Jacobian */
     sbik_prefix_scratch prefix;
     sbik_svd_work svd;
+    sbik_motion motion;             /* issue 13's rules: src/motion.c */
 } sbik_solver;
 
 /* ---- configuration ---- */
@@ -225,6 +229,38 @@ int sbik_solver_tasks(const sbik_solver *solver);
 /* Worst-case work of one step of this configuration (every set-based task
  * active), for reasoning about the WCET before the robot moves. */
 sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *bound);
+
+/* ---- motion a drive accepts (sbik_motion.h, src/motion.c; all off by default) ---- */
+
+/* Selection continuity: 0 (the default) is off; c in (0, 1) keeps the
+ * previous choice, mapped onto this period's active tasks (an active task
+ * is included iff it was included in the previous choice, so a task that
+ * has just become active starts excluded, as it was before: the previous
+ * period's stack of tasks), when its violation vector equals the best's
+ * (SPEC §5 step 2) and its norm is at least (1 - c) times the best's. */
+sbik_status sbik_solver_set_continuity(sbik_solver *solver, sbik_real c);
+
+/* Joint acceleration limits (n values > 0, rad/s^2, may be INFINITY), or
+ * NULL for none. Act on every step; their braking bound acts with safety. */
+sbik_status sbik_solver_set_accel_limits(sbik_solver *solver, const sbik_real *qddmax);
+
+/* Joint jerk limits (n values > 0, rad/s^3, may be INFINITY), or NULL. */
+sbik_status sbik_solver_set_jerk_limits(sbik_solver *solver, const sbik_real *qdddmax);
+
+/* Read or replace the previous period's state (finite values, has_choice
+ * 0 or 1, included only bits of existing tasks). Set it to start from, or
+ * resynchronise to, a measured velocity (qdot_before = qdot: no previous
+ * acceleration). */
+sbik_status sbik_solver_get_motion_state(const sbik_solver *solver, sbik_motion_state *state);
+sbik_status sbik_solver_set_motion_state(sbik_solver *solver, const sbik_motion_state *state);
+
+/* One period of a ramped stop from the committed command: every joint
+ * moves toward zero by at most q̈max_i dt (zero at once without
+ * acceleration limits, or for a joint whose limit is INFINITY); the result
+ * goes to qdot (n) and becomes the committed command, the choice is kept.
+ * The jerk limits are not kept by a stop. Returns SBIK_OK, SBIK_ERR_NULL,
+ * SBIK_ERR_STATE, SBIK_ERR_DT (qdot zeroed on errors). */
+sbik_status sbik_solver_brake(sbik_solver *solver, sbik_real dt, sbik_real *qdot);
 
 /* ---- every period ---- */
 

@@ -1,0 +1,336 @@
+/*
+ * motion.c - issue 13's rules: motion a drive accepts (sbik_motion.h).
+ *
+ * One mechanism carries the acceleration and the jerk limits: the command
+ * is a point base + s (target - base) of a segment, s in [0, 1], and s is
+ * the largest value whose change stays within the per-joint budget, raised
+ * where a hard bound needs more (the hard bound wins). The segment keeps
+ * the target's direction of change instead of clamping joints one by one,
+ * and every condition on it (a speed limit, a braking bound, a validity
+ * half-space) is linear in s, so each one holds on an interval of s: a
+ * convex combination of two velocities that keep a half-space keeps it.
+ *
+ * The braking bound: with the speed toward a bound falling by a = A dt per
+ * step of explicit Euler at dt, a speed v stops within
+ *     D(v) = dt * sum_{j >= 0} max(0, v - j a) = dt (m + 1) (v - m a / 2),
+ * m = floor(v / a). A command v with D(v) <= room can always be followed by
+ * v - a (D(v) - dt v = D(v - a) is what is left), so the bound, once kept,
+ * stays feasible to the stop. A is q̈max_i for a joint limit (exact) and
+ * sum_i |J_i| q̈max_i for a task row: the largest deceleration of J q̇ the
+ * limits allow, with J taken constant over the stop.
+ */
+#include <string.h>
+#include "solver_internal.h"
+#include "real_math.h"
+
+static sbik_status check_solver(const sbik_solver *s)
+{
+    if (!s) return SBIK_ERR_NULL;
+    if (s->n < 1 || s->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_continuity(sbik_solver *solver, sbik_real c)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!(c >= 0 && c < 1)) return SBIK_ERR_PARAM;
+    solver->motion.continuity = c;
+    return SBIK_OK;
+}
+
+/* n limits > 0 (INFINITY allowed) into dst, or none for NULL. */
+static sbik_status set_limits(sbik_solver *s, const sbik_real *limits, sbik_real *dst,
+                              int *has)
+{
+    if (!limits) {
+        *has = 0;
+        return SBIK_OK;
+    }
+    for (int i = 0; i < s->n; i++) {
+        if (!(limits[i] > 0)) return SBIK_ERR_PARAM; /* NaN fails too */
+    }
+    for (int i = 0; i < s->n; i++) dst[i] = limits[i];
+    *has = 1;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_accel_limits(sbik_solver *solver, const sbik_real *qddmax)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    return set_limits(solver, qddmax, solver->motion.qddmax, &solver->motion.has_accel);
+}
+
+sbik_status sbik_solver_set_jerk_limits(sbik_solver *solver, const sbik_real *qdddmax)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    return set_limits(solver, qdddmax, solver->motion.qdddmax, &solver->motion.has_jerk);
+}
+
+sbik_status sbik_solver_get_motion_state(const sbik_solver *solver, sbik_motion_state *state)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!state) return SBIK_ERR_NULL;
+    *state = solver->motion.state;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_motion_state(sbik_solver *solver, const sbik_motion_state *state)
+{
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (!state) return SBIK_ERR_NULL;
+    int n = solver->n;
+    if (!sbik_all_finite(n, state->qdot) || !sbik_all_finite(n, state->qdot_before)) {
+        return SBIK_ERR_NONFINITE;
+    }
+    if (state->has_choice != 0 && state->has_choice != 1) return SBIK_ERR_PARAM;
+    if (solver->ntasks < 32 && (state->included >> solver->ntasks) != 0) return SBIK_ERR_TASK_ID;
+    sbik_motion_state *to = &solver->motion.state;
+    memset(to, 0, sizeof *to);
+    memcpy(to->qdot, state->qdot, (size_t)n * sizeof *to->qdot);
+    memcpy(to->qdot_before, state->qdot_before, (size_t)n * sizeof *to->qdot_before);
+    to->included = state->included;
+    to->has_choice = state->has_choice;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_brake(sbik_solver *solver, sbik_real dt, sbik_real *qdot)
+{
+    if (!solver || !qdot) return SBIK_ERR_NULL;
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    sbik_motion *m = &solver->motion;
+    int n = solver->n;
+    if (!(dt > 0) || !isfinite(dt)) {
+        for (int i = 0; i < n; i++) qdot[i] = 0;
+        return SBIK_ERR_DT;
+    }
+    for (int i = 0; i < n; i++) {
+        sbik_real v = m->state.qdot[i];
+        sbik_real left = m->has_accel ? sbik_fabs(v) - m->qddmax[i] * dt : 0;
+        qdot[i] = left > 0 ? (v > 0 ? left : -left) : 0;
+    }
+    memcpy(m->state.qdot_before, m->state.qdot, (size_t)n * sizeof *qdot);
+    memcpy(m->state.qdot, qdot, (size_t)n * sizeof *qdot);
+    return SBIK_OK;
+}
+
+/* ---- selection continuity ---- */
+
+uint32_t sbik_motion_keep_mask(const sbik_solver *s, const sbik_tree *tree)
+{
+    const sbik_motion *m = &s->motion;
+    if (!(m->continuity > 0) || !m->state.has_choice) return SBIK_NO_MASK;
+    /* An active task is included iff the previous choice included it: a task
+     * that has just become active was not in the previous stack. */
+    uint32_t mask = 0;
+    for (int b = 0; b < tree->nenumerated; b++) {
+        if ((m->state.included >> tree->active_task[b]) & 1u) mask |= (uint32_t)1 << b;
+    }
+    return mask;
+}
+
+int sbik_motion_select(sbik_solver *s, sbik_outcome *out)
+{
+    if (!out->have_keep || out->keep_mask == out->best_mask) return 0;
+    /* No worse by SPEC §5 step 2, and close enough by step 3. */
+    if (out->keep_key != out->best_key) return 0;
+    sbik_real share = 1 - s->motion.continuity;
+    if (!(out->keep_norm2 >= share * share * out->best_norm2)) return 0;
+    out->best_mask = out->keep_mask;
+    out->best_norm2 = out->keep_norm2;
+    out->best_violated = out->keep_violated;
+    memcpy(s->best_qdot, s->motion.kept_qdot, (size_t)s->n * sizeof *s->best_qdot);
+    return 1;
+}
+
+/* ---- the braking bound ---- */
+
+/* v of piece m of the inverse of D: u = room / (dt a), v / a = u / (m + 1) + m / 2. */
+static sbik_real piece_speed(sbik_real a, sbik_real u, sbik_real m)
+{
+    return a * (u / (m + 1) + m / 2);
+}
+
+/* The largest v with D(v) <= room (file comment) for deceleration decel. D
+ * is convex and piecewise linear, so its inverse is concave: the smallest
+ * of the pieces' lines. m from the closed form may be one off by rounding,
+ * hence the smallest of three neighbours. */
+static sbik_real stop_speed(sbik_real room, sbik_real decel, sbik_real dt)
+{
+    if (!(room > 0)) return 0;
+    if (!isfinite(decel)) return room / dt;
+    sbik_real a = decel * dt;
+    sbik_real u = room / (dt * a);
+    if (!(a > 0) || !(u <= SBIK_R(1e30))) return 0; /* nothing can stop: do not approach */
+    sbik_real m = sbik_floor((sbik_sqrt(8 * u + 1) - 1) / 2);
+    sbik_real v = piece_speed(a, u, m);
+    sbik_real up = piece_speed(a, u, m + 1);
+    if (up < v) v = up;
+    if (m >= 1) {
+        sbik_real down = piece_speed(a, u, m - 1);
+        if (down < v) v = down;
+    }
+    sbik_real first_order = room / dt;
+    return v < first_order ? v : first_order;
+}
+
+/* The largest deceleration of J q̇ within the acceleration limits. */
+static sbik_real row_decel(const sbik_motion *m, int n, const sbik_real *J)
+{
+    sbik_real sum = 0;
+    for (int i = 0; i < n; i++) {
+        if (J[i] != 0) sum += sbik_fabs(J[i]) * m->qddmax[i];
+    }
+    return sum;
+}
+
+/* The largest speed of J q̇ toward a bound at distance room. */
+static sbik_real approach_speed(const sbik_solver *s, const sbik_real *J, sbik_real room,
+                                sbik_real dt)
+{
+    if (!s->motion.has_accel) return room / dt;
+    return stop_speed(room, row_decel(&s->motion, s->n, J), dt);
+}
+
+sbik_real sbik_motion_room(const sbik_solver *s, const sbik_real *J, sbik_real room,
+                           sbik_real dt)
+{
+    if (!s->motion.has_accel) return room;
+    return dt * approach_speed(s, J, room, dt);
+}
+
+/* ---- acceleration and jerk limits ---- */
+
+/* The largest s in [0, 1] with |s dir_i| <= limit_i * per for every joint. */
+static sbik_real budget_scale(int n, const sbik_real *dir, const sbik_real *limit,
+                              sbik_real per)
+{
+    sbik_real scale = 1;
+    for (int i = 0; i < n; i++) {
+        sbik_real change = sbik_fabs(dir[i]), allowed = limit[i] * per;
+        if (change > allowed) {
+            sbik_real r = allowed / change;
+            if (r < scale) scale = r;
+        }
+    }
+    return scale;
+}
+
+/* The smallest s in [0, 1] from which g0 + s (g1 - g0) <= lim holds up to
+ * s = 1 (1 when it does not hold at 1 either: the target is the best). */
+static sbik_real floor_for(sbik_real g0, sbik_real g1, sbik_real lim)
+{
+    if (g0 <= lim) return 0;
+    if (!(g1 < lim)) return 1;
+    return (g0 - lim) / (g0 - g1);
+}
+
+static sbik_real larger(sbik_real a, sbik_real b)
+{
+    return b > a ? b : a;
+}
+
+/* The smallest s for which base + s (target - base) keeps the speed limits
+ * and the braking bound of every task that SPEC §6 protects (all set-based
+ * tasks inside their sets but the violated ones; rates within vtol count
+ * as zero). 0 with safety off. */
+static sbik_real hard_floor(const sbik_solver *s, sbik_real dt, uint32_t violated,
+                            const sbik_real *base, const sbik_real *target)
+{
+    int n = s->n;
+    sbik_real lo = 0, vtol = s->params.vtol;
+    if (!s->safety) return 0;
+    if (s->has_speed_limits) {
+        for (int i = 0; i < n; i++) {
+            lo = larger(lo, floor_for(base[i], target[i], s->qdmax[i]));
+            lo = larger(lo, floor_for(-base[i], -target[i], s->qdmax[i]));
+        }
+    }
+    for (int t = 0; t < s->ntasks; t++) {
+        const sbik_task_record *task = &s->task[t];
+        if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
+        const sbik_set_spec *set = &task->set;
+        if (!(task->sigma >= set->min && task->sigma <= set->max)) continue;
+        sbik_real r0 = sbik_dot(n, task->J, base), r1 = sbik_dot(n, task->J, target);
+        if (isfinite(set->max)) {
+            sbik_real lim = larger(approach_speed(s, task->J, set->max - task->sigma, dt), vtol);
+            lo = larger(lo, floor_for(r0, r1, lim));
+        }
+        if (isfinite(set->min)) {
+            sbik_real lim = larger(approach_speed(s, task->J, task->sigma - set->min, dt), vtol);
+            lo = larger(lo, floor_for(-r0, -r1, lim));
+        }
+    }
+    return lo;
+}
+
+/* qdot <- base + s (qdot - base), s the largest within limit_i * per,
+ * raised to what the hard bounds need. Returns s; *override set when raised. */
+static sbik_real limit_change(const sbik_solver *s, sbik_real dt, uint32_t violated,
+                              const sbik_real *base, const sbik_real *limit, sbik_real per,
+                              sbik_real *qdot, int *override)
+{
+    int n = s->n;
+    sbik_real dir[SBIK_MAX_JOINTS];
+    for (int i = 0; i < n; i++) dir[i] = qdot[i] - base[i];
+    sbik_real scale = budget_scale(n, dir, limit, per);
+    sbik_real need = hard_floor(s, dt, violated, base, qdot);
+    *override = need > scale;
+    if (*override) scale = need;
+    if (scale < 1) {
+        for (int i = 0; i < n; i++) qdot[i] = base[i] + scale * dir[i];
+    }
+    return scale;
+}
+
+void sbik_motion_limit(sbik_solver *s, sbik_real dt, uint32_t violated, sbik_real *qdot,
+                       sbik_motion_report *rep)
+{
+    const sbik_motion *m = &s->motion;
+    const sbik_real *prev = m->state.qdot;
+    int n = s->n, override = 0;
+    rep->accel_scale = 1;
+    rep->jerk_scale = 1;
+    if (m->has_accel) {
+        rep->accel_scale = limit_change(s, dt, violated, prev, m->qddmax, dt, qdot, &override);
+        if (rep->accel_scale < 1) rep->acted |= SBIK_MOTION_ACCEL;
+        if (override) rep->acted |= SBIK_MOTION_OVERRIDE;
+    }
+    if (m->has_jerk) {
+        /* In acceleration space: base is the previous acceleration held for
+         * one more period, prev + dt * (prev - before) / dt. */
+        sbik_real base[SBIK_MAX_JOINTS];
+        for (int i = 0; i < n; i++) base[i] = prev[i] + (prev[i] - m->state.qdot_before[i]);
+        rep->jerk_scale = limit_change(s, dt, violated, base, m->qdddmax, dt * dt, qdot,
+                                       &override);
+        if (rep->jerk_scale < 1) rep->acted |= SBIK_MOTION_JERK;
+        if (override) rep->acted |= SBIK_MOTION_OVERRIDE;
+    }
+}
+
+uint32_t sbik_motion_violated(const sbik_solver *s, const sbik_tree *tree,
+                              const sbik_real *qdot)
+{
+    uint32_t bits = 0;
+    for (int i = 0; i < tree->nactive; i++) {
+        int t = tree->active_task[i];
+        sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(s->n, s->task[t].J, qdot);
+        if (!(rate <= s->params.vtol)) bits |= (uint32_t)1 << t;
+    }
+    return bits;
+}
+
+void sbik_motion_commit(sbik_solver *s, const sbik_real *qdot, uint32_t included)
+{
+    sbik_motion_state *st = &s->motion.state;
+    size_t bytes = (size_t)s->n * sizeof *qdot;
+    memcpy(st->qdot_before, st->qdot, bytes);
+    memcpy(st->qdot, qdot, bytes);
+    st->included = included;
+    st->has_choice = 1;
+}
