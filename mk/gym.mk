@@ -14,7 +14,7 @@ TEST_EXTRA_test_gym := $(GYM_SRC)
 .PHONY: gym
 gym: $(BUILD)/sbik-gym
 	@mkdir -p $(GYM_OUT)
-	@set -e; for m in paper safe hyst; do \
+	@set -e; for m in paper safe hyst smooth; do \
 	  $(BUILD)/sbik-gym --mode $$m --csv $(GYM_OUT)/$$m.csv --summary $(GYM_OUT)/$$m.txt \
 	    --svg $(GYM_OUT)/$$m; \
 	  cat $(GYM_OUT)/$$m.txt; echo; \

@@ -209,7 +209,8 @@ sbik_status gym_setup(gym_world *w, sbik_solver *s, gym_scenario sc, gym_mode mo
         return SBIK_ERR_NULL;
     if (sc != GYM_SCENARIO_PAPER && sc != GYM_SCENARIO_BLOCK)
         return SBIK_ERR_PARAM;
-    if (mode != GYM_MODE_PAPER && mode != GYM_MODE_SAFE && mode != GYM_MODE_HYST)
+    if (mode != GYM_MODE_PAPER && mode != GYM_MODE_SAFE && mode != GYM_MODE_HYST &&
+        mode != GYM_MODE_SMOOTH)
         return SBIK_ERR_PARAM;
 
     w->scenario = sc;
@@ -226,6 +227,8 @@ sbik_status gym_setup(gym_world *w, sbik_solver *s, gym_scenario sc, gym_mode mo
     w->phimax = GYM_DEG(45.0);
     w->phiact = GYM_DEG(40.0);
     w->qdmax = mode == GYM_MODE_PAPER ? (sbik_real)INFINITY : SBIK_R(4.0);
+    w->qddmax = mode == GYM_MODE_SMOOTH ? GYM_QDDMAX : (sbik_real)INFINITY;
+    w->continuity = mode == GYM_MODE_SMOOTH ? GYM_CONTINUITY : SBIK_R(0.0);
     for (i = 0; i < GYM_MAX_WAYPOINTS; i++)
         set_waypoint(w, i, SBIK_R(0.0), SBIK_R(0.0), SBIK_R(0.0));
     if (sc == GYM_SCENARIO_PAPER)
@@ -235,6 +238,11 @@ sbik_status gym_setup(gym_world *w, sbik_solver *s, gym_scenario sc, gym_mode mo
 
     h_angle = mode == GYM_MODE_HYST ? GYM_DEG(1.0) : SBIK_R(0.0);
     h_dist = mode == GYM_MODE_HYST ? SBIK_R(0.01) : SBIK_R(0.0);
+    /* Under acceleration limits the obstacle's push-back lags by a few
+     * periods and overshoots its threshold by ~1e-5 m: without a band the
+     * task deactivates for one step and comes back, every ~16 ms. */
+    if (mode == GYM_MODE_SMOOTH)
+        h_dist = GYM_SMOOTH_HYST;
 
     params.eps = SBIK_R(1e-2);
     params.lambda_max = SBIK_R(5e-2);
@@ -293,7 +301,15 @@ sbik_status gym_setup(gym_world *w, sbik_solver *s, gym_scenario sc, gym_mode mo
         return st;
     for (i = 0; i < GYM_DOF; i++)
         qdmax[i] = w->qdmax;
-    return sbik_solver_set_speed_limits(s, qdmax);
+    st = sbik_solver_set_speed_limits(s, qdmax);
+    if (SBIK_FAILED(st) || mode != GYM_MODE_SMOOTH)
+        return st;
+    st = sbik_solver_set_continuity(s, w->continuity);
+    if (SBIK_FAILED(st))
+        return st;
+    for (i = 0; i < GYM_DOF; i++)
+        qdmax[i] = w->qddmax;
+    return sbik_solver_set_accel_limits(s, qdmax);
 }
 
 sbik_status gym_feed_target(const gym_world *w, sbik_solver *s, const sbik_real q[GYM_DOF],
@@ -349,6 +365,7 @@ const char *gym_mode_name(gym_mode mode)
     case GYM_MODE_PAPER: return "paper";
     case GYM_MODE_SAFE: return "safe";
     case GYM_MODE_HYST: return "hyst";
+    case GYM_MODE_SMOOTH: return "smooth";
     }
     return "?";
 }

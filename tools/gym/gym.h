@@ -38,6 +38,9 @@ extern "C" {
 #define GYM_DT SBIK_R(0.001)      /* control period, s */
 #define GYM_LINK SBIK_R(0.5)      /* every link length, m */
 #define GYM_MAX_WAYPOINTS 8
+#define GYM_QDDMAX SBIK_R(100.0)  /* smooth mode's joint acceleration limit, rad/s^2 */
+#define GYM_CONTINUITY SBIK_R(0.3) /* smooth mode's selection continuity */
+#define GYM_SMOOTH_HYST SBIK_R(0.001) /* smooth mode's obstacle hysteresis, m (gym.c says why) */
 
 /* Task indices (bit t of a report mask is task t). */
 #define GYM_TASK_JOINT1 0         /* joint i (0-based) is GYM_TASK_JOINT1 + i */
@@ -51,7 +54,10 @@ extern "C" {
 typedef enum {
     GYM_MODE_PAPER = 0,           /* safety off, no speed limit, h = 0: the paper exactly */
     GYM_MODE_SAFE = 1,            /* safety on, 4 rad/s, h = 0 (the default) */
-    GYM_MODE_HYST = 2             /* safety on, 4 rad/s, h = 1 deg (joints, orientation), 0.01 m (obstacle) */
+    GYM_MODE_HYST = 2,            /* safety on, 4 rad/s, h = 1 deg (joints, orientation), 0.01 m (obstacle) */
+    GYM_MODE_SMOOTH = 3           /* safe plus selection continuity GYM_CONTINUITY,
+                                   * 100 rad/s^2 on every joint and a 1 mm obstacle
+                                   * band (issue 13) */
 } gym_mode;
 
 typedef enum {
@@ -74,6 +80,8 @@ typedef struct {
     sbik_real phimax;                 /* orientation bound +-, rad (45 deg) */
     sbik_real phiact;                 /* its threshold +-, rad (40 deg) */
     sbik_real qdmax;                  /* joint speed limit, rad/s (INFINITY in paper mode) */
+    sbik_real qddmax;                 /* joint acceleration limit, rad/s^2 (INFINITY but smooth) */
+    sbik_real continuity;             /* selection continuity (0 but smooth) */
     int waypoints;                    /* path: straight segments through these */
     sbik_real wp_t[GYM_MAX_WAYPOINTS];     /* times, s, increasing, first 0 */
     sbik_real wp_p[GYM_MAX_WAYPOINTS][2];  /* points, m */
@@ -142,7 +150,7 @@ sbik_status gym_feed(const gym_world *w, sbik_solver *s, const sbik_real q[GYM_D
 sbik_status gym_step(const gym_world *w, sbik_solver *s, const sbik_real q[GYM_DOF],
                      sbik_real t, sbik_real qdot[GYM_DOF], sbik_report *report);
 
-/* Static names: "paper", "safe", "hyst"; "paper", "block". "?" if unknown. */
+/* Static names: "paper", "safe", "hyst", "smooth"; "paper", "block". "?" if unknown. */
 const char *gym_mode_name(gym_mode mode);
 const char *gym_scenario_name(gym_scenario sc);
 

@@ -2,7 +2,7 @@
  * sbik-gym - run shared/GYM.md's case study (or the block scenario of
  * tools/gym/README.md): CSV, summary, SVG figures.
  *
- *   sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]
+ *   sbik-gym [--mode paper|safe|hyst|smooth] [--scenario paper|block]
  *            [--csv FILE] [--summary FILE] [--svg DIR] [--no-csv]
  *
  * CSV to standard output unless --csv names a file ("-" is standard output);
@@ -20,7 +20,7 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]\n"
+    fputs("usage: sbik-gym [--mode paper|safe|hyst|smooth] [--scenario paper|block]\n"
           "                [--csv FILE|-] [--no-csv] [--summary FILE|-] [--svg DIR]\n"
           "  --mode      GYM.md's mode (default safe)\n"
           "  --scenario  paper: GYM.md's run (default); block: tools/gym/README.md\n"
@@ -77,6 +77,8 @@ int main(int argc, char **argv)
                 mode = GYM_MODE_SAFE;
             else if (strcmp(v, "hyst") == 0)
                 mode = GYM_MODE_HYST;
+            else if (strcmp(v, "smooth") == 0)
+                mode = GYM_MODE_SMOOTH;
             else {
                 fprintf(stderr, "sbik-gym: unknown mode '%s'\n", v);
                 return 2;

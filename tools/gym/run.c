@@ -53,6 +53,7 @@ sbik_status gym_run(gym_scenario sc, gym_mode mode, gym_trace *tr)
         r->included = rep.included;
         r->candidates = rep.candidates;
         r->alpha = rep.alpha;
+        r->motion = rep.motion.acted;
         if (SBIK_FAILED(r->status)) {
             r->included = 0;
             r->alpha = SBIK_R(0.0);
@@ -138,6 +139,46 @@ static int is_set_task(int task)
     return task != GYM_TASK_POSITION;
 }
 
+/* Accelerations and jerks between consecutive rows, and what the motion
+ * rules reported. */
+static void summarize_motion(const gym_trace *tr, gym_summary *sum)
+{
+    const double dt = (double)GYM_DT;
+    const double limit = (double)tr->world.qddmax;
+    long k;
+    int i;
+    for (k = 0; k < tr->rows; k++) {
+        const gym_row *r = &tr->row[k];
+        int over = 0;
+        if (r->motion & SBIK_MOTION_OVERRIDE)
+            sum->override_rows++;
+        if (r->motion & SBIK_MOTION_KEPT)
+            sum->kept_rows++;
+        if (r->motion & SBIK_MOTION_ACCEL)
+            sum->accel_rows++;
+        for (i = 0; k > 0 && i < GYM_DOF; i++) {
+            double a = ((double)r->qd[i] - (double)tr->row[k - 1].qd[i]) / dt;
+            if (fabs(a) > sum->accel_max) {
+                sum->accel_max = fabs(a);
+                sum->accel_max_t = (double)r->t;
+                sum->accel_max_joint = i;
+            }
+            /* A relative slack for the rounding of the difference itself. */
+            if (fabs(a) > limit * (1.0 + 1e-6))
+                over = 1;
+            if (k > 1) {
+                double a0 = ((double)tr->row[k - 1].qd[i] - (double)tr->row[k - 2].qd[i]) / dt;
+                double j = fabs(a - a0) / dt;
+                if (j > sum->jerk_max) {
+                    sum->jerk_max = j;
+                    sum->jerk_max_t = (double)r->t;
+                }
+            }
+        }
+        sum->accel_over_rows += over;
+    }
+}
+
 void gym_summarize(const gym_trace *tr, gym_summary *sum)
 {
     const gym_world *w = &tr->world;
@@ -216,6 +257,7 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
                 sum->set_violations[i]++;
         }
     }
+    summarize_motion(tr, sum);
     sum->all_sets_ok = sum->bad_steps == 0;
     for (i = 0; i < GYM_TASKS; i++) {
         sum->active_changes_total += sum->active_changes[i];
@@ -251,6 +293,15 @@ int gym_print_summary(FILE *f, const gym_trace *tr, const gym_summary *sum)
             sum->err_max_0_4 * 1e3, sum->err_max_9_12 * 1e3);
     fprintf(f, "  step safety         alpha min %.4f, %ld rows scaled\n", sum->alpha_min,
             sum->scaled_rows);
+    fprintf(f, "  joint acceleration  max %.1f rad/s^2, joint %d at t = %.3f s (limit %g),"
+               " %ld rows over it\n",
+            sum->accel_max, sum->accel_max_joint + 1, sum->accel_max_t,
+            (double)tr->world.qddmax, sum->accel_over_rows);
+    fprintf(f, "  joint jerk          max %.4g rad/s^3 at t = %.3f s\n", sum->jerk_max,
+            sum->jerk_max_t);
+    fprintf(f, "  motion rules        %ld rows acceleration-limited, %ld safety overrides,"
+               " %ld rows kept the previous choice\n",
+            sum->accel_rows, sum->override_rows, sum->kept_rows);
     fprintf(f, "  candidates/step     mean %.3f, max %d\n", sum->candidates_mean,
             sum->candidates_max);
     fprintf(f, "  changes             %-12s %8s %8s %10s\n", "task", "active", "chosen",

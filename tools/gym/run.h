@@ -23,6 +23,7 @@ typedef struct {
     int candidates;             /* report.candidates */
     sbik_real alpha;            /* report.alpha */
     sbik_status status;         /* the step's status */
+    unsigned motion;            /* report.motion.acted (SBIK_MOTION_* bits) */
 } gym_row;
 
 typedef struct {
@@ -63,6 +64,15 @@ typedef struct {
     long bad_steps;                       /* steps with status < 0 */
     long warn_steps;                      /* steps with status > 0 */
     int all_sets_ok;                      /* 1: no set violated at any row, no failed step */
+    /* Joint accelerations and jerks from the CSV's q-dot: row k's
+     * (qd_k - qd_k-1) / dt and the change of that over dt. */
+    double accel_max, accel_max_t;        /* largest |qdd_i| (rad/s^2), when */
+    int accel_max_joint;
+    long accel_over_rows;                 /* rows over the mode's limit (qddmax) */
+    double jerk_max, jerk_max_t;          /* largest |qddd_i| (rad/s^3), when */
+    long override_rows;                   /* rows whose report says SBIK_MOTION_OVERRIDE */
+    long kept_rows;                       /* rows where continuity kept the previous choice */
+    long accel_rows;                      /* rows where the acceleration limit acted */
 } gym_summary;
 
 void gym_summarize(const gym_trace *tr, gym_summary *sum);
