@@ -405,6 +405,71 @@ static int fig_joints(figdata *fd, const char *path)
     return svg_close(&d);
 }
 
+/* ---- joint speeds and accelerations (issue 13) ---- */
+
+/* Row k's value of joint j: its speed (derivative 0) or the acceleration
+ * between rows k - 1 and k (derivative 1; 0 at row 0). */
+static double joint_rate(const gym_trace *tr, long k, int j, int derivative)
+{
+    if (!derivative)
+        return (double)tr->row[k].qd[j];
+    if (k == 0)
+        return 0.0;
+    return ((double)tr->row[k].qd[j] - (double)tr->row[k - 1].qd[j]) / (double)GYM_DT;
+}
+
+/* One panel per joint of its speed or acceleration, with +-limit when finite. */
+static int fig_joint_rates(figdata *fd, const char *path, int derivative)
+{
+    const gym_trace *tr = fd->tr;
+    double tend = (double)tr->row[tr->rows - 1].t;
+    double limit = derivative ? (double)tr->world.qddmax : (double)tr->world.qdmax;
+    const char *name = derivative ? "qdd" : "qd";
+    const char *unit = derivative ? "rad/s^2" : "rad/s";
+    const double W = 1000, ph = 160, H = 4 * (ph + 60) + 70;
+    svg_doc d;
+    long k;
+    int j;
+
+    if (svg_open(&d, path, W, H, derivative ? "Joint accelerations" : "Joint speeds") != 0)
+        return -1;
+    for (j = 0; j < GYM_DOF; j++) {
+        svg_plot p;
+        double top = isfinite(limit) ? limit : 0.0;
+        char title[96], id[32], attrs[96], ylabel[32];
+        for (k = 0; k < tr->rows; k++) {
+            fd->a[k] = joint_rate(tr, k, j, derivative);
+            top = fmax(top, fabs(fd->a[k]));
+        }
+        top = top > 0 ? top * 1.1 : 1.0;
+        svg_plot_init(&p, &d, 90, 40 + j * (ph + 60), W - 130, ph, 0, tend, -top, top, 0);
+        snprintf(title, sizeof title, "Joint %d %s, limit %g %s", j + 1,
+                 derivative ? "acceleration" : "speed", limit, unit);
+        snprintf(ylabel, sizeof ylabel, "%s", unit);
+        svg_plot_axes(&p, title, j == GYM_DOF - 1 ? "t (s)" : NULL, ylabel);
+        if (isfinite(limit)) {
+            snprintf(id, sizeof id, "%s%d-limit-max", name, j + 1);
+            svg_plot_hline(&p, limit, id, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
+            snprintf(id, sizeof id, "%s%d-limit-min", name, j + 1);
+            svg_plot_hline(&p, -limit, id, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
+        }
+        snprintf(id, sizeof id, "%s%d", name, j + 1);
+        snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.2\"", joint_color[j]);
+        svg_plot_series(&p, fd->t, fd->a, tr->rows, id, attrs);
+    }
+    return svg_close(&d);
+}
+
+static int fig_speed(figdata *fd, const char *path)
+{
+    return fig_joint_rates(fd, path, 0);
+}
+
+static int fig_accel(figdata *fd, const char *path)
+{
+    return fig_joint_rates(fd, path, 1);
+}
+
 /* ---- obstacle distance (Fig. 8) ---- */
 
 static int fig_distance(figdata *fd, const char *path)
@@ -642,9 +707,11 @@ static int fig_anim(figdata *fd, const char *path)
 int gym_write_figures(const gym_trace *tr, const char *dir)
 {
     static const char *const names[] = { "arm.svg", "activation.svg", "joints.svg",
-                                         "distance.svg", "position.svg", "anim.svg" };
+                                         "distance.svg", "position.svg", "anim.svg",
+                                         "speed.svg", "accel.svg" };
     int (*const fns[])(figdata *, const char *) = { fig_arm, fig_activation, fig_joints,
-                                                    fig_distance, fig_position, fig_anim };
+                                                    fig_distance, fig_position, fig_anim,
+                                                    fig_speed, fig_accel };
     figdata fd;
     char path[4096];
     long k;

@@ -8,7 +8,8 @@
 #include "run.h"
 
 /* Write into the existing folder dir: arm.svg (snapshots over the paths),
- * activation.svg, joints.svg, distance.svg, position.svg, anim.svg.
+ * activation.svg, joints.svg, distance.svg, position.svg, anim.svg, speed.svg
+ * and accel.svg (joint speeds and accelerations, with their limits).
  * Returns 0, or -1 when a file cannot be written. */
 int gym_write_figures(const gym_trace *tr, const char *dir);
 

@@ -236,6 +236,78 @@ static int parse_step(parser *ps, sbik_solve_problem *pb)
     return SBIK_SOLVE_EXIT_OK;
 }
 
+static int parse_motion(parser *ps, sbik_solve_problem *pb)
+{
+    group g[3] = {{"continuity", 0, 0, 0}, {"qddmax", 0, 0, 0}, {"qdddmax", 0, 0, 0}};
+    int rc;
+    if (pb->n == 0) {
+        return malformed(ps, "'motion' before 'dof'");
+    }
+    rc = scan_groups(ps, 1, g, 3, "motion");
+    if (rc == SBIK_SOLVE_EXIT_OK) {
+        rc = need_count(ps, &g[0], 1);
+    }
+    for (int k = 1; k < 3 && rc == SBIK_SOLVE_EXIT_OK; k++) {
+        rc = need_count(ps, &g[k], pb->n);
+    }
+    if (rc != SBIK_SOLVE_EXIT_OK) {
+        return rc;
+    }
+    if (pb->has_motion) {
+        return malformed(ps, "'motion' given twice");
+    }
+    pb->has_motion = 1;
+    pb->continuity = group_value(ps, &g[0], SBIK_R(0.0));
+    pb->has_qddmax = g[1].present;
+    pb->has_qdddmax = g[2].present;
+    if (g[1].present) {
+        copy_values(ps, &g[1], pb->qddmax);
+    }
+    if (g[2].present) {
+        copy_values(ps, &g[2], pb->qdddmax);
+    }
+    return SBIK_SOLVE_EXIT_OK;
+}
+
+static int parse_previous(parser *ps, sbik_solve_problem *pb)
+{
+    group g[3] = {{"qdot", 0, 0, 0}, {"before", 0, 0, 0}, {"included", 0, 0, 0}};
+    sbik_motion_state *st = &pb->previous;
+    int rc;
+    if (pb->n == 0) {
+        return malformed(ps, "'previous' before 'dof'");
+    }
+    rc = scan_groups(ps, 1, g, 3, "previous");
+    if (rc == SBIK_SOLVE_EXIT_OK) {
+        rc = need(ps, &g[0], "previous");
+    }
+    for (int k = 0; k < 2 && rc == SBIK_SOLVE_EXIT_OK; k++) {
+        rc = need_count(ps, &g[k], pb->n);
+    }
+    if (rc == SBIK_SOLVE_EXIT_OK) {
+        rc = need_count(ps, &g[2], 1);
+    }
+    if (rc != SBIK_SOLVE_EXIT_OK) {
+        return rc;
+    }
+    if (pb->has_previous) {
+        return malformed(ps, "'previous' given twice");
+    }
+    pb->has_previous = 1;
+    copy_values(ps, &g[0], st->qdot);
+    copy_values(ps, &g[g[1].present ? 1 : 0], st->qdot_before);
+    st->has_choice = g[2].present;
+    if (g[2].present) {
+        double mask = (double)ps->value[g[2].first];
+        if (!(mask >= 0 && mask <= 4294967295.0) || mask != floor(mask)) {
+            return malformed(ps, "included must be a task mask (an integer 0 .. 2^32-1), got '%s'",
+                             ps->field[g[2].first]);
+        }
+        st->included = (uint32_t)mask;
+    }
+    return SBIK_SOLVE_EXIT_OK;
+}
+
 /* The part of eq and set lines that is common: room, dof, gain and J. */
 static int start_task(const parser *ps, const sbik_solve_problem *pb, const char *kind)
 {
@@ -415,7 +487,15 @@ static int parse_line(parser *ps, sbik_solve_problem *pb, int *param_seen)
     if (strcmp(kw, "set") == 0) {
         return parse_set(ps, pb);
     }
-    return malformed(ps, "unknown keyword '%s' (expected dof, param, step, eq or set)", kw);
+    if (strcmp(kw, "motion") == 0) {
+        return parse_motion(ps, pb);
+    }
+    if (strcmp(kw, "previous") == 0) {
+        return parse_previous(ps, pb);
+    }
+    return malformed(ps,
+                     "unknown keyword '%s' (expected dof, param, step, eq, set, motion or previous)",
+                     kw);
 }
 
 int sbik_solve_parse(FILE *in, const char *name, sbik_solve_problem *problem, FILE *err)
@@ -747,6 +827,26 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
             (double)pb->params.tol, rep->damped ? "; some pseudoinverse was damped" : "");
 }
 
+/* The motion and previous lines, after the tasks (the previous choice
+ * names tasks). */
+static sbik_status configure_motion(sbik_solver *s, const sbik_solve_problem *pb)
+{
+    sbik_status st = SBIK_OK;
+    if (pb->has_motion) {
+        st = sbik_solver_set_continuity(s, pb->continuity);
+        if (!SBIK_FAILED(st) && pb->has_qddmax) {
+            st = sbik_solver_set_accel_limits(s, pb->qddmax);
+        }
+        if (!SBIK_FAILED(st) && pb->has_qdddmax) {
+            st = sbik_solver_set_jerk_limits(s, pb->qdddmax);
+        }
+    }
+    if (!SBIK_FAILED(st) && pb->has_previous) {
+        st = sbik_solver_set_motion_state(s, &pb->previous);
+    }
+    return st;
+}
+
 int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_flag, FILE *out,
                    FILE *err)
 {
@@ -796,6 +896,11 @@ int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_f
             goto done;
         }
     }
+    st = configure_motion(s, pb);
+    if (SBIK_FAILED(st)) {
+        rc = refuse(pb, name, 0, "the motion or previous line", st, out, err);
+        goto done;
+    }
     if (explain_flag) {
         st = sbik_solver_set_trace(s, on_candidate, &rs->log);
         if (SBIK_FAILED(st)) {
@@ -829,6 +934,10 @@ int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_f
     fprintf(out, "\nactive %lu\nincluded %lu\ncandidates %d\nscale " NUM_FMT "\nsaturated %d\n",
             (unsigned long)rep.active, (unsigned long)rep.included, rep.candidates,
             (double)rep.alpha, rep.saturated ? 1 : 0);
+    if (pb->has_motion || pb->has_previous) {
+        fprintf(out, "motion %u accel " NUM_FMT " jerk " NUM_FMT "\n", rep.motion.acted,
+                (double)rep.motion.accel_scale, (double)rep.motion.jerk_scale);
+    }
     if (!explain_flag) {
         goto done;
     }
@@ -890,11 +999,17 @@ static void usage(FILE *f)
 "  set gain G sigma S [min A] [max B] [amin C] [amax D] [hyst H] [prev P]\n"
 "      J j1 .. jN                          (min/amin -inf, max/amax inf,\n"
 "                                           hyst 0, prev -1|0|1 default 0)\n"
+"  motion [continuity C] [qddmax a1 .. aN] [qdddmax j1 .. jN]\n"
+"                                          optional: the motion rules\n"
+"  previous qdot v1 .. vN [before w1 .. wN] [included MASK]\n"
+"                                          optional: the previous period\n"
+"                                          (before = qdot, no choice by default)\n"
 "Tasks in priority order, at most %d, equality rows at most %d, dof at most %d.\n"
 "Without a step line safety is off (the paper's algorithm) and dt = 1.\n"
 "\n"
 "Output: status, qdot, active MASK, included MASK, candidates, scale,\n"
-"saturated; MASKs are decimal, bit i = the i-th task line. --explain adds\n"
+"saturated (then 'motion ACTED accel BETA jerk GAMMA' with a motion or\n"
+"previous line); MASKs are decimal, bit i = the i-th task line. --explain adds\n"
 "one 'candidate MASK qdot .. norm X violations V.. chosen|-' line per\n"
 "candidate (violations: one 0/1 per active task in priority order) and a\n"
 "commented ('#') account of the choice.\n"

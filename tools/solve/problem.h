@@ -18,7 +18,13 @@
  *     line safety is on, with speed limits only when `qdmax` is given;
  *   - `param` starts from sbik_params_default() and replaces what it names
  *     (`lambda` is lambda_max);
- *   - masks are printed as decimal integers, bit i = the i-th task line.
+ *   - masks are printed as decimal integers, bit i = the i-th task line;
+ *   - `motion [continuity C] [qddmax a1 .. aN] [qdddmax j1 .. jN]` turns on
+ *     the motion rules (sbik_motion.h), `previous qdot v1 .. vN
+ *     [before w1 .. wN] [included MASK]` gives the previous period's state
+ *     (before absent: = qdot; included absent: no previous choice), so that
+ *     a logged step of a smooth run replays exactly; with either line the
+ *     output gains `motion ACTED accel BETA jerk GAMMA` after `saturated`.
  */
 #ifndef SBIK_SOLVE_PROBLEM_H
 #define SBIK_SOLVE_PROBLEM_H
@@ -65,6 +71,15 @@ typedef struct {
     sbik_real qdmax[SBIK_MAX_JOINTS];
     int ntasks;
     sbik_solve_task task[SBIK_MAX_TASKS];
+    /* `motion` line (issue 13's rules, sbik_motion.h) */
+    int has_motion;
+    sbik_real continuity;
+    int has_qddmax, has_qdddmax;
+    sbik_real qddmax[SBIK_MAX_JOINTS];
+    sbik_real qdddmax[SBIK_MAX_JOINTS];
+    /* `previous` line: the previous period's state */
+    int has_previous;
+    sbik_motion_state previous;
 } sbik_solve_problem;
 
 /* Read a problem from in. name is used in messages ("FILE:LINE: what").
