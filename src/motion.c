@@ -230,6 +230,12 @@ static sbik_real floor_for(sbik_real g0, sbik_real g1, sbik_real lim)
     return (g0 - lim) / (g0 - g1);
 }
 
+/* The rounding of sigma - bound: a few ulps of the larger magnitude. */
+static sbik_real rounding(sbik_real sigma, sbik_real bound)
+{
+    return 4 * SBIK_REAL_EPSILON * (sbik_fabs(sigma) + sbik_fabs(bound));
+}
+
 static sbik_real larger(sbik_real a, sbik_real b)
 {
     return b > a ? b : a;
@@ -237,13 +243,17 @@ static sbik_real larger(sbik_real a, sbik_real b)
 
 /* The smallest s for which base + s (target - base) keeps the speed limits
  * and the braking bound of every task that SPEC §6 protects (all set-based
- * tasks inside their sets but the violated ones; rates within vtol count
- * as zero). 0 with safety off. */
+ * tasks inside their sets but the violated ones); 0 with safety off.
+ * slack: the room gets the rounding of its difference and, as for
+ * validity, a rate within vtol of the bound counts as on it. That is the
+ * test for a conflict with the limits, so that rounding (amplified by
+ * 1 / (dt (m + 1)) in the stoppable speed) never reads as one; in a
+ * conflict the command itself is placed by the exact bounds. */
 static sbik_real hard_floor(const sbik_solver *s, sbik_real dt, uint32_t violated,
-                            const sbik_real *base, const sbik_real *target)
+                            const sbik_real *base, const sbik_real *target, int slack)
 {
     int n = s->n;
-    sbik_real lo = 0, vtol = s->params.vtol;
+    sbik_real lo = 0, vtol = slack ? s->params.vtol : 0;
     if (!s->safety) return 0;
     if (s->has_speed_limits) {
         for (int i = 0; i < n; i++) {
@@ -255,22 +265,24 @@ static sbik_real hard_floor(const sbik_solver *s, sbik_real dt, uint32_t violate
         const sbik_task_record *task = &s->task[t];
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
         const sbik_set_spec *set = &task->set;
-        if (!(task->sigma >= set->min && task->sigma <= set->max)) continue;
+        sbik_real sigma = task->sigma;
+        if (!(sigma >= set->min && sigma <= set->max)) continue;
         sbik_real r0 = sbik_dot(n, task->J, base), r1 = sbik_dot(n, task->J, target);
         if (isfinite(set->max)) {
-            sbik_real lim = larger(approach_speed(s, task->J, set->max - task->sigma, dt), vtol);
-            lo = larger(lo, floor_for(r0, r1, lim));
+            sbik_real room = set->max - sigma + (slack ? rounding(sigma, set->max) : 0);
+            lo = larger(lo, floor_for(r0, r1, approach_speed(s, task->J, room, dt) + vtol));
         }
         if (isfinite(set->min)) {
-            sbik_real lim = larger(approach_speed(s, task->J, task->sigma - set->min, dt), vtol);
-            lo = larger(lo, floor_for(-r0, -r1, lim));
+            sbik_real room = sigma - set->min + (slack ? rounding(sigma, set->min) : 0);
+            lo = larger(lo, floor_for(-r0, -r1, approach_speed(s, task->J, room, dt) + vtol));
         }
     }
     return lo;
 }
 
 /* qdot <- base + s (qdot - base), s the largest within limit_i * per,
- * raised to what the hard bounds need. Returns s; *override set when raised. */
+ * raised to what the hard bounds need. Returns s; *override set when the
+ * bounds need more than the limits allow beyond rounding. */
 static sbik_real limit_change(const sbik_solver *s, sbik_real dt, uint32_t violated,
                               const sbik_real *base, const sbik_real *limit, sbik_real per,
                               sbik_real *qdot, int *override)
@@ -279,9 +291,8 @@ static sbik_real limit_change(const sbik_solver *s, sbik_real dt, uint32_t viola
     sbik_real dir[SBIK_MAX_JOINTS];
     for (int i = 0; i < n; i++) dir[i] = qdot[i] - base[i];
     sbik_real scale = budget_scale(n, dir, limit, per);
-    sbik_real need = hard_floor(s, dt, violated, base, qdot);
-    *override = need > scale;
-    if (*override) scale = need;
+    *override = hard_floor(s, dt, violated, base, qdot, 1) > scale;
+    if (*override) scale = larger(scale, hard_floor(s, dt, violated, base, qdot, 0));
     if (scale < 1) {
         for (int i = 0; i < n; i++) qdot[i] = base[i] + scale * dir[i];
     }

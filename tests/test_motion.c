@@ -1,0 +1,493 @@
+/*
+ * test_motion.c - issue 13's rules (sbik_motion.h) on constructions whose
+ * answer is known by hand: a near-tie that must not flip, a bound
+ * approached at speed that must stop exactly at it within the acceleration
+ * limit, a jerk-limited start, a blend that stays valid, the hard bound
+ * winning over the limits, the state committed only by good steps, and the
+ * rules off being exactly the solver without them. Both methods.
+ */
+#include <math.h>
+#include <string.h>
+#include "sbik_test.h"
+
+#define TOL (1e3 * TEST_EPS)
+/* The default validity slack (sbik_params_default): a rate within it of a
+ * bound counts as on it, for the braking bound too. */
+#ifdef SBIK_USE_FLOAT
+#define VTOL 1e-5
+#else
+#define VTOL 1e-9
+#endif
+
+static sbik_solver solver, twin;
+
+static sbik_set_spec upper_set(sbik_real amax, sbik_real max, sbik_real gain)
+{
+    sbik_set_spec sp = {-INFINITY, max, -INFINITY, amax, gain, 0};
+    return sp;
+}
+
+static void set_previous(sbik_solver *s, const sbik_real *qdot, const sbik_real *before,
+                         int has_choice, uint32_t included)
+{
+    sbik_motion_state st;
+    memset(&st, 0, sizeof st);
+    int n = sbik_solver_joints(s);
+    for (int i = 0; i < n; i++) {
+        st.qdot[i] = qdot[i];
+        st.qdot_before[i] = before ? before[i] : qdot[i];
+    }
+    st.has_choice = has_choice;
+    st.included = included;
+    assert_int_equal(sbik_solver_set_motion_state(s, &st), SBIK_OK);
+}
+
+/* ---- selection continuity ----
+ *
+ * n = 2; task 0 set-based, J = [1 0], upper side active (sigma > amax = 0)
+ * with gain 1, so included it pushes back: r = -sigma on joint 0; task 1
+ * equality J = [1 1], error e = -1. Included: N = diag(0, 1), qdot =
+ * [r, e/2], norm^2 = r^2 + 1/4. Excluded: qdot = [e/2, e/2], norm^2 = 1/2,
+ * valid (J0 qdot = -1/2 <= 0). SPEC §5 takes the included one iff
+ * r^2 > 1/4, i.e. sigma > 1/2: a near-tie at sigma = 1/2. */
+
+static void setup_tie(sbik_solver *s, int method, sbik_real continuity)
+{
+    sbik_set_spec b = upper_set(0, 10, 1);
+    assert_int_equal(sbik_solver_init(s, 2, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_safety(s, 0), SBIK_OK);
+    assert_int_equal(sbik_solver_set_method(s, (sbik_method)method), SBIK_OK);
+    assert_int_equal(sbik_solver_add_set(s, &b, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(s, 1, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_continuity(s, continuity), SBIK_OK);
+}
+
+static uint32_t step_tie(sbik_solver *s, sbik_real sigma, sbik_report *rep)
+{
+    const sbik_real J0[2] = {1, 0}, J1[2] = {1, 1}, e = -1;
+    sbik_real qdot[2];
+    assert_int_equal(sbik_solver_feed_set(s, 0, J0, sigma), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(s, 1, J1, &e, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_step(s, 1, qdot, rep), SBIK_OK);
+    assert_int_equal(rep->active, 1u);
+    /* The command is the chosen candidate of the hand computation. */
+    if (rep->included & 1u) {
+        assert_near(qdot[0], -sigma, TOL);
+        assert_near(qdot[1], -0.5, TOL);
+    } else {
+        assert_near(qdot[0], -0.5, TOL);
+        assert_near(qdot[1], -0.5, TOL);
+    }
+    return rep->included;
+}
+
+static void test_near_tie_does_not_flip_with_continuity(void **state)
+{
+    (void)state;
+    /* sigma alternates 1 % either side of the tie. */
+    const sbik_real sigma[6] = {SBIK_R(0.505), SBIK_R(0.495), SBIK_R(0.505),
+                                SBIK_R(0.495), SBIK_R(0.505), SBIK_R(0.495)};
+    for (int method = 0; method < 2; method++) {
+        sbik_report rep;
+        int flips_off = 0, flips_on = 0;
+        uint32_t last_off = 0, last_on = 0;
+        setup_tie(&solver, method, 0);
+        setup_tie(&twin, method, SBIK_R(0.1));
+        for (int k = 0; k < 6; k++) {
+            uint32_t off = step_tie(&solver, sigma[k], &rep);
+            assert_int_equal(off, k % 2 == 0 ? 1u : 0u); /* SPEC §5 by hand */
+            assert_int_equal(rep.motion.acted, 0u);
+            uint32_t on = step_tie(&twin, sigma[k], &rep);
+            /* The first choice is SPEC §5's; afterwards the previous one is
+             * within 10 % of the best's norm and is kept. */
+            assert_int_equal(on, 1u);
+            assert_int_equal(rep.motion.acted, k % 2 == 1 ? (unsigned)SBIK_MOTION_KEPT : 0u);
+            if (k > 0) {
+                flips_off += off != last_off;
+                flips_on += on != last_on;
+            }
+            last_off = off;
+            last_on = on;
+        }
+        assert_int_equal(flips_off, 5);
+        assert_int_equal(flips_on, 0);
+    }
+}
+
+static void test_continuity_lets_go_beyond_its_fraction_or_when_worse(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        sbik_report rep;
+        setup_tie(&solver, method, SBIK_R(0.1));
+        assert_int_equal(step_tie(&solver, SBIK_R(0.505), &rep), 1u);
+        /* sigma = 0.3: included norm^2 = 0.09 + 0.25 = 0.34 against 0.5,
+         * ratio 0.82 < 0.9: the best is taken. */
+        assert_int_equal(step_tie(&solver, SBIK_R(0.3), &rep), 0u);
+        assert_int_equal(rep.motion.acted, 0u);
+        /* Previous choice excluded; e = +1 makes the excluded candidate
+         * violate (J0 qdot = 1/2 > 0): never kept over a valid one. */
+        const sbik_real J0[2] = {1, 0}, J1[2] = {1, 1}, e = 1;
+        sbik_real qdot[2];
+        assert_int_equal(sbik_solver_feed_set(&solver, 0, J0, SBIK_R(0.3)), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_equality(&solver, 1, J1, &e, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_step(&solver, 1, qdot, &rep), SBIK_OK);
+        assert_int_equal(rep.included, 1u);
+        assert_int_equal(rep.violated, 0u);
+        assert_int_equal(rep.motion.acted, 0u);
+    }
+}
+
+static void test_a_task_that_just_became_active_maps_to_excluded(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        sbik_report rep;
+        sbik_solver *s[2] = {&solver, &twin};
+        for (int on = 0; on < 2; on++) {
+            setup_tie(s[on], method, on ? SBIK_R(0.1) : 0);
+            /* sigma < amax: the task is inactive, the previous choice
+             * includes nothing. */
+            const sbik_real J0[2] = {1, 0}, J1[2] = {1, 1}, e = -1;
+            sbik_real qdot[2];
+            assert_int_equal(sbik_solver_feed_set(s[on], 0, J0, SBIK_R(-0.1)), SBIK_OK);
+            assert_int_equal(sbik_solver_feed_equality(s[on], 1, J1, &e, NULL), SBIK_OK);
+            assert_int_equal(sbik_solver_step(s[on], 1, qdot, &rep), SBIK_OK);
+            assert_int_equal(rep.active, 0u);
+        }
+        /* Active now, the included candidate best by 1 %: without the rule
+         * it is chosen; with it the previous stack (task left out) is kept. */
+        assert_int_equal(step_tie(&solver, SBIK_R(0.505), &rep), 1u);
+        assert_int_equal(step_tie(&twin, SBIK_R(0.505), &rep), 0u);
+        assert_int_equal(rep.motion.acted, (unsigned)SBIK_MOTION_KEPT);
+        assert_int_equal(rep.mask, 0u);
+    }
+}
+
+/* ---- acceleration limits and the braking bound ----
+ *
+ * One joint, a set task q <= B with no bearing area (amax = max = B: it
+ * never activates below B), an equality task pulling at 10 rad/s, safety
+ * on, qddmax = 100 rad/s^2, dt = 1 ms: the speed may fall by a dt = 0.1
+ * rad/s per step. From 1 rad/s the stop takes the speeds 1.0, 0.9, ...,
+ * 0.1, 0 and dt * (1 + 0.9 + ... + 0.1) = 5.5 mm. Started 5.5 mm before B
+ * at 1 rad/s, the arm must brake every step by exactly a dt and stop at B. */
+
+#define BRAKE_B SBIK_R(1.0)
+#define BRAKE_DT SBIK_R(0.001)
+
+static void setup_brake(sbik_solver *s, int method)
+{
+    sbik_set_spec lim = {-INFINITY, BRAKE_B, -INFINITY, BRAKE_B, 1, 0};
+    const sbik_real qddmax = 100;
+    assert_int_equal(sbik_solver_init(s, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_method(s, (sbik_method)method), SBIK_OK);
+    assert_int_equal(sbik_solver_add_set(s, &lim, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(s, 1, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_accel_limits(s, &qddmax), SBIK_OK);
+}
+
+static sbik_status step_brake(sbik_solver *s, sbik_real q, sbik_real *qdot, sbik_report *rep)
+{
+    const sbik_real J = 1, pull = 10;
+    assert_int_equal(sbik_solver_feed_set(s, 0, &J, q), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(s, 1, &J, &pull, NULL), SBIK_OK);
+    return sbik_solver_step(s, BRAKE_DT, qdot, rep);
+}
+
+static void test_bound_approached_at_speed_stops_exactly_at_it(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        sbik_real q = BRAKE_B - SBIK_R(0.0055), qdot = 1, prev = 1;
+        sbik_report rep;
+        setup_brake(&solver, method);
+        set_previous(&solver, &qdot, NULL, 0, 0);
+        for (int k = 0; k < 20; k++) {
+            assert_int_equal(step_brake(&solver, q, &qdot, &rep), SBIK_OK);
+            sbik_real expected = k <= 10 ? SBIK_R(0.1) * (sbik_real)(10 - k) : 0;
+            assert_near(qdot, expected, VTOL + 1e3 * TEST_EPS);
+            assert_true(fabs((double)(qdot - prev)) <= 0.1 * (1 + 1e3 * TEST_EPS));
+            assert_int_equal(rep.motion.acted & SBIK_MOTION_OVERRIDE, 0u);
+            prev = qdot;
+            sbik_integrate(1, BRAKE_DT, &qdot, &q);
+            assert_true((double)q <= (double)BRAKE_B + 64 * TEST_EPS);
+        }
+        assert_near(q, BRAKE_B, 64 * TEST_EPS);
+    }
+}
+
+static void test_without_room_the_hard_bound_wins_and_says_so(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        /* 1 mm before B at 5 rad/s: u = 1e-3 / (dt a dt) = 10 = T_4, so
+         * the fastest stoppable speed is 4 a dt = 0.4 rad/s, a change of
+         * 4.6 rad/s where 0.1 is allowed. */
+        sbik_real q = BRAKE_B - SBIK_R(0.001), qdot = 5;
+        sbik_report rep;
+        setup_brake(&solver, method);
+        set_previous(&solver, &qdot, NULL, 0, 0);
+        assert_int_equal(step_brake(&solver, q, &qdot, &rep), SBIK_OK);
+        assert_near(qdot, 0.4, 1e3 * TEST_EPS);
+        assert_true((rep.motion.acted & SBIK_MOTION_OVERRIDE) != 0);
+        assert_near(rep.motion.accel_scale, 1, 1e3 * TEST_EPS); /* the bound needs all */
+        /* Once below the braking bound, the stop needs no more overrides. */
+        for (int k = 0; k < 10; k++) {
+            sbik_integrate(1, BRAKE_DT, &qdot, &q);
+            assert_int_equal(step_brake(&solver, q, &qdot, &rep), SBIK_OK);
+            assert_int_equal(rep.motion.acted & SBIK_MOTION_OVERRIDE, 0u);
+        }
+        assert_true((double)q <= (double)BRAKE_B + 64 * TEST_EPS);
+    }
+}
+
+/* A task-space row J = [1 1] (sigma = q0 + q1 <= B), both joints limited to
+ * 100 rad/s^2: the braking bound uses 200 rad/s^2 for sigma. From rest with
+ * a pull of 10 rad/s on each joint the run must never cross B and never
+ * exceed the acceleration limits. */
+static void test_task_space_bound_kept_within_the_limits(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        const sbik_real qddmax[2] = {100, 100}, J[2] = {1, 1}, Jeq[4] = {1, 0, 0, 1};
+        sbik_set_spec lim = {-INFINITY, BRAKE_B, -INFINITY, BRAKE_B, 1, 0};
+        sbik_real q[2] = {0, SBIK_R(0.9)}, qdot[2], prev[2] = {0, 0};
+        sbik_report rep;
+        assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_method(&solver, (sbik_method)method), SBIK_OK);
+        assert_int_equal(sbik_solver_add_set(&solver, &lim, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_add_equality(&solver, 2, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_accel_limits(&solver, qddmax), SBIK_OK);
+        sbik_real top = 0;
+        for (int k = 0; k < 400; k++) {
+            const sbik_real err[2] = {10, 10};
+            assert_int_equal(sbik_solver_feed_set(&solver, 0, J, q[0] + q[1]), SBIK_OK);
+            assert_int_equal(sbik_solver_feed_equality(&solver, 1, Jeq, err, NULL), SBIK_OK);
+            assert_int_equal(sbik_solver_step(&solver, BRAKE_DT, qdot, &rep), SBIK_OK);
+            assert_int_equal(rep.motion.acted & SBIK_MOTION_OVERRIDE, 0u);
+            for (int i = 0; i < 2; i++) {
+                assert_true(fabs((double)(qdot[i] - prev[i])) <= 0.1 * (1 + 1e3 * TEST_EPS));
+                prev[i] = qdot[i];
+            }
+            sbik_integrate(2, BRAKE_DT, qdot, q);
+            assert_true((double)(q[0] + q[1]) <= (double)BRAKE_B + 64 * TEST_EPS);
+            if (q[0] + q[1] > top) top = q[0] + q[1];
+        }
+        /* It does get there (the bound is not kept by never moving). */
+        assert_true(top > BRAKE_B - SBIK_R(1e-3));
+    }
+}
+
+/* ---- convex combinations ---- */
+
+/* n = 2, task 0 set J = [1 0], side +1 active and frozen (gain 0), inside
+ * its set; task 1 equality J = [0 1], error 5: every candidate is [0 5].
+ * qddmax 100, dt 1 ms: beta = 0.1 / 5 (joint 1's change) = 0.02. */
+static void blend_step(int method, sbik_real prev0, sbik_real *qdot, sbik_report *rep)
+{
+    sbik_set_spec b = upper_set(0, 10, 0);
+    const sbik_real qddmax[2] = {100, 100}, J0[2] = {1, 0}, J1[2] = {0, 1}, e = 5;
+    const sbik_real prev[2] = {prev0, 0};
+    assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_method(&solver, (sbik_method)method), SBIK_OK);
+    assert_int_equal(sbik_solver_add_set(&solver, &b, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, qddmax), SBIK_OK);
+    set_previous(&solver, prev, NULL, 0, 0);
+    assert_int_equal(sbik_solver_feed_set(&solver, 0, J0, 1), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(&solver, 1, J1, &e, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_step(&solver, BRAKE_DT, qdot, rep), SBIK_OK);
+    assert_near(rep->motion.accel_scale, 0.02, 64 * TEST_EPS);
+    assert_near(qdot[0], 0.98 * (double)prev0, 64 * TEST_EPS);
+    assert_near(qdot[1], 0.1, 64 * TEST_EPS);
+    assert_true((rep->motion.acted & SBIK_MOTION_ACCEL) != 0);
+}
+
+static void test_blend_of_valid_velocities_stays_valid(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        sbik_real qdot[2];
+        sbik_report rep;
+        /* The previous command moves away from the bound (valid), the new
+         * candidate freezes it (valid): so is every blend. */
+        blend_step(method, -1, qdot, &rep);
+        assert_true(qdot[0] <= 0);
+        assert_int_equal(rep.violated, 0u);
+    }
+}
+
+static void test_report_validity_is_that_of_the_final_command(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        sbik_real qdot[2];
+        sbik_report rep;
+        /* The previous command moves toward the bound: the candidate is
+         * valid, the blend is not, and the report says so. */
+        blend_step(method, 1, qdot, &rep);
+        assert_true(qdot[0] > 0);
+        assert_int_equal(rep.violated, 1u);
+    }
+}
+
+/* ---- jerk ---- */
+
+/* One joint from rest pulled at 10 rad/s, qddmax 100, qdddmax 1e4 rad/s^3:
+ * the change of velocity may grow by j dt^2 = 0.01 rad/s per step, up to
+ * a dt = 0.1: changes 0.01, 0.02, ..., 0.1, 0.1, ... */
+static void test_jerk_limit_ramps_the_acceleration(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        const sbik_real qddmax = 100, qdddmax = 10000, J = 1, pull = 10;
+        sbik_real qdot = 0, prev = 0;
+        sbik_report rep;
+        assert_int_equal(sbik_solver_init(&solver, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_method(&solver, (sbik_method)method), SBIK_OK);
+        assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_accel_limits(&solver, &qddmax), SBIK_OK);
+        assert_int_equal(sbik_solver_set_jerk_limits(&solver, &qdddmax), SBIK_OK);
+        for (int k = 1; k <= 15; k++) {
+            assert_int_equal(sbik_solver_feed_equality(&solver, 0, &J, &pull, NULL), SBIK_OK);
+            assert_int_equal(sbik_solver_step(&solver, BRAKE_DT, &qdot, &rep), SBIK_OK);
+            double change = k <= 10 ? 0.01 * k : 0.1;
+            assert_near(qdot - prev, change, 1e3 * TEST_EPS);
+            assert_true((rep.motion.acted & SBIK_MOTION_JERK) != 0 || k > 10);
+            prev = qdot;
+        }
+    }
+}
+
+/* ---- state and stops ---- */
+
+static void test_refused_step_changes_no_motion_state(void **state)
+{
+    (void)state;
+    sbik_real qdot = 1, other;
+    sbik_report rep;
+    sbik_motion_state before, after;
+    setup_brake(&solver, 0);
+    setup_brake(&twin, 0);
+    set_previous(&solver, &qdot, NULL, 0, 0);
+    set_previous(&twin, &qdot, NULL, 0, 0);
+    assert_int_equal(step_brake(&solver, 0, &qdot, &rep), SBIK_OK);
+    assert_int_equal(step_brake(&twin, 0, &other, &rep), SBIK_OK);
+    assert_int_equal(sbik_solver_get_motion_state(&solver, &before), SBIK_OK);
+    /* Task 1 not fed: refused, qdot = 0 (SPEC §7), nothing committed. */
+    const sbik_real J = 1;
+    assert_int_equal(sbik_solver_feed_set(&solver, 0, &J, 0), SBIK_OK);
+    assert_int_equal(sbik_solver_step(&solver, BRAKE_DT, &qdot, &rep), SBIK_ERR_MISSING_DATA);
+    assert_near(qdot, 0, 0);
+    assert_int_equal(sbik_solver_get_motion_state(&solver, &after), SBIK_OK);
+    assert_memory_equal(&before, &after, sizeof before);
+    /* The next good step is the one the twin makes without the refusal. */
+    assert_int_equal(step_brake(&solver, 0, &qdot, &rep), SBIK_OK);
+    assert_int_equal(step_brake(&twin, 0, &other, &rep), SBIK_OK);
+    assert_memory_equal(&qdot, &other, sizeof qdot);
+}
+
+static void test_brake_ramps_every_joint_to_rest_within_its_limit(void **state)
+{
+    (void)state;
+    const sbik_real qddmax[2] = {100, 50}, start[2] = {1, SBIK_R(-0.22)};
+    sbik_real qdot[2], prev[2] = {1, SBIK_R(-0.22)};
+    assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, qddmax), SBIK_OK);
+    set_previous(&solver, start, NULL, 1, 0);
+    for (int k = 1; k <= 12; k++) {
+        assert_int_equal(sbik_solver_brake(&solver, BRAKE_DT, qdot), SBIK_OK);
+        double e0 = k <= 10 ? 1 - 0.1 * k : 0, e1 = k <= 4 ? -0.22 + 0.05 * k : 0;
+        assert_near(qdot[0], e0, 64 * TEST_EPS);
+        assert_near(qdot[1], e1, 64 * TEST_EPS);
+        for (int i = 0; i < 2; i++) {
+            assert_true(fabs((double)(qdot[i] - prev[i])) <=
+                        (double)qddmax[i] * 1e-3 * (1 + 64 * TEST_EPS));
+            prev[i] = qdot[i];
+        }
+    }
+    /* Without limits a stop is the old one: zero at once. */
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, NULL), SBIK_OK);
+    set_previous(&solver, start, NULL, 1, 0);
+    assert_int_equal(sbik_solver_brake(&solver, BRAKE_DT, qdot), SBIK_OK);
+    assert_near(qdot[0], 0, 0);
+    assert_near(qdot[1], 0, 0);
+    assert_int_equal(sbik_solver_brake(&solver, 0, qdot), SBIK_ERR_DT);
+    assert_int_equal(sbik_solver_brake(NULL, BRAKE_DT, qdot), SBIK_ERR_NULL);
+}
+
+/* ---- off by default, and bad configuration ---- */
+
+static void test_rules_off_or_infinite_are_the_solver_without_them(void **state)
+{
+    (void)state;
+    const sbik_real inf[2] = {INFINITY, INFINITY};
+    for (int method = 0; method < 2; method++) {
+        sbik_report a, b;
+        setup_tie(&solver, method, 0);
+        setup_tie(&twin, method, 0);
+        assert_int_equal(sbik_solver_set_accel_limits(&twin, inf), SBIK_OK);
+        assert_int_equal(sbik_solver_set_jerk_limits(&twin, inf), SBIK_OK);
+        assert_int_equal(sbik_solver_set_safety(&solver, 1), SBIK_OK);
+        assert_int_equal(sbik_solver_set_safety(&twin, 1), SBIK_OK);
+        for (int k = 0; k < 4; k++) {
+            sbik_real sigma = k % 2 ? SBIK_R(0.495) : SBIK_R(0.505);
+            uint32_t x = step_tie(&solver, sigma, &a), y = step_tie(&twin, sigma, &b);
+            assert_int_equal(x, y);
+            assert_memory_equal(&a, &b, sizeof a);
+        }
+    }
+}
+
+static void test_bad_motion_configuration_is_refused_and_changes_nothing(void **state)
+{
+    (void)state;
+    const sbik_real bad[2] = {1, NAN}, zero[2] = {0, 1}, good[2] = {1, 2};
+    sbik_motion_state st, now;
+    setup_tie(&solver, 0, SBIK_R(0.2));
+    assert_int_equal(sbik_solver_set_continuity(&solver, -SBIK_R(0.1)), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_continuity(&solver, 1), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_continuity(&solver, NAN), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, bad), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, zero), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_jerk_limits(&solver, bad), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_continuity(NULL, SBIK_R(0.1)), SBIK_ERR_NULL);
+    assert_int_equal(sbik_solver_set_accel_limits(NULL, good), SBIK_ERR_NULL);
+    assert_int_equal(sbik_solver_get_motion_state(&solver, &st), SBIK_OK);
+    memset(&now, 0, sizeof now);
+    now.qdot[0] = NAN;
+    assert_int_equal(sbik_solver_set_motion_state(&solver, &now), SBIK_ERR_NONFINITE);
+    now.qdot[0] = 1;
+    now.included = 4u; /* task 2 does not exist */
+    assert_int_equal(sbik_solver_set_motion_state(&solver, &now), SBIK_ERR_TASK_ID);
+    now.included = 0;
+    now.has_choice = 2;
+    assert_int_equal(sbik_solver_set_motion_state(&solver, &now), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_motion_state(&solver, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_solver_get_motion_state(&solver, &now), SBIK_OK);
+    assert_memory_equal(&st, &now, sizeof st);
+    /* The solver behaves as configured before the refusals. */
+    sbik_report rep;
+    assert_int_equal(step_tie(&solver, SBIK_R(0.505), &rep), 1u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_near_tie_does_not_flip_with_continuity),
+        cmocka_unit_test(test_continuity_lets_go_beyond_its_fraction_or_when_worse),
+        cmocka_unit_test(test_a_task_that_just_became_active_maps_to_excluded),
+        cmocka_unit_test(test_bound_approached_at_speed_stops_exactly_at_it),
+        cmocka_unit_test(test_without_room_the_hard_bound_wins_and_says_so),
+        cmocka_unit_test(test_task_space_bound_kept_within_the_limits),
+        cmocka_unit_test(test_blend_of_valid_velocities_stays_valid),
+        cmocka_unit_test(test_report_validity_is_that_of_the_final_command),
+        cmocka_unit_test(test_jerk_limit_ramps_the_acceleration),
+        cmocka_unit_test(test_refused_step_changes_no_motion_state),
+        cmocka_unit_test(test_brake_ramps_every_joint_to_rest_within_its_limit),
+        cmocka_unit_test(test_rules_off_or_infinite_are_the_solver_without_them),
+        cmocka_unit_test(test_bad_motion_configuration_is_refused_and_changes_nothing),
+    };
+    return cmocka_run_group_tests_name("motion rules", tests, NULL, NULL);
+}
