@@ -9,6 +9,8 @@ GYM_OUT := $(BUILD)/gym
 
 # The test links everything of the tool but its main.
 TEST_EXTRA_test_gym := $(GYM_SRC)
+# The smooth mode's test replays CSV rows through sbik-solve's runner.
+TEST_EXTRA_test_smooth := $(GYM_SRC) tools/solve/problem.c
 
 
 .PHONY: gym

@@ -777,6 +777,8 @@ static void test_svg_figures_are_well_formed_with_their_series(void **state)
         { "distance.svg", { "dist", "dist-bound", "dist-threshold", NULL }, 1 },
         { "position.svg", { "x", "xd", "y", "yd", "error", "held-back", NULL }, 5 },
         { "anim.svg", { "actual-path", "desired-path", "arm", "target", "progress", NULL }, 2 },
+        { "speed.svg", { "qd1", "qd2", "qd3", "qd4", "qd1-limit-max", "qd4-limit-min", NULL }, 4 },
+        { "accel.svg", { "qdd1", "qdd2", "qdd3", "qdd4", NULL }, 4 },
     };
     char dir[] = "/tmp/sbik_gym_svg_XXXXXX";
     int xmllint = system("command -v xmllint > /dev/null 2>&1") == 0;
