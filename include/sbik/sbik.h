@@ -4,10 +4,9 @@
 
 #include "sbik_config.h"
 #include "sbik_types.h"
+#include "sbik_abi.h"
 #include "sbik_linalg.h"
 #include "sbik_solver.h"
 #include "sbik_rate.h"
-
-#define SBIK_VERSION "0.1.0"
 
 #endif /* SBIK_H */
