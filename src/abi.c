@@ -42,7 +42,9 @@ static size_t first_difference(const sbik_abi *caller, const sbik_abi *library,
     for (size_t i = 0; i < ABI_NFIELDS; i++) {
         if (field_value(caller, i) != field_value(library, i)) return i;
     }
-    if ((size_t)caller->object_size != library_object_size) return ABI_NFIELDS;
+    if (library_object_size != 0 && (size_t)caller->object_size != library_object_size) {
+        return ABI_NFIELDS;
+    }
     return ABI_NFIELDS + 1;
 }
 

@@ -77,7 +77,7 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
 /* SPEC §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
  * significant, and squared norm) when it beats the best so far: smaller
  * key, then larger norm, then smaller mask. */
-static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uint32_t violated,
+static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
                          const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
     int n = s->n;
@@ -98,7 +98,7 @@ static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uin
 
 /* SPEC §5 step 1 and the rest: the violation vector of candidate qdot over
  * the active tasks, by their definition (the reference path). */
-static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
+static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
                      const sbik_real *qdot, sbik_outcome *out)
 {
     uint32_t key = 0, violated = 0;
@@ -157,7 +157,7 @@ static int single_nonzero(int n, const sbik_real *x)
 /* The per-step tables (sbik_prefix_plan, sbik_fold) live in the solver,
  * not on the stack: see sbik_solver.h. */
 
-static void make_plan(const sbik_solver *s, const sbik_tree *tree, sbik_prefix_plan *plan)
+static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
     plan->last_live = -1;
@@ -194,7 +194,7 @@ static void make_plan(const sbik_solver *s, const sbik_tree *tree, sbik_prefix_p
 
 /* consider() with the rows classified by the plan: the first two dense
  * rows' rates share the pass of the norm. */
-static void consider_fast(sbik_solver *s, const sbik_prefix_plan *plan, uint32_t mask,
+static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uint32_t mask,
                           const sbik_real *restrict qdot, sbik_outcome *out)
 {
     int n = s->n, nd = plan->ndense;
@@ -546,7 +546,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
 /* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
  * s->stack, its singular values (recorded in out) and W^+ W into f. The
  * vectors live in s->stack or s->svd until the next fold. */
-static void analyse_fold(sbik_solver *s, const fold_limits *lim, int rows, const sbik_real *J,
+static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, const sbik_real *J,
                          int single, const sbik_real *Nin, int have_W, sbik_fold *f,
                          sbik_real *min_s2, sbik_outcome *out)
 {
@@ -621,7 +621,7 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
     }
 }
 
-static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
+static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated, nlevels = tree->nlevels;
     sbik_prefix_plan *plan = &s->prefix.plan;
@@ -714,7 +714,7 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
 /* SPEC §4 by its definition, every candidate from scratch: at each level the
  * stacked Jacobian of the included tasks above it, its projector, and the
  * task's own pseudoinverse. */
-static void enumerate_reference(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
+static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated;
     sbik_damping d = sbik_solver_damping(s);
@@ -745,7 +745,7 @@ static void enumerate_reference(sbik_solver *s, const sbik_tree *tree, sbik_outc
     }
 }
 
-void sbik_enumerate(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
+void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     if (s->method == SBIK_METHOD_REFERENCE) {
         enumerate_reference(s, tree, out);
@@ -761,7 +761,7 @@ static int has_later_level(const sbik_tree *tree, int l)
     return l + 1 < tree->nlevels;
 }
 
-void sbik_enumeration_work(const sbik_solver *s, const sbik_tree *tree, long *candidates,
+void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows)
 {
     int e = tree->nenumerated;

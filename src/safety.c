@@ -37,17 +37,23 @@ static sbik_real set_scale(const sbik_set_spec *set, sbik_real sigma, sbik_real 
     return room / (dt * rate);
 }
 
-sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt,
-                            uint32_t violated)
+sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sbik_real dt,
+                            uint32_t violated, sbik_limit *limit)
 {
     sbik_real alpha = 1;
     int n = s->n;
+    limit->kind = SBIK_LIMIT_NONE;
+    limit->index = -1;
     if (s->has_speed_limits) {
         for (int i = 0; i < n; i++) {
             sbik_real speed = sbik_fabs(qdot[i]);
             if (speed > s->qdmax[i]) {
                 sbik_real a = s->qdmax[i] / speed;
-                if (a < alpha) alpha = a;
+                if (a < alpha) {
+                    alpha = a;
+                    limit->kind = SBIK_LIMIT_JOINT_SPEED;
+                    limit->index = i;
+                }
             }
         }
     }
@@ -56,7 +62,21 @@ sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_re
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
         sbik_real rate = sbik_dot(n, task->J, qdot);
         sbik_real a = set_scale(&task->set, task->sigma, rate, dt, s->params.vtol);
-        if (a < alpha) alpha = a;
+        if (a < alpha) {
+            alpha = a;
+            limit->kind = SBIK_LIMIT_TASK_BOUND;
+            limit->index = t;
+        }
     }
     return alpha > 0 ? alpha : 0;
+}
+
+const char *sbik_limiter_str(sbik_limiter limiter)
+{
+    switch (limiter) {
+    case SBIK_LIMIT_NONE: return "none";
+    case SBIK_LIMIT_JOINT_SPEED: return "joint speed";
+    case SBIK_LIMIT_TASK_BOUND: return "task bound";
+    }
+    return "unknown";
 }

@@ -30,15 +30,40 @@ static sbik_status check_params(const sbik_params *p)
     return SBIK_OK;
 }
 
-sbik_damping sbik_solver_damping(const sbik_solver *s)
+sbik_damping sbik_solver_damping(const sbik_solver_impl *s)
 {
     sbik_damping d = {s->params.eps, s->params.lambda_max, s->params.tol};
     return d;
 }
 
-sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *params)
+/* The public storage must hold the private layout, aligned. */
+SBIK_STATIC_ASSERT(solver_storage_fits, sizeof(sbik_solver_impl) <= sizeof(sbik_solver));
+
+const char *sbik_params_why(const sbik_params *params)
 {
+    if (!params) return "no parameters given";
+    if (!(params->eps > 0) || !isfinite(params->eps)) return "eps must be finite and > 0";
+    if (!(params->lambda_max >= 0) || !isfinite(params->lambda_max)) {
+        return "lambda_max must be finite and >= 0";
+    }
+    if (!(params->tol >= 0)) return "tol must be >= 0";
+    if (!(params->tol < params->eps)) return "tol must be < eps";
+    if (!(params->vtol >= 0) || !isfinite(params->vtol)) return "vtol must be finite and >= 0";
+    return NULL;
+}
+
+/* Storage a mismatched caller was refused on stays refused: a later init
+ * cannot know that the storage is of the right size either. */
+sbik_status sbik_solver_init_abi(sbik_solver *handle, int n, const sbik_params *params,
+                                 sbik_abi abi)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     if (!solver) return SBIK_ERR_NULL;
+    if (sbik_abi_check(&abi, sizeof(sbik_solver)) != SBIK_OK ||
+        solver->abi_state == SBIK_ABI_STATE_REFUSED) {
+        sbik_abi_mark_refused(handle, &abi);
+        return SBIK_ERR_CONFIG;
+    }
     if (n < 1 || n > SBIK_MAX_JOINTS) return SBIK_ERR_SIZE;
     sbik_params p;
     if (params) {
@@ -48,6 +73,7 @@ sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *para
         sbik_params_default(&p);
     }
     memset(solver, 0, sizeof *solver);
+    solver->abi_state = SBIK_ABI_STATE_READY;
     solver->n = n;
     solver->params = p;
     solver->method = SBIK_METHOD_SHARED_PREFIX;
@@ -55,26 +81,32 @@ sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *para
     return SBIK_OK;
 }
 
-/* Common guard of every configuration call. */
-static sbik_status check_solver(const sbik_solver *s)
+/* Common guard of every call on an initialised solver: a refused one
+ * answers SBIK_ERR_CONFIG for good. */
+static sbik_status check_solver(const sbik_solver_impl *s)
 {
     if (!s) return SBIK_ERR_NULL;
+    sbik_status st = sbik_abi_state_status(s->abi_state);
+    if (st != SBIK_OK) return st;
     if (s->n < 1 || s->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
     return SBIK_OK;
 }
 
-int sbik_solver_joints(const sbik_solver *solver)
+int sbik_solver_joints(const sbik_solver *handle)
 {
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
     return check_solver(solver) == SBIK_OK ? solver->n : 0;
 }
 
-int sbik_solver_tasks(const sbik_solver *solver)
+int sbik_solver_tasks(const sbik_solver *handle)
 {
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
     return check_solver(solver) == SBIK_OK ? solver->ntasks : 0;
 }
 
-sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params)
+sbik_status sbik_solver_set_params(sbik_solver *handle, const sbik_params *params)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!params) return SBIK_ERR_NULL;
@@ -84,15 +116,16 @@ sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *param
 }
 
 /* Rows of all tasks so far: the stacked Jacobian of SPEC §4 must fit. */
-static int total_rows(const sbik_solver *s)
+static int total_rows(const sbik_solver_impl *s)
 {
     int rows = 0;
     for (int t = 0; t < s->ntasks; t++) rows += s->task[t].rows;
     return rows;
 }
 
-sbik_status sbik_solver_add_equality(sbik_solver *solver, int rows, sbik_real gain, int *id)
+sbik_status sbik_solver_add_equality(sbik_solver *handle, int rows, sbik_real gain, int *id)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (rows < 1 || rows > SBIK_MAX_TASK_ROWS) return SBIK_ERR_SIZE;
@@ -123,7 +156,7 @@ static sbik_status check_set_spec(const sbik_set_spec *sp)
     return SBIK_OK;
 }
 
-static void append_set(sbik_solver *s, const sbik_set_spec *spec)
+static void append_set(sbik_solver_impl *s, const sbik_set_spec *spec)
 {
     sbik_task_record *t = &s->task[s->ntasks];
     memset(t, 0, sizeof *t);
@@ -134,8 +167,9 @@ static void append_set(sbik_solver *s, const sbik_set_spec *spec)
     s->ntasks++;
 }
 
-sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, int *id)
+sbik_status sbik_solver_add_set(sbik_solver *handle, const sbik_set_spec *spec, int *id)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!spec) return SBIK_ERR_NULL;
@@ -148,10 +182,11 @@ sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, 
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *qmin,
+sbik_status sbik_solver_add_joint_limits(sbik_solver *handle, const sbik_real *qmin,
                                          const sbik_real *qmax, sbik_real margin,
                                          sbik_real gain, sbik_real hyst, int *first_id)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!qmin || !qmax) return SBIK_ERR_NULL;
@@ -173,8 +208,9 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *q
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled)
+sbik_status sbik_solver_set_safety(sbik_solver *handle, int enabled)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
@@ -182,8 +218,9 @@ sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *qdmax)
+sbik_status sbik_solver_set_speed_limits(sbik_solver *handle, const sbik_real *qdmax)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!qdmax) {
@@ -198,8 +235,9 @@ sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *q
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method)
+sbik_status sbik_solver_set_method(sbik_solver *handle, sbik_method method)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (method != SBIK_METHOD_SHARED_PREFIX && method != SBIK_METHOD_REFERENCE) {
@@ -209,8 +247,9 @@ sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *user)
+sbik_status sbik_solver_set_trace(sbik_solver *handle, sbik_trace_fn fn, void *user)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     solver->trace = fn;
@@ -218,7 +257,7 @@ sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *u
     return SBIK_OK;
 }
 
-static sbik_status check_task(const sbik_solver *s, int id, int kind)
+static sbik_status check_task(const sbik_solver_impl *s, int id, int kind)
 {
     sbik_status st = check_solver(s);
     if (st != SBIK_OK) return st;
@@ -226,8 +265,9 @@ static sbik_status check_task(const sbik_solver *s, int id, int kind)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side)
+sbik_status sbik_solver_set_side(sbik_solver *handle, int id, int side)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_SET);
     if (st != SBIK_OK) return st;
     if (side < -1 || side > 1) return SBIK_ERR_PARAM;
@@ -235,8 +275,9 @@ sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_reset_sides(sbik_solver *solver)
+sbik_status sbik_solver_reset_sides(sbik_solver *handle)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     for (int t = 0; t < solver->ntasks; t++) solver->task[t].side = 0;
@@ -245,9 +286,10 @@ sbik_status sbik_solver_reset_sides(sbik_solver *solver)
 
 /* ---- feeding ---- */
 
-sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_real *J,
+sbik_status sbik_solver_feed_equality(sbik_solver *handle, int id, const sbik_real *J,
                                       const sbik_real *error, const sbik_real *ff)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_EQUALITY);
     if (st != SBIK_OK) return st;
     if (!J || !error) return SBIK_ERR_NULL;
@@ -266,9 +308,10 @@ sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_re
     return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
 }
 
-sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J,
+sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J,
                                  sbik_real sigma)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_SET);
     if (st != SBIK_OK) return st;
     if (!J) return SBIK_ERR_NULL;
@@ -281,9 +324,10 @@ sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J
     return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
 }
 
-sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
+sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
                                           const sbik_real *q)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!q) return SBIK_ERR_NULL;
@@ -334,7 +378,7 @@ static void tree_add(sbik_tree *tree, int t, int active)
 }
 
 /* The tree of this step: sides into s->step_side, levels, active list. */
-static void build_tree(sbik_solver *s, sbik_tree *tree)
+static void build_tree(sbik_solver_impl *s, sbik_tree *tree)
 {
     memset(tree, 0, sizeof *tree);
     for (int t = 0; t < s->ntasks; t++) {
@@ -347,7 +391,7 @@ static void build_tree(sbik_solver *s, sbik_tree *tree)
 }
 
 /* sigma_dot_ref of a task that takes part (SPEC §3.1, §3.2). */
-static void reference_velocity(sbik_solver *s, int t)
+static void reference_velocity(sbik_solver_impl *s, int t)
 {
     const sbik_task_record *task = &s->task[t];
     sbik_real *ref = s->sigma_ref[t];
@@ -365,7 +409,7 @@ static void reference_velocity(sbik_solver *s, int t)
     }
 }
 
-void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_real *rhs,
+void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
                      sbik_real *y, sbik_outcome *out)
 {
     int n = s->n;
@@ -389,7 +433,7 @@ void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_re
 /* y_t = J_t^+ sigma_ref,t, once per step. A scalar task's 1 x n Jacobian
  * has the one singular value ||J|| with v = J^T / ||J||, so its
  * pseudoinverse is J^T g(||J||) / ||J||: the SVD of SPEC §2 in closed form. */
-static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
+static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
 {
     const sbik_task_record *task = &s->task[t];
     int n = s->n;
@@ -411,19 +455,22 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
     for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
 }
 
-static void fail_step(sbik_solver *s, sbik_real *qdot, sbik_report *report)
+static void fail_step(sbik_solver_impl *s, sbik_real *qdot, sbik_report *report)
 {
     for (int i = 0; i < s->n; i++) qdot[i] = 0;
-    if (report) memset(report, 0, sizeof *report);
+    if (report) {
+        memset(report, 0, sizeof *report);
+        report->limit_index = -1;
+    }
 }
 
-static void clear_fed(sbik_solver *s)
+static void clear_fed(sbik_solver_impl *s)
 {
     for (int t = 0; t < s->ntasks; t++) s->task[t].fed = 0;
 }
 
 /* First error among the inputs of a step, or SBIK_OK. */
-static sbik_status validate_step(const sbik_solver *s, sbik_real dt)
+static sbik_status validate_step(const sbik_solver_impl *s, sbik_real dt)
 {
     if (!isfinite(dt)) return SBIK_ERR_NONFINITE;
     if (!(dt > 0)) return SBIK_ERR_DT;
@@ -436,12 +483,20 @@ static sbik_status validate_step(const sbik_solver *s, sbik_real dt)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
-                             sbik_report *report)
+/* A caller whose sbik_report (or limits) differ is refused, and so is the
+ * solver from then on; nothing is written. */
+sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *qdot,
+                                 sbik_report *report, sbik_abi abi)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     if (!solver || !qdot) return SBIK_ERR_NULL;
-    if (solver->n < 1 || solver->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
-    sbik_solver *s = solver;
+    sbik_status guard = check_solver(solver);
+    if (guard == SBIK_OK && sbik_abi_check(&abi, sizeof(sbik_report)) != SBIK_OK) {
+        solver->abi_state = SBIK_ABI_STATE_REFUSED;
+        guard = SBIK_ERR_CONFIG;
+    }
+    if (guard != SBIK_OK) return guard;
+    sbik_solver_impl *s = solver;
     sbik_status st = validate_step(s, dt);
     if (st != SBIK_OK) {
         fail_step(s, qdot, report);
@@ -462,7 +517,9 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
     }
     sbik_enumerate(s, &tree, &out);
 
-    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated) : 1;
+    sbik_limit limit = {SBIK_LIMIT_NONE, -1};
+    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated, &limit)
+                                : 1;
     for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
 
     /* The step succeeded: keep its sides for the hysteresis of the next. */
@@ -484,14 +541,18 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
         report->candidates = out.candidates;
         report->saturated = tree.nactive > tree.nenumerated;
         report->alpha = alpha;
-        report->min_singular = out.min_singular;
+        report->limiter = limit.kind;
+        report->limit_index = limit.index;
+        report->singular_met = out.min_singular < SBIK_R(1e30);
+        report->min_singular = report->singular_met ? out.min_singular : 0;
         report->damped = out.damped;
     }
     return out.not_converged ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 
-sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *bound)
+sbik_status sbik_solver_work_bound(const sbik_solver *handle, sbik_work_bound *bound)
 {
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!bound) return SBIK_ERR_NULL;

@@ -10,6 +10,100 @@
 
 enum { SBIK_KIND_EQUALITY = 0, SBIK_KIND_SET = 1 };
 
+/* A task's record. */
+typedef struct {
+    int kind;                       /* 0 equality, 1 set-based */
+    int rows;
+    sbik_real gain;
+    sbik_set_spec set;
+    sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS];
+    sbik_real error[SBIK_MAX_TASK_ROWS];
+    sbik_real ff[SBIK_MAX_TASK_ROWS];
+    sbik_real sigma;
+    int fed;                        /* given its data since the last step */
+    int nonfinite;                  /* the data it was given holds NaN or Inf */
+    int side;                       /* activation side kept for hysteresis */
+} sbik_task_record;
+
+/* Per-step tables of the shared-prefix method (enumerate.c), kept in the
+ * solver so that a step's stack stays small. */
+
+/* One fold's W^+ W = sum_j coef[j] u_j u_j^T: u_j = s_j v_j (the closed
+ * forms) or v_j (the general SVD), coef[j] = c_j / |u_j|^2. exact: every
+ * c_j is 1 (the dropped ones are left out). */
+typedef struct {
+    int nvec, exact;
+    const sbik_real *vec[SBIK_MAX_JOINTS];
+    sbik_real coef[SBIK_MAX_JOINTS];
+} sbik_fold;
+
+/* What the levels and active tasks of one step look like, found once per
+ * step. */
+typedef struct {
+    int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
+    int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
+    int last_live;                    /* last level whose y_t is not zero, -1 if none */
+    /* The active tasks for the validity test, split by the shape of their
+     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
+     * ndense others (rate = side * J . qdot); rows of zeros are always
+     * valid (0 <= vtol) and left out. */
+    int nunit, ndense;
+    int unit_at[SBIK_MAX_TASKS];
+    sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
+    uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
+    const sbik_real *dense_J[SBIK_MAX_TASKS];
+    sbik_real dense_side[SBIK_MAX_TASKS];
+    uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
+} sbik_prefix_plan;
+
+/* Per level l, what is in force before it: the velocity sum, the projector
+ * (NULL = identity) and whether that is an orthogonal projector. */
+typedef struct {
+    sbik_prefix_plan plan;
+    const sbik_real *q_of[SBIK_MAX_TASKS + 1];
+    const sbik_real *N_of[SBIK_MAX_TASKS + 1];
+    int exact_of[SBIK_MAX_TASKS + 1];
+    sbik_fold folds[2];
+} sbik_prefix_scratch;
+
+/* The solver behind sbik_solver's storage. Keep SBIK_SOLVER_SIZE
+ * (sbik_solver.h) in step with these members: solver.c asserts that it is
+ * large enough. */
+typedef struct {
+    uint32_t abi_state;             /* SBIK_ABI_STATE_*: first, where a refusal can mark it */
+    int n;                          /* joints */
+    int ntasks;
+    sbik_params params;
+    int method;
+    int safety;
+    int has_speed_limits;
+    sbik_real qdmax[SBIK_MAX_JOINTS];
+    sbik_trace_fn trace;
+    void *trace_user;
+    sbik_task_record task[SBIK_MAX_TASKS];
+
+    /* step scratch: everything a step needs, so the stack stays small */
+    signed char step_side[SBIK_MAX_TASKS];                  /* sides of this step */
+    sbik_real sigma_ref[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS];/* sigma_dot_ref,t */
+    sbik_real y[SBIK_MAX_TASKS][SBIK_MAX_JOINTS];           /* J_t^+ sigma_ref,t */
+    sbik_real level_qdot[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS];
+    sbik_real level_N[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS * SBIK_MAX_JOINTS];
+    sbik_real best_qdot[SBIK_MAX_JOINTS];
+    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];  /* stacked / projected Jacobian */
+    sbik_prefix_scratch prefix;
+    sbik_svd_work svd;
+} sbik_solver_impl;
+
+/* The private layout of the storage a caller hands in. */
+static inline sbik_solver_impl *sbik_solver_impl_of(sbik_solver *solver)
+{
+    return (sbik_solver_impl *)(void *)solver;
+}
+static inline const sbik_solver_impl *sbik_solver_impl_of_const(const sbik_solver *solver)
+{
+    return (const sbik_solver_impl *)(const void *)solver;
+}
+
 /* The shape of one step's candidate tree: the tasks that take part (every
  * equality task and every active set-based task) in priority order, and
  * which of them are enumerated. */
@@ -37,24 +131,32 @@ typedef struct {
 } sbik_outcome;
 
 /* Damping parameters of the solver as the linalg module wants them. */
-sbik_damping sbik_solver_damping(const sbik_solver *s);
+sbik_damping sbik_solver_damping(const sbik_solver_impl *s);
 
 /* y = J^+ rhs for the rows x n matrix J (SPEC §2), recording what the SVD met. */
-void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_real *rhs,
+void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
                      sbik_real *y, sbik_outcome *out);
 
 /* Build every candidate of tree by the solver's method and keep the best
  * (SPEC §5) in s->best_qdot and out. */
-void sbik_enumerate(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out);
+void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 
 /* Counts of the shared-prefix enumeration of tree without computing it. */
-void sbik_enumeration_work(const sbik_solver *s, const sbik_tree *tree, long *candidates,
+void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows);
+
+/* What bound the step-safety scale: a limiter of sbik_report and its joint
+ * or task (-1 for none). */
+typedef struct {
+    sbik_limiter kind;
+    int index;
+} sbik_limit;
 
 /* SPEC §6: the largest alpha in [0, 1] keeping qdot within the speed limits
  * and every set-based task but the violated ones (task bits) inside its
- * bounds to first order over dt; safety.c says how its text is read. */
-sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt,
-                            uint32_t violated);
+ * bounds to first order over dt; safety.c says how its text is read. limit
+ * receives what set it (the first one met when several give the same). */
+sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sbik_real dt,
+                            uint32_t violated, sbik_limit *limit);
 
 #endif /* SBIK_SOLVER_INTERNAL_H */

@@ -117,8 +117,9 @@ sbik_abi sbik_abi_library(void);
 /*
  * SBIK_OK when caller (what the application's headers saw) matches the
  * archive in every field and caller->object_size equals library_object_size
- * (the archive's sizeof of the same type); SBIK_ERR_NULL for NULL;
- * SBIK_ERR_CONFIG otherwise. Writes nothing.
+ * (the archive's sizeof of the same type; 0 compares the configuration
+ * alone, as an application that does not know the archive's sizes does);
+ * SBIK_ERR_NULL for NULL; SBIK_ERR_CONFIG otherwise. Writes nothing.
  */
 sbik_status sbik_abi_check(const sbik_abi *caller, size_t library_object_size);
 

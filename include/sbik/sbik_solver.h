@@ -19,6 +19,7 @@
 #define SBIK_SOLVER_H
 
 #include <stdint.h>
+#include "sbik_abi.h"
 #include "sbik_linalg.h"
 
 #ifdef __cplusplus
@@ -66,6 +67,15 @@ typedef enum {
 typedef void (*sbik_trace_fn)(void *user, uint32_t mask, int n, const sbik_real *qdot,
                               sbik_real norm, uint32_t violated);
 
+/* What bound the step-safety scale alpha of SPEC §6 (sbik_report.limiter).
+ * New limiters take new values; code that switches on it keeps a default. */
+typedef enum {
+    SBIK_LIMIT_NONE = 0,        /* alpha = 1: nothing limited the step (or safety is off) */
+    SBIK_LIMIT_JOINT_SPEED = 1, /* limit_index: the joint whose speed limit set alpha */
+    SBIK_LIMIT_TASK_BOUND = 2   /* limit_index: the set-based task whose bound set alpha */
+    /* 3.. reserved: acceleration limits, braking, continuity rules */
+} sbik_limiter;
+
 /* What a step did (SPEC §7). Task masks have bit t for task t (priority
  * order, from 0, the order they were added in). */
 typedef struct {
@@ -77,10 +87,18 @@ typedef struct {
     int candidates;        /* candidates evaluated, 2^enumerated */
     int saturated;         /* 1: more than K active tasks; the extras were included */
     sbik_real alpha;       /* SPEC §6 scale applied (1 when off) */
-    sbik_real min_singular;/* smallest singular value met by any SVD of the step */
+    sbik_limiter limiter;  /* what set alpha (SBIK_LIMIT_NONE when alpha = 1) */
+    int limit_index;       /* the joint or task of limiter; -1 with SBIK_LIMIT_NONE */
+    int singular_met;      /* 1: some SVD ran this step, min_singular is its smallest value */
+    sbik_real min_singular;/* smallest singular value met by any SVD of the step; 0 and
+                            * meaningless when singular_met is 0 (print "none") */
     int damped;            /* 1: some pseudoinverse of the step damped or dropped a value */
     signed char side[SBIK_MAX_TASKS]; /* -1, 0, +1 for set-based tasks; 0 for equality */
 } sbik_report;
+
+/* A static name for a limiter ("none", "joint speed", "task bound"),
+ * "unknown" for other values. */
+const char *sbik_limiter_str(sbik_limiter limiter);
 
 /* Worst-case work of a configuration: every set-based task active. */
 typedef struct {
@@ -89,92 +107,65 @@ typedef struct {
     long projector_rows;   /* task rows folded into projectors, summed over the tree */
 } sbik_work_bound;
 
-/* ---- private: a task's record (fields may change; use the functions) ---- */
+/* ---- the solver object ---- */
+
+/*
+ * Bytes of a solver for this configuration. The layout is private
+ * (src/solver_internal.h); this is an upper bound of it built member by
+ * member (each padded to SBIK_PAD_UNIT), which src/solver.c checks by static
+ * assertion. `make sizes` prints it. The SBIK_SZ_ terms belong to it alone.
+ */
+#define SBIK_SZ_R_(count) SBIK_PADDED((size_t)(count) * sizeof(sbik_real))
+#define SBIK_SZ_I_(count) SBIK_PADDED((size_t)(count) * sizeof(int))
+#define SBIK_SZ_P_(count) SBIK_PADDED((size_t)(count) * sizeof(void *))
+#define SBIK_SZ_U_(count) SBIK_PADDED((size_t)(count) * sizeof(uint32_t))
+#define SBIK_SZ_TASK_ \
+    (SBIK_SZ_I_(2) + SBIK_SZ_R_(1) + SBIK_SZ_R_(6) + \
+     SBIK_SZ_R_(SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS) + 2 * SBIK_SZ_R_(SBIK_MAX_TASK_ROWS) + \
+     SBIK_SZ_R_(1) + SBIK_SZ_I_(3))
+#define SBIK_SZ_PLAN_ \
+    (SBIK_SZ_I_(2 * SBIK_MAX_TASKS + 3) + SBIK_SZ_I_(SBIK_MAX_TASKS) + \
+     SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_P_(SBIK_MAX_TASKS) + \
+     SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS))
+#define SBIK_SZ_PREFIX_ \
+    (SBIK_SZ_PLAN_ + 2 * SBIK_SZ_P_(SBIK_MAX_TASKS + 1) + SBIK_SZ_I_(SBIK_MAX_TASKS + 1) + \
+     2 * (SBIK_SZ_I_(2) + SBIK_SZ_P_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_JOINTS)))
+#define SBIK_SOLVER_SIZE \
+    (SBIK_SZ_U_(1) + SBIK_SZ_I_(5) + SBIK_SZ_R_(4) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
+     SBIK_SZ_P_(2) + SBIK_MAX_TASKS * SBIK_SZ_TASK_ + SBIK_PADDED(SBIK_MAX_TASKS) + \
+     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS) + \
+     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_JOINTS) + \
+     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS) + \
+     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS * SBIK_MAX_JOINTS) + \
+     SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS) + \
+     SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)))
+
+/* The solver: SBIK_SOLVER_SIZE bytes of caller-owned storage, aligned for
+ * anything (keep it in a static or in your own struct, as FreeRTOS's
+ * StaticTask_t). Only the functions below read or write it. */
 typedef struct {
-    int kind;                       /* 0 equality, 1 set-based */
-    int rows;
-    sbik_real gain;
-    sbik_set_spec set;
-    sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS];
-    sbik_real error[SBIK_MAX_TASK_ROWS];
-    sbik_real ff[SBIK_MAX_TASK_ROWS];
-    sbik_real sigma;
-    int fed;                        /* given its data since the last step */
-    int nonfinite;                  /* the data it was given holds NaN or Inf */
-    int side;                       /* activation side kept for hysteresis */
-} sbik_task_record;
-
-/* ---- private: per-step tables of the shared-prefix method (enumerate.c),
- * kept in the solver so that a step's stack stays small ---- */
-
-/* One fold's W^+ W = sum_j coef[j] u_j u_j^T: u_j = s_j v_j (the closed
- * forms) or v_j (the general SVD), coef[j] = c_j / |u_j|^2. exact: every
- * c_j is 1 (the dropped ones are left out). */
-typedef struct {
-    int nvec, exact;
-    const sbik_real *vec[SBIK_MAX_JOINTS];
-    sbik_real coef[SBIK_MAX_JOINTS];
-} sbik_fold;
-
-/* What the levels and active tasks of one step look like, found once per
- * step. */
-typedef struct {
-    int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
-    int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
-    int last_live;                    /* last level whose y_t is not zero, -1 if none */
-    /* The active tasks for the validity test, split by the shape of their
-     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
-     * ndense others (rate = side * J . qdot); rows of zeros are always
-     * valid (0 <= vtol) and left out. */
-    int nunit, ndense;
-    int unit_at[SBIK_MAX_TASKS];
-    sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
-    uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
-    const sbik_real *dense_J[SBIK_MAX_TASKS];
-    sbik_real dense_side[SBIK_MAX_TASKS];
-    uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
-} sbik_prefix_plan;
-
-/* Per level l, what is in force before it: the velocity sum, the projector
- * (NULL = identity) and whether that is an orthogonal projector. */
-typedef struct {
-    sbik_prefix_plan plan;
-    const sbik_real *q_of[SBIK_MAX_TASKS + 1];
-    const sbik_real *N_of[SBIK_MAX_TASKS + 1];
-    int exact_of[SBIK_MAX_TASKS + 1];
-    sbik_fold folds[2];
-} sbik_prefix_scratch;
-
-/* The solver. Treat every field as private. */
-typedef struct {
-    int n;                          /* joints; 0 = not initialised */
-    int ntasks;
-    sbik_params params;
-    int method;
-    int safety;
-    int has_speed_limits;
-    sbik_real qdmax[SBIK_MAX_JOINTS];
-    sbik_trace_fn trace;
-    void *trace_user;
-    sbik_task_record task[SBIK_MAX_TASKS];
-
-    /* step scratch: everything a step needs, so the stack stays small */
-    signed char step_side[SBIK_MAX_TASKS];                  /* sides of this step */
-    sbik_real sigma_ref[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS];/* sigma_dot_ref,t */
-    sbik_real y[SBIK_MAX_TASKS][SBIK_MAX_JOINTS];           /* J_t^+ sigma_ref,t */
-    sbik_real level_qdot[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS];
-    sbik_real level_N[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS * SBIK_MAX_JOINTS];
-    sbik_real best_qdot[SBIK_MAX_JOINTS];
-    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];  /* stacked / projected Jacobian */
-    sbik_prefix_scratch prefix;
-    sbik_svd_work svd;
+    sbik_align storage[(SBIK_SOLVER_SIZE + sizeof(sbik_align) - 1) / sizeof(sbik_align)];
 } sbik_solver;
 
 /* ---- configuration ---- */
 
 /* Start a solver for n joints (1..SBIK_MAX_JOINTS) with params (NULL: the
- * defaults), no tasks, safety on, no speed limits, the shared-prefix method. */
-sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *params);
+ * defaults), no tasks, safety on, no speed limits, the shared-prefix method.
+ * SBIK_ERR_CONFIG (sbik_abi.h) when the caller was compiled with other
+ * limits, scalar type or version than the library: nothing is written but
+ * the refusal mark, and every later call on that storage returns
+ * SBIK_ERR_CONFIG too (zero the storage to use it again with a matching
+ * build). To say which parameter differs:
+ *   sbik_abi mine = SBIK_ABI_OF(sbik_solver); char why[80];
+ *   sbik_abi_explain(&mine, 0, why, sizeof why);  ("SBIK_MAX_JOINTS: application 4, library 12") */
+sbik_status sbik_solver_init_abi(sbik_solver *solver, int n, const sbik_params *params,
+                                 sbik_abi abi);
+#define sbik_solver_init(solver, n, params) \
+    sbik_solver_init_abi((solver), (n), (params), SBIK_ABI_OF(sbik_solver))
+
+/* NULL when params are valid, else what is wrong ("tol must be < eps"):
+ * the reason behind a SBIK_ERR_PARAM of sbik_solver_init/_set_params. */
+const char *sbik_params_why(const sbik_params *params);
 
 /* Replace the parameters (validated as in sbik_params). */
 sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params);
@@ -248,10 +239,14 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
  * Returns SBIK_OK or SBIK_WARN_NOT_CONVERGED (an SVD hit its cap; the
  * result is still used); on SBIK_ERR_* qdot is all zero, the report says
  * nothing was chosen, and the solver is unchanged but for the fed flags:
- * every task must be fed again before the next step.
+ * every task must be fed again before the next step. SBIK_ERR_CONFIG (a
+ * caller whose sbik_report or limits differ from the library's, or a solver
+ * refused before) writes nothing, and the solver stays refused.
  */
-sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
-                             sbik_report *report);
+sbik_status sbik_solver_step_abi(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
+                                 sbik_report *report, sbik_abi abi);
+#define sbik_solver_step(solver, dt, qdot, report) \
+    sbik_solver_step_abi((solver), (dt), (qdot), (report), SBIK_ABI_OF(sbik_report))
 
 /* q <- q + dt * qdot over n joints (explicit Euler, paper eq. 4's integral). */
 void sbik_integrate(int n, sbik_real dt, const sbik_real *qdot, sbik_real *q);
