@@ -50,3 +50,4 @@ TEMPLATE_OBJ := $(ARM_BUILD)/obj/port/template/sbik_port_template.o
 target-test: $(TARGET_ELF) $(TEMPLATE_OBJ)
 	$(ARM_SIZE) $<
 	timeout $(TARGET_TIMEOUT) $(QEMU_RUN) $<
+TEST_EXTRA_test_abi := $(POSIX_PORT)

@@ -6,16 +6,23 @@
 #include <stddef.h>
 #include "sbik/sbik_rate.h"
 
-sbik_status sbik_controller_init(sbik_controller *ctl, sbik_solver *solver,
-                                 const sbik_real *q0, sbik_real dt,
-                                 sbik_controller_update_fn update,
-                                 sbik_controller_actuate_fn actuate, void *user)
+sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver,
+                                     const sbik_real *q0, sbik_real dt,
+                                     sbik_controller_update_fn update,
+                                     sbik_controller_actuate_fn actuate, void *user,
+                                     sbik_abi abi)
 {
     int i;
     int n;
 
     if (ctl == NULL || solver == NULL || q0 == NULL || update == NULL || actuate == NULL) {
         return SBIK_ERR_NULL;
+    }
+    if (sbik_abi_check(&abi, sizeof(sbik_controller)) != SBIK_OK ||
+        ctl->abi_state == SBIK_ABI_STATE_REFUSED ||
+        sbik_solver_status(solver) == SBIK_ERR_CONFIG) {
+        sbik_abi_mark_refused(ctl, &abi);
+        return SBIK_ERR_CONFIG;
     }
     n = sbik_solver_joints(solver);
     if (n < 1 || n > SBIK_MAX_JOINTS) {
@@ -27,6 +34,7 @@ sbik_status sbik_controller_init(sbik_controller *ctl, sbik_solver *solver,
     if (!sbik_all_finite(n, q0)) {
         return SBIK_ERR_NONFINITE;
     }
+    ctl->abi_state = SBIK_ABI_STATE_READY;
     ctl->solver = solver;
     ctl->n = n;
     ctl->dt = dt;
@@ -51,7 +59,7 @@ void sbik_controller_safe_stop(sbik_controller *ctl)
 {
     int i;
 
-    if (ctl == NULL || ctl->actuate == NULL) {
+    if (ctl == NULL || ctl->abi_state != SBIK_ABI_STATE_READY || ctl->actuate == NULL) {
         return;
     }
     for (i = 0; i < ctl->n; ++i) {
@@ -66,6 +74,9 @@ sbik_status sbik_controller_cycle(sbik_controller *ctl, const sbik_rate_tick *ti
 
     if (ctl == NULL || tick == NULL) {
         return SBIK_ERR_NULL;
+    }
+    if (sbik_abi_state_status(ctl->abi_state) != SBIK_OK) {
+        return sbik_abi_state_status(ctl->abi_state);
     }
     if (ctl->solver == NULL) {
         return SBIK_ERR_STATE;
@@ -106,6 +117,9 @@ sbik_status sbik_controller_run(sbik_controller *ctl, sbik_rate *rate, uint64_t 
 {
     if (ctl == NULL) {
         return SBIK_ERR_NULL;
+    }
+    if (sbik_abi_state_status(ctl->abi_state) != SBIK_OK) {
+        return sbik_abi_state_status(ctl->abi_state);
     }
     return sbik_rate_run(rate, cycles, controller_cycle_fn, controller_stop_fn, ctl);
 }

@@ -7,19 +7,24 @@
 #include "sbik/sbik_rate.h"
 #include "../port/sbik_port.h"
 
-sbik_status sbik_rate_init(sbik_rate *rate, const sbik_rate_config *config)
+sbik_status sbik_rate_init_abi(sbik_rate *rate, const sbik_rate_config *config, sbik_abi abi)
 {
     sbik_rate_stats zero = {0};
 
     if (rate == NULL || config == NULL) {
         return SBIK_ERR_NULL;
     }
+    if (sbik_abi_check(&abi, sizeof(sbik_rate)) != SBIK_OK ||
+        rate->abi_state == SBIK_ABI_STATE_REFUSED) {
+        sbik_abi_mark_refused(rate, &abi);
+        return SBIK_ERR_CONFIG;
+    }
     if (config->period_ns == 0 ||
         (config->policy != SBIK_OVERRUN_SKIP && config->policy != SBIK_OVERRUN_CATCH_UP)) {
         return SBIK_ERR_PARAM;
     }
     rate->config = *config;
-    rate->initialised = 1;
+    rate->abi_state = SBIK_ABI_STATE_READY;
     rate->started = 0;
     rate->origin_ns = 0;
     rate->next = 0;
@@ -103,7 +108,10 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
     if (rate == NULL || fn == NULL) {
         return SBIK_ERR_NULL;
     }
-    if (!rate->initialised || rate->stats.watchdog_tripped) {
+    if (sbik_abi_state_status(rate->abi_state) != SBIK_OK) {
+        return sbik_abi_state_status(rate->abi_state);
+    }
+    if (rate->stats.watchdog_tripped) {
         return SBIK_ERR_STATE;
     }
     if (cycles == 0) {

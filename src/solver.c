@@ -92,6 +92,11 @@ static sbik_status check_solver(const sbik_solver_impl *s)
     return SBIK_OK;
 }
 
+sbik_status sbik_solver_status(const sbik_solver *handle)
+{
+    return check_solver(sbik_solver_impl_of_const(handle));
+}
+
 int sbik_solver_joints(const sbik_solver *handle)
 {
     const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);

@@ -194,10 +194,11 @@ static void complete_basis(sbik_svd_work *work)
     }
 }
 
-sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
-                     sbik_real *U, sbik_real *s, sbik_real *V,
-                     int *sweeps, sbik_svd_work *work)
+sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps,
+                         sbik_real *U, sbik_real *s, sbik_real *V,
+                         int *sweeps, sbik_svd_work *work, sbik_abi abi)
 {
+    if (sbik_abi_check(&abi, sizeof(sbik_svd_work)) != SBIK_OK) return SBIK_ERR_CONFIG;
     if (!s) return SBIK_ERR_NULL;
     sbik_status st = sbik_svd_factor(m, n, A, max_sweeps, work, sweeps);
     if (SBIK_FAILED(st)) return st;
@@ -255,9 +256,11 @@ static sbik_status summarise(const sbik_damping *d, const sbik_svd_work *work, i
     return st;
 }
 
-sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
-                      sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work)
+sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
+                          sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work,
+                          sbik_abi abi)
 {
+    if (sbik_abi_check(&abi, sizeof(sbik_svd_work)) != SBIK_OK) return SBIK_ERR_CONFIG;
     if (!Aplus) return SBIK_ERR_NULL;
     sbik_status st = sbik_damping_check(d);
     if (SBIK_FAILED(st)) return st;
@@ -280,9 +283,11 @@ sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
     return summarise(d, work, sweeps, st, info);
 }
 
-sbik_status sbik_nullspace(int m, int n, const sbik_real *A, const sbik_damping *d,
-                           sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work)
+sbik_status sbik_nullspace_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
+                               sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work,
+                               sbik_abi abi)
 {
+    if (sbik_abi_check(&abi, sizeof(sbik_svd_work)) != SBIK_OK) return SBIK_ERR_CONFIG;
     if (!N || !work) return SBIK_ERR_NULL;
     sbik_status st = sbik_damping_check(d);
     if (SBIK_FAILED(st)) return st;

@@ -109,6 +109,161 @@ static void test_abi_refusal_mark_stays_inside_the_object(void **state)
     assert_int_equal(sbik_abi_state_status(0), SBIK_ERR_STATE);
 }
 
+/* A caller that saw SBIK_MAX_JOINTS = 4: its solver is smaller than the
+ * library's. The fabricated tag stands for its headers (tests/abi/ builds
+ * the real thing). */
+static sbik_abi smaller_caller(size_t object_size)
+{
+    sbik_abi abi = sbik_abi_here(object_size);
+    abi.max_joints = 4;
+    return abi;
+}
+
+#define SMALL_SOLVER 9280 /* bytes: a solver object much smaller than the library's */
+
+static void test_abi_refused_solver_init_writes_only_its_mark(void **state)
+{
+    (void)state;
+    static unsigned char raw[GUARDED_SIZE(SMALL_SOLVER)];
+    sbik_solver *solver = guard_init(raw, SMALL_SOLVER);
+    assert_int_equal(sbik_solver_init_abi(solver, 3, NULL, smaller_caller(SMALL_SOLVER)),
+                     SBIK_ERR_CONFIG);
+    guard_check(raw, SMALL_SOLVER);
+    const unsigned char *bytes = (const unsigned char *)solver;
+    for (size_t i = sizeof(uint32_t); i < SMALL_SOLVER; i++) assert_int_equal(bytes[i], GUARD_PATTERN);
+    assert_int_equal(sbik_solver_status(solver), SBIK_ERR_CONFIG);
+}
+
+/* Refused once, refused for good: every later call on that storage, the
+ * matching init and step included, answers SBIK_ERR_CONFIG and writes
+ * nothing (a step must not write a report of the library's size). */
+static void test_abi_refused_solver_stays_refused(void **state)
+{
+    (void)state;
+    static sbik_solver solver;
+    memset(&solver, 0, sizeof solver);
+    assert_int_equal(sbik_solver_init_abi(&solver, 3, NULL, smaller_caller(sizeof solver)),
+                     SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_solver_init(&solver, 3, NULL), SBIK_ERR_CONFIG);
+    sbik_set_spec spec = {-1, 1, -SBIK_R(0.5), SBIK_R(0.5), 1, 0};
+    assert_int_equal(sbik_solver_add_set(&solver, &spec, NULL), SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_solver_joints(&solver), 0);
+
+    unsigned char rq[GUARDED_SIZE(3 * sizeof(sbik_real))], rr[GUARDED_SIZE(sizeof(sbik_report))];
+    sbik_real *qdot = guard_init(rq, 3 * sizeof(sbik_real));
+    sbik_report *rep = guard_init(rr, sizeof(sbik_report));
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, rep), SBIK_ERR_CONFIG);
+    const unsigned char *b = (const unsigned char *)rep;
+    for (size_t i = 0; i < sizeof(sbik_report); i++) assert_int_equal(b[i], GUARD_PATTERN);
+    b = (const unsigned char *)qdot;
+    for (size_t i = 0; i < 3 * sizeof(sbik_real); i++) assert_int_equal(b[i], GUARD_PATTERN);
+    guard_check(rq, 3 * sizeof(sbik_real));
+    guard_check(rr, sizeof(sbik_report));
+
+    /* Zeroed storage starts afresh. */
+    memset(&solver, 0, sizeof solver);
+    assert_int_equal(sbik_solver_init(&solver, 3, NULL), SBIK_OK);
+}
+
+/* A good solver stepped by a caller whose sbik_report is smaller: refused,
+ * the report untouched, the solver refused from then on. */
+static void test_abi_step_with_another_report_is_refused(void **state)
+{
+    (void)state;
+    static sbik_solver solver;
+    memset(&solver, 0, sizeof solver);
+    assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+    int id;
+    assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, &id), SBIK_OK);
+    const sbik_real J[2] = {1, 0}, e[1] = {SBIK_R(0.1)};
+    assert_int_equal(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_OK);
+    size_t small = sizeof(sbik_report) - SBIK_MAX_TASKS + 4;
+    unsigned char rr[GUARDED_SIZE(sizeof(sbik_report))];
+    sbik_report *rep = guard_init(rr, small);
+    sbik_real qdot[2] = {7, 7};
+    assert_int_equal(sbik_solver_step_abi(&solver, SBIK_R(0.01), qdot, rep, smaller_caller(small)),
+                     SBIK_ERR_CONFIG);
+    guard_check(rr, small);
+    assert_near(qdot[0], 7, 0);
+    assert_int_equal(sbik_solver_status(&solver), SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_ERR_CONFIG);
+    sbik_report full;
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &full), SBIK_ERR_CONFIG);
+}
+
+static void test_abi_svd_work_of_another_configuration_is_refused(void **state)
+{
+    (void)state;
+    static sbik_svd_work work;
+    const sbik_real A[4] = {2, 0, 0, 1};
+    sbik_real s[2] = {5, 5}, P[4] = {5, 5, 5, 5};
+    sbik_abi other = sbik_abi_here(sizeof work);
+    other.scalar = other.scalar == SBIK_SCALAR_FLOAT ? SBIK_SCALAR_DOUBLE : SBIK_SCALAR_FLOAT;
+    assert_int_equal(sbik_svd_abi(2, 2, A, 0, NULL, s, NULL, NULL, &work, other), SBIK_ERR_CONFIG);
+    sbik_damping d = {SBIK_R(1e-2), SBIK_R(5e-2), 0};
+    assert_int_equal(sbik_pinv_abi(2, 2, A, &d, P, NULL, &work, other), SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_nullspace_abi(2, 2, A, &d, P, NULL, &work, other), SBIK_ERR_CONFIG);
+    for (int i = 0; i < 4; i++) assert_near(P[i], 5, 0);
+    assert_near(s[0], 5, 0);
+    assert_int_equal(sbik_svd(2, 2, A, 0, NULL, s, NULL, NULL, &work), SBIK_OK);
+    assert_near(s[0], 2, 4 * TEST_EPS);
+}
+
+static sbik_status no_update(void *user, sbik_solver *solver, const sbik_real *q,
+                             const sbik_rate_tick *tick)
+{
+    (void)user; (void)solver; (void)q; (void)tick;
+    return SBIK_OK;
+}
+
+static void no_actuate(void *user, int n, const sbik_real *q, const sbik_real *qdot)
+{
+    (void)user; (void)n; (void)q; (void)qdot;
+}
+
+static void test_abi_runner_and_controller_are_guarded(void **state)
+{
+    (void)state;
+    static sbik_solver solver, refused;
+    static sbik_controller ctl;
+    static sbik_rate rate;
+    memset(&solver, 0, sizeof solver);
+    memset(&refused, 0, sizeof refused);
+    memset(&ctl, 0, sizeof ctl);
+    memset(&rate, 0, sizeof rate);
+    const sbik_real q0[2] = {0, 0};
+    assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
+
+    assert_int_equal(sbik_controller_init_abi(&ctl, &solver, q0, SBIK_R(0.01), no_update,
+                                              no_actuate, NULL, smaller_caller(sizeof ctl)),
+                     SBIK_ERR_CONFIG);
+    sbik_rate_tick tick = {0};
+    assert_int_equal(sbik_controller_cycle(&ctl, &tick), SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), no_update,
+                                          no_actuate, NULL),
+                     SBIK_ERR_CONFIG);
+
+    /* A controller cannot bind a refused solver. */
+    memset(&ctl, 0, sizeof ctl);
+    (void)sbik_solver_init_abi(&refused, 2, NULL, smaller_caller(sizeof refused));
+    assert_int_equal(sbik_controller_init(&ctl, &refused, q0, SBIK_R(0.01), no_update,
+                                          no_actuate, NULL),
+                     SBIK_ERR_CONFIG);
+    memset(&ctl, 0, sizeof ctl);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), no_update,
+                                          no_actuate, NULL),
+                     SBIK_OK);
+
+    sbik_rate_config cfg = {1000000u, SBIK_OVERRUN_SKIP, 0};
+    sbik_abi other = sbik_abi_here(sizeof rate);
+    other.version += 1;
+    assert_int_equal(sbik_rate_init_abi(&rate, &cfg, other), SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_rate_init(&rate, &cfg), SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_controller_run(&ctl, &rate, 1), SBIK_ERR_CONFIG);
+    memset(&rate, 0, sizeof rate);
+    assert_int_equal(sbik_rate_init(&rate, &cfg), SBIK_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -117,6 +272,11 @@ int main(void)
         cmocka_unit_test(test_abi_library_matches_these_headers),
         cmocka_unit_test(test_abi_explain_truncates_and_terminates),
         cmocka_unit_test(test_abi_refusal_mark_stays_inside_the_object),
+        cmocka_unit_test(test_abi_refused_solver_init_writes_only_its_mark),
+        cmocka_unit_test(test_abi_refused_solver_stays_refused),
+        cmocka_unit_test(test_abi_step_with_another_report_is_refused),
+        cmocka_unit_test(test_abi_svd_work_of_another_configuration_is_refused),
+        cmocka_unit_test(test_abi_runner_and_controller_are_guarded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

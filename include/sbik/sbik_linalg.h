@@ -11,6 +11,7 @@
 #define SBIK_LINALG_H
 
 #include "sbik_types.h"
+#include "sbik_abi.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -45,11 +46,16 @@ typedef struct {
  * Returns SBIK_OK; SBIK_WARN_NOT_CONVERGED with the best result after
  * max_sweeps sweeps; SBIK_ERR_NULL, SBIK_ERR_SIZE, SBIK_ERR_PARAM (max_sweeps),
  * or SBIK_ERR_NONFINITE (NaN/Inf anywhere in A, checked before any work), in
- * which case no output is written.
+ * which case no output is written; SBIK_ERR_CONFIG when the caller's
+ * sbik_svd_work (its limits, scalar type) is not the library's (sbik_abi.h),
+ * checked first. The same guard is in sbik_pinv and sbik_nullspace.
  */
-sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
-                     sbik_real *U, sbik_real *s, sbik_real *V,
-                     int *sweeps, sbik_svd_work *work);
+sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps,
+                         sbik_real *U, sbik_real *s, sbik_real *V,
+                         int *sweeps, sbik_svd_work *work, sbik_abi abi);
+#define sbik_svd(m, n, A, max_sweeps, U, s, V, sweeps, work) \
+    sbik_svd_abi((m), (n), (A), (max_sweeps), (U), (s), (V), (sweeps), (work), \
+                 SBIK_ABI_OF(sbik_svd_work))
 
 /*
  * Parameters of the damping law of SPEC §2:
@@ -89,16 +95,22 @@ typedef struct {
  * was damped or dropped, SBIK_WARN_NOT_CONVERGED (takes precedence) when the
  * SVD hit its cap, or an error of sbik_svd / SBIK_ERR_PARAM with Aplus untouched.
  */
-sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
-                      sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work);
+sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
+                          sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work,
+                          sbik_abi abi);
+#define sbik_pinv(m, n, A, d, Aplus, info, work) \
+    sbik_pinv_abi((m), (n), (A), (d), (Aplus), (info), (work), SBIK_ABI_OF(sbik_svd_work))
 
 /*
  * Null-space projector N = I - A^+ A (n x n) of the m x n matrix A with the
  * damped pseudoinverse of SPEC §2; m = 0 gives the identity (A unused).
  * Statuses as sbik_pinv.
  */
-sbik_status sbik_nullspace(int m, int n, const sbik_real *A, const sbik_damping *d,
-                           sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work);
+sbik_status sbik_nullspace_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
+                               sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work,
+                               sbik_abi abi);
+#define sbik_nullspace(m, n, A, d, N, info, work) \
+    sbik_nullspace_abi((m), (n), (A), (d), (N), (info), (work), SBIK_ABI_OF(sbik_svd_work))
 
 /* ---- kernels (no checks: internal sizes, used in the hot path) ---- */
 

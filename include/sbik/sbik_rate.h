@@ -21,6 +21,7 @@
 #define SBIK_RATE_H
 
 #include <stdint.h>
+#include "sbik_abi.h"
 #include "sbik_solver.h"
 
 #ifdef __cplusplus
@@ -92,8 +93,8 @@ typedef struct {
 /* The runner. Treat every field as private; read stats with
  * sbik_rate_get_stats. */
 typedef struct {
+    uint32_t abi_state;      /* SBIK_ABI_STATE_* (sbik_abi.h): first, for the guard */
     sbik_rate_config config;
-    int initialised;
     int started;             /* the origin is set */
     uint64_t origin_ns;      /* release 0 */
     uint64_t next;           /* index of the next release */
@@ -111,8 +112,11 @@ typedef int (*sbik_rate_cycle_fn)(void *user, const sbik_rate_tick *tick);
 typedef void (*sbik_rate_stop_fn)(void *user);
 
 /* Check config (SBIK_ERR_NULL, SBIK_ERR_PARAM for period 0 or an unknown
- * policy) and reset rate: zero statistics, no origin yet. */
-sbik_status sbik_rate_init(sbik_rate *rate, const sbik_rate_config *config);
+ * policy) and reset rate: zero statistics, no origin yet. SBIK_ERR_CONFIG
+ * when the caller's sbik_rate is not the library's (sbik_abi.h); the
+ * runner then stays refused. */
+sbik_status sbik_rate_init_abi(sbik_rate *rate, const sbik_rate_config *config, sbik_abi abi);
+#define sbik_rate_init(rate, config) sbik_rate_init_abi((rate), (config), SBIK_ABI_OF(sbik_rate))
 
 /*
  * Run up to cycles cycles of fn (cycles >= 1). The first call sets the
@@ -122,7 +126,8 @@ sbik_status sbik_rate_init(sbik_rate *rate, const sbik_rate_config *config);
  * callback; user goes to both. After a trip, further calls return
  * SBIK_ERR_STATE until sbik_rate_init is called again.
  * Returns SBIK_OK when cycles ran (why they ended: stats.outcome),
- * SBIK_ERR_NULL, SBIK_ERR_SIZE (cycles = 0) or SBIK_ERR_STATE.
+ * SBIK_ERR_NULL, SBIK_ERR_SIZE (cycles = 0), SBIK_ERR_STATE or
+ * SBIK_ERR_CONFIG (a runner whose init was refused).
  */
 sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn fn,
                           sbik_rate_stop_fn stop, void *user);
@@ -151,6 +156,7 @@ typedef void (*sbik_controller_actuate_fn)(void *user, int n, const sbik_real *q
                                            const sbik_real *qdot);
 
 typedef struct {
+    uint32_t abi_state;                  /* SBIK_ABI_STATE_* (sbik_abi.h): first, for the guard */
     sbik_solver *solver;
     int n;
     sbik_real dt;                        /* step length, seconds */
@@ -171,15 +177,24 @@ typedef struct {
  * two callbacks (both required); user goes to both. The solver stays the
  * caller's; the controller keeps a pointer to it.
  * Returns SBIK_OK, SBIK_ERR_NULL, SBIK_ERR_STATE (solver not initialised),
- * SBIK_ERR_DT or SBIK_ERR_NONFINITE.
+ * SBIK_ERR_DT, SBIK_ERR_NONFINITE, or SBIK_ERR_CONFIG when the caller's
+ * sbik_controller (its limits, scalar type) is not the library's, or the
+ * solver was refused: nothing is written but the refusal mark, and the
+ * controller's later calls return SBIK_ERR_CONFIG too.
  */
-sbik_status sbik_controller_init(sbik_controller *ctl, sbik_solver *solver,
-                                 const sbik_real *q0, sbik_real dt,
-                                 sbik_controller_update_fn update,
-                                 sbik_controller_actuate_fn actuate, void *user);
+sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver,
+                                     const sbik_real *q0, sbik_real dt,
+                                     sbik_controller_update_fn update,
+                                     sbik_controller_actuate_fn actuate, void *user,
+                                     sbik_abi abi);
+#define sbik_controller_init(ctl, solver, q0, dt, update, actuate, user) \
+    sbik_controller_init_abi((ctl), (solver), (q0), (dt), (update), (actuate), (user), \
+                             SBIK_ABI_OF(sbik_controller))
 
 /* One cycle: update, step, integrate, actuate. Returns the update's or the
- * step's status (after SBIK_FAILED ones qdot = 0 was actuated). */
+ * step's status (after SBIK_FAILED ones qdot = 0 was actuated), or
+ * SBIK_ERR_CONFIG / SBIK_ERR_STATE for a refused or uninitialised
+ * controller (nothing actuated). */
 sbik_status sbik_controller_cycle(sbik_controller *ctl, const sbik_rate_tick *tick);
 
 /* Actuate qdot = 0 at the current q_des. */

@@ -208,6 +208,11 @@ sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *u
 sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side);
 sbik_status sbik_solver_reset_sides(sbik_solver *solver);
 
+/* SBIK_OK for an initialised solver, SBIK_ERR_CONFIG for one refused by
+ * the configuration guard, SBIK_ERR_STATE for storage never initialised,
+ * SBIK_ERR_NULL. */
+sbik_status sbik_solver_status(const sbik_solver *solver);
+
 /* Number of joints of an initialised solver (0 for NULL or uninitialised),
  * and of tasks added so far. */
 int sbik_solver_joints(const sbik_solver *solver);
