@@ -83,6 +83,17 @@ static void put_uint(char *buf, size_t len, size_t *at, unsigned long value)
     while (nd > 0 && *at + 1 < len) buf[(*at)++] = digits[--nd];
 }
 
+/* A field's value as the user knows it: the scalar type by name. */
+static void put_value(char *buf, size_t len, size_t *at, size_t field, unsigned long value)
+{
+    if (field < ABI_NFIELDS && abi_fields[field].offset == offsetof(sbik_abi, scalar) &&
+        (value == SBIK_SCALAR_FLOAT || value == SBIK_SCALAR_DOUBLE)) {
+        put_text(buf, len, at, value == SBIK_SCALAR_FLOAT ? "float" : "double");
+        return;
+    }
+    put_uint(buf, len, at, value);
+}
+
 char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char *buf,
                        size_t len)
 {
@@ -100,9 +111,9 @@ char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char 
                                                : (unsigned long)library_object_size;
         put_text(buf, len, &at, i < ABI_NFIELDS ? abi_fields[i].name : "object size");
         put_text(buf, len, &at, ": application ");
-        put_uint(buf, len, &at, mine);
+        put_value(buf, len, &at, i, mine);
         put_text(buf, len, &at, ", library ");
-        put_uint(buf, len, &at, theirs);
+        put_value(buf, len, &at, i, theirs);
     }
     buf[at] = '\0';
     return buf;

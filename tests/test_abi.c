@@ -53,6 +53,10 @@ static void test_abi_each_field_is_refused_and_named(void **state)
         char msg[120], want[120];
         snprintf(want, sizeof want, "%s: application %lu, library %lu", fields[f].name,
                  (unsigned long)(was + 3u), (unsigned long)was);
+        if (fields[f].offset == offsetof(sbik_abi, scalar)) {
+            snprintf(want, sizeof want, "%s: application %lu, library %s", fields[f].name,
+                     (unsigned long)(was + 3u), was == SBIK_SCALAR_FLOAT ? "float" : "double");
+        }
         assert_string_equal(sbik_abi_explain(&abi, sizeof(sbik_svd_work), msg, sizeof msg), want);
     }
 }

@@ -1,0 +1,31 @@
+# The configuration guard seen from an application (issue 10).
+#
+#   make check-abi   build the library and the POSIX port with
+#                    AddressSanitizer into $(ABI_BUILD), then compile
+#                    tests/abi/consumer.c against them three ways: with the
+#                    library's configuration (every call must work), with
+#                    other limits and with the other scalar type (every
+#                    guarded call must answer SBIK_ERR_CONFIG and write
+#                    nothing; AddressSanitizer stops the run on any write
+#                    outside the caller's objects).
+ABI_BUILD ?= build/asan
+ABI_SAN := -fsanitize=address -fno-omit-frame-pointer -fno-sanitize-recover=all
+ABI_MISMATCHES := "-DSBIK_MAX_JOINTS=4" "-DSBIK_USE_FLOAT" \
+                  "-DSBIK_MAX_JOINTS=30 -DSBIK_MAX_TASKS=24" "-DSBIK_MAX_ENUMERATED=4"
+ABI_CONSUMER_FLAGS := -std=c99 -O1 -g $(ABI_SAN) -Iinclude -Iport
+
+.PHONY: check-abi
+check-abi:
+	@$(MAKE) --no-print-directory -s SBIK_REAL=double BUILD=$(ABI_BUILD) CFLAGS="$(ABI_SAN)" \
+	  $(ABI_BUILD)/libsbik.a $(ABI_BUILD)/obj/port/posix/sbik_port_posix.o
+	@$(CC) $(ABI_CONSUMER_FLAGS) tests/abi/consumer.c $(ABI_BUILD)/obj/port/posix/sbik_port_posix.o \
+	  $(ABI_BUILD)/libsbik.a -lm -o $(ABI_BUILD)/consumer-match
+	@ASAN_OPTIONS=detect_leaks=0 $(ABI_BUILD)/consumer-match
+	@set -e; i=0; for f in $(ABI_MISMATCHES); do i=$$((i+1)); \
+	  $(CC) $(ABI_CONSUMER_FLAGS) $$f -DSBIK_ABI_EXPECT_MISMATCH tests/abi/consumer.c \
+	    $(ABI_BUILD)/obj/port/posix/sbik_port_posix.o $(ABI_BUILD)/libsbik.a -lm \
+	    -o $(ABI_BUILD)/consumer-$$i; \
+	  echo "consumer built with $$f against the default double archive:"; \
+	  ASAN_OPTIONS=detect_leaks=0 $(ABI_BUILD)/consumer-$$i; \
+	done
+	@echo "check-abi: every mismatched consumer was refused, nothing written outside its objects"
