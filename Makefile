@@ -4,10 +4,14 @@
 #   make test       the whole suite under valgrind, double and float builds
 #   make gym        the paper's case study (mk/gym.mk)
 #   make cortex-m4  the library cross-built for a Cortex-M4F
-#   make install    headers, archive and sbik.pc under $(DESTDIR)$(PREFIX)
+#   make install    headers, archive, port and pkg-config module of this
+#                   build (double or float) under $(DESTDIR)$(PREFIX)
 #
-# CC and CFLAGS from the command line are appended to, never replaced.
-# SBIK_REAL=float selects the float build; BUILD the output folder.
+# CC and CFLAGS from the command line are appended to, never replaced;
+# LDFLAGS and LDLIBS are passed to every link. SBIK_REAL=float selects the
+# float build; BUILD the output folder. Objects depend on the headers they
+# include (-MMD -MP) and on a stamp of the compiler and flags
+# ($(BUILD)/flags.stamp), so changing either rebuilds what it affects.
 
 CC ?= cc
 AR ?= ar
@@ -31,7 +35,17 @@ ifdef CI
 WARN += -Werror
 endif
 override CFLAGS := -O2 -g $(WARN) $(REAL_FLAGS) -Iinclude $(CFLAGS)
-LDLIBS := -lm
+override LDLIBS := $(LDLIBS) -lm
+DEPFLAGS := -MMD -MP
+
+# The stamp holds every setting that changes an object; it is rewritten
+# (and so rebuilds everything of this build) only when one of them changed.
+FLAGS_STAMP := $(BUILD)/flags.stamp
+FLAGS_NOW := CC=$(CC) CFLAGS=$(CFLAGS)
+ifneq ($(file <$(FLAGS_STAMP)),$(FLAGS_NOW))
+$(shell mkdir -p $(BUILD))
+$(file >$(FLAGS_STAMP),$(FLAGS_NOW))
+endif
 
 LIB_SRC := $(wildcard src/*.c)
 LIB_OBJ := $(patsubst src/%.c,$(BUILD)/obj/src/%.o,$(LIB_SRC))
@@ -58,9 +72,10 @@ all: lib tools
 lib: $(LIB)
 tools: $(TOOLS)
 
-$(BUILD)/obj/%.o: %.c $(wildcard include/sbik/*.h src/*.h tools/*/*.h tests/support/*.h port/*.h)
+$(BUILD)/obj/%.o: %.c $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -Isrc -Itests/support -c $< -o $@
+	$(CC) $(CFLAGS) $(DEPFLAGS) -Isrc -Itests/support -c $< -o $@
+
 
 $(LIB): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -70,12 +85,12 @@ $(LIB): $(LIB_OBJ)
 .SECONDEXPANSION:
 # (no % inside the prerequisites: make would replace it by the stem)
 $(BUILD)/sbik-%: $$(addsuffix .o,$$(addprefix $(BUILD)/obj/,$$(basename $$(wildcard tools/$$*/*.c) $$(TOOL_EXTRA_$$*)))) $(LIB)
-	$(CC) $(CFLAGS) -o $@ $(filter %.o,$^) $(LIB) $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(filter %.o,$^) $(LIB) $(LDLIBS)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(patsubst %.c,$(BUILD)/obj/%.o,$(TEST_SUPPORT)) \
                   $$(addsuffix .o,$$(addprefix $(BUILD)/obj/,$$(basename $$(TEST_EXTRA_$$*)))) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -o $@ $(filter %.o,$^) $(LIB) -lcmocka $(LDLIBS)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(filter %.o,$^) $(LIB) -lcmocka $(LDLIBS)
 
 # Run every test of this build (one scalar type) under valgrind.
 check: $(TESTS) $(TOOLS)
@@ -98,10 +113,10 @@ ARM_NM ?= arm-none-eabi-nm
 ARM_BUILD := build/cortex-m4
 ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 ARM_CFLAGS := -std=c99 -O2 -g $(WARN) -Werror -DSBIK_USE_FLOAT $(ARM_FLAGS) \
-              -ffunction-sections -fdata-sections -fstack-usage -Iinclude -Isrc
+              -ffunction-sections -fdata-sections -fstack-usage -Iinclude -Isrc $(DEPFLAGS)
 ARM_OBJ := $(patsubst src/%.c,$(ARM_BUILD)/obj/src/%.o,$(LIB_SRC))
 
-$(ARM_BUILD)/obj/src/%.o: src/%.c $(wildcard include/sbik/*.h src/*.h)
+$(ARM_BUILD)/obj/src/%.o: src/%.c $(wildcard include/sbik/*.h src/*.h) Makefile
 	@mkdir -p $(dir $@)
 	$(ARM_CC) $(ARM_CFLAGS) -c $< -o $@
 
@@ -120,18 +135,76 @@ cortex-m4: $(ARM_BUILD)/libsbik.a
 	 if [ -n "$$bad" ]; then echo "error: the library pulls in: $$bad"; exit 1; fi
 
 # ---- install ----
-install: $(LIB)
-	install -d $(DESTDIR)$(PREFIX)/include/sbik $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 include/sbik/*.h $(DESTDIR)$(PREFIX)/include/sbik/
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: sbik\nDescription: set-based task-priority inverse kinematics\nVersion: 0.1.0\nCflags: -I$${includedir} %s\nLibs: -L$${libdir} -lsbik -lm\n' \
-	  '$(PREFIX)' '$(REAL_FLAGS)' > $(DESTDIR)$(PREFIX)/lib/pkgconfig/sbik.pc
+# What the current flags build, under names of its scalar type so that the
+# double and float builds sit side by side: libsbik.a / libsbik-float.a,
+# sbik.pc / sbik-float.pc, sbik_installed_double.h / sbik_installed_float.h
+# (the archive's limits, which the installed sbik_config.h includes: a
+# program compiled against the installed headers gets the archive's
+# configuration by default). The port contract and the POSIX port
+# (libsbik-posix.a) come too, so a Linux program links the runner as is.
+ifeq ($(SBIK_REAL),float)
+INSTALL_SUFFIX := -float
+else
+INSTALL_SUFFIX :=
+endif
+INCDIR := $(DESTDIR)$(PREFIX)/include/sbik
+LIBDIR := $(DESTDIR)$(PREFIX)/lib
+POSIX_LIB := $(BUILD)/libsbik-posix.a
+INSTALLED_CONFIG := $(BUILD)/sbik_installed_$(SBIK_REAL).h
+INSTALLED_DEFINES := $(BUILD)/installed.defines
+
+$(POSIX_LIB): $(BUILD)/obj/port/posix/sbik_port_posix.o
+	rm -f $@
+	$(AR) rcs $@ $^
+
+# The limits as this build's compiler sees them (-D, SBIK_USER_CONFIG or
+# the defaults), evaluated to numbers.
+$(INSTALLED_DEFINES): mk/installed_config.in $(FLAGS_STAMP) $(wildcard include/sbik/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -E -P -x c mk/installed_config.in | \
+	  tr -d '"' | while read -r name value; do \
+	    case "$$name" in SBIK_*) echo "$$name $$(( $$value ))" ;; esac; \
+	  done > $@.tmp && mv $@.tmp $@
+
+$(INSTALLED_CONFIG): $(INSTALLED_DEFINES)
+	{ echo '/* sbik_installed_$(SBIK_REAL).h - written by make install: the configuration'; \
+	  echo ' * libsbik$(INSTALL_SUFFIX).a was built with. sbik_config.h includes it. */'; \
+	  echo '#ifndef SBIK_INSTALLED_$(SBIK_REAL)_H'; echo '#define SBIK_INSTALLED_$(SBIK_REAL)_H'; \
+	  while read -r name value; do \
+	    echo "#ifndef $$name"; echo "#define $$name $$value"; echo "#endif"; \
+	    echo "#define SBIK_ARCHIVE_$${name#SBIK_} $$value"; \
+	  done < $<; echo '#endif'; } > $@
+
+install: $(LIB) $(POSIX_LIB) $(INSTALLED_CONFIG)
+	install -d $(INCDIR) $(LIBDIR)/pkgconfig
+	for h in include/sbik/*.h; do \
+	  if [ "$$h" = include/sbik/sbik_config.h ]; then \
+	    sed 's|^/\* make install: the installed configuration goes here \*/$$|#define SBIK_INSTALLED 1|' \
+	      $$h > $(INCDIR)/sbik_config.h; \
+	  else install -m 644 $$h $(INCDIR)/; fi; \
+	done
+	grep -q '^#define SBIK_INSTALLED 1$$' $(INCDIR)/sbik_config.h
+	install -m 644 $(INSTALLED_CONFIG) $(INCDIR)/
+	install -m 644 port/sbik_port.h $(INCDIR)/
+	sed 's|"../sbik_port.h"|"sbik_port.h"|' port/posix/sbik_port_posix.h > $(INCDIR)/sbik_port_posix.h
+	install -m 644 $(LIB) $(LIBDIR)/libsbik$(INSTALL_SUFFIX).a
+	install -m 644 $(POSIX_LIB) $(LIBDIR)/libsbik-posix.a
+	{ printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\n' '$(PREFIX)'; \
+	  printf 'Name: sbik$(INSTALL_SUFFIX)\nDescription: set-based task-priority inverse kinematics (%s)\n' '$(SBIK_REAL)'; \
+	  printf 'Version: %s\n' "$$(sed -n 's/^#define SBIK_VERSION "\(.*\)"$$/\1/p' include/sbik/sbik_abi.h)"; \
+	  printf 'Cflags: -I$${includedir} %s' '$(REAL_FLAGS)'; \
+	  while read -r name value; do printf ' -D%s=%s' "$$name" "$$value"; done < $(INSTALLED_DEFINES); \
+	  printf '\nLibs: -L$${libdir} -lsbik$(INSTALL_SUFFIX) -lm\n'; \
+	} > $(LIBDIR)/pkgconfig/sbik$(INSTALL_SUFFIX).pc
 
 clean:
 	rm -rf build
 
 help:
 	@sed -n '3,11p' Makefile
+
+# What every object includes, as the compiler found it (-MMD -MP).
+-include $(shell find $(BUILD)/obj $(ARM_BUILD)/obj -name '*.d' 2>/dev/null)
 
 # Feature fragments (gym, ports, bench) add their own targets here.
 -include $(sort $(wildcard mk/*.mk))

@@ -29,3 +29,10 @@ check-abi:
 	  ASAN_OPTIONS=detect_leaks=0 $(ABI_BUILD)/consumer-$$i; \
 	done
 	@echo "check-abi: every mismatched consumer was refused, nothing written outside its objects"
+
+# make check-build: the flags stamp, header dependencies, LDFLAGS and the
+# installs (both scalar types, pkg-config and plain consumers); see
+# tests/build/check_build.sh.
+.PHONY: check-build
+check-build:
+	@MAKE="$(MAKE)" CC="$(CC)" sh tests/build/check_build.sh

@@ -13,6 +13,24 @@
 #include SBIK_USER_CONFIG
 #endif
 
+/*
+ * An installed sbik (make install) carries the configuration its archive
+ * was built with in sbik_installed_double.h / sbik_installed_float.h; the
+ * installed copy of this header defines SBIK_INSTALLED, so those values
+ * are the defaults of every program compiled against it. A limit given
+ * with -D still wins, and the library then refuses the program's objects
+ * (SBIK_ERR_CONFIG, sbik_abi.h); define SBIK_CHECK_CONFIG_AT_COMPILE_TIME to
+ * make that a compile error instead.
+ */
+/* make install: the installed configuration goes here */
+#if defined(SBIK_INSTALLED) && !defined(SBIK_NO_INSTALLED_CONFIG)
+#ifdef SBIK_USE_FLOAT
+#include "sbik_installed_float.h"
+#else
+#include "sbik_installed_double.h"
+#endif
+#endif
+
 /* Largest number of joints (degrees of freedom) a solver can have. */
 #ifndef SBIK_MAX_JOINTS
 #define SBIK_MAX_JOINTS 12
@@ -72,6 +90,16 @@
 #endif
 #if SBIK_SVD_MAX_SWEEPS < 1
 #error "SBIK_SVD_MAX_SWEEPS must be at least 1"
+#endif
+
+#if defined(SBIK_CHECK_CONFIG_AT_COMPILE_TIME) && defined(SBIK_ARCHIVE_MAX_JOINTS)
+#if SBIK_MAX_JOINTS != SBIK_ARCHIVE_MAX_JOINTS || SBIK_MAX_TASKS != SBIK_ARCHIVE_MAX_TASKS || \
+    SBIK_MAX_TASK_ROWS != SBIK_ARCHIVE_MAX_TASK_ROWS || \
+    SBIK_MAX_ENUMERATED != SBIK_ARCHIVE_MAX_ENUMERATED || \
+    SBIK_MAX_STACK_ROWS != SBIK_ARCHIVE_MAX_STACK_ROWS || \
+    SBIK_SVD_MAX_SWEEPS != SBIK_ARCHIVE_SVD_MAX_SWEEPS
+#error "sbik limits differ from the installed archive's (sbik_installed_*.h)"
+#endif
 #endif
 
 #endif /* SBIK_CONFIG_H */
