@@ -36,3 +36,16 @@ check-abi:
 .PHONY: check-build
 check-build:
 	@MAKE="$(MAKE)" CC="$(CC)" sh tests/build/check_build.sh
+
+# make check-cmake: tests/cmake/ (a consumer of CMakeLists.txt) configured,
+# built and run with the default configuration and with float, 7 joints.
+CMAKE ?= cmake
+.PHONY: check-cmake
+check-cmake:
+	@set -e; for cfg in "default:" "float7:-DSBIK_USE_FLOAT=ON -DSBIK_MAX_JOINTS=7"; do \
+	  name=$${cfg%%:*}; opts=$${cfg#*:}; dir=build/cmake-$$name; \
+	  $(CMAKE) -S tests/cmake -B $$dir $$opts >$$dir.log 2>&1 || { cat $$dir.log; exit 1; }; \
+	  $(CMAKE) --build $$dir -j2 >>$$dir.log 2>&1 || { cat $$dir.log; exit 1; }; \
+	  $$dir/consumer > $$dir.out || { cat $$dir.out; exit 1; }; \
+	  echo "cmake consumer ($$name): $$(tr '\n' ' ' < $$dir.out)"; \
+	done
