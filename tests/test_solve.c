@@ -867,6 +867,52 @@ static void test_saturated_masks_are_task_bits(void **state)
 }
 #endif
 
+/* ---- what limited the step, and no sentinel values (issue 10) ---- */
+
+static void test_explain_names_the_speed_limit_that_scaled(void **state)
+{
+    result r = {0};
+    (void)state;
+    /* qdot = [10, -2.5] against limits [2, 100]: joint 0 sets alpha = 0.2 */
+    solve_ok("dof 2\nstep dt 0.01 qdmax 2 100\neq gain 1 error 10 -2.5 J 1 0 0 1\n", 1, &r);
+    assert_non_null(strstr(r.out, "# limiter joint speed 0 "));
+    result_free(&r);
+}
+
+static void test_explain_names_the_task_bound_that_scaled(void **state)
+{
+    result r = {0};
+    (void)state;
+    /* task 1 (sigma 0, max 1) would be jumped by qdot = 10 over dt = 1 */
+    solve_ok("dof 1\nstep dt 1\neq gain 1 error 10 J 1\nset gain 1 sigma 0 amax 1 max 1 J 1\n",
+             1, &r);
+    assert_non_null(strstr(r.out, "# limiter task bound 1 "));
+    result_free(&r);
+}
+
+static void test_explain_says_none_without_a_limiter_or_a_singular_value(void **state)
+{
+    result r = {0};
+    (void)state;
+    /* only an inactive set task: nothing takes part, no SVD, no scaling */
+    solve_ok("dof 1\nstep dt 1\nset gain 1 sigma 0 amax 1 max 2 J 1\n", 1, &r);
+    assert_non_null(strstr(r.out, "# limiter none\n"));
+    assert_non_null(strstr(r.out, "# smallest singular value met: none"));
+    assert_null(strstr(r.out, "e+30"));
+    assert_null(strstr(r.out, "e+29"));
+    result_free(&r);
+}
+
+static void test_refused_param_names_the_reason(void **state)
+{
+    result r = {0};
+    (void)state;
+    run_text("dof 2\nparam eps 0.01 tol 0.5\neq gain 1 error 0 J 1 1\n", 0, &r);
+    assert_int_equal(r.rc, SBIK_SOLVE_EXIT_REFUSED);
+    assert_non_null(strstr(r.err, "tol must be < eps"));
+    result_free(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -920,6 +966,10 @@ int main(void)
         cmocka_unit_test(test_refused_inf_error),
         cmocka_unit_test(test_refused_negative_gain),
         cmocka_unit_test(test_refused_bad_param),
+        cmocka_unit_test(test_refused_param_names_the_reason),
+        cmocka_unit_test(test_explain_names_the_speed_limit_that_scaled),
+        cmocka_unit_test(test_explain_names_the_task_bound_that_scaled),
+        cmocka_unit_test(test_explain_says_none_without_a_limiter_or_a_singular_value),
         cmocka_unit_test(test_refused_zero_dt),
         cmocka_unit_test(test_exact_output_format),
         cmocka_unit_test(test_feed_forward_adds_to_the_reference),

@@ -620,6 +620,27 @@ static void explain_task(FILE *out, const sbik_solve_problem *pb, const sbik_rep
     }
 }
 
+/* What bound the step-safety scale (sbik_report's limiter), one line. */
+static void explain_limiter(FILE *out, const sbik_report *rep)
+{
+    switch (rep->limiter) {
+    case SBIK_LIMIT_NONE:
+        fprintf(out, "# limiter none\n");
+        break;
+    case SBIK_LIMIT_JOINT_SPEED:
+        fprintf(out, "# limiter joint speed %d (joint %d's speed limit set the scale)\n",
+                rep->limit_index, rep->limit_index);
+        break;
+    case SBIK_LIMIT_TASK_BOUND:
+        fprintf(out, "# limiter task bound %d (task %d, bit %d of the masks, would cross a bound)\n",
+                rep->limit_index, rep->limit_index, rep->limit_index);
+        break;
+    default:
+        fprintf(out, "# limiter %s %d\n", sbik_limiter_str(rep->limiter), rep->limit_index);
+        break;
+    }
+}
+
 static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *rep,
                     const candidate_log *log, const int *act, int k)
 {
@@ -742,9 +763,15 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
     } else {
         fprintf(out, "# SPEC §6 safety on (dt %g): no scaling needed\n", (double)pb->dt);
     }
-    fprintf(out, "# smallest singular value met: %g (eps %g, lambda %g, tol %g)%s\n",
-            (double)rep->min_singular, (double)pb->params.eps, (double)pb->params.lambda_max,
-            (double)pb->params.tol, rep->damped ? "; some pseudoinverse was damped" : "");
+    explain_limiter(out, rep);
+    if (rep->singular_met) {
+        fprintf(out, "# smallest singular value met: %g (eps %g, lambda %g, tol %g)%s\n",
+                (double)rep->min_singular, (double)pb->params.eps,
+                (double)pb->params.lambda_max, (double)pb->params.tol,
+                rep->damped ? "; some pseudoinverse was damped" : "");
+    } else {
+        fprintf(out, "# smallest singular value met: none (no task took part)\n");
+    }
 }
 
 int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_flag, FILE *out,
@@ -765,7 +792,14 @@ int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_f
     s = &rs->solver;
     st = sbik_solver_init(s, pb->n, &pb->params);
     if (SBIK_FAILED(st)) {
-        rc = refuse(pb, name, 0, "the dof or the parameters", st, out, err);
+        char what[160];
+        sbik_abi mine = SBIK_ABI_OF(sbik_solver);
+        char why[96];
+        const char *reason = st == SBIK_ERR_CONFIG ? sbik_abi_explain(&mine, 0, why, sizeof why)
+                                                   : sbik_params_why(&pb->params);
+        snprintf(what, sizeof what, "the dof or the parameters (%s)",
+                 reason ? reason : "dof out of range");
+        rc = refuse(pb, name, 0, what, st, out, err);
         goto done;
     }
     /* Without a step line: exactly the paper's algorithm. */
@@ -879,7 +913,7 @@ static void usage(FILE *f)
     fprintf(f,
 "usage: sbik-solve [--explain] FILE|-\n"
 "       sbik-solve --help\n"
-"Solve one sbik step described in FILE (- reads standard input), SPEC §9.\n"
+"Solve one sbik step described in FILE (- reads standard input).\n"
 "\n"
 "Input, one item per line, '#' starts a comment, numbers in strtod syntax\n"
 "(inf, -inf, nan included); keywords of a line in any order, each once:\n"
@@ -897,7 +931,9 @@ static void usage(FILE *f)
 "saturated; MASKs are decimal, bit i = the i-th task line. --explain adds\n"
 "one 'candidate MASK qdot .. norm X violations V.. chosen|-' line per\n"
 "candidate (violations: one 0/1 per active task in priority order) and a\n"
-"commented ('#') account of the choice.\n"
+"commented ('#') account of the choice, with what limited the step\n"
+"('# limiter none|joint speed J|task bound T') and the smallest singular\n"
+"value met (or none). The format is docs/reference.md section 9.\n"
 "\n"
 "Exit: 0 solved (status ok or a warning); 1 the solver refused the data\n"
 "(status NAME and a zero qdot are printed); 2 malformed input or usage.\n",
