@@ -577,6 +577,49 @@ static char *slurp(const char *path, size_t *len)
     return read_stream(f, len);
 }
 
+/* The summary says why "every set satisfied" is NO: the orientation task
+ * (lowest priority) leaves its set at the first row whose printed phi is
+ * outside +-phimax, found here from the CSV, and the chosen candidates had
+ * let it go; the block scenario, which keeps every set, gives no reason. */
+static void summary_text(const run_data *r, gym_summary *sum, char **text)
+{
+    size_t len = 0;
+    FILE *f = open_memstream(text, &len);
+    assert_non_null(f);
+    gym_summarize(&r->tr, sum);
+    assert_int_equal(gym_print_summary(f, &r->tr, sum), 0);
+    fclose(f);
+}
+
+static void test_summary_says_why_sets_were_not_satisfied(void **state)
+{
+    (void)state;
+    const run_data *r = &safe_run;
+    double phimax = (double)r->tr.world.phimax;
+    long first = -1;
+    for (long k = 0; k < r->rows && first < 0; k++) {
+        if (!(fabs(V(r, k, C_PHI)) <= phimax)) first = k;
+    }
+    assert_true(first > 0);
+    gym_summary sum;
+    char *text = NULL;
+    summary_text(r, &sum, &text);
+    assert_int_equal(sum.all_sets_ok, 0);
+    char want[96];
+    snprintf(want, sizeof want, "because orientation left its set at t = %.3f s",
+             V(r, first, C_T));
+    if (!strstr(text, want)) fail_msg("summary lacks '%s':\n%s", want, text);
+    assert_non_null(strstr(text, "let go by the priorities"));
+    assert_true(sum.let_go_t[GYM_TASK_ORIENTATION] >= 0 &&
+                sum.let_go_t[GYM_TASK_ORIENTATION] <= V(r, first, C_T));
+    free(text);
+
+    summary_text(&block_run, &sum, &text);
+    assert_non_null(strstr(text, "every set satisfied yes"));
+    assert_null(strstr(text, "because"));
+    free(text);
+}
+
 static void test_tool_runs_are_byte_identical(void **state)
 {
     const char *build = getenv("SBIK_BUILD");
@@ -844,6 +887,7 @@ int main(void)
         cmocka_unit_test(test_safe_and_hyst_keep_limits_distance_and_speeds),
         cmocka_unit_test(test_hyst_changes_activation_no_more_than_safe),
         cmocka_unit_test(test_block_stops_the_arm_while_pulled_outward),
+        cmocka_unit_test(test_summary_says_why_sets_were_not_satisfied),
         cmocka_unit_test(test_tool_runs_are_byte_identical),
         cmocka_unit_test(test_svg_figures_are_well_formed_with_their_series),
     };

@@ -53,6 +53,7 @@ sbik_status gym_run(gym_scenario sc, gym_mode mode, gym_trace *tr)
         r->included = rep.included;
         r->candidates = rep.candidates;
         r->alpha = rep.alpha;
+        r->violated = rep.violated;
         if (SBIK_FAILED(r->status)) {
             r->included = 0;
             r->alpha = SBIK_R(0.0);
@@ -149,6 +150,8 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
     sum->dist_min = INFINITY;
     sum->margin_min = INFINITY;
     sum->alpha_min = 1.0;
+    for (i = 0; i < GYM_TASKS; i++)
+        sum->let_go_t[i] = -1.0;
     for (k = 0; k < tr->rows; k++) {
         const gym_row *r = &tr->row[k];
         double t = (double)r->t;
@@ -210,10 +213,12 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
                 sum->chosen_changes[i]++;
             if (!is_set_task(i))
                 continue;
+            if (r->violated & bit && sum->set_violations[i] == 0)
+                sum->let_go_t[i] = t;
             gym_task_bounds(w, i, &lo, &hi, &alo, &ahi);
             sg = gym_row_sigma(r, i);
-            if (!(sg >= lo && sg <= hi))
-                sum->set_violations[i]++;
+            if (!(sg >= lo && sg <= hi) && sum->set_violations[i]++ == 0)
+                sum->first_violation_t[i] = t;
         }
     }
     sum->all_sets_ok = sum->bad_steps == 0;
@@ -227,6 +232,28 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
         sum->err_rms = sqrt(err2 / (double)tr->rows);
         sum->candidates_mean = cand / (double)tr->rows;
     }
+}
+
+/* Why "every set satisfied" is NO: each task that left its set, when, and
+ * whether the priorities had let it go (no candidate kept it valid with the
+ * tasks above it) or the discrete step carried it out; and failed steps. */
+static void print_why_not_satisfied(FILE *f, const gym_summary *sum)
+{
+    int i;
+    for (i = 0; i < GYM_TASKS; i++) {
+        if (!is_set_task(i) || sum->set_violations[i] == 0)
+            continue;
+        fprintf(f, "    because %s left its set at t = %.3f s (%ld rows outside): ",
+                gym_task_name(i), sum->first_violation_t[i], sum->set_violations[i]);
+        if (sum->let_go_t[i] >= 0.0)
+            fprintf(f, "let go by the priorities at t = %.3f s (no candidate kept it valid"
+                       " with the tasks above it)\n",
+                    sum->let_go_t[i]);
+        else
+            fprintf(f, "no step had let it go (the discrete step carried it out)\n");
+    }
+    if (sum->bad_steps > 0)
+        fprintf(f, "    because %ld steps failed\n", sum->bad_steps);
 }
 
 int gym_print_summary(FILE *f, const gym_trace *tr, const gym_summary *sum)
@@ -266,5 +293,6 @@ int gym_print_summary(FILE *f, const gym_trace *tr, const gym_summary *sum)
     fprintf(f, "  solver              %ld failed steps, %ld with warnings\n", sum->bad_steps,
             sum->warn_steps);
     fprintf(f, "  every set satisfied %s\n", sum->all_sets_ok ? "yes" : "NO");
+    print_why_not_satisfied(f, sum);
     return ferror(f) ? -1 : 0;
 }

@@ -22,6 +22,7 @@ typedef struct {
     uint32_t included;          /* report.included ("chosen" in the CSV) */
     int candidates;             /* report.candidates */
     sbik_real alpha;            /* report.alpha */
+    uint32_t violated;          /* report.violated: tasks the chosen candidate let go */
     sbik_status status;         /* the step's status */
 } gym_row;
 
@@ -60,6 +61,9 @@ typedef struct {
     double candidates_mean;
     int candidates_max;
     long set_violations[GYM_TASKS];       /* rows with the task's sigma outside [min, max] */
+    double first_violation_t[GYM_TASKS];  /* when sigma was first outside (if ever) */
+    double let_go_t[GYM_TASKS];           /* the last step at or before then whose chosen
+                                           * candidate violated the task (-1: none) */
     long bad_steps;                       /* steps with status < 0 */
     long warn_steps;                      /* steps with status > 0 */
     int all_sets_ok;                      /* 1: no set violated at any row, no failed step */
