@@ -300,21 +300,70 @@ static int run_once(const char *name)
     return 2;
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] [--once NAME]\n"
+               "       sbik-bench --help\n"
+               "Times the solver (fast path and naive reference) and the damped pinv.\n"
+               "  --only       run only these scenarios\n"
+               "  --budget-ms  solving time per scenario, ms (default 600, > 0)\n"
+               "  --once       one solve of NAME, printed (for callgrind); NAME of\n"
+               "               gym-worst, arm7, wide, with -naive for the reference path\n"
+               "Scenarios:");
+    for (int i = 0; i < R_COUNT; i++) fprintf(f, " %s", result_names[i]);
+    fprintf(f, "\n");
+}
+
+/* 1 when every comma-separated name of list is a scenario. */
+static int known_names(const char *list)
+{
+    const char *p = list;
+    while (*p) {
+        size_t len = strcspn(p, ",");
+        int found = 0;
+        for (int i = 0; i < R_COUNT; i++) {
+            found |= strlen(result_names[i]) == len && strncmp(p, result_names[i], len) == 0;
+        }
+        if (!found) return 0;
+        p += len;
+        if (*p == ',') p++;
+    }
+    return 1;
+}
+
+static int bad_usage(const char *what, const char *arg)
+{
+    fprintf(stderr, "sbik-bench: %s '%s'\n", what, arg);
+    usage(stderr);
+    return 2;
+}
+
 int main(int argc, char **argv)
 {
     const char *only = NULL;
     double budget_ms = 600;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (v == NULL && (strcmp(a, "--only") == 0 || strcmp(a, "--budget-ms") == 0 ||
+                                 strcmp(a, "--once") == 0)) {
+            return bad_usage("a value must follow", a);
+        } else if (strcmp(a, "--only") == 0) {
+            if (!known_names(v)) return bad_usage("unknown scenario in", v);
             only = argv[++i];
-        } else if (strcmp(argv[i], "--budget-ms") == 0 && i + 1 < argc) {
-            budget_ms = atof(argv[++i]);
-        } else if (strcmp(argv[i], "--once") == 0 && i + 1 < argc) {
+        } else if (strcmp(a, "--budget-ms") == 0) {
+            char *end;
+            budget_ms = strtod(v, &end);
+            if (*end != '\0' || !(budget_ms > 0) || budget_ms > 1e7) {
+                return bad_usage("--budget-ms takes milliseconds > 0, not", v);
+            }
+            i++;
+        } else if (strcmp(a, "--once") == 0) {
             return run_once(argv[++i]);
         } else {
-            fprintf(stderr, "usage: sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] "
-                            "[--once NAME]\n");
-            return 2;
+            return bad_usage("unknown option", a);
         }
     }
     double budget = budget_ms * 1e6;

@@ -7,7 +7,11 @@
  * offline replay of the same steps bit for bit.
  *
  *   sbik-rt [SECONDS] [--policy skip|catch-up] [--mode paper|safe|hyst]
- *           [--watchdog N] [--no-rt]
+ *           [--watchdog N] [--load-us US] [--no-rt]
+ *
+ * Exit 0 when everything held, 1 when an invariant broke, the replay
+ * differed or a setup failed, 2 on a bad command line, 3 when the watchdog
+ * stopped the loop.
  */
 #include <math.h>
 #include <stdio.h>
@@ -34,6 +38,7 @@ typedef struct {
     double min_dist;
     double worst_joint_margin; /* smallest distance to a joint limit, rad */
     int failures;
+    uint64_t load_ns;         /* --load-us: busy time added to every cycle */
 } rt_state;
 
 static sbik_status rt_update(void *user, sbik_solver *solver, const sbik_real *q,
@@ -55,6 +60,9 @@ static sbik_status rt_update(void *user, sbik_solver *solver, const sbik_real *q
     rt->prev_start = tick->start_ns;
     rt->prev_release = tick->release_ns;
     rt->have_prev = 1;
+    while (rt->load_ns > 0 && sbik_port_now_ns() - tick->start_ns < rt->load_ns) {
+        /* --load-us: stand for a heavier computation */
+    }
     return gym_feed(&rt->world, solver, q, gym_time((long)tick->cycle));
 }
 
@@ -83,9 +91,111 @@ static void rt_actuate(void *user, int n, const sbik_real *q_des, const sbik_rea
 static void usage(FILE *f)
 {
     fprintf(f, "usage: sbik-rt [SECONDS] [--policy skip|catch-up] [--mode paper|safe|hyst]\n"
-               "               [--watchdog N] [--no-rt]\n"
-               "Runs the gym controller live at 1 kHz for SECONDS (default 3) and prints\n"
-               "period error, lateness, overruns and the gym's invariants.\n");
+               "               [--watchdog N] [--load-us US] [--no-rt]\n"
+               "       sbik-rt --help\n"
+               "Runs the gym controller (scenario: the paper's case study) live at 1 kHz\n"
+               "for SECONDS (default 3, at most 86400) and prints period error, lateness,\n"
+               "overruns, the gym's invariants and an offline replay check.\n"
+               "  --policy    what follows an overrun: skip late releases (default) or\n"
+               "              catch-up (run them back to back)\n"
+               "  --mode      the gym's mode (default safe)\n"
+               "  --watchdog  stop after N consecutive overruns (default 0: never)\n"
+               "  --load-us   busy-wait US microseconds in every cycle, to see overruns\n"
+               "              and the watchdog at work (default 0)\n"
+               "  --no-rt     do not ask for SCHED_FIFO and mlockall\n"
+               "Exit: 0 all kept; 1 an invariant broken, the replay differs or a setup\n"
+               "failed; 2 a bad command line; 3 the watchdog stopped the loop.\n");
+}
+
+/* Exit statuses (usage() lists them). */
+enum { RT_EXIT_OK = 0, RT_EXIT_FAILED = 1, RT_EXIT_USAGE = 2, RT_EXIT_WATCHDOG = 3 };
+
+typedef struct {
+    double seconds;
+    gym_mode mode;
+    int want_rt;
+    uint64_t load_ns;
+} rt_options;
+
+static int bad_usage(const char *what, const char *arg)
+{
+    fprintf(stderr, "sbik-rt: %s '%s'\n", what, arg);
+    usage(stderr);
+    return RT_EXIT_USAGE;
+}
+
+/* A whole number in [0, max] or -1. */
+static long long parse_count(const char *s, long long max)
+{
+    char *end;
+    unsigned long long v;
+    if (s[0] < '0' || s[0] > '9') {
+        return -1;
+    }
+    v = strtoull(s, &end, 10);
+    return *end == '\0' && v <= (unsigned long long)max ? (long long)v : -1;
+}
+
+/* Fills cfg and opt from argv; returns -1 to go on, else the exit status. */
+static int parse_args(int argc, char **argv, sbik_rate_config *cfg, rt_options *opt)
+{
+    int i;
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return RT_EXIT_OK;
+        } else if (strcmp(a, "--no-rt") == 0) {
+            opt->want_rt = 0;
+        } else if (a[0] != '-') {
+            char *end;
+            opt->seconds = strtod(a, &end);
+            if (*end != '\0' || !(opt->seconds > 0) || opt->seconds > 86400) {
+                return bad_usage("SECONDS must be in (0, 86400], not", a);
+            }
+        } else if (v == NULL && (strcmp(a, "--policy") == 0 || strcmp(a, "--mode") == 0 ||
+                                 strcmp(a, "--watchdog") == 0 || strcmp(a, "--load-us") == 0)) {
+            return bad_usage("a value must follow", a);
+        } else if (strcmp(a, "--policy") == 0) {
+            if (strcmp(v, "skip") == 0) {
+                cfg->policy = SBIK_OVERRUN_SKIP;
+            } else if (strcmp(v, "catch-up") == 0) {
+                cfg->policy = SBIK_OVERRUN_CATCH_UP;
+            } else {
+                return bad_usage("unknown policy", v);
+            }
+            ++i;
+        } else if (strcmp(a, "--mode") == 0) {
+            if (strcmp(v, "paper") == 0) {
+                opt->mode = GYM_MODE_PAPER;
+            } else if (strcmp(v, "safe") == 0) {
+                opt->mode = GYM_MODE_SAFE;
+            } else if (strcmp(v, "hyst") == 0) {
+                opt->mode = GYM_MODE_HYST;
+            } else {
+                return bad_usage("unknown mode", v);
+            }
+            ++i;
+        } else if (strcmp(a, "--watchdog") == 0) {
+            long long n = parse_count(v, 1000000);
+            if (n < 0) {
+                return bad_usage("--watchdog takes a count 0..1000000, not", v);
+            }
+            cfg->watchdog_overruns = (uint32_t)n;
+            ++i;
+        } else if (strcmp(a, "--load-us") == 0) {
+            long long us = parse_count(v, 1000000);
+            if (us < 0) {
+                return bad_usage("--load-us takes microseconds 0..1000000, not", v);
+            }
+            opt->load_ns = (uint64_t)us * 1000u;
+            ++i;
+        } else {
+            return bad_usage("unknown option", a);
+        }
+    }
+    return -1;
 }
 
 /* Replays the same number of steps offline; 1 when q matches bit for bit. */
@@ -109,6 +219,29 @@ static int replay_matches(gym_mode mode, uint64_t steps, const sbik_real *q_live
     return memcmp(q, q_live, sizeof q) == 0;
 }
 
+/* Why the live run cannot be replayed step for step: every reason that
+ * holds, the watchdog first. */
+static void print_not_comparable(const sbik_rate_stats *st, const sbik_controller *ctl,
+                                 uint64_t asked)
+{
+    const char *sep = "";
+    printf("offline replay: not comparable (");
+    if (st->watchdog_tripped) {
+        printf("the watchdog stopped the loop after %llu of %llu cycles",
+               (unsigned long long)st->cycles, (unsigned long long)asked);
+        sep = "; ";
+    }
+    if (st->missed > 0) {
+        printf("%s%llu releases dropped by the skip policy", sep, (unsigned long long)st->missed);
+        sep = "; ";
+    }
+    if (ctl->failures > 0) {
+        printf("%s%llu steps failed, last %s", sep, (unsigned long long)ctl->failures,
+               sbik_status_str(ctl->last_status));
+    }
+    printf(")\n");
+}
+
 int main(int argc, char **argv)
 {
     static sbik_solver solver;
@@ -118,9 +251,10 @@ int main(int argc, char **argv)
     sbik_rate_config cfg;
     sbik_rate_stats st;
     sbik_real q0[GYM_DOF];
-    double seconds = 3.0;
-    gym_mode mode = GYM_MODE_SAFE;
-    int want_rt = 1;
+    rt_options opt;
+    double seconds;
+    gym_mode mode;
+    int want_rt;
     int bad = 0;
     char msg[400];
     uint64_t cycles;
@@ -130,48 +264,18 @@ int main(int argc, char **argv)
     cfg.period_ns = PERIOD_NS;
     cfg.policy = SBIK_OVERRUN_SKIP;
     cfg.watchdog_overruns = 0;
-    for (i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--policy") == 0 && i + 1 < argc) {
-            ++i;
-            if (strcmp(argv[i], "skip") == 0) {
-                cfg.policy = SBIK_OVERRUN_SKIP;
-            } else if (strcmp(argv[i], "catch-up") == 0) {
-                cfg.policy = SBIK_OVERRUN_CATCH_UP;
-            } else {
-                usage(stderr);
-                return 2;
-            }
-        } else if (strcmp(argv[i], "--mode") == 0 && i + 1 < argc) {
-            ++i;
-            if (strcmp(argv[i], "paper") == 0) {
-                mode = GYM_MODE_PAPER;
-            } else if (strcmp(argv[i], "safe") == 0) {
-                mode = GYM_MODE_SAFE;
-            } else if (strcmp(argv[i], "hyst") == 0) {
-                mode = GYM_MODE_HYST;
-            } else {
-                usage(stderr);
-                return 2;
-            }
-        } else if (strcmp(argv[i], "--watchdog") == 0 && i + 1 < argc) {
-            cfg.watchdog_overruns = (uint32_t)strtoul(argv[++i], NULL, 10);
-        } else if (strcmp(argv[i], "--no-rt") == 0) {
-            want_rt = 0;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return 0;
-        } else if (argv[i][0] != '-') {
-            char *end;
-            seconds = strtod(argv[i], &end);
-            if (*end != '\0' || !(seconds > 0) || seconds > 86400) {
-                usage(stderr);
-                return 2;
-            }
-        } else {
-            usage(stderr);
-            return 2;
-        }
+    opt.seconds = 3.0;
+    opt.mode = GYM_MODE_SAFE;
+    opt.want_rt = 1;
+    opt.load_ns = 0;
+    i = parse_args(argc, argv, &cfg, &opt);
+    if (i >= 0) {
+        return i;
     }
+    seconds = opt.seconds;
+    mode = opt.mode;
+    want_rt = opt.want_rt;
+    rt.load_ns = opt.load_ns;
     cycles = (uint64_t)(seconds * 1000.0 + 0.5);
     if (cycles == 0) {
         cycles = 1;
@@ -244,7 +348,12 @@ int main(int argc, char **argv)
                same ? "bit-identical" : "DIFFERENT");
         bad |= !same;
     } else {
-        printf("offline replay: not comparable (releases dropped or steps failed)\n");
+        print_not_comparable(&st, &ctl, cycles);
     }
-    return bad;
+    if (st.watchdog_tripped) {
+        fprintf(stderr, "sbik-rt: the watchdog stopped the loop after %u consecutive overruns\n",
+                (unsigned)cfg.watchdog_overruns);
+        return RT_EXIT_WATCHDOG;
+    }
+    return bad ? RT_EXIT_FAILED : RT_EXIT_OK;
 }

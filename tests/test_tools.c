@@ -1,0 +1,123 @@
+/*
+ * test_tools.c - the command lines of the host tools (issue 10): --help
+ * exits 0 and names every option and scenario; an unknown option or
+ * scenario exits 2 with a message naming it; sbik-rt exits 3 when its
+ * watchdog stopped the loop and its replay line says so. Runs the built
+ * binaries of $SBIK_BUILD (make check sets it; skipped without it).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include "support/sbik_test.h"
+
+static char out[65536];
+
+/* Runs `tool args` (stdout and stderr together) into out; its exit status. */
+static int run_tool(const char *tool, const char *args)
+{
+    const char *build = getenv("SBIK_BUILD");
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "'%s/%s' %s 2>&1", build, tool, args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t len = fread(out, 1, sizeof out - 1, p);
+    out[len] = '\0';
+    int st = pclose(p);
+    assert_true(WIFEXITED(st));
+    return WEXITSTATUS(st);
+}
+
+static void need_build(void)
+{
+    if (getenv("SBIK_BUILD") == NULL) skip();
+}
+
+static void expect_words(const char *tool, const char *const *words)
+{
+    for (; *words; words++) {
+        if (!strstr(out, *words)) fail_msg("%s --help lacks '%s':\n%s", tool, *words, out);
+    }
+}
+
+static void test_every_tool_help_exits_0_listing_its_options(void **state)
+{
+    (void)state;
+    need_build();
+    static const char *const gym[] = {"--mode", "--scenario", "--csv", "--no-csv", "--summary",
+                                      "--svg", "paper", "safe", "hyst", "block", NULL};
+    static const char *const rt[] = {"--policy", "skip", "catch-up", "--mode", "paper", "safe",
+                                     "hyst", "--watchdog", "--load-us", "--no-rt", NULL};
+    static const char *const bench[] = {"--only", "--budget-ms", "--once", "gym-worst", "gym-run",
+                                        "arm7", "wide", "pinv-2x4", "pinv-6x7", "pinv-6x30", NULL};
+    static const char *const solve[] = {"--explain", "dof", "param", "step", "eq", "set", NULL};
+    static const char *const sizes[] = {"usage: sbik-sizes", NULL};
+    const struct {
+        const char *tool;
+        const char *const *words;
+    } tools[] = {{"sbik-gym", gym}, {"sbik-rt", rt}, {"sbik-bench", bench},
+                 {"sbik-solve", solve}, {"sbik-sizes", sizes}};
+    for (size_t i = 0; i < sizeof tools / sizeof tools[0]; i++) {
+        assert_int_equal(run_tool(tools[i].tool, "--help"), 0);
+        expect_words(tools[i].tool, tools[i].words);
+    }
+}
+
+static void test_unknown_options_and_scenarios_exit_2_naming_them(void **state)
+{
+    (void)state;
+    need_build();
+    const struct {
+        const char *tool, *args, *named;
+    } cases[] = {
+        {"sbik-gym", "--frobnicate 1", "--frobnicate"},
+        {"sbik-gym", "--scenario moon --no-csv", "moon"},
+        {"sbik-gym", "--mode turbo --no-csv", "turbo"},
+        {"sbik-rt", "--frobnicate", "--frobnicate"},
+        {"sbik-rt", "--mode turbo", "turbo"},
+        {"sbik-rt", "--policy sometimes", "sometimes"},
+        {"sbik-rt", "--watchdog many", "many"},
+        {"sbik-rt", "--watchdog", "--watchdog"},
+        {"sbik-bench", "--frobnicate", "--frobnicate"},
+        {"sbik-bench", "--only gym-worst,moon", "moon"},
+        {"sbik-bench", "--once moon", "moon"},
+        {"sbik-solve", "--frobnicate x", "--frobnicate"},
+        {"sbik-sizes", "--frobnicate", "--frobnicate"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int rc = run_tool(cases[i].tool, cases[i].args);
+        if (rc != 2 || !strstr(out, cases[i].named)) {
+            fail_msg("%s %s: exit %d, output:\n%s", cases[i].tool, cases[i].args, rc, out);
+        }
+    }
+}
+
+/* Every cycle busy for 2 ms against a 1 ms period: two overruns in a row
+ * trip a watchdog of 2 at the second cycle. */
+static void test_rt_watchdog_stop_exits_3_and_replay_says_why(void **state)
+{
+    (void)state;
+    need_build();
+    int rc = run_tool("sbik-rt", "0.05 --watchdog 2 --load-us 2000 --no-rt");
+    if (rc != 3) fail_msg("exit %d:\n%s", rc, out);
+    assert_non_null(strstr(out, "watchdog TRIPPED"));
+    assert_non_null(strstr(out, "offline replay: not comparable (the watchdog stopped the loop "
+                                "after 2 of 50 cycles"));
+    /* Without the load the run ends normally (a shared machine may still
+     * drop a release, which the replay line must then name). */
+    rc = run_tool("sbik-rt", "0.02 --no-rt");
+    if (rc != 0) fail_msg("a quiet run exits %d:\n%s", rc, out);
+    assert_true(strstr(out, "offline replay of 20 steps: bit-identical") ||
+                strstr(out, "releases dropped by the skip policy"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_tool_help_exits_0_listing_its_options),
+        cmocka_unit_test(test_unknown_options_and_scenarios_exit_2_naming_them),
+        cmocka_unit_test(test_rt_watchdog_stop_exits_3_and_replay_says_why),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
