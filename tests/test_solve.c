@@ -909,7 +909,7 @@ static void test_refused_param_names_the_reason(void **state)
     (void)state;
     run_text("dof 2\nparam eps 0.01 tol 0.5\neq gain 1 error 0 J 1 1\n", 0, &r);
     assert_int_equal(r.rc, SBIK_SOLVE_EXIT_REFUSED);
-    assert_non_null(strstr(r.err, "tol must be < eps"));
+    assert_non_null(strstr(r.err, "tol must be <= eps"));
     result_free(&r);
 }
 

@@ -785,6 +785,73 @@ static void test_work_bound_counts_the_tree(void **state)
     assert_int_equal(wb.projector_rows, 2);
 }
 
+/* sbik_params_why names the field a refused parameter set gets wrong, and
+ * agrees with sbik_solver_init on what is refused. */
+static void test_params_why_names_the_offending_field(void **state)
+{
+    (void)state;
+    sbik_params ok;
+    sbik_params_default(&ok);
+    assert_null(sbik_params_why(&ok));
+    const struct {
+        int field;
+        double value;
+        const char *why;
+    } cases[] = {
+        {0, -1, "eps must be finite and > 0"}, {0, INFINITY, "eps must be finite and > 0"},
+        {1, -1, "lambda_max must be finite and >= 0"}, {1, NAN, "lambda_max must be finite and >= 0"},
+        {2, -1e-3, "tol must be >= 0"}, {2, 0.5, "tol must be <= eps"},
+        {3, -1, "vtol must be finite and >= 0"}, {3, INFINITY, "vtol must be finite and >= 0"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        sbik_params p = ok;
+        sbik_real *f = cases[i].field == 0 ? &p.eps : cases[i].field == 1 ? &p.lambda_max
+                     : cases[i].field == 2 ? &p.tol : &p.vtol;
+        *f = (sbik_real)cases[i].value;
+        assert_string_equal(sbik_params_why(&p), cases[i].why);
+        memset(&solver, 0, sizeof solver);
+        assert_int_equal(sbik_solver_init(&solver, 2, &p), SBIK_ERR_PARAM);
+    }
+    assert_non_null(sbik_params_why(NULL));
+}
+
+/* The report names what bound the step-safety scale: the joint whose
+ * speed limit gives the smallest ratio, else nothing. */
+static void test_report_names_the_limiting_joint(void **state)
+{
+    (void)state;
+    memset(&solver, 0, sizeof solver);
+    assert_int_equal(sbik_solver_init(&solver, 3, NULL), SBIK_OK);
+    int id;
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &id), SBIK_OK);
+    const sbik_real J[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, e[3] = {1, -3, 2};
+    const sbik_real qdmax[3] = {2, 2, 2}; /* ratios 2, 2/3, 1: joint 1 binds */
+    assert_int_equal(sbik_solver_set_speed_limits(&solver, qdmax), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_OK);
+    sbik_real qdot[3];
+    sbik_report rep;
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_OK);
+    assert_int_equal(rep.limiter, SBIK_LIMIT_JOINT_SPEED);
+    assert_int_equal(rep.limit_index, 1);
+    assert_near(rep.alpha, 2.0 / 3.0, 8 * TEST_EPS);
+    assert_string_equal(sbik_limiter_str(rep.limiter), "joint speed");
+
+    assert_int_equal(sbik_solver_set_speed_limits(&solver, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_OK);
+    assert_int_equal(rep.limiter, SBIK_LIMIT_NONE);
+    assert_int_equal(rep.limit_index, -1);
+    assert_int_equal(rep.singular_met, 1);
+    assert_near(rep.min_singular, 1, 8 * TEST_EPS);
+
+    /* A failed step says nothing limited it. */
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_ERR_MISSING_DATA);
+    assert_int_equal(rep.limiter, SBIK_LIMIT_NONE);
+    assert_int_equal(rep.limit_index, -1);
+    assert_int_equal(rep.singular_met, 0);
+    assert_string_equal(sbik_limiter_str((sbik_limiter)77), "unknown");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -805,6 +872,8 @@ int main(void)
         cmocka_unit_test(test_failed_step_keeps_hysteresis_state),
         cmocka_unit_test(test_identical_inputs_give_identical_outputs),
         cmocka_unit_test(test_work_bound_counts_the_tree),
+        cmocka_unit_test(test_params_why_names_the_offending_field),
+        cmocka_unit_test(test_report_names_the_limiting_joint),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -163,7 +163,7 @@ sbik_status sbik_solver_init_abi(sbik_solver *solver, int n, const sbik_params *
 #define sbik_solver_init(solver, n, params) \
     sbik_solver_init_abi((solver), (n), (params), SBIK_ABI_OF(sbik_solver))
 
-/* NULL when params are valid, else what is wrong ("tol must be < eps"):
+/* NULL when params are valid, else what is wrong ("tol must be <= eps"):
  * the reason behind a SBIK_ERR_PARAM of sbik_solver_init/_set_params. */
 const char *sbik_params_why(const sbik_params *params);
 
