@@ -23,15 +23,16 @@
 #include "solver_internal.h"
 #include "real_math.h"
 
-static sbik_status check_solver(const sbik_solver *s)
+/* The guard of every call (sbik_solver_status: initialised, not refused). */
+static sbik_status check_solver(const sbik_solver_impl *s)
 {
     if (!s) return SBIK_ERR_NULL;
-    if (s->n < 1 || s->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
-    return SBIK_OK;
+    return sbik_solver_status((const sbik_solver *)(const void *)s);
 }
 
-sbik_status sbik_solver_set_continuity(sbik_solver *solver, sbik_real c)
+sbik_status sbik_solver_set_continuity(sbik_solver *handle, sbik_real c)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!(c >= 0 && c < 1)) return SBIK_ERR_PARAM;
@@ -40,7 +41,7 @@ sbik_status sbik_solver_set_continuity(sbik_solver *solver, sbik_real c)
 }
 
 /* n limits > 0 (INFINITY allowed) into dst, or none for NULL. */
-static sbik_status set_limits(sbik_solver *s, const sbik_real *limits, sbik_real *dst,
+static sbik_status set_limits(sbik_solver_impl *s, const sbik_real *limits, sbik_real *dst,
                               int *has)
 {
     if (!limits) {
@@ -55,22 +56,25 @@ static sbik_status set_limits(sbik_solver *s, const sbik_real *limits, sbik_real
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_accel_limits(sbik_solver *solver, const sbik_real *qddmax)
+sbik_status sbik_solver_set_accel_limits(sbik_solver *handle, const sbik_real *qddmax)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     return set_limits(solver, qddmax, solver->motion.qddmax, &solver->motion.has_accel);
 }
 
-sbik_status sbik_solver_set_jerk_limits(sbik_solver *solver, const sbik_real *qdddmax)
+sbik_status sbik_solver_set_jerk_limits(sbik_solver *handle, const sbik_real *qdddmax)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     return set_limits(solver, qdddmax, solver->motion.qdddmax, &solver->motion.has_jerk);
 }
 
-sbik_status sbik_solver_get_motion_state(const sbik_solver *solver, sbik_motion_state *state)
+sbik_status sbik_solver_get_motion_state(const sbik_solver *handle, sbik_motion_state *state)
 {
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!state) return SBIK_ERR_NULL;
@@ -78,8 +82,9 @@ sbik_status sbik_solver_get_motion_state(const sbik_solver *solver, sbik_motion_
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_motion_state(sbik_solver *solver, const sbik_motion_state *state)
+sbik_status sbik_solver_set_motion_state(sbik_solver *handle, const sbik_motion_state *state)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!state) return SBIK_ERR_NULL;
@@ -98,8 +103,9 @@ sbik_status sbik_solver_set_motion_state(sbik_solver *solver, const sbik_motion_
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_brake(sbik_solver *solver, sbik_real dt, sbik_real *qdot)
+sbik_status sbik_solver_brake(sbik_solver *handle, sbik_real dt, sbik_real *qdot)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     if (!solver || !qdot) return SBIK_ERR_NULL;
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
@@ -121,7 +127,7 @@ sbik_status sbik_solver_brake(sbik_solver *solver, sbik_real dt, sbik_real *qdot
 
 /* ---- selection continuity ---- */
 
-uint32_t sbik_motion_keep_mask(const sbik_solver *s, const sbik_tree *tree)
+uint32_t sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree)
 {
     const sbik_motion *m = &s->motion;
     if (!(m->continuity > 0) || !m->state.has_choice) return SBIK_NO_MASK;
@@ -134,7 +140,7 @@ uint32_t sbik_motion_keep_mask(const sbik_solver *s, const sbik_tree *tree)
     return mask;
 }
 
-int sbik_motion_select(sbik_solver *s, sbik_outcome *out)
+int sbik_motion_select(sbik_solver_impl *s, sbik_outcome *out)
 {
     if (!out->have_keep || out->keep_mask == out->best_mask) return 0;
     /* No worse by SPEC §5 step 2, and close enough by step 3. */
@@ -190,14 +196,14 @@ static sbik_real row_decel(const sbik_motion *m, int n, const sbik_real *J)
 }
 
 /* The largest speed of J q̇ toward a bound at distance room. */
-static sbik_real approach_speed(const sbik_solver *s, const sbik_real *J, sbik_real room,
+static sbik_real approach_speed(const sbik_solver_impl *s, const sbik_real *J, sbik_real room,
                                 sbik_real dt)
 {
     if (!s->motion.has_accel) return room / dt;
     return stop_speed(room, row_decel(&s->motion, s->n, J), dt);
 }
 
-sbik_real sbik_motion_room(const sbik_solver *s, const sbik_real *J, sbik_real room,
+sbik_real sbik_motion_room(const sbik_solver_impl *s, const sbik_real *J, sbik_real room,
                            sbik_real dt)
 {
     if (!s->motion.has_accel) return room;
@@ -249,7 +255,7 @@ static sbik_real larger(sbik_real a, sbik_real b)
  * test for a conflict with the limits, so that rounding (amplified by
  * 1 / (dt (m + 1)) in the stoppable speed) never reads as one; in a
  * conflict the command itself is placed by the exact bounds. */
-static sbik_real hard_floor(const sbik_solver *s, sbik_real dt, uint32_t violated,
+static sbik_real hard_floor(const sbik_solver_impl *s, sbik_real dt, uint32_t violated,
                             const sbik_real *base, const sbik_real *target, int slack)
 {
     int n = s->n;
@@ -283,7 +289,7 @@ static sbik_real hard_floor(const sbik_solver *s, sbik_real dt, uint32_t violate
 /* qdot <- base + s (qdot - base), s the largest within limit_i * per,
  * raised to what the hard bounds need. Returns s; *override set when the
  * bounds need more than the limits allow beyond rounding. */
-static sbik_real limit_change(const sbik_solver *s, sbik_real dt, uint32_t violated,
+static sbik_real limit_change(const sbik_solver_impl *s, sbik_real dt, uint32_t violated,
                               const sbik_real *base, const sbik_real *limit, sbik_real per,
                               sbik_real *qdot, int *override)
 {
@@ -299,7 +305,7 @@ static sbik_real limit_change(const sbik_solver *s, sbik_real dt, uint32_t viola
     return scale;
 }
 
-void sbik_motion_limit(sbik_solver *s, sbik_real dt, uint32_t violated, sbik_real *qdot,
+void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbik_real *qdot,
                        sbik_motion_report *rep)
 {
     const sbik_motion *m = &s->motion;
@@ -324,7 +330,7 @@ void sbik_motion_limit(sbik_solver *s, sbik_real dt, uint32_t violated, sbik_rea
     }
 }
 
-uint32_t sbik_motion_violated(const sbik_solver *s, const sbik_tree *tree,
+uint32_t sbik_motion_violated(const sbik_solver_impl *s, const sbik_tree *tree,
                               const sbik_real *qdot)
 {
     uint32_t bits = 0;
@@ -336,7 +342,7 @@ uint32_t sbik_motion_violated(const sbik_solver *s, const sbik_tree *tree,
     return bits;
 }
 
-void sbik_motion_commit(sbik_solver *s, const sbik_real *qdot, uint32_t included)
+void sbik_motion_commit(sbik_solver_impl *s, const sbik_real *qdot, uint32_t included)
 {
     sbik_motion_state *st = &s->motion.state;
     size_t bytes = (size_t)s->n * sizeof *qdot;

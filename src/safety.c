@@ -22,7 +22,7 @@
 
 /* The largest alpha keeping task's sigma + alpha * dt * rate inside its set;
  * with acceleration limits, within what they can still stop (motion.c). */
-static sbik_real set_scale(const sbik_solver *s, const sbik_task_record *task, sbik_real rate,
+static sbik_real set_scale(const sbik_solver_impl *s, const sbik_task_record *task, sbik_real rate,
                            sbik_real dt)
 {
     const sbik_set_spec *set = &task->set;
@@ -40,17 +40,23 @@ static sbik_real set_scale(const sbik_solver *s, const sbik_task_record *task, s
     return room / (dt * rate);
 }
 
-sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt,
-                            uint32_t violated)
+sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sbik_real dt,
+                            uint32_t violated, sbik_limit *limit)
 {
     sbik_real alpha = 1;
     int n = s->n;
+    limit->kind = SBIK_LIMIT_NONE;
+    limit->index = -1;
     if (s->has_speed_limits) {
         for (int i = 0; i < n; i++) {
             sbik_real speed = sbik_fabs(qdot[i]);
             if (speed > s->qdmax[i]) {
                 sbik_real a = s->qdmax[i] / speed;
-                if (a < alpha) alpha = a;
+                if (a < alpha) {
+                    alpha = a;
+                    limit->kind = SBIK_LIMIT_JOINT_SPEED;
+                    limit->index = i;
+                }
             }
         }
     }
@@ -59,7 +65,21 @@ sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_re
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
         sbik_real rate = sbik_dot(n, task->J, qdot);
         sbik_real a = set_scale(s, task, rate, dt);
-        if (a < alpha) alpha = a;
+        if (a < alpha) {
+            alpha = a;
+            limit->kind = SBIK_LIMIT_TASK_BOUND;
+            limit->index = t;
+        }
     }
     return alpha > 0 ? alpha : 0;
+}
+
+const char *sbik_limiter_str(sbik_limiter limiter)
+{
+    switch (limiter) {
+    case SBIK_LIMIT_NONE: return "none";
+    case SBIK_LIMIT_JOINT_SPEED: return "joint speed";
+    case SBIK_LIMIT_TASK_BOUND: return "task bound";
+    }
+    return "unknown";
 }

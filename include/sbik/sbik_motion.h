@@ -60,16 +60,6 @@ typedef struct {
     sbik_real jerk_scale;  /* gamma in [0, 1] (1 when off) */
 } sbik_motion_report;
 
-/* ---- private: the rules' parameters and state (use the functions) ---- */
-typedef struct {
-    sbik_real continuity;               /* 0 off, else in (0, 1) */
-    int has_accel, has_jerk;
-    sbik_real qddmax[SBIK_MAX_JOINTS];  /* rad/s^2, > 0, may be INFINITY */
-    sbik_real qdddmax[SBIK_MAX_JOINTS]; /* rad/s^3 */
-    sbik_motion_state state;            /* committed by successful steps */
-    sbik_real kept_qdot[SBIK_MAX_JOINTS]; /* step scratch: the previous choice's candidate */
-} sbik_motion;
-
 #ifdef __cplusplus
 }
 #endif
