@@ -212,16 +212,21 @@ sbik_real sbik_motion_room(const sbik_solver_impl *s, const sbik_real *J, sbik_r
 
 /* ---- acceleration and jerk limits ---- */
 
-/* The largest s in [0, 1] with |s dir_i| <= limit_i * per for every joint. */
+/* The largest s in [0, 1] with |s dir_i| <= limit_i * per for every joint;
+ * *joint the one that sets it (-1: none). */
 static sbik_real budget_scale(int n, const sbik_real *dir, const sbik_real *limit,
-                              sbik_real per)
+                              sbik_real per, int *joint)
 {
     sbik_real scale = 1;
+    *joint = -1;
     for (int i = 0; i < n; i++) {
         sbik_real change = sbik_fabs(dir[i]), allowed = limit[i] * per;
         if (change > allowed) {
             sbik_real r = allowed / change;
-            if (r < scale) scale = r;
+            if (r < scale) {
+                scale = r;
+                *joint = i;
+            }
         }
     }
     return scale;
@@ -256,31 +261,40 @@ static sbik_real larger(sbik_real a, sbik_real b)
  * 1 / (dt (m + 1)) in the stoppable speed) never reads as one; in a
  * conflict the command itself is placed by the exact bounds. */
 static sbik_real hard_floor(const sbik_solver_impl *s, sbik_real dt, uint32_t violated,
-                            const sbik_real *base, const sbik_real *target, int slack)
+                            const sbik_real *base, const sbik_real *target, int slack,
+                            sbik_limit *by)
 {
     int n = s->n;
     sbik_real lo = 0, vtol = slack ? s->params.vtol : 0;
     if (!s->safety) return 0;
-    if (s->has_speed_limits) {
-        for (int i = 0; i < n; i++) {
-            lo = larger(lo, floor_for(base[i], target[i], s->qdmax[i]));
-            lo = larger(lo, floor_for(-base[i], -target[i], s->qdmax[i]));
+    for (int i = 0; s->has_speed_limits && i < n; i++) {
+        sbik_real f = larger(floor_for(base[i], target[i], s->qdmax[i]),
+                             floor_for(-base[i], -target[i], s->qdmax[i]));
+        if (f > lo) {
+            lo = f;
+            by->kind = SBIK_LIMIT_JOINT_SPEED;
+            by->index = i;
         }
     }
     for (int t = 0; t < s->ntasks; t++) {
         const sbik_task_record *task = &s->task[t];
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
         const sbik_set_spec *set = &task->set;
-        sbik_real sigma = task->sigma;
+        sbik_real sigma = task->sigma, f = 0;
         if (!(sigma >= set->min && sigma <= set->max)) continue;
         sbik_real r0 = sbik_dot(n, task->J, base), r1 = sbik_dot(n, task->J, target);
         if (isfinite(set->max)) {
             sbik_real room = set->max - sigma + (slack ? rounding(sigma, set->max) : 0);
-            lo = larger(lo, floor_for(r0, r1, approach_speed(s, task->J, room, dt) + vtol));
+            f = floor_for(r0, r1, approach_speed(s, task->J, room, dt) + vtol);
         }
         if (isfinite(set->min)) {
             sbik_real room = sigma - set->min + (slack ? rounding(sigma, set->min) : 0);
-            lo = larger(lo, floor_for(-r0, -r1, approach_speed(s, task->J, room, dt) + vtol));
+            f = larger(f, floor_for(-r0, -r1, approach_speed(s, task->J, room, dt) + vtol));
+        }
+        if (f > lo) {
+            lo = f;
+            by->kind = SBIK_LIMIT_BRAKING;
+            by->index = t;
         }
     }
     return lo;
@@ -288,17 +302,23 @@ static sbik_real hard_floor(const sbik_solver_impl *s, sbik_real dt, uint32_t vi
 
 /* qdot <- base + s (qdot - base), s the largest within limit_i * per,
  * raised to what the hard bounds need. Returns s; *override set when the
- * bounds need more than the limits allow beyond rounding. */
+ * bounds need more than the limits allow beyond rounding; *by (kind: the
+ * rule's own) what set s when s < 1 or the bounds overrode. */
 static sbik_real limit_change(const sbik_solver_impl *s, sbik_real dt, uint32_t violated,
                               const sbik_real *base, const sbik_real *limit, sbik_real per,
-                              sbik_real *qdot, int *override)
+                              sbik_real *qdot, int *override, sbik_limit *by)
 {
-    int n = s->n;
+    int n = s->n, joint;
     sbik_real dir[SBIK_MAX_JOINTS];
+    sbik_limit bound = {SBIK_LIMIT_NONE, -1};
     for (int i = 0; i < n; i++) dir[i] = qdot[i] - base[i];
-    sbik_real scale = budget_scale(n, dir, limit, per);
-    *override = hard_floor(s, dt, violated, base, qdot, 1) > scale;
-    if (*override) scale = larger(scale, hard_floor(s, dt, violated, base, qdot, 0));
+    sbik_real scale = budget_scale(n, dir, limit, per, &joint);
+    by->index = joint;
+    *override = hard_floor(s, dt, violated, base, qdot, 1, &bound) > scale;
+    if (*override) {
+        scale = larger(scale, hard_floor(s, dt, violated, base, qdot, 0, &bound));
+        *by = bound;
+    }
     if (scale < 1) {
         for (int i = 0; i < n; i++) qdot[i] = base[i] + scale * dir[i];
     }
@@ -306,7 +326,7 @@ static sbik_real limit_change(const sbik_solver_impl *s, sbik_real dt, uint32_t 
 }
 
 void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbik_real *qdot,
-                       sbik_motion_report *rep)
+                       sbik_motion_report *rep, sbik_limit *limit)
 {
     const sbik_motion *m = &s->motion;
     const sbik_real *prev = m->state.qdot;
@@ -314,19 +334,24 @@ void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbi
     rep->accel_scale = 1;
     rep->jerk_scale = 1;
     if (m->has_accel) {
-        rep->accel_scale = limit_change(s, dt, violated, prev, m->qddmax, dt, qdot, &override);
+        sbik_limit by = {SBIK_LIMIT_ACCEL, -1};
+        rep->accel_scale =
+            limit_change(s, dt, violated, prev, m->qddmax, dt, qdot, &override, &by);
         if (rep->accel_scale < 1) rep->acted |= SBIK_MOTION_ACCEL;
         if (override) rep->acted |= SBIK_MOTION_OVERRIDE;
+        if (rep->accel_scale < 1 || override) *limit = by;
     }
     if (m->has_jerk) {
         /* In acceleration space: base is the previous acceleration held for
          * one more period, prev + dt * (prev - before) / dt. */
         sbik_real base[SBIK_MAX_JOINTS];
+        sbik_limit by = {SBIK_LIMIT_JERK, -1};
         for (int i = 0; i < n; i++) base[i] = prev[i] + (prev[i] - m->state.qdot_before[i]);
-        rep->jerk_scale = limit_change(s, dt, violated, base, m->qdddmax, dt * dt, qdot,
-                                       &override);
+        rep->jerk_scale =
+            limit_change(s, dt, violated, base, m->qdddmax, dt * dt, qdot, &override, &by);
         if (rep->jerk_scale < 1) rep->acted |= SBIK_MOTION_JERK;
         if (override) rep->acted |= SBIK_MOTION_OVERRIDE;
+        if (rep->jerk_scale < 1 || override) *limit = by;
     }
 }
 

@@ -80,6 +80,9 @@ const char *sbik_limiter_str(sbik_limiter limiter)
     case SBIK_LIMIT_NONE: return "none";
     case SBIK_LIMIT_JOINT_SPEED: return "joint speed";
     case SBIK_LIMIT_TASK_BOUND: return "task bound";
+    case SBIK_LIMIT_ACCEL: return "joint acceleration";
+    case SBIK_LIMIT_JERK: return "joint jerk";
+    case SBIK_LIMIT_BRAKING: return "braking bound";
     }
     return "unknown";
 }

@@ -197,9 +197,10 @@ sbik_real sbik_motion_room(const sbik_solver_impl *s, const sbik_real *J, sbik_r
 
 /* Acceleration and jerk limits on qdot (in: SPEC §6's result, out: the
  * command), the hard bounds of the tasks but violated (task bits) and the
- * speed limits winning when safety is on. */
+ * speed limits winning when safety is on; limit (in: what set alpha)
+ * becomes the last rule that shortened the command. */
 void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbik_real *qdot,
-                       sbik_motion_report *rep);
+                       sbik_motion_report *rep, sbik_limit *limit);
 
 /* Active tasks of tree that qdot does not keep valid (task bits). */
 uint32_t sbik_motion_violated(const sbik_solver_impl *s, const sbik_tree *tree,

@@ -231,6 +231,8 @@ static void test_without_room_the_hard_bound_wins_and_says_so(void **state)
         assert_int_equal(step_brake(&solver, q, &qdot, &rep), SBIK_OK);
         assert_near(qdot, 0.4, 1e3 * TEST_EPS);
         assert_true((rep.motion.acted & SBIK_MOTION_OVERRIDE) != 0);
+        assert_int_equal(rep.limiter, SBIK_LIMIT_BRAKING);
+        assert_int_equal(rep.limit_index, 0);
         assert_near(rep.motion.accel_scale, 1, 1e3 * TEST_EPS); /* the bound needs all */
         /* Once below the braking bound, the stop needs no more overrides. */
         for (int k = 0; k < 10; k++) {
@@ -302,6 +304,8 @@ static void blend_step(int method, sbik_real prev0, sbik_real *qdot, sbik_report
     assert_near(qdot[0], 0.98 * (double)prev0, 64 * TEST_EPS);
     assert_near(qdot[1], 0.1, 64 * TEST_EPS);
     assert_true((rep->motion.acted & SBIK_MOTION_ACCEL) != 0);
+    assert_int_equal(rep->limiter, SBIK_LIMIT_ACCEL);
+    assert_int_equal(rep->limit_index, 1); /* joint 1's change sets beta */
 }
 
 static void test_blend_of_valid_velocities_stays_valid(void **state)
@@ -354,7 +358,11 @@ static void test_jerk_limit_ramps_the_acceleration(void **state)
             assert_int_equal(sbik_solver_step(&solver, BRAKE_DT, &qdot, &rep), SBIK_OK);
             double change = k <= 10 ? 0.01 * k : 0.1;
             assert_near(qdot - prev, change, 1e3 * TEST_EPS);
-            assert_true((rep.motion.acted & SBIK_MOTION_JERK) != 0 || k > 10);
+            if (k < 10) {
+                assert_true((rep.motion.acted & SBIK_MOTION_JERK) != 0);
+                assert_int_equal(rep.limiter, SBIK_LIMIT_JERK);
+                assert_int_equal(rep.limit_index, 0);
+            }
             prev = qdot;
         }
     }

@@ -73,8 +73,16 @@ typedef void (*sbik_trace_fn)(void *user, uint32_t mask, int n, const sbik_real 
 typedef enum {
     SBIK_LIMIT_NONE = 0,        /* alpha = 1: nothing limited the step (or safety is off) */
     SBIK_LIMIT_JOINT_SPEED = 1, /* limit_index: the joint whose speed limit set alpha */
-    SBIK_LIMIT_TASK_BOUND = 2   /* limit_index: the set-based task whose bound set alpha */
-    /* 3.. reserved: acceleration limits, braking, continuity rules */
+    SBIK_LIMIT_TASK_BOUND = 2,  /* limit_index: the set-based task whose bound set alpha
+                                 * (with acceleration limits: its braking bound) */
+    /* The motion rules (sbik_motion.h), after alpha: the last rule that
+     * shortened the command. Selection continuity changes the choice, not
+     * the length, and is reported in sbik_report.motion. */
+    SBIK_LIMIT_ACCEL = 3,       /* limit_index: the joint whose acceleration limit set beta */
+    SBIK_LIMIT_JERK = 4,        /* limit_index: the joint whose jerk limit set gamma */
+    SBIK_LIMIT_BRAKING = 5      /* limit_index: the set-based task whose braking bound needed
+                                 * more change than the limits allow, and got it (a joint
+                                 * speed limit that did so reads SBIK_LIMIT_JOINT_SPEED) */
 } sbik_limiter;
 
 /* What a step did (reference §7). Task masks have bit t for task t (priority
