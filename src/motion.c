@@ -116,9 +116,12 @@ sbik_status sbik_solver_brake(sbik_solver *handle, sbik_real dt, sbik_real *qdot
         return SBIK_ERR_DT;
     }
     for (int i = 0; i < n; i++) {
-        sbik_real v = m->state.qdot[i];
-        sbik_real left = m->has_accel ? sbik_fabs(v) - m->qddmax[i] * dt : 0;
-        qdot[i] = left > 0 ? (v > 0 ? left : -left) : 0;
+        /* A speed left within the rounding of the step counts as stopped,
+         * so that a ramp of k steps ends in k periods. */
+        sbik_real v = m->state.qdot[i], step = m->has_accel ? m->qddmax[i] * dt : 0;
+        sbik_real left = sbik_fabs(v) - step;
+        qdot[i] = m->has_accel && left > 16 * SBIK_REAL_EPSILON * step ? (v > 0 ? left : -left)
+                                                                        : 0;
     }
     memcpy(m->state.qdot_before, m->state.qdot, (size_t)n * sizeof *qdot);
     memcpy(m->state.qdot, qdot, (size_t)n * sizeof *qdot);

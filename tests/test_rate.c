@@ -702,6 +702,129 @@ static void test_controller_watchdog_commands_zero_velocity(void **state)
     assert_near(p.last_q[1], -0.5 * (1.0 - pow(0.998, 14)), 1e-5);
 }
 
+/* ---- ramped stops with acceleration limits (issue 13) ---- */
+
+/* The plant with every actuated qdot recorded. */
+typedef struct {
+    plant p;
+    int count;
+    sbik_real qdot[64][2];
+    sbik_real q[64][2];
+} recorder;
+
+static void record_actuate(void *user, int n, const sbik_real *q_des, const sbik_real *qdot)
+{
+    recorder *r = (recorder *)user;
+    plant_actuate(&r->p, n, q_des, qdot);
+    if (r->count < 64) {
+        r->qdot[r->count][0] = qdot[0];
+        r->qdot[r->count][1] = qdot[1];
+        r->q[r->count][0] = q_des[0];
+        r->q[r->count][1] = q_des[1];
+        r->count++;
+    }
+}
+
+static sbik_status record_update(void *user, sbik_solver *solver, const sbik_real *q,
+                                 const sbik_rate_tick *tick)
+{
+    return plant_update(&((recorder *)user)->p, solver, q, tick);
+}
+
+/* Every actuated qdot within a dt of the one before (from `from`), and
+ * q_des following it by explicit Euler. */
+static void check_ramp(const recorder *r, int from, const sbik_real *start, sbik_real a,
+                       sbik_real dt)
+{
+    for (int k = from; k < r->count; k++) {
+        for (int i = 0; i < 2; i++) {
+            sbik_real before = k == from ? start[i] : r->qdot[k - 1][i];
+            assert_true(fabs((double)(r->qdot[k][i] - before)) <=
+                        (double)(a * dt) * (1 + 1e3 * TEST_EPS));
+            if (k > from)
+                assert_near(r->q[k][i], r->q[k - 1][i] + dt * r->qdot[k][i], 1e3 * TEST_EPS);
+        }
+    }
+}
+
+static void test_controller_refused_step_ramps_within_the_limits(void **state)
+{
+    static sbik_solver solver;
+    sbik_controller ctl;
+    sbik_rate_tick tick = {0, 0, 0, 0, 0};
+    const sbik_real q0[2] = {SBIK_R(0.0), SBIK_R(0.0)}, qddmax[2] = {100, 100};
+    const sbik_real measured[2] = {SBIK_R(1.0), SBIK_R(-0.45)};
+    const sbik_real dt = SBIK_R(0.001);
+    recorder r;
+    (void)state;
+
+    memset(&r, 0, sizeof r);
+    plant_setup(&r.p, &solver);
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, qddmax), SBIK_OK);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, record_update, record_actuate,
+                                          &r), SBIK_OK);
+    /* Start from a measured motion. */
+    assert_int_equal(sbik_controller_resync(&ctl, NULL, measured), SBIK_OK);
+    const sbik_real bad[2] = {SBIK_R(0.0), NAN};
+    assert_int_equal(sbik_controller_resync(&ctl, bad, NULL), SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_controller_resync(NULL, NULL, NULL), SBIK_ERR_NULL);
+    /* Two refused cycles, then good ones: a stop ramp (1, -0.45) ->
+     * (0.9, -0.35) -> (0.8, -0.25), then steps toward 2 e within the limits. */
+    r.p.fail_update_at = 0;
+    assert_int_equal(sbik_controller_cycle(&ctl, &tick), SBIK_ERR_MISSING_DATA);
+    r.p.fail_update_at = 1;
+    tick.cycle = 1;
+    assert_int_equal(sbik_controller_cycle(&ctl, &tick), SBIK_ERR_MISSING_DATA);
+    assert_near(r.qdot[0][0], 0.9, 1e3 * TEST_EPS);
+    assert_near(r.qdot[0][1], -0.35, 1e3 * TEST_EPS);
+    assert_near(r.qdot[1][0], 0.8, 1e3 * TEST_EPS);
+    assert_near(r.qdot[1][1], -0.25, 1e3 * TEST_EPS);
+    assert_near(r.q[1][0], (double)dt * (0.9 + 0.8), 1e3 * TEST_EPS);
+    r.p.fail_update_at = -1;
+    for (tick.cycle = 2; tick.cycle < 10; tick.cycle++)
+        assert_false(SBIK_FAILED(sbik_controller_cycle(&ctl, &tick)));
+    check_ramp(&r, 0, measured, 100, dt);
+    assert_int_equal(ctl.failures, 2);
+}
+
+/* The watchdog's stop ramps every joint to rest within its limit, one
+ * period apart, before sbik_controller_run returns. */
+static void test_controller_watchdog_ramps_to_rest(void **state)
+{
+    static sbik_solver solver;
+    sbik_controller ctl;
+    sbik_rate rate;
+    sbik_rate_stats st;
+    const sbik_real q0[2] = {SBIK_R(0.0), SBIK_R(0.0)}, qddmax[2] = {100, 100};
+    const sbik_real dt = SBIK_R(0.001);
+    recorder r;
+    (void)state;
+
+    memset(&r, 0, sizeof r);
+    fake_reset(1000000);
+    plant_setup(&r.p, &solver);
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, qddmax), SBIK_OK);
+    r.p.stall_from = 10;
+    r.p.stall_ns = 1500000;
+    start_rate(&rate, 1000000, SBIK_OVERRUN_SKIP, 4);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, record_update, record_actuate,
+                                          &r), SBIK_OK);
+    assert_int_equal(sbik_controller_run(&ctl, &rate, 1000), SBIK_OK);
+    sbik_rate_get_stats(&rate, &st);
+    assert_int_equal(st.outcome, SBIK_RATE_WATCHDOG);
+    assert_int_equal(st.cycles, 14);
+    assert_int_equal(ctl.safe_stops, 1);
+    /* From rest toward 2 e = (2, -1): every step adds (0.1, -0.05); after
+     * 14 steps (1.4, -0.7), which joint 0 takes 14 periods to stop. */
+    assert_near(r.qdot[13][0], 1.4, 1e3 * TEST_EPS);
+    assert_near(r.qdot[13][1], -0.7, 1e3 * TEST_EPS);
+    assert_int_equal(r.count, 14 + 14);
+    check_ramp(&r, 14, r.qdot[13], 100, dt);
+    assert_near(r.qdot[r.count - 1][0], 0.0, 0.0);
+    assert_near(r.qdot[r.count - 1][1], 0.0, 0.0);
+    assert_near(r.qdot[r.count - 2][0], 0.1, 1e3 * TEST_EPS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -718,6 +841,8 @@ int main(void)
         cmocka_unit_test(test_rate_callback_can_stop_the_run),
         cmocka_unit_test(test_controller_integrates_and_actuates),
         cmocka_unit_test(test_controller_step_failure_actuates_zero),
+        cmocka_unit_test(test_controller_refused_step_ramps_within_the_limits),
+        cmocka_unit_test(test_controller_watchdog_ramps_to_rest),
         cmocka_unit_test(test_controller_watchdog_commands_zero_velocity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

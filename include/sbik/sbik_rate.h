@@ -11,8 +11,10 @@
  *
  * The controller is one cycle of closed-loop inverse kinematics on top:
  * update tasks (the user's callback) -> sbik_solver_step -> q_des += dt * qdot
- * -> actuate (the user's callback). A failed update or step actuates
- * qdot = 0 at the unchanged q_des; so does the runner's watchdog.
+ * -> actuate (the user's callback). A failed update or step actuates a
+ * safe stop: qdot = 0 at the unchanged q_des, or, when the solver has
+ * acceleration limits (sbik_motion.h), one period of a ramp to rest within
+ * them, q_des following it; the runner's watchdog ramps all the way.
  *
  * Nothing here allocates, prints or keeps global state; all memory is the
  * caller's struct. Times are nanoseconds on the port's monotonic clock.
@@ -151,7 +153,8 @@ typedef sbik_status (*sbik_controller_update_fn)(void *user, sbik_solver *solver
                                                  const sbik_rate_tick *tick);
 
 /* Send the joint reference q_des (n) and velocity qdot (n) to the robot.
- * qdot is all zero (and q_des unchanged) on a safe stop. */
+ * On a safe stop qdot is all zero (and q_des unchanged), or the ramp's
+ * period with acceleration limits. */
 typedef void (*sbik_controller_actuate_fn)(void *user, int n, const sbik_real *q_des,
                                            const sbik_real *qdot);
 
@@ -197,11 +200,25 @@ sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver,
  * controller (nothing actuated). */
 sbik_status sbik_controller_cycle(sbik_controller *ctl, const sbik_rate_tick *tick);
 
-/* Actuate qdot = 0 at the current q_des. */
+/* One period of a safe stop: sbik_solver_brake's ramp from the last
+ * command (each joint toward zero by at most q̈max_i dt; zero at once
+ * without acceleration limits), q_des += dt * qdot, actuate. The ramp
+ * becomes the solver's previous command, so that the next good step goes
+ * on from it within the limits. */
 void sbik_controller_safe_stop(sbik_controller *ctl);
 
-/* Run the controller on rate for up to cycles cycles, the watchdog wired
- * to sbik_controller_safe_stop. Statuses as sbik_rate_run. */
+/* Start from, or resynchronise to, a measured state: q (n, or NULL to keep
+ * q_des) becomes the reference, qdot (n, or NULL to keep) the previous
+ * command of the solver's motion rules, with no previous acceleration; the
+ * previous choice is kept. Returns SBIK_OK, SBIK_ERR_NULL,
+ * SBIK_ERR_NONFINITE (nothing changed) or the solver's refusal. */
+sbik_status sbik_controller_resync(sbik_controller *ctl, const sbik_real *q,
+                                   const sbik_real *qdot);
+
+/* Run the controller on rate for up to cycles cycles. When the watchdog
+ * trips, the stop ramps to rest (safe stops one period apart on the
+ * controller's dt, waiting on the port's clock; with no acceleration
+ * limits that is one stop) before this returns. Statuses as sbik_rate_run. */
 sbik_status sbik_controller_run(sbik_controller *ctl, sbik_rate *rate, uint64_t cycles);
 
 #ifdef __cplusplus
