@@ -317,7 +317,9 @@ static sbik_real limit_change(const sbik_solver_impl *s, sbik_real dt, uint32_t 
     for (int i = 0; i < n; i++) dir[i] = qdot[i] - base[i];
     sbik_real scale = budget_scale(n, dir, limit, per, &joint);
     by->index = joint;
-    *override = hard_floor(s, dt, violated, base, qdot, 1, &bound) > scale;
+    /* At s = 1 the command is the target, which keeps the bounds: the
+     * floors (at most 1) matter only below it. */
+    *override = scale < 1 && hard_floor(s, dt, violated, base, qdot, 1, &bound) > scale;
     if (*override) {
         scale = larger(scale, hard_floor(s, dt, violated, base, qdot, 0, &bound));
         *by = bound;

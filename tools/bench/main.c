@@ -13,7 +13,7 @@
  *
  *   bench NAME median_ns=... min_ns=... max_ns=... candidates=...
  *
- * NAME in gym-worst, gym-worst-naive, gym-run, arm7, arm7-naive, wide,
+ * NAME in gym-worst, gym-worst-naive, gym-run, gym-run-smooth, arm7, arm7-naive, wide,
  * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30 (candidates: per solve; the most
  * met in one step for gym-run; 0 for pinv). Scenarios whose sizes exceed the
  * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
@@ -122,14 +122,15 @@ static int met_work(uint32_t active, sbik_work_bound *w)
     return SBIK_FAILED(st) ? fail("met_work", st) : 0;
 }
 
-/* The whole 15 s safe gym run, every step timed. */
-static int time_gym_run(sbik_method method, stats *out, sbik_work_bound *bound,
+/* The whole 15 s gym run of mode (safe, or smooth for the cost of issue
+ * 13's rules), every step timed. */
+static int time_gym_run(gym_mode mode, sbik_method method, stats *out, sbik_work_bound *bound,
                         sbik_work_bound *met)
 {
     gym_world w;
     sbik_real q[GYM_DOF], qd[GYM_DOF];
     sbik_report rep;
-    sbik_status st = gym_setup(&w, &solver, GYM_SCENARIO_PAPER, GYM_MODE_SAFE);
+    sbik_status st = gym_setup(&w, &solver, GYM_SCENARIO_PAPER, mode);
     if (SBIK_FAILED(st)) return fail("gym_setup", st);
     st = sbik_solver_set_method(&solver, method);
     if (SBIK_FAILED(st)) return fail("set_method", st);
@@ -200,12 +201,12 @@ typedef struct {
     stats st;
 } result;
 
-enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_ARM7, R_ARM7_NAIVE, R_WIDE, R_WIDE_NAIVE,
+enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_RUN_SMOOTH, R_ARM7, R_ARM7_NAIVE, R_WIDE, R_WIDE_NAIVE,
        R_PINV24, R_PINV67, R_PINV630, R_COUNT };
 
 static const char *const result_names[R_COUNT] = {
-    "gym-worst", "gym-worst-naive", "gym-run", "gym-run-naive", "arm7", "arm7-naive",
-    "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30"};
+    "gym-worst", "gym-worst-naive", "gym-run", "gym-run-naive", "gym-run-smooth", "arm7",
+    "arm7-naive", "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30"};
 static result results[R_COUNT];
 
 static void print_row(const result *r)
@@ -380,13 +381,25 @@ int main(int argc, char **argv)
     sbik_work_bound bound, met;
     int have_run = 0;
     if (selected(only, "gym-run")) {
-        if (time_gym_run(SBIK_METHOD_SHARED_PREFIX, &results[R_RUN].st, &bound, &met)) return 1;
+        if (time_gym_run(GYM_MODE_SAFE, SBIK_METHOD_SHARED_PREFIX, &results[R_RUN].st, &bound,
+                         &met)) {
+            return 1;
+        }
         results[R_RUN].done = 1;
-        if (time_gym_run(SBIK_METHOD_REFERENCE, &results[R_RUN_NAIVE].st, &bound, &met)) {
+        if (time_gym_run(GYM_MODE_SAFE, SBIK_METHOD_REFERENCE, &results[R_RUN_NAIVE].st, &bound,
+                         &met)) {
             return 1;
         }
         results[R_RUN_NAIVE].done = 1;
         have_run = 1;
+    }
+    if (selected(only, "gym-run-smooth")) {
+        sbik_work_bound b2, m2;
+        if (time_gym_run(GYM_MODE_SMOOTH, SBIK_METHOD_SHARED_PREFIX, &results[R_RUN_SMOOTH].st,
+                         &b2, &m2)) {
+            return 1;
+        }
+        results[R_RUN_SMOOTH].done = 1;
     }
     if (run_pair(BENCH_ARM7, R_ARM7, R_ARM7_NAIVE, budget, only)) return 1;
     if (run_pair(BENCH_WIDE, R_WIDE, R_WIDE_NAIVE, budget, only)) return 1;
@@ -406,6 +419,10 @@ int main(int argc, char **argv)
     }
     print_ratio("gym-worst", R_GYM, R_GYM_NAIVE);
     print_ratio("gym-run", R_RUN, R_RUN_NAIVE);
+    if (results[R_RUN].done && results[R_RUN_SMOOTH].done) {
+        printf("  gym-run-smooth: the motion rules cost %+.0f ns per step (mean, over safe"
+               " mode's run)\n", results[R_RUN_SMOOTH].st.mean - results[R_RUN].st.mean);
+    }
     print_ratio("arm7", R_ARM7, R_ARM7_NAIVE);
     print_ratio("wide", R_WIDE, R_WIDE_NAIVE);
     if (have_run) {
