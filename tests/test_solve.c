@@ -282,6 +282,74 @@ static void expect_malformed(const char *text, int line, const char *what)
     result_free(&r);
 }
 
+/* ---- the motion and previous lines (issue 13) ---- */
+
+/* The braking construction of test_motion.c: one joint 5.5 mm before a
+ * bound (no bearing area) at 1 rad/s, pulled at 10 rad/s, 100 rad/s^2 at
+ * dt = 1 ms: the fastest speed the limit can still stop within 5.5 mm is
+ * 1 rad/s (1 + 0.9 + ... + 0.1 = 5.5 over dt), so alpha = 0.1 and the
+ * command stays at 1. Without the previous line the arm is at rest and may
+ * only reach a dt = 0.1 rad/s. */
+static void test_motion_and_previous_lines_replay_a_braking_step(void **state)
+{
+    static const char *const body =
+        "set gain 1 sigma 0.9945 max 1 amax 1 J 1\n"
+        "eq gain 1 error 10 J 1\n";
+    char text[512];
+    result r = {0};
+    const double one = 1.0, tenth = 0.1;
+    (void)state;
+    snprintf(text, sizeof text, "dof 1\nstep dt 0.001\nmotion qddmax 100\n"
+                                "previous qdot 1\n%s", body);
+    run_text(text, 0, &r);
+    assert_int_equal(r.rc, SBIK_SOLVE_EXIT_OK);
+    assert_status(r.out, "ok");
+    assert_qdot(r.out, 1, &one, 1e-6);
+    assert_near(line_double(r.out, "scale"), 0.1, 1e-6);
+    assert_near(line_long(r.out, "motion"), 0, 0); /* no rule had to act */
+    result_free(&r);
+    snprintf(text, sizeof text, "dof 1\nstep dt 0.001\nmotion qddmax 100\n%s", body);
+    run_text(text, 0, &r);
+    assert_int_equal(r.rc, SBIK_SOLVE_EXIT_OK);
+    assert_qdot(r.out, 1, &tenth, 1e-6);
+    assert_near(line_long(r.out, "motion"), SBIK_MOTION_ACCEL, 0);
+    result_free(&r);
+    /* Without either line the output has no motion line (SPEC §9 as it was). */
+    snprintf(text, sizeof text, "dof 1\nstep dt 0.001\n%s", body);
+    run_text(text, 0, &r);
+    assert_null(find_line(r.out, "motion"));
+    result_free(&r);
+}
+
+static void test_malformed_motion_and_previous_lines(void **state)
+{
+    (void)state;
+    expect_malformed("motion qddmax 1\n", 1, "'motion' before 'dof'");
+    expect_malformed("dof 2\nmotion qddmax 1\n", 2, "'qddmax' takes 2 numbers, got 1");
+    expect_malformed("dof 1\nmotion continuity\n", 2, "missing number after 'continuity'");
+    expect_malformed("dof 1\nmotion qddmax 1\nmotion qddmax 2\n", 3, "'motion' given twice");
+    expect_malformed("dof 1\nprevious before 1\n", 2, "'previous' line without 'qdot'");
+    expect_malformed("dof 1\nprevious qdot 1 included 1.5\n", 2, "included must be a task mask");
+    expect_malformed("dof 1\nprevious qdot 1 included -1\n", 2, "included must be a task mask");
+    expect_malformed("dof 1\nprevious qdot 1 speed 2\n", 2, "unknown keyword 'speed'");
+}
+
+static void test_refused_motion_lines_exit_1(void **state)
+{
+    result r = {0};
+    (void)state;
+    /* well formed, but the solver refuses: a zero limit, a task mask of a
+     * task that is not there */
+    run_text("dof 1\nmotion qddmax 0\neq gain 1 error 1 J 1\n", 0, &r);
+    assert_int_equal(r.rc, SBIK_SOLVE_EXIT_REFUSED);
+    assert_status(r.out, "param");
+    result_free(&r);
+    run_text("dof 1\nprevious qdot 0 included 2\neq gain 1 error 1 J 1\n", 0, &r);
+    assert_int_equal(r.rc, SBIK_SOLVE_EXIT_REFUSED);
+    assert_status(r.out, "task_id");
+    result_free(&r);
+}
+
 static void test_malformed_unknown_line_keyword(void **state)
 {
     (void)state;
@@ -940,6 +1008,9 @@ int main(void)
         cmocka_unit_test(test_malformed_empty_input),
         cmocka_unit_test(test_malformed_dof_repeated),
         cmocka_unit_test(test_malformed_dof_zero),
+        cmocka_unit_test(test_motion_and_previous_lines_replay_a_braking_step),
+        cmocka_unit_test(test_malformed_motion_and_previous_lines),
+        cmocka_unit_test(test_refused_motion_lines_exit_1),
         cmocka_unit_test(test_malformed_dof_over_cap),
         cmocka_unit_test(test_malformed_dof_not_integer),
         cmocka_unit_test(test_malformed_task_before_dof),
