@@ -304,14 +304,15 @@ static void test_motion_and_previous_lines_replay_a_braking_step(void **state)
     run_text(text, 0, &r);
     assert_int_equal(r.rc, SBIK_SOLVE_EXIT_OK);
     assert_status(r.out, "ok");
-    assert_qdot(r.out, 1, &one, 1e-6);
-    assert_near(line_double(r.out, "scale"), 0.1, 1e-6);
+    /* the room's rounding (0.9945 is not exact) over dt (m + 1) = 11 ms */
+    assert_qdot(r.out, 1, &one, 2e3 * TEST_EPS);
+    assert_near(line_double(r.out, "scale"), 0.1, 2e3 * TEST_EPS);
     assert_near(line_long(r.out, "motion"), 0, 0); /* no rule had to act */
     result_free(&r);
     snprintf(text, sizeof text, "dof 1\nstep dt 0.001\nmotion qddmax 100\n%s", body);
     run_text(text, 0, &r);
     assert_int_equal(r.rc, SBIK_SOLVE_EXIT_OK);
-    assert_qdot(r.out, 1, &tenth, 1e-6);
+    assert_qdot(r.out, 1, &tenth, 2e3 * TEST_EPS);
     assert_near(line_long(r.out, "motion"), SBIK_MOTION_ACCEL, 0);
     result_free(&r);
     /* Without either line the output has no motion line (SPEC §9 as it was). */
