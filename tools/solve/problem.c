@@ -721,6 +721,26 @@ static void explain_limiter(FILE *out, const sbik_report *rep)
     }
 }
 
+/* What the motion rules of reference §11 did, when they are on. */
+static void explain_motion(FILE *out, const sbik_solve_problem *pb, const sbik_report *rep)
+{
+    unsigned acted = rep->motion.acted;
+    if (!pb->has_motion && !pb->has_previous) {
+        return;
+    }
+    if (acted & SBIK_MOTION_KEPT) {
+        fprintf(out, "# continuity kept the previous choice (candidate %lu of the enumerated"
+                     " tasks) over reference §5's best\n", (unsigned long)rep->mask);
+    }
+    fprintf(out, "# acceleration scale beta %g%s, jerk scale gamma %g%s\n",
+            (double)rep->motion.accel_scale, (acted & SBIK_MOTION_ACCEL) ? " (limited)" : "",
+            (double)rep->motion.jerk_scale, (acted & SBIK_MOTION_JERK) ? " (limited)" : "");
+    if (acted & SBIK_MOTION_OVERRIDE) {
+        fprintf(out, "# a hard bound needed more change than the limits allow and got it"
+                     " (see the limiter)\n");
+    }
+}
+
 static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *rep,
                     const candidate_log *log, const int *act, int k)
 {
@@ -844,6 +864,7 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
         fprintf(out, "# SPEC §6 safety on (dt %g): no scaling needed\n", (double)pb->dt);
     }
     explain_limiter(out, rep);
+    explain_motion(out, pb, rep);
     if (rep->singular_met) {
         fprintf(out, "# smallest singular value met: %g (eps %g, lambda %g, tol %g)%s\n",
                 (double)rep->min_singular, (double)pb->params.eps,
