@@ -1,4 +1,4 @@
-# The gym (issue 4): shared/GYM.md's case study and the block scenario.
+# The gym (issue 4): docs/gym.md's case study and the block scenario.
 #
 #   make gym    build sbik-gym, run the paper, safe and hyst modes and the block
 #               scenario into $(BUILD)/gym/ (CSV, summary, SVG figures) and print

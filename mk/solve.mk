@@ -1,3 +1,3 @@
-# sbik-solve (tools/solve): the SPEC §9 host tool. Its tests link the parser
+# sbik-solve (tools/solve): the reference §9 host tool. Its tests link the parser
 # and runner directly (everything but main.c).
 TEST_EXTRA_test_solve = tools/solve/problem.c

@@ -1,6 +1,6 @@
 /*
- * enumerate.c - the candidates of one step (SPEC §4) and the a-posteriori
- * choice among them (SPEC §5).
+ * enumerate.c - the candidates of one step (reference §4) and the a-posteriori
+ * choice among them (reference §5).
  *
  * Candidate c (0 <= c < 2^e, e enumerated tasks) includes enumerated task b
  * when bit (e-1-b) of c is set, so that consecutive values of c agree on the
@@ -11,11 +11,11 @@
  * is computed once. The candidate's mask (bit b: task b included) is c with
  * its e bits reversed.
  *
- * The shared-prefix method builds projectors by SPEC §4's recursive form
+ * The shared-prefix method builds projectors by reference §4's recursive form
  * (see "the shared-prefix method" below for how it is made cheap); where a
  * singular value lies in the damped band (tol < s < eps) it is that form as
  * written, which differs from the stacked reference near singularities, as
- * SPEC §4 allows. The reference method is SPEC §4's definition, unchanged.
+ * reference §4 allows. The reference method is reference §4's definition, unchanged.
  */
 #include <limits.h>
 #include <string.h>
@@ -74,7 +74,7 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
     return b < 0 || ((mask >> b) & 1u);
 }
 
-/* SPEC §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
+/* reference §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
  * significant, and squared norm) when it beats the best so far: smaller
  * key, then larger norm, then smaller mask. */
 static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
@@ -96,7 +96,7 @@ static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key
     memcpy(s->best_qdot, qdot, (size_t)n * sizeof *qdot);
 }
 
-/* SPEC §5 step 1 and the rest: the violation vector of candidate qdot over
+/* reference §5 step 1 and the rest: the violation vector of candidate qdot over
  * the active tasks, by their definition (the reference path). */
 static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
                      const sbik_real *qdot, sbik_outcome *out)
@@ -116,7 +116,7 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
 /*
  * ---- the shared-prefix method ----
  *
- * Projectors by the recursive form of SPEC §4, N' = N (I - W^+ W) with
+ * Projectors by the recursive form of reference §4, N' = N (I - W^+ W) with
  * W = J N, W^+ W = V diag(c_j) V^T and c_j = s_j g(s_j) the damped gains of
  * W's singular values. Two facts make it cheap:
  *
@@ -711,7 +711,7 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
     if (min_sv < out->min_singular) out->min_singular = min_sv;
 }
 
-/* SPEC §4 by its definition, every candidate from scratch: at each level the
+/* reference §4 by its definition, every candidate from scratch: at each level the
  * stacked Jacobian of the included tasks above it, its projector, and the
  * task's own pseudoinverse. */
 static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)

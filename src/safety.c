@@ -1,18 +1,18 @@
 /*
- * safety.c - SPEC §6 step safety: one scale alpha in [0, 1] for the chosen
+ * safety.c - reference §6 step safety: one scale alpha in [0, 1] for the chosen
  * velocity, so that the discrete step respects the joint speed limits and
  * does not carry a set-based task across a bound (to first order), which
  * the continuous-time method alone cannot promise at a finite dt.
  *
- * Three readings of SPEC §6 that its text leaves open, chosen so that the
+ * Three readings of reference §6 that its text leaves open, chosen so that the
  * scale corrects the discretisation and never the priorities:
- * - A task that the chosen candidate already violates (SPEC §5: no
+ * - A task that the chosen candidate already violates (reference §5: no
  *   candidate could keep it valid together with the tasks above it) has
  *   been let go by the method; scaling for it would stop every task above
  *   it. It is not a constraint here. An inactive task is one, always.
  * - A rate within the validity slack vtol counts as zero, as it does for
- *   validity (SPEC §3.2), so that a valid velocity never stops the arm.
- * Together they leave SPEC §6 exactly as written for every task that the
+ *   validity (reference §3.2), so that a valid velocity never stops the arm.
+ * Together they leave reference §6 exactly as written for every task that the
  * chosen velocity keeps valid, inactive tasks included, which is what it is
  * for: the paper's gym, where a task that has just become inactive meets a
  * high gain and jumps its set in one step.

@@ -1,6 +1,6 @@
 /*
  * solver.c - configuration, per-step validation and the orchestration of one
- * step (SPEC §3, §7): sides, references, per-task pseudoinverses, then the
+ * step (reference §3, §7): sides, references, per-task pseudoinverses, then the
  * enumeration (enumerate.c) and the step safety (safety.c).
  */
 #include <string.h>
@@ -122,7 +122,7 @@ sbik_status sbik_solver_set_params(sbik_solver *handle, const sbik_params *param
     return SBIK_OK;
 }
 
-/* Rows of all tasks so far: the stacked Jacobian of SPEC §4 must fit. */
+/* Rows of all tasks so far: the stacked Jacobian of reference §4 must fit. */
 static int total_rows(const sbik_solver_impl *s)
 {
     int rows = 0;
@@ -357,7 +357,7 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
 
 /* ---- the step ---- */
 
-/* SPEC §3.2: the side of a set-based task from its value and last side. */
+/* reference §3.2: the side of a set-based task from its value and last side. */
 static int activation_side(const sbik_set_spec *sp, sbik_real sigma, int prev)
 {
     if (sigma >= sp->amax) return 1;
@@ -397,7 +397,7 @@ static void build_tree(sbik_solver_impl *s, sbik_tree *tree)
     }
 }
 
-/* sigma_dot_ref of a task that takes part (SPEC §3.1, §3.2). */
+/* sigma_dot_ref of a task that takes part (reference §3.1, §3.2). */
 static void reference_velocity(sbik_solver_impl *s, int t)
 {
     const sbik_task_record *task = &s->task[t];
@@ -439,7 +439,7 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
 
 /* y_t = J_t^+ sigma_ref,t, once per step. A scalar task's 1 x n Jacobian
  * has the one singular value ||J|| with v = J^T / ||J||, so its
- * pseudoinverse is J^T g(||J||) / ||J||: the SVD of SPEC §2 in closed form. */
+ * pseudoinverse is J^T g(||J||) / ||J||: the SVD of reference §2 in closed form. */
 static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
 {
     const sbik_task_record *task = &s->task[t];

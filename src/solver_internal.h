@@ -1,7 +1,7 @@
 /*
  * solver_internal.h - what solver.c (configuration, validation, the step's
  * orchestration), enumerate.c (candidates and selection) and safety.c
- * (SPEC §6) share.
+ * (reference §6) share.
  */
 #ifndef SBIK_SOLVER_INTERNAL_H
 #define SBIK_SOLVER_INTERNAL_H
@@ -133,12 +133,12 @@ typedef struct {
 /* Damping parameters of the solver as the linalg module wants them. */
 sbik_damping sbik_solver_damping(const sbik_solver_impl *s);
 
-/* y = J^+ rhs for the rows x n matrix J (SPEC §2), recording what the SVD met. */
+/* y = J^+ rhs for the rows x n matrix J (reference §2), recording what the SVD met. */
 void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
                      sbik_real *y, sbik_outcome *out);
 
 /* Build every candidate of tree by the solver's method and keep the best
- * (SPEC §5) in s->best_qdot and out. */
+ * (reference §5) in s->best_qdot and out. */
 void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 
 /* Counts of the shared-prefix enumeration of tree without computing it. */
@@ -152,7 +152,7 @@ typedef struct {
     int index;
 } sbik_limit;
 
-/* SPEC §6: the largest alpha in [0, 1] keeping qdot within the speed limits
+/* reference §6: the largest alpha in [0, 1] keeping qdot within the speed limits
  * and every set-based task but the violated ones (task bits) inside its
  * bounds to first order over dt; safety.c says how its text is read. limit
  * receives what set it (the first one met when several give the same). */

@@ -1,6 +1,6 @@
 /*
  * svd.c - bounded one-sided Jacobi SVD (Hestenes), the damped pseudoinverse
- * and the null-space projector of SPEC §2.
+ * and the null-space projector of reference §2.
  *
  * One-sided Jacobi rotates pairs of columns of W until every pair is
  * orthogonal to working precision; the column norms are then the singular

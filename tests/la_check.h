@@ -44,7 +44,7 @@ double la_recon_err(int m, int n, const sbik_real *A, const sbik_real *U, const 
 /* || X - X^T ||_F of an n x n matrix. */
 double la_asym(int n, const double *X);
 
-/* The damping law of SPEC §2, written from the SPEC, in double. */
+/* The damping law of reference §2, written from docs/reference.md, in double. */
 double la_gain(double eps, double lambda_max, double tol, double s);
 
 /* Heap buffers with guard bytes on both sides (see sbik_test.h). */

@@ -1,7 +1,7 @@
 /*
  * test_bench_scenarios.c - the fixed steps sbik-bench times are the problems
  * issue 6 describes: gym-worst's numbers come from the issue, the pushed-back
- * joints from GYM.md's gains, the candidate counts from the task lists.
+ * joints from docs/gym.md's gains, the candidate counts from the task lists.
  */
 #include <math.h>
 #include "sbik_test.h"
@@ -73,7 +73,7 @@ static void test_gym_work_bound_by_hand(void **state)
     assert_int_equal(b.projector_rows, 31 + 32 * 2);
 }
 
-/* The standard-DH chain with alpha = d = 0 and a = 0.5 m is GYM.md's planar
+/* The standard-DH chain with alpha = d = 0 and a = 0.5 m is docs/gym.md's planar
  * arm: its position rows are gym_jacobian's, the angular rows (0, 0, 1). */
 static void test_dh_jacobian_of_planar_chain_is_gym_jacobian(void **state)
 {

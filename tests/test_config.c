@@ -16,7 +16,7 @@ static void test_config_limits_are_consistent(void **state)
     assert_true(SBIK_MAX_JOINTS >= 1);
     assert_true(SBIK_MAX_TASKS >= 1 && SBIK_MAX_TASKS <= 32);
     assert_true(SBIK_MAX_TASK_ROWS >= 1);
-    /* SPEC §5 / issue 2: K at most 16 and never more than the tasks */
+    /* reference §5 / issue 2: K at most 16 and never more than the tasks */
     assert_true(SBIK_MAX_ENUMERATED >= 0 && SBIK_MAX_ENUMERATED <= 16);
     assert_true(SBIK_MAX_ENUMERATED <= SBIK_MAX_TASKS);
     assert_true(SBIK_MAX_STACK_ROWS >= SBIK_MAX_TASK_ROWS);

@@ -1,9 +1,9 @@
 /*
  * test_equivalence.c - the shared-prefix default (SBIK_METHOD_SHARED_PREFIX)
- * gives the same steps as SPEC §4's definition (SBIK_METHOD_REFERENCE): on
+ * gives the same steps as reference §4's definition (SBIK_METHOD_REFERENCE): on
  * seeded random well-conditioned problems and along the whole gym run.
  *
- * SPEC §4: where every singular value involved is >= eps the recursive and
+ * reference §4: where every singular value involved is >= eps the recursive and
  * the augmented projector are both exact, so the two must agree to
  * rounding; steps where either damped (report.damped) are counted and
  * skipped. The chosen masks must be identical away from ties: a candidate
@@ -63,7 +63,7 @@ static double norm_inf(int n, const sbik_real *x)
     return m;
 }
 
-/* Whether the reference's candidates hold a near-tie (SPEC §5 decisions
+/* Whether the reference's candidates hold a near-tie (reference §5 decisions
  * that rounding could flip). */
 static int near_tie(const rows_info *ri)
 {
@@ -347,8 +347,8 @@ static void test_gym_run_agrees(void **state)
 
 /* ---- damped steps: the recursive form ---- */
 
-/* SPEC §4's recursive form for one candidate, built from the library's
- * damped pseudoinverse (SPEC §2): q = sum_t N_t J_t^+ ref_t with
+/* reference §4's recursive form for one candidate, built from the library's
+ * damped pseudoinverse (reference §2): q = sum_t N_t J_t^+ ref_t with
  * N_{t+1} = N_t (I - (J_t N_t)^+ (J_t N_t)). */
 static void recursive_candidate(int n, int ntasks, const int *included, const int *rows,
                                 sbik_real J[][SBIK_MAX_TASK_ROWS * MAXN],
@@ -387,7 +387,7 @@ static void recursive_candidate(int n, int ntasks, const int *included, const in
  * tasks each of whose rows is an earlier row plus a small perturbation, so
  * that its projected singular value falls below eps. Every candidate of the
  * shared-prefix path must be the recursive form (the form the library
- * documents for the damped case; SPEC §4 lets it differ from the stacked
+ * documents for the damped case; reference §4 lets it differ from the stacked
  * reference there).
  */
 static void test_damped_steps_follow_recursive_form(void **state)

@@ -1,7 +1,7 @@
 /*
- * test_gym.c - the gym (issue 4, shared/GYM.md): the arm's kinematics against
+ * test_gym.c - the gym (issue 4, docs/gym.md): the arm's kinematics against
  * numbers worked out by hand and finite differences, the path against
- * GYM.md's waypoints and formula, the task order of the configuration, then
+ * docs/gym.md's waypoints and formula, the task order of the configuration, then
  * one whole 15 s run per mode and scenario, checked through its CSV (the
  * tool's public output): limits, obstacle bound, speed limits, explicit
  * Euler, header and row count, hysteresis, the block scenario's stop,
@@ -50,7 +50,7 @@ static void test_forward_start_matches_gym_md(void **state)
     (void)state;
     set_q(q, 10, 97, -60, -40);
     gym_forward(q, p, &phi);
-    /* GYM.md: p0 = p(q0) ~ (1.18349, 0.99159), five decimals. */
+    /* docs/gym.md: p0 = p(q0) ~ (1.18349, 0.99159), five decimals. */
     assert_near(p[0], 1.18349, 5e-6 + 1e-6);
     assert_near(p[1], 0.99159, 5e-6 + 1e-6);
     assert_near(phi, 7.0 * DEG, 100 * TEST_EPS);
@@ -133,7 +133,7 @@ static void test_obstacle_row_matches_finite_differences(void **state)
             q[j] = (sbik_real)test_rng_range(&rng, -2.0, 2.0);
         d = (double)gym_obstacle_distance(&w, q, Jd);
         gym_forward(q, p, NULL);
-        dx = (double)p[0] - 0.45; /* GYM.md: o = (0.45, 1.15) */
+        dx = (double)p[0] - 0.45; /* docs/gym.md: o = (0.45, 1.15) */
         dy = (double)p[1] - 1.15;
         assert_near(d, sqrt(dx * dx + dy * dy), 1e-6);
         if (d < 0.05)
@@ -253,7 +253,7 @@ static void test_setup_orders_tasks_as_gym_md(void **state)
     assert_int_equal(gym_setup(&w, s, GYM_SCENARIO_PAPER, GYM_MODE_PAPER), SBIK_OK);
     gym_initial_q(&w, q);
     assert_false(SBIK_FAILED(gym_step(&w, s, q, SBIK_R(0.0), qd, &rep)));
-    /* GYM.md: at q0 only joint 2 (97 deg, threshold 95) is in a bearing area;
+    /* docs/gym.md: at q0 only joint 2 (97 deg, threshold 95) is in a bearing area;
      * d = 0.75 m > 0.35, phi = 7 deg inside 40. Task 2 is bit 1. */
     assert_int_equal(rep.active, 0x2u);
     /* Included (the larger norm of two valid candidates), it pushes q2 back

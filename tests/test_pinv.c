@@ -1,10 +1,10 @@
 /*
  * test_pinv.c - the damping law, the damped pseudoinverse and the null-space
- * projector of SPEC §2 (issue 2).
+ * projector of reference §2 (issue 2).
  *
- * Expected values come from the SPEC's formula evaluated here in double, from
- * matrices built with known singular values and vectors, and from the
- * Moore-Penrose identities.
+ * Expected values come from the damping formula of docs/reference.md §2
+ * evaluated here in double, from matrices built with known singular values
+ * and vectors, and from the Moore-Penrose identities.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -32,13 +32,13 @@ static sbik_damping damping(double eps, double lambda_max, double tol)
     return d;
 }
 
-/* g of SPEC §2 with the parameters as the build rounds them. */
+/* g of reference §2 with the parameters as the build rounds them. */
 static double gain_of(const sbik_damping *d, double s)
 {
     return la_gain((double)d->eps, (double)d->lambda_max, (double)d->tol, s);
 }
 
-/* Whether SPEC §2's damping changes the plain gain 1/s, or drops s. */
+/* Whether reference §2's damping changes the plain gain 1/s, or drops s. */
 static int damps(const sbik_damping *d, double s)
 {
     return s <= (double)d->tol || (s < (double)d->eps && d->lambda_max > 0);

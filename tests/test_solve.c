@@ -1,8 +1,8 @@
 /*
- * test_solve.c - the sbik-solve tool (SPEC §9): the paper's case study
- * (SPEC §8) through a file, in process and through the built binary; every
+ * test_solve.c - the sbik-solve tool (reference §9): the paper's case study
+ * (reference §8) through a file, in process and through the built binary; every
  * malformed-input path (exit 2, the line named); solver refusals (exit 1,
- * status and a zero qdot); constructed cases with answers from SPEC §2-§6.
+ * status and a zero qdot); constructed cases with answers from reference §2-§6.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -130,7 +130,7 @@ static void assert_status(const char *text, const char *name)
     }
 }
 
-/* ---- the paper's case study (SPEC §8) ---- */
+/* ---- the paper's case study (reference §8) ---- */
 
 /* One --explain candidate line. */
 typedef struct {
@@ -141,7 +141,7 @@ typedef struct {
     char tag[16];
 } paper_candidate;
 
-/* Everything SPEC §8 says about the case, checked on the tool's output. */
+/* Everything reference §8 says about the case, checked on the tool's output. */
 static void check_paper_output(const char *text)
 {
     const double chosen[3] = {-0.02, -0.05, 0.03};   /* b excluded */
@@ -648,7 +648,7 @@ static void test_refused_bounds_out_of_order(void **state)
 static void test_refused_absent_amax_is_inf_above_max(void **state)
 {
     (void)state;
-    /* SPEC §9: absent amax is inf, so max 1.1 alone breaks amax <= max */
+    /* reference §9: absent amax is inf, so max 1.1 alone breaks amax <= max */
     expect_refused("dof 3\nset gain 1 sigma 1.005 max 1.1 J 0 1 0\n", "bounds", 3, 2);
 }
 
@@ -708,7 +708,7 @@ static void test_feed_forward_adds_to_the_reference(void **state)
     const double want[1] = {0.5 + 2.0 * 0.25};
     result r = {0};
     (void)state;
-    /* SPEC §3.1: sigma_dot_ref = ff + gain * error */
+    /* reference §3.1: sigma_dot_ref = ff + gain * error */
     solve_ok("dof 1\neq gain 2 error 0.25 ff 0.5 J 1\n", 0, &r);
     assert_qdot(r.out, 1, want, TOL);
     result_free(&r);
@@ -737,7 +737,7 @@ static void test_keywords_in_any_order_crlf_and_comments(void **state)
 
 static void test_param_sets_the_damping(void **state)
 {
-    /* SPEC §2: s = 1 < eps = 10: g = s / (s^2 + (1 - (s/eps)^2) lambda^2) */
+    /* reference §2: s = 1 < eps = 10: g = s / (s^2 + (1 - (s/eps)^2) lambda^2) */
     const double lambda2 = (1.0 - 0.01) * 1.0;
     const double want[1] = {1.0 / (1.0 + lambda2)};
     result r = {0};
@@ -765,7 +765,7 @@ static void test_step_line_scales_to_the_bound(void **state)
     const double want[1] = {1.0};
     result r = {0};
     (void)state;
-    /* SPEC §6: 0 + alpha * dt * 10 <= 1 with dt = 1: alpha = 0.1 */
+    /* reference §6: 0 + alpha * dt * 10 <= 1 with dt = 1: alpha = 0.1 */
     solve_ok("dof 1\nstep dt 1\neq gain 1 error 10 J 1\nset gain 1 sigma 0 amax 1 max 1 J 1\n",
              0, &r);
     assert_qdot(r.out, 1, want, TOL);
@@ -792,7 +792,7 @@ static void test_prev_holds_a_task_in_the_hysteresis_band(void **state)
     char text[256];
     result r = {0};
     (void)state;
-    /* SPEC §3.2: prev +1 and sigma > amax - h = 0.9: side +1 (task line 1) */
+    /* reference §3.2: prev +1 and sigma > amax - h = 0.9: side +1 (task line 1) */
     snprintf(text, sizeof text, base, "prev 1");
     solve_ok(text, 0, &r);
     assert_int_equal(line_long(r.out, "active"), 2);
@@ -809,7 +809,7 @@ static void test_prev_holds_a_task_in_the_hysteresis_band(void **state)
 #if SBIK_MAX_ENUMERATED + 2 <= SBIK_MAX_TASKS && SBIK_MAX_ENUMERATED <= 10
 /* K + 1 frozen active set tasks below an equality task that owns the only
  * joint: every candidate is qdot = 1 and violates every active task, so by
- * SPEC §5 all tie and the smallest mask (0) wins; the (K+1)-th active task
+ * reference §5 all tie and the smallest mask (0) wins; the (K+1)-th active task
  * is beyond K and always included. */
 static void test_saturated_masks_are_task_bits(void **state)
 {

@@ -1,6 +1,6 @@
 /*
- * test_solver.c - the solver of SPEC §3-§7 on cases whose answer is known:
- * the paper's case study (SPEC §8), constructions solved by hand, an
+ * test_solver.c - the solver of reference §3-§7 on cases whose answer is known:
+ * the paper's case study (reference §8), constructions solved by hand, an
  * independent implementation of the NSB composition, and every error path.
  */
 #include <math.h>
@@ -48,7 +48,7 @@ static sbik_set_spec upper_set(sbik_real amax, sbik_real max, sbik_real gain)
     return sp;
 }
 
-/* ---- SPEC §8: the paper's case study ---- */
+/* ---- reference §8: the paper's case study ---- */
 
 static void setup_paper(sbik_solver *s, int method, capture *cap)
 {
@@ -259,7 +259,7 @@ static void test_hysteresis_holds_then_releases(void **state)
     (void)state;
     const sbik_real J[1] = {1};
     const sbik_real path[4] = {SBIK_R(0.92), SBIK_R(0.87), SBIK_R(0.86), SBIK_R(0.84)};
-    /* SPEC §3.2 with amax 0.9 and h = 0.05: active from 0.92, held while
+    /* reference §3.2 with amax 0.9 and h = 0.05: active from 0.92, held while
      * sigma > 0.85, released at 0.84. Without the band, released at 0.87. */
     const int held[4] = {1, 1, 1, 0}, plain[4] = {1, 0, 0, 0};
     for (int with_band = 0; with_band < 2; with_band++) {
@@ -317,7 +317,7 @@ static void test_safety_respects_speed_limits(void **state)
     assert_true((double)qdot[0] <= 5 * (1 + 4 * TEST_EPS));
 }
 
-/* SPEC §6 as safety.c reads it: a set-based task below an equality task,
+/* reference §6 as safety.c reads it: a set-based task below an equality task,
  * violated by every candidate, does not scale the velocity down (that would
  * hand it the priority of the task above). */
 static void test_safety_does_not_protect_a_task_the_method_let_go(void **state)
@@ -339,7 +339,7 @@ static void test_safety_does_not_protect_a_task_the_method_let_go(void **state)
     assert_near(qdot[0], 1, TOL);
 }
 
-/* A rate within vtol is valid (SPEC §3.2) and does not stop the arm at the
+/* A rate within vtol is valid (reference §3.2) and does not stop the arm at the
  * bound either. */
 static void test_safety_accepts_a_valid_rate_at_the_bound(void **state)
 {
@@ -533,7 +533,7 @@ static void test_nsb_matches_formulas_on_random_problems(void **state)
     assert_true(checked >= 250);
 }
 
-/* ---- SPEC §7: errors ---- */
+/* ---- reference §7: errors ---- */
 
 static void test_configuration_errors_change_nothing(void **state)
 {

@@ -1,5 +1,5 @@
 /*
- * test_svd.c - the one-sided Jacobi SVD of sbik_linalg.h (SPEC §2, issue 2).
+ * test_svd.c - the one-sided Jacobi SVD of sbik_linalg.h (reference §2, issue 2).
  *
  * Every expected value comes from outside the code under test: the identity
  * A = U diag(s) V^T with orthonormal U, V checked in double, matrices built

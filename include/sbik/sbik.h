@@ -1,4 +1,9 @@
-/* sbik.h - everything an application needs from sbik. */
+/*
+ * sbik.h - everything an application needs from sbik.
+ *
+ * "reference §N" in these headers is section N of docs/reference.md, the
+ * project's reference manual (the method, every choice, the text formats).
+ */
 #ifndef SBIK_H
 #define SBIK_H
 

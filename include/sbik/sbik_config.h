@@ -47,7 +47,7 @@
 #endif
 
 /*
- * K of SPEC §5: at most this many active set-based tasks are enumerated
+ * K of reference §5: at most this many active set-based tasks are enumerated
  * (2^K candidates); further active ones are always included. Bounds the
  * worst-case work of a step.
  */
@@ -55,7 +55,7 @@
 #define SBIK_MAX_ENUMERATED 8
 #endif
 
-/* Largest number of rows of a stacked Jacobian (SPEC §4's J_<t); the SVD's
+/* Largest number of rows of a stacked Jacobian (reference §4's J_<t); the SVD's
  * row cap. The default is every row of every task. */
 #ifndef SBIK_MAX_STACK_ROWS
 #define SBIK_MAX_STACK_ROWS (SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS)

@@ -1,6 +1,6 @@
 /*
  * sbik_linalg.h - small dense linear algebra: the bounded one-sided Jacobi
- * SVD, the damped pseudoinverse and null-space projector of SPEC §2, and the
+ * SVD, the damped pseudoinverse and null-space projector of reference §2, and the
  * few kernels they need.
  *
  * Matrices are row-major with explicit dimensions: element (i, j) of an
@@ -58,7 +58,7 @@ sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps,
                  SBIK_ABI_OF(sbik_svd_work))
 
 /*
- * Parameters of the damping law of SPEC §2:
+ * Parameters of the damping law of reference §2:
  *   g(s) = 0                   if s <= tol
  *   g(s) = 1/s                 if s >= eps
  *   g(s) = s / (s^2 + l(s)^2)  otherwise, l(s)^2 = (1 - (s/eps)^2) lambda_max^2
@@ -73,7 +73,7 @@ typedef struct {
 /* SBIK_OK when the damping parameters are valid, else SBIK_ERR_PARAM. */
 sbik_status sbik_damping_check(const sbik_damping *d);
 
-/* The gain g(s) of SPEC §2 for one singular value s >= 0. */
+/* The gain g(s) of reference §2 for one singular value s >= 0. */
 sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s);
 
 /* 1 when g(s) differs from 1/s: s is dropped (s <= tol) or damped
@@ -90,7 +90,7 @@ typedef struct {
 } sbik_pinv_info;
 
 /*
- * Damped pseudoinverse Aplus (n x m) of the m x n matrix A (SPEC §2).
+ * Damped pseudoinverse Aplus (n x m) of the m x n matrix A (reference §2).
  * info may be NULL. Returns SBIK_OK, SBIK_WARN_DAMPED when a singular value
  * was damped or dropped, SBIK_WARN_NOT_CONVERGED (takes precedence) when the
  * SVD hit its cap, or an error of sbik_svd / SBIK_ERR_PARAM with Aplus untouched.
@@ -103,7 +103,7 @@ sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *
 
 /*
  * Null-space projector N = I - A^+ A (n x n) of the m x n matrix A with the
- * damped pseudoinverse of SPEC §2; m = 0 gives the identity (A unused).
+ * damped pseudoinverse of reference §2; m = 0 gives the identity (A unused).
  * Statuses as sbik_pinv.
  */
 sbik_status sbik_nullspace_abi(int m, int n, const sbik_real *A, const sbik_damping *d,

@@ -1,5 +1,5 @@
 /*
- * sbik_solver.h - the set-based task-priority solver (SPEC §3-§7).
+ * sbik_solver.h - the set-based task-priority solver (reference §3-§7).
  *
  * Life of a solver:
  *   configure once:  sbik_solver_init, then tasks in priority order
@@ -26,7 +26,7 @@
 extern "C" {
 #endif
 
-/* Solver parameters (SPEC §2-§3). */
+/* Solver parameters (reference §2-§3). */
 typedef struct {
     sbik_real eps;        /* damping threshold on singular values, > 0 */
     sbik_real lambda_max; /* damping at a zero singular value, >= 0 */
@@ -38,7 +38,7 @@ typedef struct {
  * build, where a frozen task's J qdot is zero only to float rounding). */
 void sbik_params_default(sbik_params *params);
 
-/* A scalar set-based task (SPEC §3.2): hard bounds, activation thresholds,
+/* A scalar set-based task (reference §3.2): hard bounds, activation thresholds,
  * gain and hysteresis band, all in the task's own units. */
 typedef struct {
     sbik_real min;   /* sigma_min, may be -INFINITY */
@@ -49,12 +49,12 @@ typedef struct {
     sbik_real hyst;  /* hysteresis band h >= 0 */
 } sbik_set_spec;
 
-/* How candidates are built (SPEC §4). */
+/* How candidates are built (reference §4). */
 typedef enum {
     /* Depth-first over the priority list, sharing every prefix; projectors by
      * the recursive form N' = N (I - (J N)^+ (J N)). The default. */
     SBIK_METHOD_SHARED_PREFIX = 0,
-    /* Every candidate from scratch by SPEC §4's definition: the stacked
+    /* Every candidate from scratch by reference §4's definition: the stacked
      * Jacobian J_<t and its SVD at every level. Slow; the reference. */
     SBIK_METHOD_REFERENCE = 1
 } sbik_method;
@@ -62,12 +62,12 @@ typedef enum {
 /* Called once per candidate during a step when set (for explaining and
  * logging; keep it NULL in the control loop). mask: the candidate (bit b: the
  * b-th enumerated active task is included); qdot: its n velocities (before
- * SPEC §6 scaling); violated: bit t set when the candidate is not valid for
+ * reference §6 scaling); violated: bit t set when the candidate is not valid for
  * task t (task indices, as in sbik_report). */
 typedef void (*sbik_trace_fn)(void *user, uint32_t mask, int n, const sbik_real *qdot,
                               sbik_real norm, uint32_t violated);
 
-/* What bound the step-safety scale alpha of SPEC §6 (sbik_report.limiter).
+/* What bound the step-safety scale alpha of reference §6 (sbik_report.limiter).
  * New limiters take new values; code that switches on it keeps a default. */
 typedef enum {
     SBIK_LIMIT_NONE = 0,        /* alpha = 1: nothing limited the step (or safety is off) */
@@ -76,7 +76,7 @@ typedef enum {
     /* 3.. reserved: acceleration limits, braking, continuity rules */
 } sbik_limiter;
 
-/* What a step did (SPEC §7). Task masks have bit t for task t (priority
+/* What a step did (reference §7). Task masks have bit t for task t (priority
  * order, from 0, the order they were added in). */
 typedef struct {
     uint32_t active;       /* active set-based tasks */
@@ -86,7 +86,7 @@ typedef struct {
     int enumerated;        /* min(k, K): active tasks enumerated */
     int candidates;        /* candidates evaluated, 2^enumerated */
     int saturated;         /* 1: more than K active tasks; the extras were included */
-    sbik_real alpha;       /* SPEC §6 scale applied (1 when off) */
+    sbik_real alpha;       /* reference §6 scale applied (1 when off) */
     sbik_limiter limiter;  /* what set alpha (SBIK_LIMIT_NONE when alpha = 1) */
     int limit_index;       /* the joint or task of limiter; -1 with SBIK_LIMIT_NONE */
     int singular_met;      /* 1: some SVD ran this step, min_singular is its smallest value */
@@ -171,10 +171,10 @@ const char *sbik_params_why(const sbik_params *params);
 sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params);
 
 /* Append an equality task of rows (1..SBIK_MAX_TASK_ROWS) rows with gain > 0
- * (SPEC §3.1). id (may be NULL) receives its task index. */
+ * (reference §3.1). id (may be NULL) receives its task index. */
 sbik_status sbik_solver_add_equality(sbik_solver *solver, int rows, sbik_real gain, int *id);
 
-/* Append a scalar set-based task (SPEC §3.2). id may be NULL. */
+/* Append a scalar set-based task (reference §3.2). id may be NULL. */
 sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, int *id);
 
 /* Append n joint-limit set-based tasks, joint 0 first: bounds qmin[i] <=
@@ -186,14 +186,14 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *q
                                          const sbik_real *qmax, sbik_real margin,
                                          sbik_real gain, sbik_real hyst, int *first_id);
 
-/* SPEC §6 step safety on (1, the default) or off (0: exactly the paper).
+/* reference §6 step safety on (1, the default) or off (0: exactly the paper).
  * The scale protects every set-based task that the chosen candidate keeps
  * valid (inactive ones included) and ignores rates within vtol; a task the
  * chosen candidate violates was let go by the priorities and does not stop
  * the tasks above it (src/safety.c says why). */
 sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled);
 
-/* Joint speed limits for SPEC §6 (n values > 0, may be INFINITY), or NULL
+/* Joint speed limits for reference §6 (n values > 0, may be INFINITY), or NULL
  * for none. Act only while safety is on. */
 sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *qdmax);
 
@@ -239,7 +239,7 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
                                           const sbik_real *q);
 
 /*
- * One control step of length dt > 0 (seconds; used by SPEC §6). Writes the
+ * One control step of length dt > 0 (seconds; used by reference §6). Writes the
  * n joint velocities to qdot and fills report (may be NULL).
  * Returns SBIK_OK or SBIK_WARN_NOT_CONVERGED (an SVD hit its cap; the
  * result is still used); on SBIK_ERR_* qdot is all zero, the report says

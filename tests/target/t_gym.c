@@ -1,5 +1,5 @@
 /*
- * t_gym.c - the gym (shared/GYM.md) on the target: a short run of the safe
+ * t_gym.c - the gym (docs/gym.md) on the target: a short run of the safe
  * mode with its invariants, the fixed-rate controller driving the gym on
  * the Cortex-M port, and the instruction count and stack depth of the
  * gym's worst step (all six set-based tasks active, 64 candidates).
@@ -26,7 +26,7 @@ static sbik_real deg(double d)
     return (sbik_real)(d * 3.14159265358979323846 / 180.0);
 }
 
-/* GYM.md safe mode: the joints stay inside their limits, the obstacle
+/* docs/gym.md safe mode: the joints stay inside their limits, the obstacle
  * distance at or above 0.30 m, the joint speeds within 4 rad/s. */
 static void gym_short_run(void)
 {

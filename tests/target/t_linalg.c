@@ -2,7 +2,7 @@
  * t_linalg.c - the SVD and the damped pseudoinverse on the target, against
  * matrices built with known factors: A = U0 diag(s) V0^T with U0, V0
  * orthogonal (products of random Givens rotations, in double). Then the
- * singular values are s, A^+ = V0 diag(g(s)) U0^T with SPEC §2's g, and
+ * singular values are s, A^+ = V0 diag(g(s)) U0^T with reference §2's g, and
  * N = I - V0 diag(s g(s)) V0^T, all known before the library runs.
  */
 #include <math.h>
@@ -226,5 +226,5 @@ void suite_linalg(void)
     check_run("svd: singular values and factors of built matrices", svd_known_singular_values);
     check_run("svd: rank-deficient and zero matrices", svd_rank_deficient_and_zero);
     check_run("svd: NaN and Inf refused before any work", svd_rejects_nonfinite);
-    check_run("pinv, projector: undamped and damped (SPEC 2)", pinv_undamped_and_damped);
+    check_run("pinv, projector: undamped and damped (reference §2)", pinv_undamped_and_damped);
 }

@@ -1,6 +1,6 @@
 /*
- * t_solver.c - the solver on the target: the paper's case study (SPEC §8)
- * and cases whose answer follows by hand from SPEC §3-§5, then the
+ * t_solver.c - the solver on the target: the paper's case study (reference §8)
+ * and cases whose answer follows by hand from reference §3-§5, then the
  * instruction count and stack depth of the paper's step.
  */
 #include <math.h>
@@ -25,7 +25,7 @@ static sbik_set_spec upper_set(sbik_real amax, sbik_real max, sbik_real gain)
     return sp;
 }
 
-/* SPEC §8: n = 3; a: J = [1 0 1], error 0.01; b: J = [0 1 0], set-based,
+/* reference §8: n = 3; a: J = [1 0 1], error 0.01; b: J = [0 1 0], set-based,
  * sigma = 1.005 above a_max = 1.0 (sigma_max 1.1); c: J = [1 1 0], error
  * -0.1; unit gains, no damping. */
 static void paper_setup(void)
@@ -173,7 +173,7 @@ static void paper_step_measured(void)
             first = t1 - t0 - overhead;
         }
     }
-    printf("measure: paper case (SPEC 8) step: %lu instructions (repeat: %lu)\n",
+    printf("measure: paper case (reference §8) step: %lu instructions (repeat: %lu)\n",
            (unsigned long)first, (unsigned long)(t1 - t0 - overhead));
     paper_feed();
     stack = measure_stack(paper_step_thunk, NULL);
@@ -182,10 +182,10 @@ static void paper_step_measured(void)
 
 void suite_solver(void)
 {
-    check_run("solver: paper case study (SPEC 8)", paper_case_study);
+    check_run("solver: paper case study (reference §8)", paper_case_study);
     check_run("solver: J = I gives gain * error", identity_task);
     check_run("solver: orthogonal tasks add", orthogonal_tasks_add);
-    check_run("solver: the invalid candidate is erased (SPEC 5)", invalid_candidate_is_erased);
-    check_run("solver: NaN refused, then recovers (SPEC 7)", nonfinite_refused_then_recovers);
+    check_run("solver: the invalid candidate is erased (reference §5)", invalid_candidate_is_erased);
+    check_run("solver: NaN refused, then recovers (reference §7)", nonfinite_refused_then_recovers);
     check_run("solver: paper step measured", paper_step_measured);
 }

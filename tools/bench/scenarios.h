@@ -6,7 +6,7 @@
  * every sbik_solver_step, bench_feed (the step clears the fed flags). No
  * stdio, no malloc: the same code could run on a target.
  *
- *   gym-worst  GYM.md's arm and tasks at q = (87, 97, 87, 117) deg, the
+ *   gym-worst  docs/gym.md's arm and tasks at q = (87, 97, 87, 117) deg, the
  *              obstacle 0.32 m from the end effector along +x, a position
  *              error (-0.05, 0.02) m, no feed-forward, safety off: all six
  *              set-based tasks active, 64 candidates.
@@ -48,7 +48,7 @@ typedef struct {
     sbik_real err[6];                /* arm scenes: pose error */
 } bench_scene;
 
-/* Configure s for scene id (safety off in every scene: SPEC §6 is not part
+/* Configure s for scene id (safety off in every scene: reference §6 is not part
  * of what is timed) and fill sc. Returns the first failing status. */
 sbik_status bench_setup(bench_scene *sc, sbik_solver *s, bench_id id);
 

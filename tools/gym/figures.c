@@ -324,13 +324,13 @@ static int fig_activation(figdata *fd, const char *path)
         svg_plot_legend(&leg, 1, 3, labels, samples);
     }
 
-    /* SPEC 6 scale */
+    /* reference §6 scale */
     for (k = 0; k < tr->rows; k++) {
         fd->a[k] = (double)tr->row[k].alpha;
         fd->b[k] = (double)tr->row[k].candidates;
     }
     svg_plot_init(&p, &d, 150, 500, W - 190, 90, 0, tend, 0, 1.05, 0);
-    svg_plot_axes(&p, "Step safety scale alpha (SPEC section 6)", "t (s)", "alpha");
+    svg_plot_axes(&p, "Step safety scale alpha (reference section 6)", "t (s)", "alpha");
     svg_plot_series(&p, fd->t, fd->a, tr->rows, "alpha", "stroke=\"#d62728\" stroke-width=\"1.2\"");
     {
         double cmax = 1;

@@ -1,12 +1,12 @@
 /*
- * gym.c - the planar 4-DOF arm of shared/GYM.md, its seven tasks, path and
+ * gym.c - the planar 4-DOF arm of docs/gym.md, its seven tasks, path and
  * solver configuration. No stdio, no malloc, no globals (see gym.h).
  */
 #include <math.h>
 #include <stddef.h>
 #include "gym.h"
 
-/* GYM.md enumerates all six set-based tasks (K >= 6). */
+/* docs/gym.md enumerates all six set-based tasks (K >= 6). */
 SBIK_STATIC_ASSERT(gym_k_covers_all_set_tasks, SBIK_MAX_ENUMERATED >= 6);
 SBIK_STATIC_ASSERT(gym_fits_joints, SBIK_MAX_JOINTS >= GYM_DOF);
 SBIK_STATIC_ASSERT(gym_fits_tasks, SBIK_MAX_TASKS >= GYM_TASKS);
@@ -153,7 +153,7 @@ static void set_waypoint(gym_world *w, int i, sbik_real t, sbik_real x, sbik_rea
     w->wp_p[i][1] = y;
 }
 
-/* GYM.md's run. */
+/* docs/gym.md's run. */
 static void world_paper(gym_world *w)
 {
     sbik_real p0[2];

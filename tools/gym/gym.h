@@ -1,5 +1,5 @@
 /*
- * gym.h - the paper's 4-DOF planar case study (shared/GYM.md) as a reusable
+ * gym.h - the paper's 4-DOF planar case study (docs/gym.md) as a reusable
  * module: arm kinematics, the seven tasks, the obstacle, the desired path and
  * the solver configuration of each mode, plus a second scenario ("block",
  * tools/gym/README.md).
@@ -7,7 +7,7 @@
  * No stdio, no malloc, no globals: gym.c links into host tools (sbik-gym,
  * sbik-bench, sbik-rt) and could run on the Cortex-M target as well.
  *
- * One run, as GYM.md defines it:
+ * One run, as docs/gym.md defines it:
  *
  *     gym_world w; sbik_solver s; sbik_real q[GYM_DOF], qd[GYM_DOF];
  *     gym_setup(&w, &s, GYM_SCENARIO_PAPER, GYM_MODE_SAFE);
@@ -20,7 +20,7 @@
  *     }
  *
  * Task indices (and so the bits of sbik_report's masks) are fixed by the
- * order of GYM.md's table: 0..3 the joint limits, 4 the obstacle, 5 the
+ * order of docs/gym.md's table: 0..3 the joint limits, 4 the obstacle, 5 the
  * end-effector position, 6 its orientation. Units: metres, radians, seconds.
  */
 #ifndef SBIK_GYM_H
@@ -47,7 +47,7 @@ extern "C" {
 #define GYM_JOINT_MASK 0x0Fu      /* the four joint-limit tasks */
 #define GYM_ABOVE_POSITION_MASK 0x1Fu /* set-based tasks above the position task */
 
-/* GYM.md's modes: SPEC §6 safety, joint speed limit, hysteresis. */
+/* docs/gym.md's modes: reference §6 safety, joint speed limit, hysteresis. */
 typedef enum {
     GYM_MODE_PAPER = 0,           /* safety off, no speed limit, h = 0: the paper exactly */
     GYM_MODE_SAFE = 1,            /* safety on, 4 rad/s, h = 0 (the default) */
@@ -55,7 +55,7 @@ typedef enum {
 } gym_mode;
 
 typedef enum {
-    GYM_SCENARIO_PAPER = 0,       /* GYM.md's run */
+    GYM_SCENARIO_PAPER = 0,       /* docs/gym.md's run */
     GYM_SCENARIO_BLOCK = 1        /* all joints in their bearing areas, path pulling outward (README.md) */
 } gym_scenario;
 
@@ -89,7 +89,7 @@ typedef struct {
     sbik_real phi;
 } gym_state;
 
-/* Fill w for scenario sc and configure s as GYM.md says: sbik_solver_init
+/* Fill w for scenario sc and configure s as docs/gym.md says: sbik_solver_init
  * (4 joints; eps 1e-2, lambda_max 5e-2, tol = vtol = 1e-9, 1e-5 in the float
  * build), the seven tasks in order with their gains, bounds and the mode's
  * hysteresis, safety and speed limits of the mode. Returns the first failing
@@ -103,7 +103,7 @@ void gym_initial_q(const gym_world *w, sbik_real q[GYM_DOF]);
 /* t of row k: k * dt, computed as k / 1000 (correctly rounded). */
 sbik_real gym_time(long k);
 
-/* Desired e.e. position and velocity at time t (GYM.md's cosine-blended
+/* Desired e.e. position and velocity at time t (docs/gym.md's cosine-blended
  * segments; before 0 the first point, after the last waypoint the last one,
  * both at rest). */
 void gym_path(const gym_world *w, sbik_real t, sbik_real p_des[2], sbik_real pd_des[2]);

@@ -1,5 +1,5 @@
 /*
- * sbik-gym - run shared/GYM.md's case study (or the block scenario of
+ * sbik-gym - run docs/gym.md's case study (or the block scenario of
  * tools/gym/README.md): CSV, summary, SVG figures.
  *
  *   sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]
@@ -22,8 +22,8 @@ static void usage(FILE *f)
 {
     fputs("usage: sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]\n"
           "                [--csv FILE|-] [--no-csv] [--summary FILE|-] [--svg DIR]\n"
-          "  --mode      GYM.md's mode (default safe)\n"
-          "  --scenario  paper: GYM.md's run (default); block: tools/gym/README.md\n"
+          "  --mode      docs/gym.md's mode (default safe)\n"
+          "  --scenario  paper: docs/gym.md's run (default); block: tools/gym/README.md\n"
           "  --csv       write the CSV there (default: standard output)\n"
           "  --no-csv    write no CSV\n"
           "  --summary   write the summary there (default: standard error)\n"

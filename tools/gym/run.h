@@ -1,5 +1,5 @@
 /*
- * run.h - a whole gym run recorded in memory, its CSV (GYM.md's "Output")
+ * run.h - a whole gym run recorded in memory, its CSV (docs/gym.md's "Output")
  * and its summary. Host side: allocates and prints.
  */
 #ifndef SBIK_GYM_RUN_H
@@ -9,7 +9,7 @@
 #include <stdint.h>
 #include "gym.h"
 
-/* CSV header, exactly as GYM.md specifies it. */
+/* CSV header, exactly as docs/gym.md specifies it. */
 #define GYM_CSV_HEADER "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,x,y,xd,yd,dist,phi,active,chosen"
 
 /* One row k: the state at t_k, the step's q-dot and its report. */
@@ -52,8 +52,8 @@ typedef struct {
     double err_rms, err_max, err_max_t;   /* tracking error over the run */
     double err_free_max, err_free_max_t;  /* max while the arm is not held back (gym_row_held_back) */
     long free_rows;
-    double err_max_0_4, err_max_9_12;     /* GYM.md's windows 0-4 s and 9-12 s */
-    double alpha_min;                     /* smallest SPEC 6 scale */
+    double err_max_0_4, err_max_9_12;     /* docs/gym.md's windows 0-4 s and 9-12 s */
+    double alpha_min;                     /* smallest reference §6 scale */
     long scaled_rows;                     /* rows with alpha < 1 */
     long active_changes[GYM_TASKS];       /* toggles of each task's active bit */
     long chosen_changes[GYM_TASKS];       /* toggles of each task's included bit */
@@ -75,7 +75,7 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum);
 int gym_print_summary(FILE *f, const gym_trace *tr, const gym_summary *sum);
 
 /* 1 when a set-based task above the position task (joint limits, obstacle)
- * is included in the chosen candidate or SPEC 6 scaled the step: the
+ * is included in the chosen candidate or reference §6 scaled the step: the
  * position task is then not free to track. */
 int gym_row_held_back(const gym_row *r);
 

@@ -1,5 +1,5 @@
 /*
- * sbik-rt - the gym controller (shared/GYM.md) live at 1 kHz on the POSIX
+ * sbik-rt - the gym controller (docs/gym.md) live at 1 kHz on the POSIX
  * port: the fixed-rate runner calls the controller every millisecond on
  * absolute deadlines; the "robot" is the integrated reference itself.
  * Prints how well the loop kept time (period error, lateness, overruns),

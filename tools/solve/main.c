@@ -1,4 +1,4 @@
-/* sbik-solve: one solver step from a text file (SPEC §9). See problem.h. */
+/* sbik-solve: one solver step from a text file (reference §9). See problem.h. */
 #include "problem.h"
 
 int main(int argc, char **argv)

@@ -1,4 +1,4 @@
-/* problem.c - SPEC §9: parse one step from text, solve it, print the report. */
+/* problem.c - reference §9: parse one step from text, solve it, print the report. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
 #include <errno.h>
@@ -659,7 +659,7 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
         explain_task(out, pb, rep, t, act, k);
     }
     if (k == 0) {
-        fprintf(out, "# no active set-based task: one candidate, plain NSB (SPEC §4)\n");
+        fprintf(out, "# no active set-based task: one candidate, plain NSB (reference §4)\n");
     } else {
         fprintf(out, "# %d candidate%s over the active set-based task%s ", rep->candidates,
                 rep->candidates == 1 ? "" : "s", k == 1 ? "" : "s");
@@ -749,19 +749,19 @@ static void explain(FILE *out, const sbik_solve_problem *pb, const sbik_report *
         fputc('\n', out);
     }
     if (!follows) {
-        fprintf(out, "# note: by the traced numbers this choice does not follow SPEC §5\n");
+        fprintf(out, "# note: by the traced numbers this choice does not follow reference §5\n");
     }
     if (rep->saturated) {
         fprintf(out, "# saturated: %d active tasks, only K = %d enumerated; the rest were"
                      " always included\n", k, SBIK_MAX_ENUMERATED);
     }
     if (!pb->has_step) {
-        fprintf(out, "# SPEC §6 safety off (no step line): qdot is the chosen candidate\n");
+        fprintf(out, "# reference §6 safety off (no step line): qdot is the chosen candidate\n");
     } else if (rep->alpha < SBIK_R(1.0)) {
-        fprintf(out, "# SPEC §6 safety scaled the chosen candidate by %.9g (dt %g)\n",
+        fprintf(out, "# reference §6 safety scaled the chosen candidate by %.9g (dt %g)\n",
                 (double)rep->alpha, (double)pb->dt);
     } else {
-        fprintf(out, "# SPEC §6 safety on (dt %g): no scaling needed\n", (double)pb->dt);
+        fprintf(out, "# reference §6 safety on (dt %g): no scaling needed\n", (double)pb->dt);
     }
     explain_limiter(out, rep);
     if (rep->singular_met) {
@@ -919,7 +919,7 @@ static void usage(FILE *f)
 "(inf, -inf, nan included); keywords of a line in any order, each once:\n"
 "  dof N                                   required, before step and tasks\n"
 "  param [eps E] [lambda L] [tol T] [vtol V]   optional, over the defaults\n"
-"  step dt DT [qdmax v1 .. vN]             optional: SPEC §6 safety on\n"
+"  step dt DT [qdmax v1 .. vN]             optional: reference §6 safety on\n"
 "  eq  gain G error e1 .. em [ff f1 .. fm] J j11 .. jmN   (row-major)\n"
 "  set gain G sigma S [min A] [max B] [amin C] [amax D] [hyst H] [prev P]\n"
 "      J j1 .. jN                          (min/amin -inf, max/amax inf,\n"

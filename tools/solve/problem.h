@@ -1,9 +1,9 @@
 /*
- * problem.h - the text format of SPEC §9 (one solver step in a file), its
+ * problem.h - the text format of reference §9 (one solver step in a file), its
  * parser and the runner that feeds it to the solver and prints the result.
  * Split from main.c so that the tests link these functions directly.
  *
- * Where SPEC §9 is silent, this tool decides (and --help says so):
+ * Where reference §9 is silent, this tool decides (and --help says so):
  *   - keywords within a line may come in any order, each at most once;
  *   - `dof` must come before `step`, `eq` and `set` lines (their counts depend
  *     on N); `dof`, `param` and `step` may each appear once;
@@ -13,7 +13,7 @@
  *   - numbers: strtod syntax (so inf, -inf and nan are numbers; NaN and Inf
  *     data are the solver's to refuse); a value that overflows the scalar
  *     type (e.g. 1e999, or 1e39 in the float build) is malformed;
- *   - without a `step` line, SPEC §6 safety is off and dt = 1 (the solver
+ *   - without a `step` line, reference §6 safety is off and dt = 1 (the solver
  *     needs a valid dt; the paper's algorithm does not use it); with a `step`
  *     line safety is on, with speed limits only when `qdmax` is given;
  *   - `param` starts from sbik_params_default() and replaces what it names
@@ -72,7 +72,7 @@ typedef struct {
  * line on err. */
 int sbik_solve_parse(FILE *in, const char *name, sbik_solve_problem *problem, FILE *err);
 
-/* Configure a solver from problem, run one step and print the SPEC §9
+/* Configure a solver from problem, run one step and print the reference §9
  * report on out (with the --explain lines when explain is set). Returns
  * SBIK_SOLVE_EXIT_OK, or SBIK_SOLVE_EXIT_REFUSED after printing `status
  * NAME` and a zero qdot on out and, on err, which call refused (with the
