@@ -21,7 +21,7 @@
  *
  * --once NAME runs exactly one solve of NAME (gym-worst, arm7, wide, with
  * -naive for the reference path) and prints its result, for instruction
- * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step
+ * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step_abi
  *          build/sbik-bench --once gym-worst
  */
 #define _POSIX_C_SOURCE 200809L
