@@ -4,9 +4,16 @@
  */
 #include "sbik/sbik_abi.h"
 
+/* The archive's configuration, fixed when this file was compiled. */
+static const sbik_abi library_abi = {
+    (uint32_t)SBIK_VERSION_NUMBER, (uint32_t)SBIK_SCALAR, (uint32_t)sizeof(sbik_real),
+    (uint32_t)sizeof(void *), (uint32_t)SBIK_MAX_JOINTS, (uint32_t)SBIK_MAX_TASKS,
+    (uint32_t)SBIK_MAX_TASK_ROWS, (uint32_t)SBIK_MAX_ENUMERATED, (uint32_t)SBIK_MAX_STACK_ROWS,
+    (uint32_t)SBIK_SVD_MAX_SWEEPS, 0u};
+
 sbik_abi sbik_abi_library(void)
 {
-    return sbik_abi_here(0);
+    return library_abi;
 }
 
 /* One field of sbik_abi: the name a user would change, and where it is. */
@@ -48,13 +55,22 @@ static size_t first_difference(const sbik_abi *caller, const sbik_abi *library,
     return ABI_NFIELDS + 1;
 }
 
+/* Called on every guarded call, a step included: one pass of word
+ * comparisons against the constant configuration, no table walk. */
 sbik_status sbik_abi_check(const sbik_abi *caller, size_t library_object_size)
 {
     if (!caller) return SBIK_ERR_NULL;
-    sbik_abi library = sbik_abi_library();
-    return first_difference(caller, &library, library_object_size) == ABI_NFIELDS + 1
-               ? SBIK_OK
-               : SBIK_ERR_CONFIG;
+    const sbik_abi *lib = &library_abi;
+    uint32_t differ = (caller->version ^ lib->version) | (caller->scalar ^ lib->scalar) |
+                      (caller->scalar_size ^ lib->scalar_size) |
+                      (caller->pointer_size ^ lib->pointer_size) |
+                      (caller->max_joints ^ lib->max_joints) | (caller->max_tasks ^ lib->max_tasks) |
+                      (caller->max_task_rows ^ lib->max_task_rows) |
+                      (caller->max_enumerated ^ lib->max_enumerated) |
+                      (caller->max_stack_rows ^ lib->max_stack_rows) |
+                      (caller->svd_max_sweeps ^ lib->svd_max_sweeps);
+    int size_differs = library_object_size != 0 && (size_t)caller->object_size != library_object_size;
+    return differ == 0 && !size_differs ? SBIK_OK : SBIK_ERR_CONFIG;
 }
 
 const char *sbik_abi_mismatch(const sbik_abi *caller, size_t library_object_size)

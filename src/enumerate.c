@@ -730,7 +730,7 @@ static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik
             int t = tree->level_task[l];
             const sbik_task_record *task = &s->task[t];
             sbik_pinv_info info;
-            sbik_status st = sbik_nullspace(stacked, n, s->stack, &d, N, &info, &s->svd);
+            sbik_status st = sbik_nullspace_of(stacked, n, s->stack, &d, N, &info, &s->svd);
             if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
             if (stacked > 0 && info.min_singular < out->min_singular) {
                 out->min_singular = info.min_singular;

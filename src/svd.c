@@ -288,6 +288,12 @@ sbik_status sbik_nullspace_abi(int m, int n, const sbik_real *A, const sbik_damp
                                sbik_abi abi)
 {
     if (sbik_abi_check(&abi, sizeof(sbik_svd_work)) != SBIK_OK) return SBIK_ERR_CONFIG;
+    return sbik_nullspace_of(m, n, A, d, N, info, work);
+}
+
+sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d,
+                              sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work)
+{
     if (!N || !work) return SBIK_ERR_NULL;
     sbik_status st = sbik_damping_check(d);
     if (SBIK_FAILED(st)) return st;

@@ -18,6 +18,11 @@
 sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
                             sbik_svd_work *work, int *sweeps);
 
+/* sbik_nullspace for the library's own scratch, whose configuration is the
+ * library's by construction: no guard. */
+sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d,
+                              sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work);
+
 /* Column j of U (length m) and of V (length n) of the last factorisation. */
 static inline const sbik_real *sbik_svd_ucol(const sbik_svd_work *w, int j)
 {
