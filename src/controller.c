@@ -19,7 +19,6 @@ sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver,
         return SBIK_ERR_NULL;
     }
     if (sbik_abi_check(&abi, sizeof(sbik_controller)) != SBIK_OK ||
-        ctl->abi_state == SBIK_ABI_STATE_REFUSED ||
         sbik_solver_status(solver) == SBIK_ERR_CONFIG) {
         sbik_abi_mark_refused(ctl, &abi);
         return SBIK_ERR_CONFIG;

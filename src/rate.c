@@ -14,8 +14,7 @@ sbik_status sbik_rate_init_abi(sbik_rate *rate, const sbik_rate_config *config, 
     if (rate == NULL || config == NULL) {
         return SBIK_ERR_NULL;
     }
-    if (sbik_abi_check(&abi, sizeof(sbik_rate)) != SBIK_OK ||
-        rate->abi_state == SBIK_ABI_STATE_REFUSED) {
+    if (sbik_abi_check(&abi, sizeof(sbik_rate)) != SBIK_OK) {
         sbik_abi_mark_refused(rate, &abi);
         return SBIK_ERR_CONFIG;
     }

@@ -54,15 +54,14 @@ const char *sbik_params_why(const sbik_params *params)
     return NULL;
 }
 
-/* Storage a mismatched caller was refused on stays refused: a later init
- * cannot know that the storage is of the right size either. */
+/* Init never reads the storage (it may be uninitialised); it starts afresh
+ * for a matching caller, and marks the storage refused for another. */
 sbik_status sbik_solver_init_abi(sbik_solver *handle, int n, const sbik_params *params,
                                  sbik_abi abi)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     if (!solver) return SBIK_ERR_NULL;
-    if (sbik_abi_check(&abi, sizeof(sbik_solver)) != SBIK_OK ||
-        solver->abi_state == SBIK_ABI_STATE_REFUSED) {
+    if (sbik_abi_check(&abi, sizeof(sbik_solver)) != SBIK_OK) {
         sbik_abi_mark_refused(handle, &abi);
         return SBIK_ERR_CONFIG;
     }

@@ -138,9 +138,10 @@ static void test_abi_refused_solver_init_writes_only_its_mark(void **state)
     assert_int_equal(sbik_solver_status(solver), SBIK_ERR_CONFIG);
 }
 
-/* Refused once, refused for good: every later call on that storage, the
- * matching init and step included, answers SBIK_ERR_CONFIG and writes
- * nothing (a step must not write a report of the library's size). */
+/* Refused once, refused for good: every later call on that storage, a
+ * step included, answers SBIK_ERR_CONFIG and writes nothing (a step must
+ * not write a report of the library's size); only an init by a matching
+ * caller starts it afresh. */
 static void test_abi_refused_solver_stays_refused(void **state)
 {
     (void)state;
@@ -148,7 +149,6 @@ static void test_abi_refused_solver_stays_refused(void **state)
     memset(&solver, 0, sizeof solver);
     assert_int_equal(sbik_solver_init_abi(&solver, 3, NULL, smaller_caller(sizeof solver)),
                      SBIK_ERR_CONFIG);
-    assert_int_equal(sbik_solver_init(&solver, 3, NULL), SBIK_ERR_CONFIG);
     sbik_set_spec spec = {-1, 1, -SBIK_R(0.5), SBIK_R(0.5), 1, 0};
     assert_int_equal(sbik_solver_add_set(&solver, &spec, NULL), SBIK_ERR_CONFIG);
     assert_int_equal(sbik_solver_joints(&solver), 0);
@@ -164,9 +164,9 @@ static void test_abi_refused_solver_stays_refused(void **state)
     guard_check(rq, 3 * sizeof(sbik_real));
     guard_check(rr, sizeof(sbik_report));
 
-    /* Zeroed storage starts afresh. */
-    memset(&solver, 0, sizeof solver);
+    /* A matching init starts afresh. */
     assert_int_equal(sbik_solver_init(&solver, 3, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_status(&solver), SBIK_OK);
 }
 
 /* A good solver stepped by a caller whose sbik_report is smaller: refused,
@@ -243,9 +243,7 @@ static void test_abi_runner_and_controller_are_guarded(void **state)
                      SBIK_ERR_CONFIG);
     sbik_rate_tick tick = {0};
     assert_int_equal(sbik_controller_cycle(&ctl, &tick), SBIK_ERR_CONFIG);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), no_update,
-                                          no_actuate, NULL),
-                     SBIK_ERR_CONFIG);
+    assert_int_equal(sbik_controller_run(&ctl, &rate, 1), SBIK_ERR_CONFIG);
 
     /* A controller cannot bind a refused solver. */
     memset(&ctl, 0, sizeof ctl);
@@ -262,9 +260,7 @@ static void test_abi_runner_and_controller_are_guarded(void **state)
     sbik_abi other = sbik_abi_here(sizeof rate);
     other.version += 1;
     assert_int_equal(sbik_rate_init_abi(&rate, &cfg, other), SBIK_ERR_CONFIG);
-    assert_int_equal(sbik_rate_init(&rate, &cfg), SBIK_ERR_CONFIG);
     assert_int_equal(sbik_controller_run(&ctl, &rate, 1), SBIK_ERR_CONFIG);
-    memset(&rate, 0, sizeof rate);
     assert_int_equal(sbik_rate_init(&rate, &cfg), SBIK_OK);
 }
 

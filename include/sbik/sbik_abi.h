@@ -22,7 +22,9 @@
  * 32-bit state word (SBIK_ABI_STATE_*). A refused init writes
  * SBIK_ABI_STATE_REFUSED there (sbik_abi_mark_refused, only when the
  * caller's object has room for it), and every later call on that object
- * returns SBIK_ERR_CONFIG (sbik_abi_state_status).
+ * returns SBIK_ERR_CONFIG (sbik_abi_state_status) - every call but an init
+ * by a matching caller, which never reads the storage (it may be
+ * uninitialised memory) and starts afresh.
  *
  * How a module applies it (src/solver.c is the model):
  *
@@ -37,7 +39,11 @@
  *             sbik_abi_mark_refused(t, &abi);
  *             return SBIK_ERR_CONFIG;
  *         }
- *         ... and every later call starts with sbik_abi_state_status(state word).
+ *         t->abi_state = SBIK_ABI_STATE_READY; ...
+ *     every other call on t starts with sbik_abi_state_status(t->abi_state);
+ *     a call that also writes other configuration-sized caller storage (a
+ *     report) takes an sbik_abi of that type, checks it, and on a mismatch
+ *     sets t->abi_state = SBIK_ABI_STATE_REFUSED (see sbik_solver_step).
  *
  * sbik_abi_explain turns a refusal into a message naming the parameter
  * ("SBIK_MAX_JOINTS: application 4, library 12"). Define

@@ -7,9 +7,13 @@
  *                    optionally _set_safety, _set_speed_limits, _set_trace;
  *   every period:    feed every task (sbik_solver_feed_*), then
  *                    sbik_solver_step -> qdot and a report.
- * The solver is a caller-owned struct sized by sbik_config.h; it holds all
- * the memory a step needs and no pointer to anything outside but the trace
- * callback. Two solvers never interfere. Nothing allocates, prints or blocks.
+ * The solver is caller-owned, opaque storage of SBIK_SOLVER_SIZE bytes,
+ * sized by sbik_config.h; it holds all the memory a step needs and no
+ * pointer to anything outside but the trace callback. Two solvers never
+ * interfere. Nothing allocates, prints or blocks. The application and the
+ * archive must be compiled with the same limits and scalar type: init and
+ * step check it (sbik_abi.h, reference §10) and answer SBIK_ERR_CONFIG
+ * otherwise.
  *
  * Every configuration call validates its input and changes nothing when it
  * refuses. A failed step writes qdot = 0 (a safe stop) and leaves the solver
@@ -154,8 +158,9 @@ typedef struct {
  * SBIK_ERR_CONFIG (sbik_abi.h) when the caller was compiled with other
  * limits, scalar type or version than the library: nothing is written but
  * the refusal mark, and every later call on that storage returns
- * SBIK_ERR_CONFIG too (zero the storage to use it again with a matching
- * build). To say which parameter differs:
+ * SBIK_ERR_CONFIG too, steps included, until an init by a matching caller
+ * starts it afresh (init never reads the storage, which may be
+ * uninitialised). To say which parameter differs:
  *   sbik_abi mine = SBIK_ABI_OF(sbik_solver); char why[80];
  *   sbik_abi_explain(&mine, 0, why, sizeof why);  ("SBIK_MAX_JOINTS: application 4, library 12") */
 sbik_status sbik_solver_init_abi(sbik_solver *solver, int n, const sbik_params *params,
