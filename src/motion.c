@@ -146,7 +146,7 @@ uint32_t sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree)
 int sbik_motion_select(sbik_solver_impl *s, sbik_outcome *out)
 {
     if (!out->have_keep || out->keep_mask == out->best_mask) return 0;
-    /* No worse by SPEC §5 step 2, and close enough by step 3. */
+    /* No worse by reference §5 step 2, and close enough by step 3. */
     if (out->keep_key != out->best_key) return 0;
     sbik_real share = 1 - s->motion.continuity;
     if (!(out->keep_norm2 >= share * share * out->best_norm2)) return 0;
@@ -256,7 +256,7 @@ static sbik_real larger(sbik_real a, sbik_real b)
 }
 
 /* The smallest s for which base + s (target - base) keeps the speed limits
- * and the braking bound of every task that SPEC §6 protects (all set-based
+ * and the braking bound of every task that reference §6 protects (all set-based
  * tasks inside their sets but the violated ones); 0 with safety off.
  * slack: the room gets the rounding of its difference and, as for
  * validity, a rate within vtol of the bound counts as on it. That is the

@@ -195,7 +195,7 @@ int sbik_motion_select(sbik_solver_impl *s, sbik_outcome *out);
 sbik_real sbik_motion_room(const sbik_solver_impl *s, const sbik_real *J, sbik_real room,
                            sbik_real dt);
 
-/* Acceleration and jerk limits on qdot (in: SPEC §6's result, out: the
+/* Acceleration and jerk limits on qdot (in: reference §6's result, out: the
  * command), the hard bounds of the tasks but violated (task bits) and the
  * speed limits winning when safety is on; limit (in: what set alpha)
  * becomes the last rule that shortened the command. */

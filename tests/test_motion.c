@@ -48,7 +48,7 @@ static void set_previous(sbik_solver *s, const sbik_real *qdot, const sbik_real 
  * with gain 1, so included it pushes back: r = -sigma on joint 0; task 1
  * equality J = [1 1], error e = -1. Included: N = diag(0, 1), qdot =
  * [r, e/2], norm^2 = r^2 + 1/4. Excluded: qdot = [e/2, e/2], norm^2 = 1/2,
- * valid (J0 qdot = -1/2 <= 0). SPEC §5 takes the included one iff
+ * valid (J0 qdot = -1/2 <= 0). reference §5 takes the included one iff
  * r^2 > 1/4, i.e. sigma > 1/2: a near-tie at sigma = 1/2. */
 
 static void setup_tie(sbik_solver *s, int method, sbik_real continuity)
@@ -95,10 +95,10 @@ static void test_near_tie_does_not_flip_with_continuity(void **state)
         setup_tie(&twin, method, SBIK_R(0.1));
         for (int k = 0; k < 6; k++) {
             uint32_t off = step_tie(&solver, sigma[k], &rep);
-            assert_int_equal(off, k % 2 == 0 ? 1u : 0u); /* SPEC §5 by hand */
+            assert_int_equal(off, k % 2 == 0 ? 1u : 0u); /* reference §5 by hand */
             assert_int_equal(rep.motion.acted, 0u);
             uint32_t on = step_tie(&twin, sigma[k], &rep);
-            /* The first choice is SPEC §5's; afterwards the previous one is
+            /* The first choice is reference §5's; afterwards the previous one is
              * within 10 % of the best's norm and is kept. */
             assert_int_equal(on, 1u);
             assert_int_equal(rep.motion.acted, k % 2 == 1 ? (unsigned)SBIK_MOTION_KEPT : 0u);
@@ -383,7 +383,7 @@ static void test_refused_step_changes_no_motion_state(void **state)
     assert_int_equal(step_brake(&solver, 0, &qdot, &rep), SBIK_OK);
     assert_int_equal(step_brake(&twin, 0, &other, &rep), SBIK_OK);
     assert_int_equal(sbik_solver_get_motion_state(&solver, &before), SBIK_OK);
-    /* Task 1 not fed: refused, qdot = 0 (SPEC §7), nothing committed. */
+    /* Task 1 not fed: refused, qdot = 0 (reference §7), nothing committed. */
     const sbik_real J = 1;
     assert_int_equal(sbik_solver_feed_set(&solver, 0, &J, 0), SBIK_OK);
     assert_int_equal(sbik_solver_step(&solver, BRAKE_DT, &qdot, &rep), SBIK_ERR_MISSING_DATA);

@@ -3,7 +3,7 @@
  * joint acceleration and jerk limits, and the braking bound that keeps the
  * set-based tasks' hard bounds under those limits. All off by default: a
  * solver that never calls these functions runs the paper's algorithm (with
- * SPEC §6 when safety is on) exactly.
+ * reference §6 when safety is on) exactly.
  *
  * The rules make a step depend on the previous period: the previous command
  * (and the one before it, for the jerk) and the previous choice. That state
@@ -11,11 +11,11 @@
  * sbik_solver_get_motion_state / _set_motion_state read and write it (to
  * replay a logged step, or to start from a measured velocity).
  *
- * The rules of one step, in the order they apply (docs/reference.md):
- *   1. selection (SPEC §5), then continuity: the previous choice is kept when
- *      it is no worse by SPEC §5's step 2 and its norm is within the
+ * The rules of one step, in the order they apply (reference §11, docs/reference.md):
+ *   1. selection (reference §5), then continuity: the previous choice is kept when
+ *      it is no worse by reference §5's step 2 and its norm is within the
  *      continuity fraction of the best's;
- *   2. SPEC §6 scale alpha, where (with acceleration limits) the room to a
+ *   2. reference §6 scale alpha, where (with acceleration limits) the room to a
  *      hard bound is what the limits can still stop within;
  *   3. acceleration limits: q̇ = q̇prev + beta (v - q̇prev), the largest
  *      beta <= 1 within q̈max dt per joint;
@@ -47,7 +47,7 @@ typedef struct {
 
 /* What the rules did in a step (sbik_report.motion). */
 enum {
-    SBIK_MOTION_KEPT = 1,     /* continuity kept the previous choice over SPEC §5's best */
+    SBIK_MOTION_KEPT = 1,     /* continuity kept the previous choice over reference §5's best */
     SBIK_MOTION_ACCEL = 2,    /* the acceleration limits shortened the change (beta < 1) */
     SBIK_MOTION_JERK = 4,     /* the jerk limits shortened it (gamma < 1) */
     SBIK_MOTION_OVERRIDE = 8  /* a hard bound needed more change than the acceleration or

@@ -248,7 +248,7 @@ sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *b
  * is included iff it was included in the previous choice, so a task that
  * has just become active starts excluded, as it was before: the previous
  * period's stack of tasks), when its violation vector equals the best's
- * (SPEC §5 step 2) and its norm is at least (1 - c) times the best's. */
+ * (reference §5 step 2) and its norm is at least (1 - c) times the best's. */
 sbik_status sbik_solver_set_continuity(sbik_solver *solver, sbik_real c);
 
 /* Joint acceleration limits (n values > 0, rad/s^2, may be INFINITY), or
