@@ -4,7 +4,7 @@
  * same build: every set-based bound held in every row, joint accelerations
  * within 100 rad/s^2 in every row but those the report lists as safety
  * overrides, at least 5x fewer changes of the chosen candidate than safe
- * mode, tracking in GYM.md's windows within 2x of safe mode's; and every
+ * mode, tracking in the gym's windows (0-4 s, 9-12 s) within 2x of safe mode's; and every
  * sampled CSV row replayed exactly by sbik-solve from a file that carries
  * the previous period's state (the `motion` and `previous` lines).
  */
