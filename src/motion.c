@@ -172,10 +172,18 @@ static sbik_real piece_speed(sbik_real a, sbik_real u, sbik_real m)
 static sbik_real stop_speed(sbik_real room, sbik_real decel, sbik_real dt)
 {
     if (!(room > 0)) return 0;
-    if (!isfinite(decel)) return room / dt;
-    sbik_real a = decel * dt;
+    sbik_real a = decel * dt, first_order = room / dt;
+    if (!isfinite(a)) return first_order;
+    if (!(a > 0)) return 0; /* nothing can stop: do not approach */
     sbik_real u = room / (dt * a);
-    if (!(a > 0) || !(u <= SBIK_R(1e30))) return 0; /* nothing can stop: do not approach */
+    if (!(u <= SBIK_R(1e12))) {
+        /* Far from the bound (m beyond 1e6): D(v) <= dt a (x^2 + x + 1/4) / 2
+         * with x = v / a (the chords of x^2/2 + x/2 lie at most 1/8 above
+         * it), so v = a (sqrt(2u) - 1/2) stops in time, and is off by less
+         * than a part in 1e6. */
+        sbik_real v = sbik_sqrt(2 * decel * room) - a / 2;
+        return v < first_order ? v : first_order;
+    }
     sbik_real m = sbik_floor((sbik_sqrt(8 * u + 1) - 1) / 2);
     sbik_real v = piece_speed(a, u, m);
     sbik_real up = piece_speed(a, u, m + 1);
@@ -184,7 +192,6 @@ static sbik_real stop_speed(sbik_real room, sbik_real decel, sbik_real dt)
         sbik_real down = piece_speed(a, u, m - 1);
         if (down < v) v = down;
     }
-    sbik_real first_order = room / dt;
     return v < first_order ? v : first_order;
 }
 
@@ -336,8 +343,11 @@ void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbi
     const sbik_motion *m = &s->motion;
     const sbik_real *prev = m->state.qdot;
     int n = s->n, override = 0;
+    sbik_real target[SBIK_MAX_JOINTS];
     rep->accel_scale = 1;
     rep->jerk_scale = 1;
+    if (!m->has_accel && !m->has_jerk) return;
+    for (int i = 0; i < n; i++) target[i] = qdot[i];
     if (m->has_accel) {
         sbik_limit by = {SBIK_LIMIT_ACCEL, -1};
         rep->accel_scale =
@@ -357,6 +367,12 @@ void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbi
         if (rep->jerk_scale < 1) rep->acted |= SBIK_MOTION_JERK;
         if (override) rep->acted |= SBIK_MOTION_OVERRIDE;
         if (rep->jerk_scale < 1 || override) *limit = by;
+    }
+    /* Only a blend of finite numbers that overflowed could be non-finite:
+     * then the step keeps reference §6's velocity (never a non-finite one). */
+    if (!sbik_all_finite(n, qdot)) {
+        for (int i = 0; i < n; i++) qdot[i] = target[i];
+        rep->acted |= SBIK_MOTION_OVERRIDE;
     }
 }
 

@@ -281,6 +281,47 @@ static void test_task_space_bound_kept_within_the_limits(void **state)
     }
 }
 
+/* Seeded random problems over wide ranges (previous speeds to 1e3 rad/s,
+ * limits 1e-3 .. 1e6 rad/s^2, distances 1e-9 .. 1e9, dt 1e-6 .. 1): the
+ * command is finite, within the limit unless the report lists an override,
+ * and never carries the joint past its bound (to first order). */
+static void test_random_steps_keep_limits_bounds_and_finiteness(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 1313);
+    for (int trial = 0; trial < 400; trial++) {
+        sbik_real qddmax = (sbik_real)pow(10, test_rng_range(&rng, -3, 6));
+        sbik_real dt = (sbik_real)pow(10, test_rng_range(&rng, -6, 0));
+        sbik_real dist = (sbik_real)pow(10, test_rng_range(&rng, -9, 9));
+        sbik_real prev = (sbik_real)test_rng_range(&rng, -1e3, 1e3);
+        sbik_real pull = (sbik_real)test_rng_range(&rng, -1e3, 1e3);
+        sbik_set_spec lim = {-INFINITY, 0, -INFINITY, 0, 1, 0};
+        sbik_real q = -dist, qdot, J = 1;
+        sbik_report rep;
+        assert_int_equal(sbik_solver_init(&solver, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_add_set(&solver, &lim, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_accel_limits(&solver, &qddmax), SBIK_OK);
+        set_previous(&solver, &prev, NULL, 0, 0);
+        assert_int_equal(sbik_solver_feed_set(&solver, 0, &J, q), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_equality(&solver, 1, &J, &pull, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_step(&solver, dt, &qdot, &rep), SBIK_OK);
+        assert_true(isfinite(qdot));
+        if (!(rep.motion.acted & SBIK_MOTION_OVERRIDE)) {
+            double change = fabs((double)qdot - (double)prev);
+            if (!(change <= (double)qddmax * (double)dt * (1 + 1e3 * TEST_EPS) +
+                                1e3 * TEST_EPS * fabs((double)prev)))
+                fail_msg("trial %d: change %g over %g", trial, change,
+                         (double)qddmax * (double)dt);
+        }
+        /* past the bound by no more than a rate within vtol for dt */
+        double next = (double)q + (double)dt * (double)qdot;
+        if (!(next <= (VTOL + 1e3 * TEST_EPS) * (double)dt + 1e3 * TEST_EPS * (double)dist))
+            fail_msg("trial %d: q %g -> %g past the bound 0", trial, (double)q, next);
+    }
+}
+
 /* ---- convex combinations ---- */
 
 /* n = 2, task 0 set J = [1 0], side +1 active and frozen (gain 0), inside
@@ -489,6 +530,7 @@ int main(void)
         cmocka_unit_test(test_bound_approached_at_speed_stops_exactly_at_it),
         cmocka_unit_test(test_without_room_the_hard_bound_wins_and_says_so),
         cmocka_unit_test(test_task_space_bound_kept_within_the_limits),
+        cmocka_unit_test(test_random_steps_keep_limits_bounds_and_finiteness),
         cmocka_unit_test(test_blend_of_valid_velocities_stays_valid),
         cmocka_unit_test(test_report_validity_is_that_of_the_final_command),
         cmocka_unit_test(test_jerk_limit_ramps_the_acceleration),
