@@ -611,7 +611,7 @@ static void test_summary_says_why_sets_were_not_satisfied(void **state)
     if (!strstr(text, want)) fail_msg("summary lacks '%s':\n%s", want, text);
     assert_non_null(strstr(text, "let go by the priorities"));
     assert_true(sum.let_go_t[GYM_TASK_ORIENTATION] >= 0 &&
-                sum.let_go_t[GYM_TASK_ORIENTATION] <= V(r, first, C_T));
+                sum.let_go_t[GYM_TASK_ORIENTATION] <= (double)r->tr.row[first].t);
     free(text);
 
     summary_text(&block_run, &sum, &text);
