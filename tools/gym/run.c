@@ -158,14 +158,15 @@ static void summarize_motion(const gym_trace *tr, gym_summary *sum)
         if (r->motion & SBIK_MOTION_ACCEL)
             sum->accel_rows++;
         for (i = 0; k > 0 && i < GYM_DOF; i++) {
-            double a = ((double)r->qd[i] - (double)tr->row[k - 1].qd[i]) / dt;
+            double v = (double)r->qd[i], v0 = (double)tr->row[k - 1].qd[i];
+            double a = (v - v0) / dt;
             if (fabs(a) > sum->accel_max) {
                 sum->accel_max = fabs(a);
                 sum->accel_max_t = (double)r->t;
                 sum->accel_max_joint = i;
             }
-            /* A relative slack for the rounding of the difference itself. */
-            if (fabs(a) > limit * (1.0 + 1e-6))
+            /* Over the limit beyond the rounding of the two speeds. */
+            if (fabs(v - v0) > limit * dt + 4 * (double)SBIK_REAL_EPSILON * (fabs(v) + fabs(v0)))
                 over = 1;
             if (k > 1) {
                 double a0 = ((double)tr->row[k - 1].qd[i] - (double)tr->row[k - 2].qd[i]) / dt;
