@@ -407,67 +407,80 @@ static int fig_joints(figdata *fd, const char *path)
 
 /* ---- joint speeds and accelerations (issue 13) ---- */
 
-/* Row k's value of joint j: its speed (derivative 0) or the acceleration
- * between rows k - 1 and k (derivative 1; 0 at row 0). */
-static double joint_rate(const gym_trace *tr, long k, int j, int derivative)
+int gym_write_rate_figure(const char *path, int n, long rows, const double *t, const double *qd,
+                          const double *limit, double dt, int derivative, double *scratch)
 {
-    if (!derivative)
-        return (double)tr->row[k].qd[j];
-    if (k == 0)
-        return 0.0;
-    return ((double)tr->row[k].qd[j] - (double)tr->row[k - 1].qd[j]) / (double)GYM_DT;
-}
-
-/* One panel per joint of its speed or acceleration, with +-limit when finite. */
-static int fig_joint_rates(figdata *fd, const char *path, int derivative)
-{
-    const gym_trace *tr = fd->tr;
-    double tend = (double)tr->row[tr->rows - 1].t;
-    double limit = derivative ? (double)tr->world.qddmax : (double)tr->world.qdmax;
     const char *name = derivative ? "qdd" : "qd";
     const char *unit = derivative ? "rad/s^2" : "rad/s";
-    const double W = 1000, ph = 160, H = 4 * (ph + 60) + 70;
+    const double W = 1000, ph = n > 4 ? 110 : 160, H = n * (ph + 60) + 70;
+    double tend = t[rows - 1];
     svg_doc d;
-    long k;
-    int j;
 
     if (svg_open(&d, path, W, H, derivative ? "Joint accelerations" : "Joint speeds") != 0)
         return -1;
-    for (j = 0; j < GYM_DOF; j++) {
+    for (int j = 0; j < n; j++) {
         svg_plot p;
-        double top = isfinite(limit) ? limit : 0.0;
-        char title[96], id[32], attrs[96], ylabel[32];
-        for (k = 0; k < tr->rows; k++) {
-            fd->a[k] = joint_rate(tr, k, j, derivative);
-            top = fmax(top, fabs(fd->a[k]));
+        double top = isfinite(limit[j]) ? limit[j] : 0.0;
+        char title[96], id[32], attrs[96];
+        for (long k = 0; k < rows; k++) {
+            /* row k's speed, or the acceleration between rows k - 1 and k */
+            scratch[k] = !derivative ? qd[k * n + j]
+                         : k == 0    ? 0.0
+                                     : (qd[k * n + j] - qd[(k - 1) * n + j]) / dt;
+            top = fmax(top, fabs(scratch[k]));
         }
         top = top > 0 ? top * 1.1 : 1.0;
         svg_plot_init(&p, &d, 90, 40 + j * (ph + 60), W - 130, ph, 0, tend, -top, top, 0);
         snprintf(title, sizeof title, "Joint %d %s, limit %g %s", j + 1,
-                 derivative ? "acceleration" : "speed", limit, unit);
-        snprintf(ylabel, sizeof ylabel, "%s", unit);
-        svg_plot_axes(&p, title, j == GYM_DOF - 1 ? "t (s)" : NULL, ylabel);
-        if (isfinite(limit)) {
+                 derivative ? "acceleration" : "speed", limit[j], unit);
+        svg_plot_axes(&p, title, j == n - 1 ? "t (s)" : NULL, unit);
+        if (isfinite(limit[j])) {
             snprintf(id, sizeof id, "%s%d-limit-max", name, j + 1);
-            svg_plot_hline(&p, limit, id, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
+            svg_plot_hline(&p, limit[j], id, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
             snprintf(id, sizeof id, "%s%d-limit-min", name, j + 1);
-            svg_plot_hline(&p, -limit, id, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
+            svg_plot_hline(&p, -limit[j], id, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
         }
         snprintf(id, sizeof id, "%s%d", name, j + 1);
-        snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.2\"", joint_color[j]);
-        svg_plot_series(&p, fd->t, fd->a, tr->rows, id, attrs);
+        snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"1.2\"",
+                 joint_color[j % GYM_DOF]);
+        svg_plot_series(&p, t, scratch, rows, id, attrs);
     }
     return svg_close(&d);
 }
 
+/* The planar run's q-dot, rows x GYM_DOF, into a fresh array (NULL: out of memory). */
+static double *trace_qd(const gym_trace *tr)
+{
+    double *qd = malloc((size_t)tr->rows * GYM_DOF * sizeof *qd);
+    for (long k = 0; qd && k < tr->rows; k++)
+        for (int j = 0; j < GYM_DOF; j++)
+            qd[k * GYM_DOF + j] = (double)tr->row[k].qd[j];
+    return qd;
+}
+
+static int fig_rates(figdata *fd, const char *path, int derivative)
+{
+    const gym_world *w = &fd->tr->world;
+    double limit[GYM_DOF];
+    double *qd = trace_qd(fd->tr);
+    int rc;
+    for (int j = 0; j < GYM_DOF; j++)
+        limit[j] = derivative ? (double)w->qddmax : (double)w->qdmax;
+    rc = qd ? gym_write_rate_figure(path, GYM_DOF, fd->tr->rows, fd->t, qd, limit,
+                                    (double)GYM_DT, derivative, fd->a)
+            : -1;
+    free(qd);
+    return rc;
+}
+
 static int fig_speed(figdata *fd, const char *path)
 {
-    return fig_joint_rates(fd, path, 0);
+    return fig_rates(fd, path, 0);
 }
 
 static int fig_accel(figdata *fd, const char *path)
 {
-    return fig_joint_rates(fd, path, 1);
+    return fig_rates(fd, path, 1);
 }
 
 /* ---- obstacle distance (Fig. 8) ---- */

@@ -13,4 +13,13 @@
  * Returns 0, or -1 when a file cannot be written. */
 int gym_write_figures(const gym_trace *tr, const char *dir);
 
+/* One figure of n joints' speeds (derivative 0) or their accelerations
+ * between consecutive rows (derivative 1, the difference over dt): rows
+ * samples at times t of qd (rows x n, row-major), with +-limit[j] where
+ * finite; scratch holds rows values. Series ids qdJ / qddJ, lines
+ * qdJ-limit-max/-min. Shared by the planar and the Panda figures.
+ * Returns 0, or -1 when the file cannot be written. */
+int gym_write_rate_figure(const char *path, int n, long rows, const double *t, const double *qd,
+                          const double *limit, double dt, int derivative, double *scratch);
+
 #endif /* SBIK_GYM_FIGURES_H */
