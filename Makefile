@@ -6,6 +6,7 @@
 #   make cortex-m4  the library cross-built for a Cortex-M4F
 #   make install    headers, archive, port and pkg-config module of this
 #                   build (double or float) under $(DESTDIR)$(PREFIX)
+#   make check-abi / check-build / check-cmake   the integration contract (mk/abi.mk)
 #
 # CC and CFLAGS from the command line are appended to, never replaced;
 # LDFLAGS and LDLIBS are passed to every link. SBIK_REAL=float selects the
@@ -201,7 +202,7 @@ clean:
 	rm -rf build
 
 help:
-	@sed -n '3,11p' Makefile
+	@sed -n '3,15p' Makefile
 
 # What every object includes, as the compiler found it (-MMD -MP).
 -include $(shell find $(BUILD)/obj $(ARM_BUILD)/obj -name '*.d' 2>/dev/null)
