@@ -32,10 +32,10 @@ check-abi:
 
 # make check-build: the flags stamp, header dependencies, LDFLAGS and the
 # installs (both scalar types, pkg-config and plain consumers); see
-# tests/build/check_build.sh.
+# tests/install/check_build.sh.
 .PHONY: check-build
 check-build:
-	@MAKE="$(MAKE)" CC="$(CC)" sh tests/build/check_build.sh
+	@MAKE="$(MAKE)" CC="$(CC)" sh tests/install/check_build.sh
 
 # make check-cmake: tests/cmake/ (a consumer of CMakeLists.txt) configured,
 # built and run with the default configuration and with float, 7 joints.

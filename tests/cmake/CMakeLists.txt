@@ -5,6 +5,6 @@
 cmake_minimum_required(VERSION 3.13)
 project(sbik_cmake_consumer LANGUAGES C)
 add_subdirectory("${CMAKE_CURRENT_SOURCE_DIR}/../.." sbik)
-add_executable(consumer "${CMAKE_CURRENT_SOURCE_DIR}/../build/consumer.c")
+add_executable(consumer "${CMAKE_CURRENT_SOURCE_DIR}/../install/consumer.c")
 target_compile_definitions(consumer PRIVATE SBIK_CONSUMER_PORT_IN_REPO)
 target_link_libraries(consumer PRIVATE sbik::sbik sbik::port_posix)

@@ -1,0 +1,58 @@
+/*
+ * consumer.c - a program built against an installed sbik (tests/install/
+ * check_build.sh compiles it with pkg-config's flags of each variant, and
+ * with nothing but -I; tests/cmake/ builds it with the CMake entry point): one solver step and two cycles of the runner on the
+ * installed POSIX port. Prints the configuration it saw; exit 0 when every
+ * call worked, so the archive and the headers agree.
+ */
+#include <stdio.h>
+#include "sbik/sbik.h"
+#ifdef SBIK_CONSUMER_PORT_IN_REPO
+#include "sbik_port_posix.h" /* the repository's port/posix/ (the CMake target) */
+#else
+#include "sbik/sbik_port_posix.h" /* as installed */
+#endif
+
+static sbik_solver solver;
+static sbik_controller ctl;
+static sbik_rate rate;
+
+static sbik_status update(void *user, sbik_solver *s, const sbik_real *q,
+                          const sbik_rate_tick *tick)
+{
+    (void)user; (void)tick;
+    return sbik_solver_feed_joint_limits(s, 0, q);
+}
+
+static void actuate(void *user, int n, const sbik_real *q, const sbik_real *qdot)
+{
+    (void)user; (void)n; (void)q; (void)qdot;
+}
+
+static int fail(const char *what, sbik_status st)
+{
+    sbik_abi mine = SBIK_ABI_OF(sbik_solver);
+    char why[96];
+    printf("FAIL %s: %s (%s)\n", what, sbik_status_str(st), sbik_abi_explain(&mine, 0, why, sizeof why));
+    return 1;
+}
+
+int main(void)
+{
+    const sbik_real qmin[2] = {-1, -1}, qmax[2] = {1, 1}, q0[2] = {SBIK_R(0.95), 0};
+    sbik_rate_config cfg = {1000000u, SBIK_OVERRUN_SKIP, 0};
+    sbik_status st;
+    printf("%s %d joints %d tasks\n", sizeof(sbik_real) == sizeof(float) ? "float" : "double",
+           SBIK_MAX_JOINTS, SBIK_MAX_TASKS);
+    if ((st = sbik_solver_init(&solver, 2, NULL)) != SBIK_OK) return fail("init", st);
+    st = sbik_solver_add_joint_limits(&solver, qmin, qmax, SBIK_R(0.1), 1, 0, NULL);
+    if (st != SBIK_OK) return fail("add_joint_limits", st);
+    if (sbik_port_init() != 0) return fail("port", SBIK_ERR_STATE);
+    st = sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.001), update, actuate, NULL);
+    if (st != SBIK_OK) return fail("controller_init", st);
+    if ((st = sbik_rate_init(&rate, &cfg)) != SBIK_OK) return fail("rate_init", st);
+    if ((st = sbik_controller_run(&ctl, &rate, 2)) != SBIK_OK) return fail("run", st);
+    if (ctl.last_status != SBIK_OK || !(ctl.qdot[0] < 0)) return fail("step", ctl.last_status);
+    printf("ok: joint 0 pushed back from its bound at %g rad/s\n", (double)ctl.qdot[0]);
+    return 0;
+}
