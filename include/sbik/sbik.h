@@ -7,6 +7,7 @@
 #include "sbik_linalg.h"
 #include "sbik_solver.h"
 #include "sbik_rate.h"
+#include "sbik_chain.h"
 
 #define SBIK_VERSION "0.1.0"
 

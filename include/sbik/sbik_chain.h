@@ -1,0 +1,243 @@
+/*
+ * sbik_chain.h - serial-chain kinematics and the ready-made tasks that feed
+ * a solver from them (docs/chain.md).
+ *
+ * Life of a chain:
+ *   describe once:  an sbik_chain_desc (joints in any of three forms, base,
+ *                   tool, limits), then SBIK_CHAIN_INIT(&chain, &desc);
+ *   every period:   sbik_chain_update(&chain, q) computes every frame (one
+ *                   sin/cos pair per revolute joint, nothing else
+ *                   transcendental); then, from those frames only, poses,
+ *                   Jacobians and the task feeds (sbik_chain_feed_*).
+ *
+ * Frames: 0 is the base (after the base transform), i = 1..n the frame of
+ * link i (after joint i: for DH forms the classic DH frame i), n + 1 the
+ * tool (link n's frame times the tool transform). Everything is expressed in
+ * the world frame the base transform is given in. Jacobians are row-major,
+ * rows x n, columns in joint order; a 6-row Jacobian has rows vx vy vz wx wy
+ * wz. Units: metres, radians, seconds.
+ *
+ * The chain is a caller-owned, statically sized object whose layout is
+ * private (src/chain_internal.h); it holds no pointer. The solver knows
+ * nothing of it: the feeds only call sbik_solver_feed_*. Nothing allocates,
+ * prints or blocks.
+ */
+#ifndef SBIK_CHAIN_H
+#define SBIK_CHAIN_H
+
+#include <stdint.h>
+#include "sbik_solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    SBIK_JOINT_REVOLUTE = 0,
+    SBIK_JOINT_PRISMATIC = 1
+} sbik_joint_type;
+
+/* How a joint's transform is written (q the joint variable):
+ *   DH      standard DH  T = Rz(theta) Tz(d) Tx(a) Rx(alpha)
+ *   MDH     modified (Craig) DH  T = Rx(alpha) Tx(a) Rz(theta) Tz(d)
+ *           with theta = q + offset for a revolute joint (d fixed),
+ *           d = q + offset for a prismatic one (theta fixed);
+ *   ORIGIN  URDF style: the fixed origin (xyz, then R = Rz(yaw) Ry(pitch)
+ *           Rx(roll)), then the motion about / along the unit axis (given
+ *           in the origin's frame, normalised at init) by q + offset. */
+typedef enum {
+    SBIK_FORM_DH = 0,
+    SBIK_FORM_MDH = 1,
+    SBIK_FORM_ORIGIN = 2
+} sbik_joint_form;
+
+/* A fixed transform: translation xyz (m), then rotation Rz(rpy[2])
+ * Ry(rpy[1]) Rx(rpy[0]) (rad, about fixed X, Y, Z). All zero: identity. */
+typedef struct {
+    sbik_real xyz[3];
+    sbik_real rpy[3];
+} sbik_frame_spec;
+
+typedef struct {
+    sbik_joint_type type;
+    sbik_joint_form form;
+    /* DH and MDH: a (m), alpha (rad), and the fixed one of d (m, revolute)
+     * or theta (rad, prismatic). */
+    sbik_real a, alpha, fixed;
+    sbik_real offset;          /* added to q (rad or m), every form */
+    sbik_frame_spec origin;    /* ORIGIN only */
+    sbik_real axis[3];         /* ORIGIN only: nonzero */
+    /* Position limits qmin <= qmax (-INFINITY / INFINITY: none) and speed
+     * limit qdmax > 0 (INFINITY: none). */
+    sbik_real qmin, qmax, qdmax;
+} sbik_joint_spec;
+
+/* A chain: n joints (1..SBIK_MAX_JOINTS) joint[0..n-1], base and tool
+ * transforms (all zero: identity). */
+typedef struct {
+    int n;
+    const sbik_joint_spec *joint;
+    sbik_frame_spec base;
+    sbik_frame_spec tool;
+} sbik_chain_desc;
+
+/* Fill a joint spec with no limits (qmin -INF, qmax +INF, qdmax +INF), every
+ * geometric value zero and the axis z; the caller sets the rest. */
+void sbik_joint_spec_default(sbik_joint_spec *joint);
+
+/* Largest |value| accepted for a length, angle or joint variable: beyond it
+ * products lose every digit (SBIK_ERR_RANGE). */
+#define SBIK_CHAIN_MAX_MAGNITUDE SBIK_R(1e6)
+
+/* ---- the object: statically sized, layout private ---- */
+
+/* Storage words per joint and fixed: src/chain.c asserts that its private
+ * layout fits. */
+#define SBIK_CHAIN_WORDS (64 * SBIK_MAX_JOINTS + 80)
+
+typedef struct {
+    union {
+        sbik_real r;
+        void *p;
+        long l;
+    } storage[SBIK_CHAIN_WORDS];
+} sbik_chain;
+
+/* What the caller's compiler saw, passed by SBIK_CHAIN_INIT so the library
+ * can refuse a caller built with other limits or another scalar type. */
+#define SBIK_CHAIN_INIT(chain, desc)                                                    \
+    sbik_chain_init_checked((chain), (desc), sizeof(sbik_chain), SBIK_MAX_JOINTS,       \
+                            (int)sizeof(sbik_real))
+
+/* Validate desc and set chain up (q = 0 is not computed: call update).
+ * Use SBIK_CHAIN_INIT. Returns SBIK_ERR_CONFIG (nothing written) when
+ * chain_size, max_joints or real_size differ from the library's;
+ * SBIK_ERR_NULL, SBIK_ERR_SIZE (n), SBIK_ERR_NONFINITE, SBIK_ERR_RANGE
+ * (a magnitude over SBIK_CHAIN_MAX_MAGNITUDE), SBIK_ERR_BOUNDS (qmin > qmax,
+ * qdmax <= 0), SBIK_ERR_PARAM (bad type or form, zero axis). On any error
+ * the chain is left unusable (update returns SBIK_ERR_STATE). */
+sbik_status sbik_chain_init_checked(sbik_chain *chain, const sbik_chain_desc *desc,
+                                    unsigned long chain_size, int max_joints, int real_size);
+
+/* Joints of an initialised chain, 0 otherwise. */
+int sbik_chain_joints(const sbik_chain *chain);
+
+/* Position limits (n each, may be infinite) and speed limits (n, may be
+ * INFINITY) of the description; any output may be NULL. */
+sbik_status sbik_chain_limits(const sbik_chain *chain, sbik_real *qmin, sbik_real *qmax,
+                              sbik_real *qdmax);
+
+/* Every frame at q (n values, |q| <= SBIK_CHAIN_MAX_MAGNITUDE). Returns
+ * SBIK_ERR_NONFINITE / SBIK_ERR_RANGE (the frames are then unusable until the
+ * next good update), SBIK_ERR_STATE if not initialised. */
+sbik_status sbik_chain_update(sbik_chain *chain, const sbik_real *q);
+
+/* Pose of frame (0..n+1) at the last update: R (3x3 row-major) and p (3);
+ * either may be NULL. SBIK_ERR_STATE before a good update, SBIK_ERR_SIZE for
+ * a frame out of range. */
+sbik_status sbik_chain_frame(const sbik_chain *chain, int frame, sbik_real R[9], sbik_real p[3]);
+
+/* World position of the point `point` (given in frame's coordinates), and
+ * its position Jacobian (3 x n, NULL: not wanted). Joints after the frame's
+ * link give zero columns. */
+sbik_status sbik_chain_point(const sbik_chain *chain, int frame, const sbik_real point[3],
+                             sbik_real p[3], sbik_real *J);
+
+/* Geometric Jacobian (6 x n) of a frame: linear rows of its origin, angular
+ * rows of its rotation, in the world frame. frame n + 1: the tool's. */
+sbik_status sbik_chain_jacobian(const sbik_chain *chain, int frame, sbik_real *J);
+
+/* ---- ready-made tasks (src/chain_tasks.c) ----
+ * Each eval_* computes a task's value (or error) and Jacobian from the last
+ * update; each feed_* evaluates and feeds task id of solver, which the caller
+ * added (sbik_solver_add_equality / _add_set) with the rows named here. A
+ * feed returns the first failing status (SBIK_ERR_STATE when the chain has
+ * no good update, errors of sbik_solver_feed_*). */
+
+/* Position of a point on a link. axes: bit 0 x, bit 1 y, bit 2 z (nonzero);
+ * rows = the bits set. error = p_des - p on those axes; ff = v_des (NULL:
+ * zero). */
+sbik_status sbik_chain_feed_position(sbik_solver *solver, int id, const sbik_chain *chain,
+                                     int frame, const sbik_real point[3], unsigned axes,
+                                     const sbik_real p_des[3], const sbik_real v_des[3]);
+
+/* Rotation vector (axis * angle, angle in [0, pi], world frame) of R_des R^T;
+ * well defined at 0 and at pi (then either of the two opposite vectors). */
+void sbik_rotation_error(const sbik_real R_des[9], const sbik_real R[9], sbik_real err[3]);
+
+/* Orientation of a frame: 3 rows, error sbik_rotation_error(R_des, R),
+ * J the angular rows of its geometric Jacobian, ff = w_des (NULL: zero). */
+sbik_status sbik_chain_feed_orientation(sbik_solver *solver, int id, const sbik_chain *chain,
+                                        int frame, const sbik_real R_des[9],
+                                        const sbik_real w_des[3]);
+
+/* Pose of a frame: 6 rows, position error then rotation error, the frame's
+ * geometric Jacobian, ff = twist_des (vx vy vz wx wy wz; NULL: zero). */
+sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain,
+                                 int frame, const sbik_real p_des[3], const sbik_real R_des[9],
+                                 const sbik_real twist_des[6]);
+
+/* Pointing cone (scalar, set-based, bounds [0, max]): sigma = the angle
+ * between axis (unit after normalisation, fixed in frame) and the world
+ * direction dir (normalised; both nonzero, else SBIK_ERR_PARAM). J = -(a x d
+ * / |a x d|)^T J_w. At angle 0 the gradient is zero (the apex: nothing to
+ * push). At and near pi, where a x d vanishes, any axis normal to d turns
+ * the axis back at unit rate: the one normal to d and to the world axis
+ * least aligned with d is used, so the push-back still acts. */
+sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
+                                     const sbik_real axis[3], const sbik_real dir[3],
+                                     sbik_real *sigma, sbik_real *J);
+sbik_status sbik_chain_feed_pointing(sbik_solver *solver, int id, const sbik_chain *chain,
+                                     int frame, const sbik_real axis[3], const sbik_real dir[3]);
+
+/* A capsule fixed in a link: the segment a-b (frame coordinates; a = b: a
+ * sphere) swollen by radius >= 0. */
+typedef struct {
+    int frame;
+    sbik_real a[3], b[3];
+    sbik_real radius;
+} sbik_capsule;
+
+/* A sphere in the world. */
+typedef struct {
+    sbik_real centre[3];
+    sbik_real radius;
+} sbik_sphere;
+
+/* Clearance (scalar, set-based, lower bound): distance between the capsule's
+ * segment and the sphere's centre minus both radii; J = n^T J_p(w) with w
+ * the segment's point nearest the centre and n the unit normal from the
+ * centre to w. When the centre lies on the segment (n undefined) a normal
+ * perpendicular to the segment is used (any one, for a point capsule). */
+sbik_status sbik_chain_eval_clearance(const sbik_chain *chain, const sbik_capsule *capsule,
+                                      const sbik_sphere *sphere, sbik_real *sigma,
+                                      sbik_real *J);
+sbik_status sbik_chain_feed_clearance(sbik_solver *solver, int id, const sbik_chain *chain,
+                                      const sbik_capsule *capsule, const sbik_sphere *sphere);
+
+/* Height above a plane (scalar, set-based, lower bound h): with n the unit
+ * normal (normal is normalised; nonzero), sigma = min over the capsule of
+ * n . p = min(n . a, n . b) - radius; J = n^T J_p of that end (a on ties).
+ * The plane n . p >= h is the caller's set bound. */
+sbik_status sbik_chain_eval_height(const sbik_chain *chain, const sbik_capsule *capsule,
+                                   const sbik_real normal[3], sbik_real *sigma, sbik_real *J);
+sbik_status sbik_chain_feed_height(sbik_solver *solver, int id, const sbik_chain *chain,
+                                   const sbik_capsule *capsule, const sbik_real normal[3]);
+
+/* Joint posture (equality): rows = the joints in mask (bit i: joint i;
+ * at most SBIK_MAX_TASK_ROWS), error q_rest - q, unit rows, no ff. q is the
+ * chain's last update. */
+sbik_status sbik_chain_feed_posture(sbik_solver *solver, int id, const sbik_chain *chain,
+                                    uint32_t mask, const sbik_real *q_rest);
+
+/* Joint limits from the chain's own limits: sbik_solver_add_joint_limits
+ * with them (feed with sbik_solver_feed_joint_limits). */
+sbik_status sbik_chain_add_joint_limits(sbik_solver *solver, const sbik_chain *chain,
+                                        sbik_real margin, sbik_real gain, sbik_real hyst,
+                                        int *first_id);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SBIK_CHAIN_H */

@@ -1,0 +1,60 @@
+/* chain_internal.h - the private layout of sbik_chain (sbik_chain.h). */
+#ifndef SBIK_CHAIN_INTERNAL_H
+#define SBIK_CHAIN_INTERNAL_H
+
+#include <math.h>
+#include "sbik/sbik_chain.h"
+
+/* The transcendental functions of the chain, for sbik_real (real_math.h has
+ * the solver's). */
+#ifdef SBIK_USE_FLOAT
+static inline sbik_real sbik_sin(sbik_real x) { return sinf(x); }
+static inline sbik_real sbik_cos(sbik_real x) { return cosf(x); }
+static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2f(y, x); }
+#else
+static inline sbik_real sbik_sin(sbik_real x) { return sin(x); }
+static inline sbik_real sbik_cos(sbik_real x) { return cos(x); }
+static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2(y, x); }
+#endif
+
+/* A rigid transform: x -> R x + p, R row-major. */
+typedef struct {
+    sbik_real R[9];
+    sbik_real p[3];
+} sbik_xform;
+
+/* Every joint as one form: fixed `pre`, the motion about / along the unit
+ * `axis` (in pre's frame) by q + offset, fixed `post`; link frame i =
+ * frame before joint i * pre * motion * post. */
+typedef struct {
+    int n;
+    int ready;   /* 1 after a good update */
+    int type[SBIK_MAX_JOINTS];
+    sbik_real axis[SBIK_MAX_JOINTS][3];
+    sbik_real offset[SBIK_MAX_JOINTS];
+    sbik_real qmin[SBIK_MAX_JOINTS], qmax[SBIK_MAX_JOINTS], qdmax[SBIK_MAX_JOINTS];
+    sbik_xform pre[SBIK_MAX_JOINTS], post[SBIK_MAX_JOINTS];
+    sbik_xform base, tool;
+    /* the last update */
+    sbik_real q[SBIK_MAX_JOINTS];
+    sbik_xform frame[SBIK_MAX_JOINTS + 2];
+    sbik_real joint_axis[SBIK_MAX_JOINTS][3];  /* world axis of joint i */
+    sbik_real joint_point[SBIK_MAX_JOINTS][3]; /* a world point on it */
+} sbik_chain_state;
+
+/* The private view of a chain (the storage is aligned for any of its
+ * members by its union). */
+static inline sbik_chain_state *sbik_chain_state_of(sbik_chain *c)
+{
+    return (sbik_chain_state *)(void *)c->storage;
+}
+static inline const sbik_chain_state *sbik_chain_state_of_const(const sbik_chain *c)
+{
+    return (const sbik_chain_state *)(const void *)c->storage;
+}
+
+/* Usable frames for the evaluations: NULL when c is NULL, not set up or has
+ * no good update. */
+const sbik_chain_state *sbik_chain_ready(const sbik_chain *c);
+
+#endif /* SBIK_CHAIN_INTERNAL_H */

@@ -1,0 +1,315 @@
+/*
+ * chain_tasks.c - the ready-made tasks of sbik_chain.h: each evaluates its
+ * value or error and Jacobian from the chain's last update and feeds one
+ * solver task. Jacobians live on the stack (6 x SBIK_MAX_JOINTS at most).
+ */
+#include <string.h>
+#include "chain_internal.h"
+#include "real_math.h"
+
+static void cross(const sbik_real a[3], const sbik_real b[3], sbik_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* u = x / |x|; 0 when x is zero or not finite. */
+static sbik_real normalise(const sbik_real x[3], sbik_real u[3])
+{
+    sbik_real len = sbik_norm(3, x);
+    if (!(len > 0) || !isfinite(len)) return 0;
+    for (int k = 0; k < 3; k++) u[k] = x[k] / len;
+    return len;
+}
+
+/* A unit vector normal to the unit d: d x e, e the world axis least aligned
+ * with d (so |d x e| >= sqrt(2/3)). */
+static void any_normal(const sbik_real d[3], sbik_real nrm[3])
+{
+    sbik_real e[3] = {0, 0, 0}, c[3];
+    int k = 0;
+    if (sbik_fabs(d[1]) < sbik_fabs(d[k])) k = 1;
+    if (sbik_fabs(d[2]) < sbik_fabs(d[k])) k = 2;
+    e[k] = 1;
+    cross(d, e, c);
+    (void)normalise(c, nrm);
+}
+
+/* J (1 x n) = g^T Jrows (3 x n). */
+static void project_rows(int n, const sbik_real g[3], const sbik_real *Jrows, sbik_real *J)
+{
+    for (int j = 0; j < n; j++)
+        J[j] = g[0] * Jrows[j] + g[1] * Jrows[n + j] + g[2] * Jrows[2 * n + j];
+}
+
+static sbik_status ready_state(const sbik_chain *chain, const sbik_chain_state **c)
+{
+    if (!chain) return SBIK_ERR_NULL;
+    *c = sbik_chain_ready(chain);
+    return *c ? SBIK_OK : SBIK_ERR_STATE;
+}
+
+sbik_status sbik_chain_feed_position(sbik_solver *solver, int id, const sbik_chain *chain,
+                                     int frame, const sbik_real point[3], unsigned axes,
+                                     const sbik_real p_des[3], const sbik_real v_des[3])
+{
+    sbik_real J[3 * SBIK_MAX_JOINTS], p[3], err[3], ff[3];
+    if (!p_des) return SBIK_ERR_NULL;
+    if (axes == 0 || axes > 7u) return SBIK_ERR_PARAM;
+    sbik_status st = sbik_chain_point(chain, frame, point, p, J);
+    if (st != SBIK_OK) return st;
+    int n = sbik_chain_joints(chain), rows = 0;
+    for (int k = 0; k < 3; k++) {
+        if (!(axes & (1u << k))) continue;
+        /* rows pack downward: row `rows` <= k, so nothing unread is overwritten */
+        memmove(J + rows * n, J + k * n, (size_t)n * sizeof *J);
+        err[rows] = p_des[k] - p[k];
+        ff[rows] = v_des ? v_des[k] : 0;
+        rows++;
+    }
+    return sbik_solver_feed_equality(solver, id, J, err, ff);
+}
+
+/* The unit axis u and angle of R_e = R_des R^T: angle from atan2(|v|, c)
+ * with v = vee(R_e - R_e^T) / 2 = sin(angle) u. Past pi/2 the axis comes
+ * from the symmetric part (R_e + R_e^T) / 2 - c I = (1 - c) u u^T, which
+ * stays accurate where v vanishes; v only picks its sign. */
+void sbik_rotation_error(const sbik_real R_des[9], const sbik_real R[9], sbik_real err[3])
+{
+    sbik_real E[9], v[3], u[3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            E[i * 3 + j] = R_des[i * 3] * R[j * 3] + R_des[i * 3 + 1] * R[j * 3 + 1] +
+                           R_des[i * 3 + 2] * R[j * 3 + 2];
+    v[0] = (E[7] - E[5]) / 2;
+    v[1] = (E[2] - E[6]) / 2;
+    v[2] = (E[3] - E[1]) / 2;
+    sbik_real c = (E[0] + E[4] + E[8] - 1) / 2;
+    sbik_real s = sbik_norm(3, v);
+    sbik_real angle = sbik_atan2(s, c);
+    if (!(c < 0)) {
+        /* angle <= pi/2: v / s is the axis; angle / s -> 1 as s -> 0. */
+        sbik_real k = s > 0 ? angle / s : 1;
+        for (int i = 0; i < 3; i++) err[i] = k * v[i];
+        return;
+    }
+    int m = 0;
+    if (E[4] > E[m * 4]) m = 1;
+    if (E[8] > E[m * 4]) m = 2;
+    /* column m of (1 - c) u u^T is (1 - c) u_m u; its diagonal (1 - c) u_m^2
+     * is the largest, >= (1 - c) / 3 > 0. */
+    sbik_real col[3];
+    for (int i = 0; i < 3; i++) col[i] = (E[i * 3 + m] + E[m * 3 + i]) / 2 - (i == m ? c : 0);
+    if (normalise(col, u) == 0) {
+        for (int i = 0; i < 3; i++) err[i] = 0;
+        return;
+    }
+    if (sbik_dot(3, u, v) < 0)
+        for (int i = 0; i < 3; i++) u[i] = -u[i];
+    for (int i = 0; i < 3; i++) err[i] = angle * u[i];
+}
+
+/* Error and 6 x n Jacobian of a frame's pose. */
+static sbik_status pose_rows(const sbik_chain *chain, int frame, const sbik_real R_des[9],
+                             sbik_real *J, sbik_real p[3], sbik_real rot_err[3])
+{
+    sbik_real R[9];
+    if (!R_des) return SBIK_ERR_NULL;
+    for (int k = 0; k < 9; k++)
+        if (!isfinite(R_des[k])) return SBIK_ERR_NONFINITE;
+    sbik_status st = sbik_chain_jacobian(chain, frame, J);
+    if (st != SBIK_OK) return st;
+    (void)sbik_chain_frame(chain, frame, R, p);
+    sbik_rotation_error(R_des, R, rot_err);
+    return SBIK_OK;
+}
+
+sbik_status sbik_chain_feed_orientation(sbik_solver *solver, int id, const sbik_chain *chain,
+                                        int frame, const sbik_real R_des[9],
+                                        const sbik_real w_des[3])
+{
+    sbik_real J[6 * SBIK_MAX_JOINTS], p[3], err[3];
+    sbik_status st = pose_rows(chain, frame, R_des, J, p, err);
+    if (st != SBIK_OK) return st;
+    return sbik_solver_feed_equality(solver, id, J + 3 * sbik_chain_joints(chain), err, w_des);
+}
+
+sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain,
+                                 int frame, const sbik_real p_des[3], const sbik_real R_des[9],
+                                 const sbik_real twist_des[6])
+{
+    sbik_real J[6 * SBIK_MAX_JOINTS], p[3], err[6];
+    if (!p_des) return SBIK_ERR_NULL;
+    sbik_status st = pose_rows(chain, frame, R_des, J, p, err + 3);
+    if (st != SBIK_OK) return st;
+    for (int k = 0; k < 3; k++) err[k] = p_des[k] - p[k];
+    return sbik_solver_feed_equality(solver, id, J, err, twist_des);
+}
+
+sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
+                                     const sbik_real axis[3], const sbik_real dir[3],
+                                     sbik_real *sigma, sbik_real *J)
+{
+    sbik_real Jall[6 * SBIK_MAX_JOINTS], R[9], u[3], a[3], d[3], m[3], g[3];
+    if (!axis || !dir || !sigma || !J) return SBIK_ERR_NULL;
+    if (normalise(axis, u) == 0 || normalise(dir, d) == 0) return SBIK_ERR_PARAM;
+    sbik_status st = sbik_chain_jacobian(chain, frame, Jall);
+    if (st != SBIK_OK) return st;
+    (void)sbik_chain_frame(chain, frame, R, NULL);
+    int n = sbik_chain_joints(chain);
+    for (int k = 0; k < 3; k++) a[k] = R[k * 3] * u[0] + R[k * 3 + 1] * u[1] + R[k * 3 + 2] * u[2];
+    cross(a, d, m);
+    sbik_real s = sbik_norm(3, m), c = sbik_dot(3, a, d);
+    *sigma = sbik_atan2(s, c);
+    /* d(angle) = -w . (a x d) / |a x d|. Where |a x d| is at rounding level
+     * its direction is noise: at the apex (c > 0) the gradient is taken as
+     * zero; opposite (c < 0) any normal to d turns a back at unit rate. */
+    if (s > sbik_sqrt(SBIK_REAL_EPSILON)) {
+        for (int k = 0; k < 3; k++) g[k] = -m[k] / s;
+    } else if (c > 0) {
+        g[0] = g[1] = g[2] = 0;
+    } else {
+        any_normal(d, g);
+        for (int k = 0; k < 3; k++) g[k] = -g[k];
+    }
+    project_rows(n, g, Jall + 3 * n, J);
+    return SBIK_OK;
+}
+
+sbik_status sbik_chain_feed_pointing(sbik_solver *solver, int id, const sbik_chain *chain,
+                                     int frame, const sbik_real axis[3], const sbik_real dir[3])
+{
+    sbik_real J[SBIK_MAX_JOINTS], sigma;
+    sbik_status st = sbik_chain_eval_pointing(chain, frame, axis, dir, &sigma, J);
+    if (st != SBIK_OK) return st;
+    return sbik_solver_feed_set(solver, id, J, sigma);
+}
+
+static sbik_status check_capsule(const sbik_capsule *cap)
+{
+    if (!cap) return SBIK_ERR_NULL;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(cap->a[k]) || !isfinite(cap->b[k])) return SBIK_ERR_NONFINITE;
+    if (!isfinite(cap->radius)) return SBIK_ERR_NONFINITE;
+    if (!(cap->radius >= 0)) return SBIK_ERR_PARAM;
+    return SBIK_OK;
+}
+
+sbik_status sbik_chain_eval_clearance(const sbik_chain *chain, const sbik_capsule *capsule,
+                                      const sbik_sphere *sphere, sbik_real *sigma, sbik_real *J)
+{
+    const sbik_chain_state *c;
+    sbik_real A[3], B[3], ab[3], w[3], diff[3], nrm[3], local[3], Jp[3 * SBIK_MAX_JOINTS];
+    sbik_status st = ready_state(chain, &c);
+    if (st == SBIK_OK) st = check_capsule(capsule);
+    if (st != SBIK_OK) return st;
+    if (!sphere || !sigma || !J) return SBIK_ERR_NULL;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(sphere->centre[k])) return SBIK_ERR_NONFINITE;
+    if (!(sphere->radius >= 0) || !isfinite(sphere->radius)) return SBIK_ERR_PARAM;
+    st = sbik_chain_point(chain, capsule->frame, capsule->a, A, NULL);
+    if (st == SBIK_OK) st = sbik_chain_point(chain, capsule->frame, capsule->b, B, NULL);
+    if (st != SBIK_OK) return st;
+    for (int k = 0; k < 3; k++) {
+        ab[k] = B[k] - A[k];
+        diff[k] = sphere->centre[k] - A[k];
+    }
+    /* The nearest point of the segment, t in [0, 1] (0 for a point). */
+    sbik_real len2 = sbik_dot(3, ab, ab), t = 0;
+    if (len2 > 0) {
+        t = sbik_dot(3, diff, ab) / len2;
+        t = t < 0 ? 0 : (t > 1 ? 1 : t);
+    }
+    for (int k = 0; k < 3; k++) {
+        w[k] = A[k] + t * ab[k];
+        diff[k] = w[k] - sphere->centre[k];
+        local[k] = capsule->a[k] + t * (capsule->b[k] - capsule->a[k]);
+    }
+    sbik_real dist = normalise(diff, nrm);
+    if (dist == 0) {
+        /* Centre on the segment: push out normal to it. */
+        sbik_real dir[3] = {0, 0, 1};
+        if (normalise(ab, dir) == 0) dir[2] = 1;
+        any_normal(dir, nrm);
+    }
+    *sigma = dist - capsule->radius - sphere->radius;
+    st = sbik_chain_point(chain, capsule->frame, local, w, Jp);
+    if (st != SBIK_OK) return st;
+    project_rows(c->n, nrm, Jp, J);
+    return SBIK_OK;
+}
+
+sbik_status sbik_chain_feed_clearance(sbik_solver *solver, int id, const sbik_chain *chain,
+                                      const sbik_capsule *capsule, const sbik_sphere *sphere)
+{
+    sbik_real J[SBIK_MAX_JOINTS], sigma;
+    sbik_status st = sbik_chain_eval_clearance(chain, capsule, sphere, &sigma, J);
+    if (st != SBIK_OK) return st;
+    return sbik_solver_feed_set(solver, id, J, sigma);
+}
+
+sbik_status sbik_chain_eval_height(const sbik_chain *chain, const sbik_capsule *capsule,
+                                   const sbik_real normal[3], sbik_real *sigma, sbik_real *J)
+{
+    const sbik_chain_state *c;
+    sbik_real nrm[3], A[3], B[3], Jp[3 * SBIK_MAX_JOINTS];
+    sbik_status st = ready_state(chain, &c);
+    if (st == SBIK_OK) st = check_capsule(capsule);
+    if (st != SBIK_OK) return st;
+    if (!normal || !sigma || !J) return SBIK_ERR_NULL;
+    for (int k = 0; k < 3; k++)
+        if (!isfinite(normal[k])) return SBIK_ERR_NONFINITE;
+    if (normalise(normal, nrm) == 0) return SBIK_ERR_PARAM;
+    st = sbik_chain_point(chain, capsule->frame, capsule->a, A, NULL);
+    if (st == SBIK_OK) st = sbik_chain_point(chain, capsule->frame, capsule->b, B, NULL);
+    if (st != SBIK_OK) return st;
+    sbik_real ha = sbik_dot(3, nrm, A), hb = sbik_dot(3, nrm, B);
+    const sbik_real *lowest = hb < ha ? capsule->b : capsule->a;
+    *sigma = (hb < ha ? hb : ha) - capsule->radius;
+    st = sbik_chain_point(chain, capsule->frame, lowest, A, Jp);
+    if (st != SBIK_OK) return st;
+    project_rows(c->n, nrm, Jp, J);
+    return SBIK_OK;
+}
+
+sbik_status sbik_chain_feed_height(sbik_solver *solver, int id, const sbik_chain *chain,
+                                   const sbik_capsule *capsule, const sbik_real normal[3])
+{
+    sbik_real J[SBIK_MAX_JOINTS], sigma;
+    sbik_status st = sbik_chain_eval_height(chain, capsule, normal, &sigma, J);
+    if (st != SBIK_OK) return st;
+    return sbik_solver_feed_set(solver, id, J, sigma);
+}
+
+sbik_status sbik_chain_feed_posture(sbik_solver *solver, int id, const sbik_chain *chain,
+                                    uint32_t mask, const sbik_real *q_rest)
+{
+    const sbik_chain_state *c;
+    sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS], err[SBIK_MAX_TASK_ROWS];
+    sbik_status st = ready_state(chain, &c);
+    if (st != SBIK_OK) return st;
+    if (!q_rest) return SBIK_ERR_NULL;
+    int n = c->n, rows = 0;
+    if (mask == 0 || (n < 32 && (mask >> n) != 0)) return SBIK_ERR_PARAM;
+    for (int j = 0; j < n; j++) {
+        if (!(mask & (1u << j))) continue;
+        if (rows == SBIK_MAX_TASK_ROWS) return SBIK_ERR_SIZE;
+        for (int k = 0; k < n; k++) J[rows * n + k] = k == j ? 1 : 0;
+        err[rows] = q_rest[j] - c->q[j];
+        rows++;
+    }
+    return sbik_solver_feed_equality(solver, id, J, err, NULL);
+}
+
+sbik_status sbik_chain_add_joint_limits(sbik_solver *solver, const sbik_chain *chain,
+                                        sbik_real margin, sbik_real gain, sbik_real hyst,
+                                        int *first_id)
+{
+    sbik_real qmin[SBIK_MAX_JOINTS], qmax[SBIK_MAX_JOINTS];
+    sbik_status st = sbik_chain_limits(chain, qmin, qmax, NULL);
+    if (st != SBIK_OK) return st;
+    if (sbik_solver_joints(solver) != sbik_chain_joints(chain))
+        return solver ? SBIK_ERR_SIZE : SBIK_ERR_NULL;
+    return sbik_solver_add_joint_limits(solver, qmin, qmax, margin, gain, hyst, first_id);
+}
