@@ -1,0 +1,372 @@
+/*
+ * test_chain_tasks.c - the ready-made tasks of sbik_chain.h: each value's
+ * Jacobian against central finite differences of the value itself, the
+ * rotation error against rotations built with a known rotation vector, the
+ * singular cases (pointing at 0 and pi, orientation near pi, degenerate
+ * capsules) finite and acting the right way.
+ */
+#include <math.h>
+#include <string.h>
+#include "sbik_test.h"
+#include "sbik/sbik_chain.h"
+
+#define PI 3.14159265358979323846
+
+#ifdef SBIK_USE_FLOAT
+#define FD_STEP 3e-3
+#define FD_TOL 3e-3
+#define TOL 2e-5
+#else
+#define FD_STEP 1e-6
+#define FD_TOL 1e-7
+#define TOL 1e-12
+#endif
+
+static sbik_chain chain;
+static sbik_solver solver;
+
+/* The Panda of robots/panda.chain, built in C. */
+static void panda(void)
+{
+    static const double a[7] = {0, 0, 0, 0.0825, -0.0825, 0, 0.088};
+    static const double d[7] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
+    static const double alpha[7] = {0, -PI / 2, PI / 2, PI / 2, -PI / 2, PI / 2, PI / 2};
+    static sbik_joint_spec j[7];
+    sbik_chain_desc desc;
+    memset(&desc, 0, sizeof desc);
+    for (int i = 0; i < 7; i++) {
+        sbik_joint_spec_default(&j[i]);
+        j[i].form = SBIK_FORM_MDH;
+        j[i].a = (sbik_real)a[i];
+        j[i].alpha = (sbik_real)alpha[i];
+        j[i].fixed = (sbik_real)d[i];
+        j[i].qmin = -3;
+        j[i].qmax = 3;
+    }
+    desc.n = 7;
+    desc.joint = j;
+    desc.tool.xyz[2] = SBIK_R(0.107);
+    assert_int_equal(SBIK_CHAIN_INIT(&chain, &desc), SBIK_OK);
+}
+
+typedef sbik_status (*scalar_eval)(const void *ctx, sbik_real *sigma, sbik_real *J);
+
+/* J of a scalar task at q against (sigma(q + h e_j) - sigma(q - h e_j)) / 2h. */
+static void check_scalar_fd(scalar_eval eval, const void *ctx, const sbik_real *q0)
+{
+    sbik_real q[7], J[7], Jd[7], s, sp, sm;
+    memcpy(q, q0, sizeof q);
+    assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+    assert_int_equal(eval(ctx, &s, J), SBIK_OK);
+    for (int j = 0; j < 7; j++) {
+        q[j] = q0[j] + (sbik_real)FD_STEP;
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+        assert_int_equal(eval(ctx, &sp, Jd), SBIK_OK);
+        q[j] = q0[j] - (sbik_real)FD_STEP;
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+        assert_int_equal(eval(ctx, &sm, Jd), SBIK_OK);
+        q[j] = q0[j];
+        double dq = (double)(q0[j] + (sbik_real)FD_STEP) - (double)(q0[j] - (sbik_real)FD_STEP);
+        assert_near(J[j], (double)(sp - sm) / dq, FD_TOL);
+    }
+    assert_int_equal(sbik_chain_update(&chain, q0), SBIK_OK);
+}
+
+typedef struct { int frame; sbik_real axis[3], dir[3]; } pointing_ctx;
+static sbik_status eval_pointing(const void *ctx, sbik_real *sigma, sbik_real *J)
+{
+    const pointing_ctx *c = ctx;
+    return sbik_chain_eval_pointing(&chain, c->frame, c->axis, c->dir, sigma, J);
+}
+
+typedef struct { sbik_capsule cap; sbik_sphere sphere; sbik_real normal[3]; } capsule_ctx;
+static sbik_status eval_clearance(const void *ctx, sbik_real *sigma, sbik_real *J)
+{
+    const capsule_ctx *c = ctx;
+    return sbik_chain_eval_clearance(&chain, &c->cap, &c->sphere, sigma, J);
+}
+static sbik_status eval_height(const void *ctx, sbik_real *sigma, sbik_real *J)
+{
+    const capsule_ctx *c = ctx;
+    return sbik_chain_eval_height(&chain, &c->cap, c->normal, sigma, J);
+}
+
+static void random_q(test_rng *rng, sbik_real q[7])
+{
+    for (int i = 0; i < 7; i++) q[i] = (sbik_real)test_rng_range(rng, -2, 2);
+}
+
+static int all_finite(int n, const sbik_real *x)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i])) return 0;
+    return 1;
+}
+
+static void test_pointing_jacobian_matches_finite_differences(void **state)
+{
+    (void)state;
+    test_rng rng;
+    pointing_ctx c = {8, {0, 0, 1}, {0, 0, -1}};
+    test_rng_seed(&rng, 1);
+    panda();
+    for (int s = 0; s < 20; s++) {
+        sbik_real q[7];
+        random_q(&rng, q);
+        c.frame = 4 + s % 5;
+        c.axis[0] = (sbik_real)test_rng_range(&rng, -1, 1);
+        c.dir[1] = (sbik_real)test_rng_range(&rng, -1, 1);
+        check_scalar_fd(eval_pointing, &c, q);
+    }
+}
+
+/* At the zero pose the flange's z points straight down. */
+static void test_pointing_singular_at_zero_and_pi(void **state)
+{
+    (void)state;
+    const sbik_real zero[7] = {0};
+    const sbik_real axis[3] = {0, 0, 1}, down[3] = {0, 0, -1}, up[3] = {0, 0, 1};
+    sbik_real J[7], sigma, q[7];
+    panda();
+    assert_int_equal(sbik_chain_update(&chain, zero), SBIK_OK);
+    /* angle 0: zero gradient, nothing to push */
+    assert_int_equal(sbik_chain_eval_pointing(&chain, 8, axis, down, &sigma, J), SBIK_OK);
+    assert_near(sigma, 0, TOL);
+    for (int j = 0; j < 7; j++) assert_near(J[j], 0, 0);
+    /* angle pi: a nonzero gradient, and a step against it turns the axis
+     * back (the angle falls below pi at first order) */
+    assert_int_equal(sbik_chain_eval_pointing(&chain, 8, axis, up, &sigma, J), SBIK_OK);
+    assert_near(sigma, PI, 1e-6);
+    assert_true(all_finite(7, J));
+    double norm2 = 0;
+    for (int j = 0; j < 7; j++) norm2 += (double)(J[j] * J[j]);
+    assert_true(norm2 > 0.5);
+    double h = 1e-2;
+    for (int j = 0; j < 7; j++) q[j] = (sbik_real)(-h * (double)J[j]);
+    sbik_real after, Ja[7];
+    assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+    assert_int_equal(sbik_chain_eval_pointing(&chain, 8, axis, up, &after, Ja), SBIK_OK);
+    assert_true((double)after < PI - 0.5 * h * norm2);
+    /* a zero axis or direction is refused */
+    const sbik_real nil[3] = {0, 0, 0};
+    assert_int_equal(sbik_chain_eval_pointing(&chain, 8, nil, up, &sigma, J), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_eval_pointing(&chain, 8, axis, nil, &sigma, J), SBIK_ERR_PARAM);
+}
+
+/* R = exp([v]) for the rotation vector v. */
+static void expmap(const double v[3], double R[9])
+{
+    double th = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    double u[3] = {1, 0, 0};
+    if (th > 0)
+        for (int k = 0; k < 3; k++) u[k] = v[k] / th;
+    double c = cos(th), s = sin(th), w = 1 - c;
+    double r[9] = {c + w * u[0] * u[0],        w * u[0] * u[1] - s * u[2], w * u[0] * u[2] + s * u[1],
+                   w * u[1] * u[0] + s * u[2], c + w * u[1] * u[1],        w * u[1] * u[2] - s * u[0],
+                   w * u[2] * u[0] - s * u[1], w * u[2] * u[1] + s * u[0], c + w * u[2] * u[2]};
+    memcpy(R, r, sizeof r);
+}
+
+/* R_des = exp([v]) R: the error must be v, for angles from 0 to pi. */
+static void test_rotation_error_recovers_the_rotation_vector(void **state)
+{
+    (void)state;
+    test_rng rng;
+    static const double angles[] = {0, 1e-12, 1e-6, 0.3, 1.5, 1.5707963, 1.6, 2.5, 3.0,
+                                    PI - 1e-4, PI - 1e-7, PI};
+    test_rng_seed(&rng, 5);
+    for (int s = 0; s < 60; s++) {
+        double base[3], v[3], Rb[9], Rv[9], Rd[9];
+        double angle = angles[s % 12];
+        for (int k = 0; k < 3; k++) base[k] = test_rng_range(&rng, -2, 2);
+        double u[3] = {test_rng_normal(&rng), test_rng_normal(&rng), test_rng_normal(&rng)};
+        if (s % 7 == 0) u[0] = u[1] = 0; /* an axis along z */
+        double len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (int k = 0; k < 3; k++) v[k] = angle * u[k] / len;
+        expmap(base, Rb);
+        expmap(v, Rv);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                Rd[i * 3 + j] = Rv[i * 3] * Rb[j] + Rv[i * 3 + 1] * Rb[3 + j] + Rv[i * 3 + 2] * Rb[6 + j];
+        sbik_real R[9], Rdes[9], err[3];
+        for (int k = 0; k < 9; k++) {
+            R[k] = (sbik_real)Rb[k];
+            Rdes[k] = (sbik_real)Rd[k];
+        }
+        sbik_rotation_error(Rdes, R, err);
+        assert_true(all_finite(3, err));
+        /* at pi the opposite vector is the same rotation */
+        double same = 0, opposite = 0;
+        for (int k = 0; k < 3; k++) {
+            same = fmax(same, fabs((double)err[k] - v[k]));
+            opposite = fmax(opposite, fabs((double)err[k] + v[k]));
+        }
+#ifdef SBIK_USE_FLOAT
+        double tol = angle > 3.0 ? 3e-3 : 1e-5;
+#else
+        double tol = angle > 3.0 ? 1e-7 : 1e-12;
+#endif
+        if (angle < PI - 1e-3) assert_true(same <= tol);
+        else assert_true(fmin(same, opposite) <= tol);
+    }
+}
+
+static void test_clearance_jacobian_matches_finite_differences(void **state)
+{
+    (void)state;
+    test_rng rng;
+    capsule_ctx c;
+    memset(&c, 0, sizeof c);
+    test_rng_seed(&rng, 2);
+    panda();
+    for (int s = 0; s < 20; s++) {
+        sbik_real q[7];
+        random_q(&rng, q);
+        c.cap.frame = 3 + s % 6;
+        c.cap.b[2] = (sbik_real)test_rng_range(&rng, -0.3, 0.3);
+        c.cap.a[0] = (sbik_real)test_rng_range(&rng, -0.1, 0.1);
+        c.cap.radius = SBIK_R(0.06);
+        c.sphere.radius = SBIK_R(0.05);
+        for (int k = 0; k < 3; k++) c.sphere.centre[k] = (sbik_real)test_rng_range(&rng, -0.6, 0.6);
+        check_scalar_fd(eval_clearance, &c, q);
+    }
+}
+
+/* The centre on the segment, on a point capsule, at an end: finite values,
+ * sigma = -(both radii), a unit-size push. */
+static void test_clearance_degenerate_capsules_are_finite(void **state)
+{
+    (void)state;
+    const sbik_real zero[7] = {0};
+    sbik_real p[3], J[7], sigma;
+    capsule_ctx c;
+    panda();
+    assert_int_equal(sbik_chain_update(&chain, zero), SBIK_OK);
+    for (int shape = 0; shape < 3; shape++) {
+        memset(&c, 0, sizeof c);
+        c.cap.frame = 8;
+        c.cap.radius = SBIK_R(0.04);
+        c.sphere.radius = SBIK_R(0.1);
+        if (shape == 1) c.cap.b[2] = SBIK_R(-0.2);       /* a segment, centre at a */
+        if (shape == 2) { c.cap.a[2] = SBIK_R(-0.1); c.cap.b[2] = SBIK_R(0.1); } /* centre inside */
+        const sbik_real origin[3] = {0, 0, 0};
+        assert_int_equal(sbik_chain_point(&chain, 8, origin, p, NULL), SBIK_OK);
+        memcpy(c.sphere.centre, p, sizeof p);
+        assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J), SBIK_OK);
+        assert_near(sigma, -0.14, TOL);
+        assert_true(all_finite(7, J));
+        double norm2 = 0;
+        for (int j = 0; j < 7; j++) norm2 += (double)(J[j] * J[j]);
+        assert_true(norm2 > 1e-4);
+    }
+    c.cap.radius = -1;
+    assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J), SBIK_ERR_PARAM);
+    c.cap.radius = 0;
+    c.sphere.centre[1] = (sbik_real)NAN;
+    assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J),
+                     SBIK_ERR_NONFINITE);
+}
+
+static void test_height_jacobian_matches_finite_differences(void **state)
+{
+    (void)state;
+    test_rng rng;
+    capsule_ctx c;
+    memset(&c, 0, sizeof c);
+    test_rng_seed(&rng, 6);
+    panda();
+    for (int s = 0; s < 20; s++) {
+        sbik_real q[7];
+        random_q(&rng, q);
+        c.cap.frame = 4 + s % 5;
+        c.cap.b[2] = (sbik_real)test_rng_range(&rng, -0.2, 0.2);
+        c.cap.radius = SBIK_R(0.05);
+        c.normal[0] = (sbik_real)test_rng_range(&rng, -0.3, 0.3);
+        c.normal[2] = 2;
+        check_scalar_fd(eval_height, &c, q);
+    }
+    /* the lowest point of a capsule hanging at the zero pose: the flange
+     * z = 0.926 minus the radius */
+    const sbik_real zero[7] = {0};
+    sbik_real sigma, J[7];
+    memset(&c, 0, sizeof c);
+    c.cap.frame = 8;
+    c.cap.a[2] = SBIK_R(-0.1);
+    c.cap.radius = SBIK_R(0.02);
+    c.normal[2] = 1;
+    assert_int_equal(sbik_chain_update(&chain, zero), SBIK_OK);
+    assert_int_equal(sbik_chain_eval_height(&chain, &c.cap, c.normal, &sigma, J), SBIK_OK);
+    assert_near(sigma, 0.926 - 0.02, TOL);
+    c.normal[2] = 0;
+    assert_int_equal(sbik_chain_eval_height(&chain, &c.cap, c.normal, &sigma, J), SBIK_ERR_PARAM);
+}
+
+/* The equality feeds: what the solver receives, read from its task records. */
+static void test_equality_feeds_give_the_solver_the_chain_rows(void **state)
+{
+    (void)state;
+    const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.4), SBIK_R(0.3), SBIK_R(-2.0), SBIK_R(0.2),
+                            SBIK_R(1.9), SBIK_R(0.5)};
+    const sbik_real point[3] = {0, SBIK_R(0.02), SBIK_R(0.05)};
+    sbik_real Jp[3 * 7], p[3], J6[6 * 7], R[9], pf[3];
+    int pos, ori, pose, post;
+    panda();
+    assert_int_equal(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 2, 1, &pos), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &ori), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 6, 1, &pose), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &post), SBIK_OK);
+    assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+    assert_int_equal(sbik_chain_point(&chain, 6, point, p, Jp), SBIK_OK);
+    assert_int_equal(sbik_chain_jacobian(&chain, 8, J6), SBIK_OK);
+    assert_int_equal(sbik_chain_frame(&chain, 8, R, pf), SBIK_OK);
+    /* position on x and z only */
+    const sbik_real pdes[3] = {SBIK_R(0.5), SBIK_R(0.1), SBIK_R(0.4)};
+    assert_int_equal(sbik_chain_feed_position(&solver, pos, &chain, 6, point, 5u, pdes, NULL),
+                     SBIK_OK);
+    const sbik_task_record *t = &solver.task[pos];
+    assert_vec_near(7, t->J, Jp, 0);
+    assert_vec_near(7, t->J + 7, Jp + 14, 0);
+    assert_near(t->error[0], pdes[0] - p[0], TOL);
+    assert_near(t->error[1], pdes[2] - p[2], TOL);
+    /* orientation at the current pose: zero error, the angular rows */
+    assert_int_equal(sbik_chain_feed_orientation(&solver, ori, &chain, 8, R, NULL), SBIK_OK);
+    assert_vec_near(21, solver.task[ori].J, J6 + 21, 0);
+    for (int k = 0; k < 3; k++) assert_near(solver.task[ori].error[k], 0, TOL);
+    /* pose */
+    assert_int_equal(sbik_chain_feed_pose(&solver, pose, &chain, 8, pdes, R, NULL), SBIK_OK);
+    assert_vec_near(42, solver.task[pose].J, J6, 0);
+    assert_near(solver.task[pose].error[1], pdes[1] - pf[1], TOL);
+    /* posture on joints 1, 4 and 7 */
+    const sbik_real rest[7] = {1, 2, 3, 4, 5, 6, 7};
+    assert_int_equal(sbik_chain_feed_posture(&solver, post, &chain, 0x49u, rest), SBIK_OK);
+    assert_near(solver.task[post].error[1], 4 - q[3], TOL);
+    assert_near(solver.task[post].J[7 + 3], 1, 0);
+    assert_near(solver.task[post].J[7 + 2], 0, 0);
+    /* wrong row counts and bad masks are refused */
+    assert_int_equal(sbik_chain_feed_posture(&solver, post, &chain, 0x80u, rest), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_feed_posture(&solver, post, &chain, 0x7Fu, rest), SBIK_ERR_SIZE);
+    assert_int_equal(sbik_chain_feed_position(&solver, pos, &chain, 6, point, 0u, pdes, NULL),
+                     SBIK_ERR_PARAM);
+    /* limits from the chain */
+    int first;
+    assert_int_equal(sbik_chain_add_joint_limits(&solver, &chain, SBIK_R(0.1), 1, 0, &first),
+                     SBIK_OK);
+    assert_int_equal(first, 4);
+    assert_near(solver.task[first + 2].set.max, 3, 0);
+    assert_near(solver.task[first + 2].set.amax, 2.9, TOL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pointing_jacobian_matches_finite_differences),
+        cmocka_unit_test(test_pointing_singular_at_zero_and_pi),
+        cmocka_unit_test(test_rotation_error_recovers_the_rotation_vector),
+        cmocka_unit_test(test_clearance_jacobian_matches_finite_differences),
+        cmocka_unit_test(test_clearance_degenerate_capsules_are_finite),
+        cmocka_unit_test(test_height_jacobian_matches_finite_differences),
+        cmocka_unit_test(test_equality_feeds_give_the_solver_the_chain_rows),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
