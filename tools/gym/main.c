@@ -2,7 +2,7 @@
  * sbik-gym - run shared/GYM.md's case study (or the block scenario of
  * tools/gym/README.md): CSV, summary, SVG figures.
  *
- *   sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]
+ *   sbik-gym [--mode paper|safe|hyst] [--scenario paper|block|panda]
  *            [--csv FILE] [--summary FILE] [--svg DIR] [--no-csv]
  *
  * CSV to standard output unless --csv names a file ("-" is standard output);
@@ -17,13 +17,15 @@
 #include <sys/stat.h>
 #include "run.h"
 #include "figures.h"
+#include "panda_main.h"
 
 static void usage(FILE *f)
 {
-    fputs("usage: sbik-gym [--mode paper|safe|hyst] [--scenario paper|block]\n"
+    fputs("usage: sbik-gym [--mode paper|safe|hyst] [--scenario paper|block|panda]\n"
           "                [--csv FILE|-] [--no-csv] [--summary FILE|-] [--svg DIR]\n"
           "  --mode      GYM.md's mode (default safe)\n"
-          "  --scenario  paper: GYM.md's run (default); block: tools/gym/README.md\n"
+          "  --scenario  paper: GYM.md's run (default); block: tools/gym/README.md;\n"
+          "              panda: the Franka Panda (docs/panda.md)\n"
           "  --csv       write the CSV there (default: standard output)\n"
           "  --no-csv    write no CSV\n"
           "  --summary   write the summary there (default: standard error)\n"
@@ -53,7 +55,7 @@ int main(int argc, char **argv)
     gym_trace tr;
     gym_summary sum;
     sbik_status st;
-    int i, rc = 0;
+    int i, rc = 0, panda = 0;
 
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -86,6 +88,8 @@ int main(int argc, char **argv)
                 sc = GYM_SCENARIO_PAPER;
             else if (strcmp(v, "block") == 0)
                 sc = GYM_SCENARIO_BLOCK;
+            else if (strcmp(v, "panda") == 0)
+                panda = 1;
             else {
                 fprintf(stderr, "sbik-gym: unknown scenario '%s'\n", v);
                 return 2;
@@ -104,6 +108,8 @@ int main(int argc, char **argv)
         i++;
     }
 
+    if (panda)
+        return panda_main(mode, csv, summary, svg);
     st = gym_run(sc, mode, &tr);
     if (SBIK_FAILED(st)) {
         fprintf(stderr, "sbik-gym: setup failed: %s\n", sbik_status_str(st));

@@ -1,0 +1,11 @@
+/* panda_main.h - the Panda scenario's command-line run (panda_main.c). */
+#ifndef SBIK_GYM_PANDA_MAIN_H
+#define SBIK_GYM_PANDA_MAIN_H
+
+#include "gym.h"
+
+/* Run the Panda in mode; csv ("-": standard output), summary (NULL:
+ * standard error), svg (folder) as sbik-gym's options. Exit status. */
+int panda_main(gym_mode mode, const char *csv, const char *summary, const char *svg);
+
+#endif /* SBIK_GYM_PANDA_MAIN_H */
