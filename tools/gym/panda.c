@@ -33,15 +33,16 @@ static const double speed[PANDA_DOF] = {2.1750, 2.1750, 2.1750, 2.1750, 2.6100, 
 
 /* The path: flange positions (m) and tilts (deg) at times (s). */
 #define PANDA_PATH_POINTS 6
-static const double path_t[PANDA_PATH_POINTS] = {0, 1.5, 3.5, 5.5, 8.0, 10.0};
+static const double path_t[PANDA_PATH_POINTS] = {0, 1.0, 3.0, 5.5, 8.0, 10.0};
 static const double path_p[PANDA_PATH_POINTS][3] = {
     {0.30689, 0.0, 0.59027},   /* the start (overwritten by the pose at q0) */
     {0.30689, 0.0, 0.59027},
-    {0.70, 0.05, 0.30},
-    {0.45, 0.30, 0.12},
+    {0.45, -0.05, 0.50},
+    {0.45, 0.30, 0.17},
     {0.35, -0.25, 0.45},
     {0.30689, 0.0, 0.59027},
 };
+static const double path_yaw_deg[PANDA_PATH_POINTS] = {0, 0, -125, 0, 0, 0};
 static const double path_tilt_deg[PANDA_PATH_POINTS] = {0, 0, 0, 0, 40, 0};
 
 sbik_real panda_time(long k)
@@ -54,45 +55,53 @@ void panda_initial_q(const panda_world *w, sbik_real q[PANDA_DOF])
     memcpy(q, w->q0, sizeof w->q0);
 }
 
-void panda_desired_rotation(const panda_world *w, sbik_real tilt, sbik_real R[9])
+/* x -> R x for R = Rx(tilt) Rz(yaw), applied to the columns of M. */
+static void turn(sbik_real yaw, sbik_real tilt, const sbik_real M[9], sbik_real out[9])
 {
-    sbik_real c = P_COS(tilt), s = P_SIN(tilt);
+    sbik_real cy = P_COS(yaw), sy = P_SIN(yaw), ct = P_COS(tilt), st = P_SIN(tilt);
     for (int j = 0; j < 3; j++) {
-        R[j] = w->R0[j];
-        R[3 + j] = c * w->R0[3 + j] - s * w->R0[6 + j];
-        R[6 + j] = s * w->R0[3 + j] + c * w->R0[6 + j];
+        sbik_real x = cy * M[j] - sy * M[3 + j], y = sy * M[j] + cy * M[3 + j], z = M[6 + j];
+        out[j] = x;
+        out[3 + j] = ct * y - st * z;
+        out[6 + j] = st * y + ct * z;
     }
 }
 
-/* The cosine blend of gym.c (GYM.md) in three dimensions plus the tilt. */
-void panda_path(const panda_world *w, sbik_real t, sbik_real p[3], sbik_real v[3],
-                sbik_real *tilt, sbik_real *tilt_rate)
+void panda_desired_rotation(const panda_world *w, const panda_target *des, sbik_real R[9],
+                            sbik_real omega[3])
+{
+    turn(des->yaw, des->tilt, w->R0, R);
+    /* omega = tilt_rate x + yaw_rate Rx(tilt) z */
+    omega[0] = des->tilt_rate;
+    omega[1] = -P_SIN(des->tilt) * des->yaw_rate;
+    omega[2] = P_COS(des->tilt) * des->yaw_rate;
+}
+
+/* The cosine blend of gym.c (GYM.md) for every coordinate. */
+void panda_path(const panda_world *w, sbik_real t, panda_target *des)
 {
     int last = w->waypoints - 1, seg;
+    sbik_real blend = 0, rate = 0;
     if (!(t > w->wp_t[0]) || !(t <= w->wp_t[last])) {
-        int at = t <= w->wp_t[0] ? 0 : last;
-        for (int i = 0; i < 3; i++) {
-            p[i] = w->wp_p[at][i];
-            v[i] = 0;
-        }
-        *tilt = w->wp_tilt[at];
-        *tilt_rate = 0;
-        return;
+        seg = t <= w->wp_t[0] ? 0 : last;
+    } else {
+        for (seg = 0; seg < last - 1; seg++)
+            if (w->wp_t[seg + 1] >= t) break;
+        sbik_real ta = w->wp_t[seg], tb = w->wp_t[seg + 1];
+        sbik_real s = (t - ta) / (tb - ta);
+        blend = SBIK_R(0.5) - SBIK_R(0.5) * P_COS((sbik_real)P_PI * s);
+        rate = (sbik_real)(P_PI / 2.0) * P_SIN((sbik_real)P_PI * s) / (tb - ta);
     }
-    for (seg = 0; seg < last - 1; seg++)
-        if (w->wp_t[seg + 1] >= t) break;
-    sbik_real ta = w->wp_t[seg], tb = w->wp_t[seg + 1];
-    sbik_real s = (t - ta) / (tb - ta);
-    sbik_real blend = SBIK_R(0.5) - SBIK_R(0.5) * P_COS((sbik_real)P_PI * s);
-    sbik_real rate = (sbik_real)(P_PI / 2.0) * P_SIN((sbik_real)P_PI * s) / (tb - ta);
+    int next = seg < last ? seg + 1 : seg;
     for (int i = 0; i < 3; i++) {
-        sbik_real delta = w->wp_p[seg + 1][i] - w->wp_p[seg][i];
-        p[i] = w->wp_p[seg][i] + blend * delta;
-        v[i] = rate * delta;
+        sbik_real delta = w->wp_p[next][i] - w->wp_p[seg][i];
+        des->p[i] = w->wp_p[seg][i] + blend * delta;
+        des->v[i] = rate * delta;
     }
-    sbik_real dtilt = w->wp_tilt[seg + 1] - w->wp_tilt[seg];
-    *tilt = w->wp_tilt[seg] + blend * dtilt;
-    *tilt_rate = rate * dtilt;
+    des->yaw = w->wp_yaw[seg] + blend * (w->wp_yaw[next] - w->wp_yaw[seg]);
+    des->yaw_rate = rate * (w->wp_yaw[next] - w->wp_yaw[seg]);
+    des->tilt = w->wp_tilt[seg] + blend * (w->wp_tilt[next] - w->wp_tilt[seg]);
+    des->tilt_rate = rate * (w->wp_tilt[next] - w->wp_tilt[seg]);
 }
 
 static void panda_chain_desc(panda_world *w)
@@ -129,9 +138,9 @@ static void panda_geometry(panda_world *w)
     w->capsule[1].a[2] = SBIK_R(-0.05);
     w->capsule[1].b[2] = SBIK_R(0.10);
     w->capsule[1].radius = SBIK_R(0.05);
-    w->obstacle.centre[0] = SBIK_R(0.55);
-    w->obstacle.centre[1] = SBIK_R(0.28);
-    w->obstacle.centre[2] = SBIK_R(0.40);
+    w->obstacle.centre[0] = SBIK_R(0.64);
+    w->obstacle.centre[1] = SBIK_R(0.17);
+    w->obstacle.centre[2] = SBIK_R(0.30);
     w->obstacle.radius = SBIK_R(0.08);
     w->clear_min = SBIK_R(0.05);
     w->clear_act = SBIK_R(0.08);
@@ -159,6 +168,7 @@ static sbik_status panda_path_setup(panda_world *w, sbik_chain *c)
         int at_start = i < 2 || i == PANDA_PATH_POINTS - 1;
         w->wp_t[i] = (sbik_real)path_t[i];
         for (int k = 0; k < 3; k++) w->wp_p[i][k] = at_start ? p0[k] : (sbik_real)path_p[i][k];
+        w->wp_yaw[i] = P_DEG(path_yaw_deg[i]);
         w->wp_tilt[i] = P_DEG(path_tilt_deg[i]);
     }
     return SBIK_OK;
@@ -218,11 +228,11 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
 sbik_status panda_observe(const panda_world *w, sbik_chain *c, const sbik_real q[PANDA_DOF],
                           sbik_real t, panda_state *st)
 {
-    sbik_real J[PANDA_DOF], R[9], Rd[9], err[3], rate;
+    sbik_real J[PANDA_DOF], R[9], Rd[9], err[3], omega[3];
     sbik_status rc = sbik_chain_update(c, q);
     if (rc == SBIK_OK) rc = sbik_chain_frame(c, PANDA_DOF + 1, R, st->p);
     if (rc != SBIK_OK) return rc;
-    panda_path(w, t, st->p_des, st->v_des, &st->tilt_des, &rate);
+    panda_path(w, t, &st->des);
     st->dist = (sbik_real)INFINITY;
     for (int i = 0; i < PANDA_CAPSULES; i++) {
         rc = sbik_chain_eval_clearance(c, &w->capsule[i], &w->obstacle, &st->clearance[i], J);
@@ -232,7 +242,7 @@ sbik_status panda_observe(const panda_world *w, sbik_chain *c, const sbik_real q
     rc = sbik_chain_eval_height(c, &w->capsule[1], w->table_normal, &st->table, J);
     if (rc == SBIK_OK)
         rc = sbik_chain_eval_pointing(c, PANDA_DOF + 1, w->tool_axis, w->cone_dir, &st->cone, J);
-    panda_desired_rotation(w, st->tilt_des, Rd);
+    panda_desired_rotation(w, &st->des, Rd, omega);
     sbik_rotation_error(Rd, R, err);
     st->rot_err = sbik_norm(3, err);
     return rc;
@@ -242,7 +252,8 @@ sbik_status panda_feed(const panda_world *w, sbik_chain *c, sbik_solver *s,
                        const sbik_real q[PANDA_DOF], sbik_real t)
 {
     static const sbik_real flange[3] = {0, 0, 0};
-    sbik_real p[3], v[3], tilt, rate, Rd[9], wd[3];
+    sbik_real Rd[9], wd[3];
+    panda_target des;
     sbik_status st = sbik_chain_update(c, q);
     if (st == SBIK_OK) st = sbik_solver_feed_joint_limits(s, PANDA_TASK_JOINT1, q);
     for (int i = 0; i < PANDA_CAPSULES && st == SBIK_OK; i++)
@@ -252,12 +263,10 @@ sbik_status panda_feed(const panda_world *w, sbik_chain *c, sbik_solver *s,
     if (st == SBIK_OK)
         st = sbik_chain_feed_pointing(s, PANDA_TASK_CONE, c, PANDA_DOF + 1, w->tool_axis,
                                       w->cone_dir);
-    panda_path(w, t, p, v, &tilt, &rate);
+    panda_path(w, t, &des);
     if (st == SBIK_OK)
-        st = sbik_chain_feed_position(s, PANDA_TASK_POSITION, c, PANDA_DOF + 1, flange, 7u, p, v);
-    panda_desired_rotation(w, tilt, Rd);
-    wd[0] = rate;
-    wd[1] = wd[2] = 0;
+        st = sbik_chain_feed_position(s, PANDA_TASK_POSITION, c, PANDA_DOF + 1, flange, 7u, des.p, des.v);
+    panda_desired_rotation(w, &des, Rd, wd);
     if (st == SBIK_OK)
         st = sbik_chain_feed_orientation(s, PANDA_TASK_ORIENTATION, c, PANDA_DOF + 1, Rd, wd);
     if (st == SBIK_OK)

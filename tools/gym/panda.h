@@ -67,14 +67,21 @@ typedef struct {
     int waypoints;
     sbik_real wp_t[PANDA_MAX_WAYPOINTS];
     sbik_real wp_p[PANDA_MAX_WAYPOINTS][3];  /* flange positions, m */
-    sbik_real wp_tilt[PANDA_MAX_WAYPOINTS];  /* tilt of R_des about world x, rad */
+    sbik_real wp_yaw[PANDA_MAX_WAYPOINTS];   /* turn of R_des about world z, rad */
+    sbik_real wp_tilt[PANDA_MAX_WAYPOINTS];  /* then its tilt about world x, rad */
 } panda_world;
+
+/* The desired flange motion at a time: position, velocity, yaw, tilt and
+ * their rates. R_des = Rx(tilt) Rz(yaw) R0. */
+typedef struct {
+    sbik_real p[3], v[3];
+    sbik_real yaw, yaw_rate, tilt, tilt_rate;
+} panda_target;
 
 /* What an observer logs at (q, t) after the chain's update at q. */
 typedef struct {
     sbik_real p[3];                  /* flange position */
-    sbik_real p_des[3], v_des[3];
-    sbik_real tilt_des;
+    panda_target des;
     sbik_real clearance[PANDA_CAPSULES]; /* capsule-sphere clearances, m */
     sbik_real dist;                  /* their minimum */
     sbik_real table;                 /* the hand's lowest point above the table, m */
@@ -91,12 +98,13 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
 void panda_initial_q(const panda_world *w, sbik_real q[PANDA_DOF]);
 sbik_real panda_time(long k);
 
-/* Desired flange position, velocity and tilt (with its rate) at t. */
-void panda_path(const panda_world *w, sbik_real t, sbik_real p[3], sbik_real v[3],
-                sbik_real *tilt, sbik_real *tilt_rate);
+/* The desired flange motion at t (GYM.md's cosine-blended segments between
+ * the waypoints, every coordinate alike; at rest outside them). */
+void panda_path(const panda_world *w, sbik_real t, panda_target *des);
 
-/* R_des of a tilt: Rx(tilt) R0. */
-void panda_desired_rotation(const panda_world *w, sbik_real tilt, sbik_real R[9]);
+/* R_des = Rx(tilt) Rz(yaw) R0 and its angular velocity (world frame). */
+void panda_desired_rotation(const panda_world *w, const panda_target *des, sbik_real R[9],
+                            sbik_real omega[3]);
 
 /* Update c at q and fill st. */
 sbik_status panda_observe(const panda_world *w, sbik_chain *c, const sbik_real q[PANDA_DOF],

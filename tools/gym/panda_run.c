@@ -66,7 +66,7 @@ int panda_write_csv(FILE *f, const panda_trace *tr)
         for (int i = 0; i < PANDA_DOF; i++) fprintf(f, "," P_FMT, (double)r->q[i]);
         for (int i = 0; i < PANDA_DOF; i++) fprintf(f, "," P_FMT, (double)r->qd[i]);
         for (int i = 0; i < 3; i++) fprintf(f, "," P_FMT, (double)r->st.p[i]);
-        for (int i = 0; i < 3; i++) fprintf(f, "," P_FMT, (double)r->st.p_des[i]);
+        for (int i = 0; i < 3; i++) fprintf(f, "," P_FMT, (double)r->st.des.p[i]);
         fprintf(f, "," P_FMT "," P_FMT "," P_FMT, (double)r->st.dist, (double)r->st.table,
                 (double)r->st.cone);
         if (fprintf(f, ",%lu,%lu\n", (unsigned long)r->active, (unsigned long)r->included) < 0)
@@ -107,6 +107,9 @@ static void summarize_joints(const panda_trace *tr, long k, panda_summary *sum)
         if (k > 0) {
             double a = fabs((double)(r->qd[i] - tr->row[k - 1].qd[i])) / (double)PANDA_DT /
                        panda_acc_limit[i];
+            if (r->included == tr->row[k - 1].included && r->active == tr->row[k - 1].active &&
+                a > sum->acc_steady_max)
+                sum->acc_steady_max = a;
             if (a > sum->acc_ratio_max) sum->acc_ratio_joint = i;
             keep_max(a, t, &sum->acc_ratio_max, &sum->acc_ratio_t);
         }
@@ -142,7 +145,7 @@ void panda_summarize(const panda_trace *tr, panda_summary *sum)
         const panda_row *r = &tr->row[k];
         double t = (double)r->t, e2 = 0;
         for (int i = 0; i < 3; i++) {
-            double d = (double)(r->st.p_des[i] - r->st.p[i]);
+            double d = (double)(r->st.des.p[i] - r->st.p[i]);
             e2 += d * d;
         }
         keep_max(sqrt(e2), t, &sum->err_max, &sum->err_max_t);
@@ -188,6 +191,8 @@ int panda_print_summary(FILE *f, const panda_trace *tr, const panda_summary *sum
             sum->speed_ratio_max, sum->speed_ratio_joint + 1, sum->speed_ratio_t);
     fprintf(f, "  joint acceleration  max %.3f of its limit, joint %d at t = %.3f s\n",
             sum->acc_ratio_max, sum->acc_ratio_joint + 1, sum->acc_ratio_t);
+    fprintf(f, "                      max %.3f of its limit where the chosen set holds\n",
+            sum->acc_steady_max);
     fprintf(f, "  tracking error      rms %.3f mm, max %.3f mm at t = %.3f s\n",
             sum->err_rms * 1e3, sum->err_max * 1e3, sum->err_max_t);
     fprintf(f, "  orientation error   max %.3f deg at t = %.3f s\n",

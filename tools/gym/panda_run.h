@@ -47,6 +47,7 @@ typedef struct {
     int speed_ratio_joint;
     double acc_ratio_max, acc_ratio_t;     /* max |qd_i(k) - qd_i(k-1)| / dt / acc limit */
     int acc_ratio_joint;
+    double acc_steady_max;                 /* the same over rows whose chosen set did not change */
     double cone_max, cone_max_t;           /* rad */
     double err_rms, err_max, err_max_t;    /* flange position error, m */
     double rot_err_max, rot_err_max_t;     /* |orientation error|, rad */
