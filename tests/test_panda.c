@@ -12,6 +12,7 @@
 #include <string.h>
 #include "sbik_test.h"
 #include "../tools/gym/panda_run.h"
+#include "../tools/bench/panda_scene.h"
 
 static sbik_chain chain;
 
@@ -129,12 +130,30 @@ static void test_path_is_smooth_and_its_feed_forward_is_its_derivative(void **st
     assert_int_equal(panda_setup(&w, &chain, &solver, (gym_mode)9), SBIK_ERR_PARAM);
 }
 
+/* sbik-bench's panda-worst: all eleven set-based tasks active (K = 8 of
+ * them enumerated, the rest forced in), a finite step. */
+static void test_bench_worst_period_has_every_set_task_active(void **state)
+{
+    (void)state;
+    static panda_scene sc;
+    static sbik_solver solver;
+    sbik_real qd[PANDA_DOF];
+    sbik_report rep;
+    assert_int_equal(panda_scene_worst(&sc, &solver), SBIK_OK);
+    assert_true(panda_scene_period(&sc, &solver, qd, &rep) >= 0);
+    assert_int_equal(rep.active, PANDA_SET_MASK);
+    assert_int_equal(rep.candidates, 1 << SBIK_MAX_ENUMERATED);
+    assert_int_equal(rep.saturated, PANDA_TASK_POSITION > SBIK_MAX_ENUMERATED);
+    for (int i = 0; i < PANDA_DOF; i++) assert_true(isfinite(qd[i]));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_safe_run_keeps_every_bound),
         cmocka_unit_test(test_hyst_run_keeps_every_bound),
         cmocka_unit_test(test_path_is_smooth_and_its_feed_forward_is_its_derivative),
+        cmocka_unit_test(test_bench_worst_period_has_every_set_task_active),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

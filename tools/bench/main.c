@@ -14,7 +14,9 @@
  *   bench NAME median_ns=... min_ns=... max_ns=... candidates=...
  *
  * NAME in gym-worst, gym-worst-naive, gym-run, arm7, arm7-naive, wide,
- * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30 (candidates: per solve; the most
+ * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30, panda-typical, panda-worst
+ * (the Panda's whole period: chain update, feeds and step; panda_scene.h)
+ * (candidates: per solve; the most
  * met in one step for gym-run; 0 for pinv). Scenarios whose sizes exceed the
  * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
  * as skipped; mk/bench.mk builds a second binary with those limits.
@@ -31,6 +33,7 @@
 #include <string.h>
 #include <time.h>
 #include "scenarios.h"
+#include "panda_bench.h"
 
 #define MAX_REPS 20000
 #define MIN_REPS 5
@@ -372,5 +375,5 @@ int main(int argc, char **argv)
                results[i].name, results[i].st.median, results[i].st.min, results[i].st.max,
                results[i].st.candidates);
     }
-    return 0;
+    return bench_panda(selected(only, "panda-typical"), selected(only, "panda-worst"), budget);
 }
