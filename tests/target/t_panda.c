@@ -1,0 +1,121 @@
+/*
+ * t_panda.c - the Panda scenario (tools/gym/panda.c) on the target: the
+ * whole 10 s safe run with its invariants, the instruction count of every
+ * period (chain update, every feed, the step: median and largest), and of
+ * panda-worst (all eleven set-based tasks active, tools/bench/panda_scene.h)
+ * with its stack.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "check.h"
+#include "t_suites.h"
+#include "../../port/sbik_port.h"
+#include "../../tools/bench/panda_scene.h"
+
+static sbik_solver solver;
+static panda_scene scene;
+static uint32_t counts[PANDA_STEPS + 1];
+
+/* Median by counting: the smallest c with at least half the counts <= c
+ * (a bisection over the value range, no sort buffer). */
+static uint32_t median_of(const uint32_t *v, long n)
+{
+    uint32_t lo = 0, hi = 0;
+    for (long i = 0; i < n; ++i) {
+        if (v[i] > hi) hi = v[i];
+    }
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        long below = 0;
+        for (long i = 0; i < n; ++i) {
+            below += v[i] <= mid;
+        }
+        if (2 * below >= n) hi = mid;
+        else lo = mid + 1;
+    }
+    return lo;
+}
+
+static void panda_run_measured(void)
+{
+    const uint64_t overhead = measure_overhead();
+    const panda_world *w = &scene.world;
+    sbik_real qd[PANDA_DOF];
+    sbik_report rep;
+    int failures = 0, outside = 0, fast = 0, near = 0;
+    uint32_t largest = 0, active = 0;
+    long k;
+    int i;
+
+    CHECK_EQ(panda_scene_typical(&scene, &solver), SBIK_OK);
+    for (k = 0; k <= PANDA_STEPS; ++k) {
+        uint64_t t0, t1;
+        scene.t = panda_time(k);
+        t0 = sbik_port_now_ns();
+        const sbik_status st = panda_scene_period(&scene, &solver, qd, &rep);
+        t1 = sbik_port_now_ns();
+        counts[k] = (uint32_t)(t1 - t0 - overhead);
+        if (counts[k] > largest) largest = counts[k];
+        if (SBIK_FAILED(st)) failures += 1;
+        active |= rep.active;
+        for (i = 0; i < PANDA_DOF; ++i) {
+            if (!(fabsf((float)qd[i]) <= (float)w->qdmax[i] * 1.0001f)) fast += 1;
+        }
+        sbik_integrate(PANDA_DOF, PANDA_DT, qd, scene.q);
+        for (i = 0; i < PANDA_DOF; ++i) {
+            if (!(scene.q[i] >= w->qmin[i] && scene.q[i] <= w->qmax[i])) outside += 1;
+        }
+        {
+            panda_state obs;
+            CHECK_EQ(panda_observe(w, &scene.chain, scene.q, scene.t, &obs), SBIK_OK);
+            if (!(obs.dist >= w->clear_min && obs.table >= w->table_min)) near += 1;
+        }
+    }
+    CHECK_EQ(failures, 0);
+    CHECK_EQ(outside, 0);
+    CHECK_EQ(fast, 0);
+    CHECK_EQ(near, 0);
+    CHECK((active & (1u << PANDA_TASK_TABLE)) != 0);
+    CHECK((active & (1u << PANDA_TASK_CONE)) != 0);
+    printf("measure: panda-typical period (update, feeds, step): median %lu instructions, "
+           "largest %lu, over %d periods\n",
+           (unsigned long)median_of(counts, PANDA_STEPS + 1), (unsigned long)largest,
+           PANDA_STEPS + 1);
+}
+
+static void worst_thunk(void *ctx)
+{
+    sbik_real qd[PANDA_DOF];
+    sbik_report rep;
+    (void)ctx;
+    (void)panda_scene_period(&scene, &solver, qd, &rep);
+}
+
+static void panda_worst_measured(void)
+{
+    const uint64_t overhead = measure_overhead();
+    sbik_real qd[PANDA_DOF];
+    sbik_report rep;
+    uint64_t t0, t1;
+    CHECK_EQ(panda_scene_worst(&scene, &solver), SBIK_OK);
+    t0 = sbik_port_now_ns();
+    const sbik_status st = panda_scene_period(&scene, &solver, qd, &rep);
+    t1 = sbik_port_now_ns();
+    CHECK(!SBIK_FAILED(st));
+    CHECK_EQ(rep.active, PANDA_SET_MASK);
+    CHECK_EQ(rep.candidates, 256);
+    CHECK(sbik_all_finite(PANDA_DOF, qd));
+    printf("measure: panda-worst period (11 active set tasks, 256 candidates): %lu "
+           "instructions\n", (unsigned long)(t1 - t0 - overhead));
+    printf("measure: panda period stack (worst): %lu bytes\n",
+           (unsigned long)measure_stack(worst_thunk, NULL));
+    printf("measure: sizeof(sbik_chain) = %lu bytes\n", (unsigned long)sizeof(sbik_chain));
+}
+
+void suite_panda(void)
+{
+    check_run("panda: the whole safe run keeps its bounds, every period counted",
+              panda_run_measured);
+    check_run("panda: worst period measured (panda-worst)", panda_worst_measured);
+}
