@@ -16,10 +16,12 @@
 #define FD_STEP 3e-3
 #define FD_TOL 3e-3
 #define TOL 2e-5
+#define SOLVE_TOL 2e-4
 #else
 #define FD_STEP 1e-6
 #define FD_TOL 1e-7
 #define TOL 1e-12
+#define SOLVE_TOL 1e-9
 #endif
 
 static sbik_chain chain;
@@ -301,60 +303,111 @@ static void test_height_jacobian_matches_finite_differences(void **state)
     assert_int_equal(sbik_chain_eval_height(&chain, &c.cap, c.normal, &sigma, J), SBIK_ERR_PARAM);
 }
 
-/* The equality feeds: what the solver receives, read from its task records. */
+/* A solver of one equality task of rows rows (gain 1), safety off. */
+static int single_task(int rows)
+{
+    int id;
+    assert_int_equal(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, rows, 1, &id), SBIK_OK);
+    return id;
+}
+
+/* After the feed: the step's qdot must solve J qdot = want exactly (J has
+ * full row rank here, so nothing is damped): J and the error the feed gave
+ * are the ones the chain's own readers give. */
+static void check_solves(int rows, const sbik_real *J, const sbik_real *want)
+{
+    sbik_real qd[7];
+    sbik_report rep;
+    assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
+    assert_int_equal(rep.damped, 0);
+    for (int r = 0; r < rows; r++) {
+        double acc = 0;
+        for (int j = 0; j < 7; j++) acc += (double)J[r * 7 + j] * (double)qd[j];
+        assert_near(acc, want[r], SOLVE_TOL);
+    }
+}
+
 static void test_equality_feeds_give_the_solver_the_chain_rows(void **state)
 {
     (void)state;
     const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.4), SBIK_R(0.3), SBIK_R(-2.0), SBIK_R(0.2),
                             SBIK_R(1.9), SBIK_R(0.5)};
     const sbik_real point[3] = {0, SBIK_R(0.02), SBIK_R(0.05)};
-    sbik_real Jp[3 * 7], p[3], J6[6 * 7], R[9], pf[3];
-    int pos, ori, pose, post;
+    const sbik_real pdes[3] = {SBIK_R(0.5), SBIK_R(0.1), SBIK_R(0.4)};
+    const sbik_real ff[6] = {SBIK_R(0.1), SBIK_R(-0.2), SBIK_R(0.05), SBIK_R(0.3), 0, SBIK_R(-0.1)};
+    sbik_real Jp[3 * 7], p[3], J6[6 * 7], R[9], Rd[9], pf[3], want[6], Jxz[2 * 7];
     panda();
-    assert_int_equal(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
-    assert_int_equal(sbik_solver_add_equality(&solver, 2, 1, &pos), SBIK_OK);
-    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &ori), SBIK_OK);
-    assert_int_equal(sbik_solver_add_equality(&solver, 6, 1, &pose), SBIK_OK);
-    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &post), SBIK_OK);
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
     assert_int_equal(sbik_chain_point(&chain, 6, point, p, Jp), SBIK_OK);
     assert_int_equal(sbik_chain_jacobian(&chain, 8, J6), SBIK_OK);
     assert_int_equal(sbik_chain_frame(&chain, 8, R, pf), SBIK_OK);
-    /* position on x and z only */
-    const sbik_real pdes[3] = {SBIK_R(0.5), SBIK_R(0.1), SBIK_R(0.4)};
-    assert_int_equal(sbik_chain_feed_position(&solver, pos, &chain, 6, point, 5u, pdes, NULL),
-                     SBIK_OK);
-    const sbik_task_record *t = &solver.task[pos];
-    assert_vec_near(7, t->J, Jp, 0);
-    assert_vec_near(7, t->J + 7, Jp + 14, 0);
-    assert_near(t->error[0], pdes[0] - p[0], TOL);
-    assert_near(t->error[1], pdes[2] - p[2], TOL);
-    /* orientation at the current pose: zero error, the angular rows */
-    assert_int_equal(sbik_chain_feed_orientation(&solver, ori, &chain, 8, R, NULL), SBIK_OK);
-    assert_vec_near(21, solver.task[ori].J, J6 + 21, 0);
-    for (int k = 0; k < 3; k++) assert_near(solver.task[ori].error[k], 0, TOL);
-    /* pose */
-    assert_int_equal(sbik_chain_feed_pose(&solver, pose, &chain, 8, pdes, R, NULL), SBIK_OK);
-    assert_vec_near(42, solver.task[pose].J, J6, 0);
-    assert_near(solver.task[pose].error[1], pdes[1] - pf[1], TOL);
-    /* posture on joints 1, 4 and 7 */
+    /* position of a point of link 6 on x and z only, with feed-forward */
+    int id = single_task(2);
+    assert_int_equal(sbik_chain_feed_position(&solver, id, &chain, 6, point, 5u, pdes, ff), SBIK_OK);
+    memcpy(Jxz, Jp, 7 * sizeof *Jp);
+    memcpy(Jxz + 7, Jp + 14, 7 * sizeof *Jp);
+    want[0] = ff[0] + pdes[0] - p[0];
+    want[1] = ff[2] + pdes[2] - p[2];
+    check_solves(2, Jxz, want);
+    /* orientation: R_des = R turned 0.2 rad about world y; the error is
+     * that rotation vector, the rows the angular ones */
+    double c = cos(0.2), sn = sin(0.2);
+    for (int j = 0; j < 3; j++) {
+        Rd[j] = (sbik_real)(c * (double)R[j] + sn * (double)R[6 + j]);
+        Rd[3 + j] = R[3 + j];
+        Rd[6 + j] = (sbik_real)(-sn * (double)R[j] + c * (double)R[6 + j]);
+    }
+    id = single_task(3);
+    assert_int_equal(sbik_chain_feed_orientation(&solver, id, &chain, 8, Rd, NULL), SBIK_OK);
+    want[0] = 0;
+    want[1] = SBIK_R(0.2);
+    want[2] = 0;
+    check_solves(3, J6 + 21, want);
+    /* pose: both stacked, with the twist feed-forward */
+    id = single_task(6);
+    assert_int_equal(sbik_chain_feed_pose(&solver, id, &chain, 8, pdes, Rd, ff), SBIK_OK);
+    for (int k = 0; k < 3; k++) want[k] = ff[k] + pdes[k] - pf[k];
+    want[3] = ff[3];
+    want[4] = ff[4] + SBIK_R(0.2);
+    want[5] = ff[5];
+    check_solves(6, J6, want);
+    /* posture on joints 1, 4 and 7: qdot is the error there, zero elsewhere */
     const sbik_real rest[7] = {1, 2, 3, 4, 5, 6, 7};
-    assert_int_equal(sbik_chain_feed_posture(&solver, post, &chain, 0x49u, rest), SBIK_OK);
-    assert_near(solver.task[post].error[1], 4 - q[3], TOL);
-    assert_near(solver.task[post].J[7 + 3], 1, 0);
-    assert_near(solver.task[post].J[7 + 2], 0, 0);
-    /* wrong row counts and bad masks are refused */
-    assert_int_equal(sbik_chain_feed_posture(&solver, post, &chain, 0x80u, rest), SBIK_ERR_PARAM);
-    assert_int_equal(sbik_chain_feed_posture(&solver, post, &chain, 0x7Fu, rest), SBIK_ERR_SIZE);
-    assert_int_equal(sbik_chain_feed_position(&solver, pos, &chain, 6, point, 0u, pdes, NULL),
+    sbik_real qd[7];
+    sbik_report rep;
+    id = single_task(3);
+    assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x49u, rest), SBIK_OK);
+    assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
+    for (int j = 0; j < 7; j++)
+        assert_near(qd[j], (j == 0 || j == 3 || j == 6) ? rest[j] - q[j] : 0, SOLVE_TOL);
+    /* bad masks and row counts are refused */
+    assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x80u, rest), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x7Fu, rest), SBIK_ERR_SIZE);
+    assert_int_equal(sbik_chain_feed_position(&solver, id, &chain, 6, point, 0u, pdes, NULL),
                      SBIK_ERR_PARAM);
-    /* limits from the chain */
+}
+
+/* The chain's limits (here +-3 rad) become the solver's joint-limit tasks:
+ * joint 3 at 2.95 is past the threshold 3 - 0.1, joint 2 at 2.85 is not. */
+static void test_joint_limits_come_from_the_chain(void **state)
+{
+    (void)state;
+    sbik_real q[7] = {0, SBIK_R(2.85), SBIK_R(2.95), 0, 0, 0, 0}, qd[7];
+    sbik_report rep;
     int first;
+    panda();
+    assert_int_equal(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
     assert_int_equal(sbik_chain_add_joint_limits(&solver, &chain, SBIK_R(0.1), 1, 0, &first),
                      SBIK_OK);
-    assert_int_equal(first, 4);
-    assert_near(solver.task[first + 2].set.max, 3, 0);
-    assert_near(solver.task[first + 2].set.amax, 2.9, TOL);
+    assert_int_equal(sbik_solver_tasks(&solver), 7);
+    assert_int_equal(sbik_solver_feed_joint_limits(&solver, first, q), SBIK_OK);
+    assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
+    assert_int_equal(rep.active, 1u << (first + 2));
+    assert_int_equal(sbik_solver_init(&solver, 6, NULL), SBIK_OK);
+    assert_int_equal(sbik_chain_add_joint_limits(&solver, &chain, SBIK_R(0.1), 1, 0, &first),
+                     SBIK_ERR_SIZE);
 }
 
 int main(void)
@@ -367,6 +420,7 @@ int main(void)
         cmocka_unit_test(test_clearance_degenerate_capsules_are_finite),
         cmocka_unit_test(test_height_jacobian_matches_finite_differences),
         cmocka_unit_test(test_equality_feeds_give_the_solver_the_chain_rows),
+        cmocka_unit_test(test_joint_limits_come_from_the_chain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

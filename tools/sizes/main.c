@@ -16,5 +16,6 @@ int main(void)
     printf("sizeof(sbik_solver) %zu bytes\n", sizeof(sbik_solver));
     printf("sizeof(sbik_svd_work) %zu bytes\n", sizeof(sbik_svd_work));
     printf("sizeof(sbik_report) %zu bytes\n", sizeof(sbik_report));
+    printf("sizeof(sbik_chain) %zu bytes\n", sizeof(sbik_chain));
     return 0;
 }
