@@ -2,7 +2,8 @@
 #
 #   make gym    build sbik-gym, run the paper, safe and hyst modes and the block
 #               scenario into $(BUILD)/gym/ (CSV, summary, SVG figures) and print
-#               the summaries. Needs only a C compiler and make.
+#               the summaries; then the Panda scenario (docs/panda.md) into
+#               $(BUILD)/gym/panda*. Needs only a C compiler and make.
 
 GYM_SRC := tools/gym/gym.c tools/gym/run.c tools/gym/svg.c tools/gym/figures.c
 GYM_OUT := $(BUILD)/gym
@@ -22,4 +23,7 @@ gym: $(BUILD)/sbik-gym
 	@$(BUILD)/sbik-gym --scenario block --mode safe --csv $(GYM_OUT)/block.csv \
 	  --summary $(GYM_OUT)/block.txt --svg $(GYM_OUT)/block
 	@cat $(GYM_OUT)/block.txt
+	@echo; $(BUILD)/sbik-gym --scenario panda --csv $(GYM_OUT)/panda.csv \
+	  --summary $(GYM_OUT)/panda.txt --svg $(GYM_OUT)/panda
+	@cat $(GYM_OUT)/panda.txt
 	@echo; echo "CSV, summaries and SVG figures in $(GYM_OUT)/ (open $(GYM_OUT)/safe/arm.svg)"
