@@ -172,14 +172,18 @@ static void set_joint(sbik_chain_state *c, int i, const sbik_joint_spec *j)
     c->qdmax[i] = j->qdmax;
 }
 
-sbik_status sbik_chain_init_checked(sbik_chain *chain, const sbik_chain_desc *desc,
-                                    unsigned long chain_size, int max_joints, int real_size)
+/* Storage a mismatched caller was refused on stays refused, as the
+ * solver's (src/solver.c). */
+sbik_status sbik_chain_init_abi(sbik_chain *chain, const sbik_chain_desc *desc, sbik_abi abi)
 {
-    if (chain_size != (unsigned long)sizeof(sbik_chain) || max_joints != SBIK_MAX_JOINTS ||
-        real_size != (int)sizeof(sbik_real))
-        return SBIK_ERR_CONFIG;
     if (!chain) return SBIK_ERR_NULL;
     sbik_chain_state *c = sbik_chain_state_of(chain);
+    if (sbik_abi_check(&abi, sizeof(sbik_chain)) != SBIK_OK ||
+        c->abi_state == SBIK_ABI_STATE_REFUSED) {
+        sbik_abi_mark_refused(chain, &abi);
+        return SBIK_ERR_CONFIG;
+    }
+    c->abi_state = 0;
     c->n = 0;
     c->ready = 0;
     if (!desc || (desc->n > 0 && !desc->joint)) return SBIK_ERR_NULL;
@@ -193,21 +197,34 @@ sbik_status sbik_chain_init_checked(sbik_chain *chain, const sbik_chain_desc *de
     xform_of_spec(&desc->base, &c->base);
     xform_of_spec(&desc->tool, &c->tool);
     c->n = desc->n;
+    c->abi_state = SBIK_ABI_STATE_READY;
     return SBIK_OK;
 }
 
-/* The set-up state, or NULL. */
+/* The set-up state, or NULL (refused, never or badly initialised). */
 static const sbik_chain_state *state_if_set_up(const sbik_chain *chain)
 {
     if (!chain) return NULL;
     const sbik_chain_state *c = sbik_chain_state_of_const(chain);
+    if (sbik_abi_state_status(c->abi_state) != SBIK_OK) return NULL;
     return c->n >= 1 && c->n <= SBIK_MAX_JOINTS ? c : NULL;
 }
 
-const sbik_chain_state *sbik_chain_ready(const sbik_chain *chain)
+/* What a call on a chain that is not usable answers: the guard's refusal
+ * (SBIK_ERR_CONFIG) or SBIK_ERR_STATE. */
+static sbik_status unusable(const sbik_chain *chain)
+{
+    if (!chain) return SBIK_ERR_NULL;
+    sbik_status st = sbik_abi_state_status(sbik_chain_state_of_const(chain)->abi_state);
+    return st == SBIK_ERR_CONFIG ? st : SBIK_ERR_STATE;
+}
+
+sbik_status sbik_chain_ready(const sbik_chain *chain, const sbik_chain_state **state)
 {
     const sbik_chain_state *c = state_if_set_up(chain);
-    return c && c->ready ? c : NULL;
+    *state = c;
+    if (!c) return unusable(chain);
+    return c->ready ? SBIK_OK : SBIK_ERR_STATE;
 }
 
 int sbik_chain_joints(const sbik_chain *chain)
@@ -220,7 +237,7 @@ sbik_status sbik_chain_limits(const sbik_chain *chain, sbik_real *qmin, sbik_rea
                               sbik_real *qdmax)
 {
     const sbik_chain_state *c = state_if_set_up(chain);
-    if (!c) return chain ? SBIK_ERR_STATE : SBIK_ERR_NULL;
+    if (!c) return unusable(chain);
     for (int i = 0; i < c->n; i++) {
         if (qmin) qmin[i] = c->qmin[i];
         if (qmax) qmax[i] = c->qmax[i];
@@ -232,7 +249,7 @@ sbik_status sbik_chain_limits(const sbik_chain *chain, sbik_real *qmin, sbik_rea
 sbik_status sbik_chain_update(sbik_chain *chain, const sbik_real *q)
 {
     if (!chain || !q) return SBIK_ERR_NULL;
-    if (!state_if_set_up(chain)) return SBIK_ERR_STATE;
+    if (!state_if_set_up(chain)) return unusable(chain);
     sbik_chain_state *c = sbik_chain_state_of(chain);
     c->ready = 0;
     sbik_status st = check_values(q, c->n);
@@ -266,9 +283,9 @@ sbik_status sbik_chain_update(sbik_chain *chain, const sbik_real *q)
 /* Common guard of the readers: the ready state and a frame in range. */
 static sbik_status check_read(const sbik_chain *chain, int frame, const sbik_chain_state **out)
 {
-    if (!chain) return SBIK_ERR_NULL;
-    const sbik_chain_state *c = sbik_chain_ready(chain);
-    if (!c) return SBIK_ERR_STATE;
+    const sbik_chain_state *c;
+    sbik_status st = sbik_chain_ready(chain, &c);
+    if (st != SBIK_OK) return st;
     if (frame < 0 || frame > c->n + 1) return SBIK_ERR_SIZE;
     *out = c;
     return SBIK_OK;

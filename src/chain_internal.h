@@ -27,6 +27,7 @@ typedef struct {
  * `axis` (in pre's frame) by q + offset, fixed `post`; link frame i =
  * frame before joint i * pre * motion * post. */
 typedef struct {
+    uint32_t abi_state;  /* SBIK_ABI_STATE_*: first, where a refusal can mark it */
     int n;
     int ready;   /* 1 after a good update */
     int type[SBIK_MAX_JOINTS];
@@ -43,7 +44,7 @@ typedef struct {
 } sbik_chain_state;
 
 /* The private view of a chain (the storage is aligned for any of its
- * members by its union). */
+ * members: sbik_align). */
 static inline sbik_chain_state *sbik_chain_state_of(sbik_chain *c)
 {
     return (sbik_chain_state *)(void *)c->storage;
@@ -53,8 +54,9 @@ static inline const sbik_chain_state *sbik_chain_state_of_const(const sbik_chain
     return (const sbik_chain_state *)(const void *)c->storage;
 }
 
-/* Usable frames for the evaluations: NULL when c is NULL, not set up or has
- * no good update. */
-const sbik_chain_state *sbik_chain_ready(const sbik_chain *c);
+/* The state with usable frames into *state: SBIK_OK, or SBIK_ERR_NULL,
+ * SBIK_ERR_CONFIG (refused by the guard), SBIK_ERR_STATE (not set up, or no
+ * good update). */
+sbik_status sbik_chain_ready(const sbik_chain *c, const sbik_chain_state **state);
 
 #endif /* SBIK_CHAIN_INTERNAL_H */

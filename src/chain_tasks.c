@@ -45,9 +45,7 @@ static void project_rows(int n, const sbik_real g[3], const sbik_real *Jrows, sb
 
 static sbik_status ready_state(const sbik_chain *chain, const sbik_chain_state **c)
 {
-    if (!chain) return SBIK_ERR_NULL;
-    *c = sbik_chain_ready(chain);
-    return *c ? SBIK_OK : SBIK_ERR_STATE;
+    return sbik_chain_ready(chain, c);
 }
 
 sbik_status sbik_chain_feed_position(sbik_solver *solver, int id, const sbik_chain *chain,

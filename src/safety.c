@@ -1,18 +1,18 @@
 /*
- * safety.c - SPEC §6 step safety: one scale alpha in [0, 1] for the chosen
+ * safety.c - reference §6 step safety: one scale alpha in [0, 1] for the chosen
  * velocity, so that the discrete step respects the joint speed limits and
  * does not carry a set-based task across a bound (to first order), which
  * the continuous-time method alone cannot promise at a finite dt.
  *
- * Three readings of SPEC §6 that its text leaves open, chosen so that the
+ * Three readings of reference §6 that its text leaves open, chosen so that the
  * scale corrects the discretisation and never the priorities:
- * - A task that the chosen candidate already violates (SPEC §5: no
+ * - A task that the chosen candidate already violates (reference §5: no
  *   candidate could keep it valid together with the tasks above it) has
  *   been let go by the method; scaling for it would stop every task above
  *   it. It is not a constraint here. An inactive task is one, always.
  * - A rate within the validity slack vtol counts as zero, as it does for
- *   validity (SPEC §3.2), so that a valid velocity never stops the arm.
- * Together they leave SPEC §6 exactly as written for every task that the
+ *   validity (reference §3.2), so that a valid velocity never stops the arm.
+ * Together they leave reference §6 exactly as written for every task that the
  * chosen velocity keeps valid, inactive tasks included, which is what it is
  * for: the paper's gym, where a task that has just become inactive meets a
  * high gain and jumps its set in one step.
@@ -37,17 +37,23 @@ static sbik_real set_scale(const sbik_set_spec *set, sbik_real sigma, sbik_real 
     return room / (dt * rate);
 }
 
-sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_real dt,
-                            uint32_t violated)
+sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sbik_real dt,
+                            uint32_t violated, sbik_limit *limit)
 {
     sbik_real alpha = 1;
     int n = s->n;
+    limit->kind = SBIK_LIMIT_NONE;
+    limit->index = -1;
     if (s->has_speed_limits) {
         for (int i = 0; i < n; i++) {
             sbik_real speed = sbik_fabs(qdot[i]);
             if (speed > s->qdmax[i]) {
                 sbik_real a = s->qdmax[i] / speed;
-                if (a < alpha) alpha = a;
+                if (a < alpha) {
+                    alpha = a;
+                    limit->kind = SBIK_LIMIT_JOINT_SPEED;
+                    limit->index = i;
+                }
             }
         }
     }
@@ -56,7 +62,21 @@ sbik_real sbik_safety_scale(const sbik_solver *s, const sbik_real *qdot, sbik_re
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
         sbik_real rate = sbik_dot(n, task->J, qdot);
         sbik_real a = set_scale(&task->set, task->sigma, rate, dt, s->params.vtol);
-        if (a < alpha) alpha = a;
+        if (a < alpha) {
+            alpha = a;
+            limit->kind = SBIK_LIMIT_TASK_BOUND;
+            limit->index = t;
+        }
     }
     return alpha > 0 ? alpha : 0;
+}
+
+const char *sbik_limiter_str(sbik_limiter limiter)
+{
+    switch (limiter) {
+    case SBIK_LIMIT_NONE: return "none";
+    case SBIK_LIMIT_JOINT_SPEED: return "joint speed";
+    case SBIK_LIMIT_TASK_BOUND: return "task bound";
+    }
+    return "unknown";
 }

@@ -270,7 +270,7 @@ static const sbik_chain_desc *load_robot(const char *name)
     fclose(f);
     int line = kin_parse(text, len, path, &loaded, message);
     if (line) fail_msg("%s", message);
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &loaded.desc), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&chain, &loaded.desc), SBIK_OK);
     return &loaded.desc;
 }
 
@@ -318,7 +318,7 @@ static void test_random_chains_match_product_of_exponentials(void **state)
     for (int trial = 0; trial < 40; trial++) {
         int n = 1 + trial % (SBIK_MAX_JOINTS < 9 ? SBIK_MAX_JOINTS : 9);
         random_chain(&rng, n, joints, &d);
-        assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_OK);
+        assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
         for (int s = 0; s < 5; s++) {
             sbik_real q[SBIK_MAX_JOINTS];
             for (int i = 0; i < n; i++) q[i] = (sbik_real)test_rng_range(&rng, -2.5, 2.5);
@@ -337,7 +337,7 @@ static void test_random_chains_jacobians_match_finite_differences(void **state)
     for (int trial = 0; trial < 20; trial++) {
         int n = 1 + trial % (SBIK_MAX_JOINTS < 9 ? SBIK_MAX_JOINTS : 9);
         random_chain(&rng, n, joints, &d);
-        assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_OK);
+        assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
         sbik_real q[SBIK_MAX_JOINTS], point[3];
         for (int i = 0; i < n; i++) q[i] = (sbik_real)test_rng_range(&rng, -2.5, 2.5);
         for (int k = 0; k < 3; k++) point[k] = (sbik_real)test_rng_range(&rng, -0.3, 0.3);
@@ -360,7 +360,7 @@ static void test_shipped_robots_match_product_of_exponentials(void **state)
             for (int i = 0; i < d->n; i++)
                 q[i] = (sbik_real)test_rng_range(&rng, (double)qmin[i], (double)qmax[i]);
             check_frames_against_poe(d, q, FK_TOL * 4);
-            assert_int_equal(SBIK_CHAIN_INIT(&chain, d), SBIK_OK);
+            assert_int_equal(sbik_chain_init(&chain, d), SBIK_OK);
         }
         check_jacobians_fd(d->n, q, d->n + 1, point);
         check_jacobians_fd(d->n, q, d->n / 2, point);
@@ -433,6 +433,41 @@ static void test_planar_arm_matches_the_gym(void **state)
     }
 }
 
+/* A caller built with other limits, scalar type or object size is refused
+ * by the configuration guard (sbik_abi.h): SBIK_ERR_CONFIG, and the storage
+ * answers SBIK_ERR_CONFIG to every later call, a matching init included,
+ * until it is zeroed. */
+static void test_init_refuses_a_caller_of_another_configuration(void **state)
+{
+    (void)state;
+    sbik_joint_spec j;
+    sbik_chain_desc d;
+    const sbik_real q[1] = {0};
+    sbik_real p[3];
+    memset(&d, 0, sizeof d);
+    sbik_joint_spec_default(&j);
+    d.n = 1;
+    d.joint = &j;
+    for (int which = 0; which < 4; which++) {
+        sbik_abi abi = SBIK_ABI_OF(sbik_chain);
+        if (which == 0) abi.object_size += 8;
+        if (which == 1) abi.max_joints += 1;
+        if (which == 2) abi.scalar = abi.scalar == SBIK_SCALAR_FLOAT ? SBIK_SCALAR_DOUBLE
+                                                                      : SBIK_SCALAR_FLOAT;
+        if (which == 3) abi.max_tasks += 1;
+        memset(&chain, 0, sizeof chain);
+        assert_int_equal(sbik_chain_init_abi(&chain, &d, abi), SBIK_ERR_CONFIG);
+        assert_int_equal(sbik_chain_joints(&chain), 0);
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_ERR_CONFIG);
+        assert_int_equal(sbik_chain_frame(&chain, 0, NULL, p), SBIK_ERR_CONFIG);
+        assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_CONFIG);
+    }
+    memset(&chain, 0, sizeof chain);
+    assert_int_equal(sbik_chain_update(&chain, q), SBIK_ERR_STATE); /* never initialised */
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
+    assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+}
+
 static void test_init_refuses_bad_descriptions(void **state)
 {
     (void)state;
@@ -444,53 +479,44 @@ static void test_init_refuses_bad_descriptions(void **state)
     sbik_joint_spec_default(&j[1]);
     d.n = 2;
     d.joint = j;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_OK);
-    assert_int_equal(sbik_chain_init_checked(&chain, &d, sizeof chain + 8, SBIK_MAX_JOINTS,
-                                             (int)sizeof(sbik_real)),
-                     SBIK_ERR_CONFIG);
-    assert_int_equal(sbik_chain_joints(&chain), 2); /* nothing written */
-    assert_int_equal(sbik_chain_init_checked(&chain, &d, sizeof chain, SBIK_MAX_JOINTS + 1,
-                                             (int)sizeof(sbik_real)),
-                     SBIK_ERR_CONFIG);
-    assert_int_equal(sbik_chain_init_checked(&chain, &d, sizeof chain, SBIK_MAX_JOINTS, 2),
-                     SBIK_ERR_CONFIG);
-    assert_int_equal(SBIK_CHAIN_INIT(NULL, &d), SBIK_ERR_NULL);
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
+    assert_int_equal(sbik_chain_init(NULL, &d), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_init(&chain, NULL), SBIK_ERR_NULL);
     d.n = 0;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_SIZE);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_SIZE);
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_ERR_STATE);
     d.n = SBIK_MAX_JOINTS + 1;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_SIZE);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_SIZE);
     d.n = 2;
     j[1].a = (sbik_real)NAN;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_NONFINITE);
     j[1].a = (sbik_real)1e30;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_RANGE);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_RANGE);
     j[1].a = 0;
     j[1].form = SBIK_FORM_ORIGIN;
     j[1].axis[2] = 0;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_PARAM);
     j[1].axis[0] = (sbik_real)1e-30; /* tiny but nonzero: normalised */
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
     j[1].form = (sbik_joint_form)7;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_PARAM);
     j[1].form = SBIK_FORM_MDH;
     j[1].type = (sbik_joint_type)-1;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_PARAM);
     j[1].type = SBIK_JOINT_PRISMATIC;
     j[1].qmin = 1;
     j[1].qmax = 0;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_BOUNDS);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_BOUNDS);
     j[1].qmax = 2;
     j[1].qdmax = 0;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_BOUNDS);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_BOUNDS);
     j[1].qdmax = (sbik_real)NAN;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_NONFINITE);
     j[1].qdmax = 1;
     d.tool.rpy[1] = (sbik_real)INFINITY;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_NONFINITE);
     d.tool.rpy[1] = 0;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
 }
 
 static void test_update_and_readers_refuse_bad_input(void **state)
@@ -525,6 +551,7 @@ int main(void)
         cmocka_unit_test(test_shipped_robots_match_product_of_exponentials),
         cmocka_unit_test(test_zero_poses_match_the_published_geometry),
         cmocka_unit_test(test_planar_arm_matches_the_gym),
+        cmocka_unit_test(test_init_refuses_a_caller_of_another_configuration),
         cmocka_unit_test(test_init_refuses_bad_descriptions),
         cmocka_unit_test(test_update_and_readers_refuse_bad_input),
     };

@@ -59,7 +59,7 @@ static void test_every_form_is_read_into_its_fields(void **state)
     assert_true(isinf(d.joint[2].qmax) && d.joint[2].qmax > 0);
     assert_true(isinf(d.joint[2].qdmax));
     assert_int_equal(d.joint[3].type, SBIK_JOINT_PRISMATIC);
-    assert_int_equal(SBIK_CHAIN_INIT(&(sbik_chain){0}, &d.desc), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&(sbik_chain){0}, &d.desc), SBIK_OK);
 }
 
 /* Each bad text is refused at its line, with a message naming it. */
@@ -144,7 +144,7 @@ static void test_sbik_kin_prints_the_library_pose_and_jacobian(void **state)
     size_t len = fread(text, 1, sizeof text, f);
     fclose(f);
     assert_int_equal(kin_parse(text, len, "panda", &d, message), 0);
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &d.desc), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&chain, &d.desc), SBIK_OK);
     const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.5), SBIK_R(0.2), SBIK_R(-2.1), SBIK_R(0.3),
                             SBIK_R(1.7), SBIK_R(0.4)};
     sbik_real R[9], p[3], J[42];

@@ -48,7 +48,7 @@ static void panda(void)
     desc.n = 7;
     desc.joint = j;
     desc.tool.xyz[2] = SBIK_R(0.107);
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &desc), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&chain, &desc), SBIK_OK);
 }
 
 typedef sbik_status (*scalar_eval)(const void *ctx, sbik_real *sigma, sbik_real *J);

@@ -58,7 +58,7 @@ static void check_run(gym_mode mode)
     assert_int_equal(panda_run(mode, PANDA_STEPS, &tr), SBIK_OK);
     const panda_world *w = &tr.world;
     uint32_t ever_active = 0;
-    assert_int_equal(SBIK_CHAIN_INIT(&chain, &w->desc), SBIK_OK);
+    assert_int_equal(sbik_chain_init(&chain, &w->desc), SBIK_OK);
     for (long k = 0; k < tr.rows; k++) {
         const panda_row *r = &tr.row[k];
         double clear, table;

@@ -4,7 +4,7 @@
  *
  * Life of a chain:
  *   describe once:  an sbik_chain_desc (joints in any of three forms, base,
- *                   tool, limits), then SBIK_CHAIN_INIT(&chain, &desc);
+ *                   tool, limits), then sbik_chain_init(&chain, &desc);
  *   every period:   sbik_chain_update(&chain, q) computes every frame (one
  *                   sin/cos pair per revolute joint, nothing else
  *                   transcendental); then, from those frames only, poses,
@@ -26,6 +26,7 @@
 #define SBIK_CHAIN_H
 
 #include <stdint.h>
+#include "sbik_abi.h"
 #include "sbik_solver.h"
 
 #ifdef __cplusplus
@@ -91,33 +92,42 @@ void sbik_joint_spec_default(sbik_joint_spec *joint);
 
 /* ---- the object: statically sized, layout private ---- */
 
-/* Storage words per joint and fixed: src/chain.c asserts that its private
- * layout fits. */
-#define SBIK_CHAIN_WORDS (64 * SBIK_MAX_JOINTS + 80)
+/*
+ * Bytes of a chain for this configuration: an upper bound of the private
+ * layout (src/chain_internal.h) built member by member, each padded to
+ * SBIK_PAD_UNIT (sbik_abi.h), which src/chain.c checks by static assertion.
+ * The SBIK_CHAIN_SZ_ terms belong to it alone.
+ */
+#define SBIK_CHAIN_SZ_R_(count) SBIK_PADDED((size_t)(count) * sizeof(sbik_real))
+#define SBIK_CHAIN_SIZE                                                                   \
+    (SBIK_PADDED(sizeof(uint32_t)) + SBIK_PADDED(2 * sizeof(int)) +                       \
+     SBIK_PADDED(SBIK_MAX_JOINTS * sizeof(int)) +                                         \
+     SBIK_CHAIN_SZ_R_(3 * SBIK_MAX_JOINTS) + 4 * SBIK_CHAIN_SZ_R_(SBIK_MAX_JOINTS) +      \
+     2 * SBIK_CHAIN_SZ_R_(12 * SBIK_MAX_JOINTS) + 2 * SBIK_CHAIN_SZ_R_(12) +             \
+     SBIK_CHAIN_SZ_R_(SBIK_MAX_JOINTS) + SBIK_CHAIN_SZ_R_(12 * (SBIK_MAX_JOINTS + 2)) +   \
+     2 * SBIK_CHAIN_SZ_R_(3 * SBIK_MAX_JOINTS))
 
+/* The chain: SBIK_CHAIN_SIZE bytes of caller-owned storage, aligned for
+ * anything (keep it in a static or in your own struct). Only the functions
+ * below read or write it. */
 typedef struct {
-    union {
-        sbik_real r;
-        void *p;
-        long l;
-    } storage[SBIK_CHAIN_WORDS];
+    sbik_align storage[(SBIK_CHAIN_SIZE + sizeof(sbik_align) - 1) / sizeof(sbik_align)];
 } sbik_chain;
 
-/* What the caller's compiler saw, passed by SBIK_CHAIN_INIT so the library
- * can refuse a caller built with other limits or another scalar type. */
-#define SBIK_CHAIN_INIT(chain, desc)                                                    \
-    sbik_chain_init_checked((chain), (desc), sizeof(sbik_chain), SBIK_MAX_JOINTS,       \
-                            (int)sizeof(sbik_real))
-
-/* Validate desc and set chain up (q = 0 is not computed: call update).
- * Use SBIK_CHAIN_INIT. Returns SBIK_ERR_CONFIG (nothing written) when
- * chain_size, max_joints or real_size differ from the library's;
- * SBIK_ERR_NULL, SBIK_ERR_SIZE (n), SBIK_ERR_NONFINITE, SBIK_ERR_RANGE
- * (a magnitude over SBIK_CHAIN_MAX_MAGNITUDE), SBIK_ERR_BOUNDS (qmin > qmax,
- * qdmax <= 0), SBIK_ERR_PARAM (bad type or form, zero axis). On any error
- * the chain is left unusable (update returns SBIK_ERR_STATE). */
-sbik_status sbik_chain_init_checked(sbik_chain *chain, const sbik_chain_desc *desc,
-                                    unsigned long chain_size, int max_joints, int real_size);
+/*
+ * Validate desc and set chain up (the frames are computed by the first
+ * update). Call it as sbik_chain_init(chain, desc): the macro passes what
+ * the caller's headers saw (sbik_abi.h). Returns SBIK_ERR_CONFIG when the
+ * caller was built with other limits, scalar type or version (nothing
+ * written but the refusal mark; that storage then answers SBIK_ERR_CONFIG
+ * to every call until zeroed); SBIK_ERR_NULL, SBIK_ERR_SIZE (n),
+ * SBIK_ERR_NONFINITE, SBIK_ERR_RANGE (a magnitude over
+ * SBIK_CHAIN_MAX_MAGNITUDE), SBIK_ERR_BOUNDS (qmin > qmax, qdmax <= 0),
+ * SBIK_ERR_PARAM (bad type or form, zero axis). After any other error the
+ * chain is unusable (update returns SBIK_ERR_STATE).
+ */
+sbik_status sbik_chain_init_abi(sbik_chain *chain, const sbik_chain_desc *desc, sbik_abi abi);
+#define sbik_chain_init(chain, desc) sbik_chain_init_abi((chain), (desc), SBIK_ABI_OF(sbik_chain))
 
 /* Joints of an initialised chain, 0 otherwise. */
 int sbik_chain_joints(const sbik_chain *chain);

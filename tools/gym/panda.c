@@ -77,7 +77,7 @@ void panda_desired_rotation(const panda_world *w, const panda_target *des, sbik_
     omega[2] = P_COS(des->tilt) * des->yaw_rate;
 }
 
-/* The cosine blend of gym.c (GYM.md) for every coordinate. */
+/* The cosine blend of gym.c (docs/gym.md) for every coordinate. */
 void panda_path(const panda_world *w, sbik_real t, panda_target *des)
 {
     int last = w->waypoints - 1, seg;
@@ -214,7 +214,7 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
     w->mode = mode;
     panda_chain_desc(w);
     panda_geometry(w);
-    sbik_status st = SBIK_CHAIN_INIT(c, &w->desc);
+    sbik_status st = sbik_chain_init(c, &w->desc);
     if (st == SBIK_OK) st = panda_path_setup(w, c);
     if (st != SBIK_OK) return st;
     sbik_params_default(&params);

@@ -89,7 +89,7 @@ typedef struct {
     sbik_real rot_err;               /* |orientation error|, rad */
 } panda_state;
 
-/* Fill w, set c up from w->desc and configure s (gym_mode as in GYM.md:
+/* Fill w, set c up from w->desc and configure s (gym_mode as in docs/gym.md:
  * paper = safety off, no speed limits; safe = safety on with the Panda's
  * speed limits; hyst = safe with hysteresis). Returns the first failing
  * status; SBIK_ERR_PARAM for an unknown mode. */
@@ -98,7 +98,7 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
 void panda_initial_q(const panda_world *w, sbik_real q[PANDA_DOF]);
 sbik_real panda_time(long k);
 
-/* The desired flange motion at t (GYM.md's cosine-blended segments between
+/* The desired flange motion at t (docs/gym.md's cosine-blended segments between
  * the waypoints, every coordinate alike; at rest outside them). */
 void panda_path(const panda_world *w, sbik_real t, panda_target *des);
 

@@ -239,7 +239,7 @@ int panda_write_figures(const panda_trace *tr, const char *dir)
     int rc = 0;
     memset(&fd, 0, sizeof fd);
     fd.tr = tr;
-    if (tr->rows < 2 || SBIK_CHAIN_INIT(&fd.chain, &tr->world.desc) != SBIK_OK) return -1;
+    if (tr->rows < 2 || sbik_chain_init(&fd.chain, &tr->world.desc) != SBIK_OK) return -1;
     fd.t = malloc((size_t)tr->rows * sizeof *fd.t);
     fd.a = malloc((size_t)tr->rows * sizeof *fd.a);
     fd.b = malloc((size_t)tr->rows * sizeof *fd.b);

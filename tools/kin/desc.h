@@ -29,7 +29,7 @@ typedef struct {
 
 /*
  * Parse len bytes of text (need not end in a newline or a NUL). name is the
- * file's name for messages. Returns 0 and fills *out (then SBIK_CHAIN_INIT
+ * file's name for messages. Returns 0 and fills *out (then sbik_chain_init
  * may still refuse values outside the library's ranges), or the 1-based line
  * number of the first problem with message "NAME:LINE: reason" (no
  * newline). Refused: NUL bytes, lines over KIN_MAX_LINE, unknown words, a

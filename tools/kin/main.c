@@ -135,7 +135,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "sbik-kin: %s\n", message);
         return 2;
     }
-    sbik_status st = SBIK_CHAIN_INIT(&chain, &description.desc);
+    sbik_status st = sbik_chain_init(&chain, &description.desc);
     if (st != SBIK_OK) {
         fprintf(stderr, "sbik-kin: %s:1: the chain is refused: %s\n", argv[1], sbik_status_str(st));
         return 2;
