@@ -75,6 +75,7 @@ static void test_malformed_text_is_refused_at_its_line(void **state)
         {"joint revolute dh 0 0 inf 0\n", 1},
         {"joint revolute dh 0 0 1e999 0\n", 1},
         {"joint revolute dh 0 0 0x 0\n", 1},
+        {"joint revolute dh 0 0 0 0\njoint revolute dh 2e6 0 0 0\n", 2},  /* over 1e6 */
         {"joint revolute dh 0 0 0 0 limits 2 1\n", 1},
         {"joint revolute dh 0 0 0 0 limits 0\n", 1},
         {"joint revolute dh 0 0 0 0 speed 0\n", 1},

@@ -50,6 +50,9 @@ static int read_number(line_reader *r, const char *what, sbik_real *out)
     if (end == w || *end != '\0') return fail(r, "%s: '%s' is not a number", what, w);
     if (!isfinite(v) || !isfinite((sbik_real)v))
         return fail(r, "%s: '%s' is not a finite number", what, w);
+    if (!(fabs(v) <= (double)SBIK_CHAIN_MAX_MAGNITUDE))
+        return fail(r, "%s: '%s' is out of range (|x| <= %g)", what, w,
+                    (double)SBIK_CHAIN_MAX_MAGNITUDE);
     *out = (sbik_real)v;
     return 0;
 }

@@ -33,7 +33,8 @@ typedef struct {
  * may still refuse values outside the library's ranges), or the 1-based line
  * number of the first problem with message "NAME:LINE: reason" (no
  * newline). Refused: NUL bytes, lines over KIN_MAX_LINE, unknown words, a
- * wrong count of numbers, NaN / Inf / overflowing numbers, more than
+ * wrong count of numbers, NaN / Inf / overflowing numbers, magnitudes over
+ * SBIK_CHAIN_MAX_MAGNITUDE, more than
  * SBIK_MAX_JOINTS joints, no joint, a zero axis, limits out of order, a
  * speed <= 0, base after a joint, a second base or tool.
  */
