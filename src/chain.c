@@ -172,14 +172,14 @@ static void set_joint(sbik_chain_state *c, int i, const sbik_joint_spec *j)
     c->qdmax[i] = j->qdmax;
 }
 
-/* Storage a mismatched caller was refused on stays refused, as the
+/* Init never reads the storage (it may be uninitialised): a matching caller
+ * starts afresh, another one is refused and the storage marked so, as the
  * solver's (src/solver.c). */
 sbik_status sbik_chain_init_abi(sbik_chain *chain, const sbik_chain_desc *desc, sbik_abi abi)
 {
     if (!chain) return SBIK_ERR_NULL;
     sbik_chain_state *c = sbik_chain_state_of(chain);
-    if (sbik_abi_check(&abi, sizeof(sbik_chain)) != SBIK_OK ||
-        c->abi_state == SBIK_ABI_STATE_REFUSED) {
+    if (sbik_abi_check(&abi, sizeof(sbik_chain)) != SBIK_OK) {
         sbik_abi_mark_refused(chain, &abi);
         return SBIK_ERR_CONFIG;
     }

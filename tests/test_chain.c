@@ -435,8 +435,8 @@ static void test_planar_arm_matches_the_gym(void **state)
 
 /* A caller built with other limits, scalar type or object size is refused
  * by the configuration guard (sbik_abi.h): SBIK_ERR_CONFIG, and the storage
- * answers SBIK_ERR_CONFIG to every later call, a matching init included,
- * until it is zeroed. */
+ * answers SBIK_ERR_CONFIG to every later call but an init by a matching
+ * caller. */
 static void test_init_refuses_a_caller_of_another_configuration(void **state)
 {
     (void)state;
@@ -460,7 +460,12 @@ static void test_init_refuses_a_caller_of_another_configuration(void **state)
         assert_int_equal(sbik_chain_joints(&chain), 0);
         assert_int_equal(sbik_chain_update(&chain, q), SBIK_ERR_CONFIG);
         assert_int_equal(sbik_chain_frame(&chain, 0, NULL, p), SBIK_ERR_CONFIG);
-        assert_int_equal(sbik_chain_init(&chain, &d), SBIK_ERR_CONFIG);
+        assert_int_equal(sbik_chain_limits(&chain, NULL, NULL, NULL), SBIK_ERR_CONFIG);
+        assert_int_equal(sbik_chain_init(&chain, &d), SBIK_OK);
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+        /* a refusal of initialised storage takes it away too */
+        assert_int_equal(sbik_chain_init_abi(&chain, &d, abi), SBIK_ERR_CONFIG);
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_ERR_CONFIG);
     }
     memset(&chain, 0, sizeof chain);
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_ERR_STATE); /* never initialised */

@@ -7,9 +7,12 @@
  * is active at some time. Clearance and height are recomputed here from the
  * chain's frames with a segment-point distance of the test's own.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "sbik_test.h"
 #include "../tools/gym/panda_run.h"
 #include "../tools/bench/panda_scene.h"
@@ -147,6 +150,50 @@ static void test_bench_worst_period_has_every_set_task_active(void **state)
     for (int i = 0; i < PANDA_DOF; i++) assert_true(isfinite(qd[i]));
 }
 
+/* The figures of a 3 s run: well-formed SVG (xmllint when installed) with
+ * the series they are drawn for. */
+static void test_figures_are_well_formed(void **state)
+{
+    (void)state;
+    static const struct { const char *file; const char *ids[8]; } figs[] = {
+        {"arm.svg", {"desired", "flange", "table", NULL}},
+        {"joints.svg", {"q1", "q4", "q7", NULL}},
+        {"bounds.svg", {NULL}},
+        {"activation.svg", {NULL}},
+    };
+    char dir[] = "/tmp/sbik_panda_svg_XXXXXX";
+    int xmllint = system("command -v xmllint > /dev/null 2>&1") == 0;
+    panda_trace tr;
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(panda_run(GYM_MODE_SAFE, 3000, &tr), SBIK_OK);
+    assert_int_equal(panda_write_figures(&tr, dir), 0);
+    for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
+        char path[256], cmd[512];
+        static char svg[1 << 20];
+        snprintf(path, sizeof path, "%s/%s", dir, figs[i].file);
+        FILE *f = fopen(path, "rb");
+        assert_non_null(f);
+        size_t len = fread(svg, 1, sizeof svg - 1, f);
+        fclose(f);
+        svg[len] = '\0';
+        assert_non_null(strstr(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\""));
+        assert_non_null(strstr(svg, "</svg>"));
+        assert_non_null(strstr(svg, "<title>"));
+        for (int k = 0; figs[i].ids[k]; k++) {
+            char key[64];
+            snprintf(key, sizeof key, "id=\"%s\"", figs[i].ids[k]);
+            if (!strstr(svg, key)) fail_msg("%s: no element %s", figs[i].file, key);
+        }
+        if (xmllint) {
+            snprintf(cmd, sizeof cmd, "xmllint --noout '%s'", path);
+            assert_int_equal(system(cmd), 0);
+        }
+        remove(path);
+    }
+    rmdir(dir);
+    panda_trace_free(&tr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -154,6 +201,7 @@ int main(void)
         cmocka_unit_test(test_hyst_run_keeps_every_bound),
         cmocka_unit_test(test_path_is_smooth_and_its_feed_forward_is_its_derivative),
         cmocka_unit_test(test_bench_worst_period_has_every_set_task_active),
+        cmocka_unit_test(test_figures_are_well_formed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -120,7 +120,8 @@ typedef struct {
  * the caller's headers saw (sbik_abi.h). Returns SBIK_ERR_CONFIG when the
  * caller was built with other limits, scalar type or version (nothing
  * written but the refusal mark; that storage then answers SBIK_ERR_CONFIG
- * to every call until zeroed); SBIK_ERR_NULL, SBIK_ERR_SIZE (n),
+ * to every call but an init by a matching caller). Init never reads the
+ * storage (it may be uninitialised). SBIK_ERR_NULL, SBIK_ERR_SIZE (n),
  * SBIK_ERR_NONFINITE, SBIK_ERR_RANGE (a magnitude over
  * SBIK_CHAIN_MAX_MAGNITUDE), SBIK_ERR_BOUNDS (qmin > qmax, qdmax <= 0),
  * SBIK_ERR_PARAM (bad type or form, zero axis). After any other error the
