@@ -48,11 +48,32 @@ static sbik_status ready_state(const sbik_chain *chain, const sbik_chain_state *
     return sbik_chain_ready(chain, c);
 }
 
+/* Rows of the feeds' buffers: all a task of the solver may have (the solver
+ * reads as many rows as the task was added with), at least the six of a
+ * pose. Zeroed, so that a task added with more rows than the feed names
+ * gets rows of zeros, never unwritten memory. */
+#define FEED_ROWS (SBIK_MAX_TASK_ROWS > 6 ? SBIK_MAX_TASK_ROWS : 6)
+
+/* Common guard of the feeds: a usable chain and a solver of as many joints
+ * (the solver reads n entries per row; a narrower chain would leave some
+ * unwritten). */
+static sbik_status check_feed(const sbik_solver *solver, const sbik_chain *chain)
+{
+    const sbik_chain_state *c;
+    sbik_status st = ready_state(chain, &c);
+    if (st != SBIK_OK) return st;
+    if (!solver) return SBIK_ERR_NULL;
+    return sbik_solver_joints(solver) == c->n ? SBIK_OK : SBIK_ERR_SIZE;
+}
+
 sbik_status sbik_chain_feed_position(sbik_solver *solver, int id, const sbik_chain *chain,
                                      int frame, const sbik_real point[3], unsigned axes,
                                      const sbik_real p_des[3], const sbik_real v_des[3])
 {
-    sbik_real J[3 * SBIK_MAX_JOINTS], p[3], err[3], ff[3];
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
+    sbik_real J[FEED_ROWS * SBIK_MAX_JOINTS] = {0}, p[3];
+    sbik_real err[FEED_ROWS] = {0}, ff[FEED_ROWS] = {0};
     if (!p_des) return SBIK_ERR_NULL;
     if (axes == 0 || axes > 7u) return SBIK_ERR_PARAM;
     sbik_status st = sbik_chain_point(chain, frame, point, p, J);
@@ -66,6 +87,7 @@ sbik_status sbik_chain_feed_position(sbik_solver *solver, int id, const sbik_cha
         ff[rows] = v_des ? v_des[k] : 0;
         rows++;
     }
+    memset(J + rows * n, 0, (size_t)((3 - rows) * n) * sizeof *J);
     return sbik_solver_feed_equality(solver, id, J, err, ff);
 }
 
@@ -127,17 +149,25 @@ sbik_status sbik_chain_feed_orientation(sbik_solver *solver, int id, const sbik_
                                         int frame, const sbik_real R_des[9],
                                         const sbik_real w_des[3])
 {
-    sbik_real J[6 * SBIK_MAX_JOINTS], p[3], err[3];
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
+    sbik_real J[FEED_ROWS * SBIK_MAX_JOINTS] = {0}, p[3], err[FEED_ROWS] = {0};
     sbik_status st = pose_rows(chain, frame, R_des, J, p, err);
     if (st != SBIK_OK) return st;
-    return sbik_solver_feed_equality(solver, id, J + 3 * sbik_chain_joints(chain), err, w_des);
+    /* the angular rows first, zeros after */
+    int n = sbik_chain_joints(chain);
+    memmove(J, J + 3 * n, (size_t)(3 * n) * sizeof *J);
+    memset(J + 3 * n, 0, (size_t)(3 * n) * sizeof *J);
+    return sbik_solver_feed_equality(solver, id, J, err, w_des);
 }
 
 sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain,
                                  int frame, const sbik_real p_des[3], const sbik_real R_des[9],
                                  const sbik_real twist_des[6])
 {
-    sbik_real J[6 * SBIK_MAX_JOINTS], p[3], err[6];
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
+    sbik_real J[FEED_ROWS * SBIK_MAX_JOINTS] = {0}, p[3], err[FEED_ROWS] = {0};
     if (!p_des) return SBIK_ERR_NULL;
     sbik_status st = pose_rows(chain, frame, R_des, J, p, err + 3);
     if (st != SBIK_OK) return st;
@@ -178,6 +208,8 @@ sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
 sbik_status sbik_chain_feed_pointing(sbik_solver *solver, int id, const sbik_chain *chain,
                                      int frame, const sbik_real axis[3], const sbik_real dir[3])
 {
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
     sbik_real J[SBIK_MAX_JOINTS], sigma;
     sbik_status st = sbik_chain_eval_pointing(chain, frame, axis, dir, &sigma, J);
     if (st != SBIK_OK) return st;
@@ -241,6 +273,8 @@ sbik_status sbik_chain_eval_clearance(const sbik_chain *chain, const sbik_capsul
 sbik_status sbik_chain_feed_clearance(sbik_solver *solver, int id, const sbik_chain *chain,
                                       const sbik_capsule *capsule, const sbik_sphere *sphere)
 {
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
     sbik_real J[SBIK_MAX_JOINTS], sigma;
     sbik_status st = sbik_chain_eval_clearance(chain, capsule, sphere, &sigma, J);
     if (st != SBIK_OK) return st;
@@ -274,6 +308,8 @@ sbik_status sbik_chain_eval_height(const sbik_chain *chain, const sbik_capsule *
 sbik_status sbik_chain_feed_height(sbik_solver *solver, int id, const sbik_chain *chain,
                                    const sbik_capsule *capsule, const sbik_real normal[3])
 {
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
     sbik_real J[SBIK_MAX_JOINTS], sigma;
     sbik_status st = sbik_chain_eval_height(chain, capsule, normal, &sigma, J);
     if (st != SBIK_OK) return st;
@@ -283,8 +319,10 @@ sbik_status sbik_chain_feed_height(sbik_solver *solver, int id, const sbik_chain
 sbik_status sbik_chain_feed_posture(sbik_solver *solver, int id, const sbik_chain *chain,
                                     uint32_t mask, const sbik_real *q_rest)
 {
+    sbik_status guard = check_feed(solver, chain);
+    if (guard != SBIK_OK) return guard;
     const sbik_chain_state *c;
-    sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS], err[SBIK_MAX_TASK_ROWS];
+    sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS] = {0}, err[SBIK_MAX_TASK_ROWS] = {0};
     sbik_status st = ready_state(chain, &c);
     if (st != SBIK_OK) return st;
     if (!q_rest) return SBIK_ERR_NULL;

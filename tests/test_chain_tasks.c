@@ -382,6 +382,24 @@ static void test_equality_feeds_give_the_solver_the_chain_rows(void **state)
     assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
     for (int j = 0; j < 7; j++)
         assert_near(qd[j], (j == 0 || j == 3 || j == 6) ? rest[j] - q[j] : 0, SOLVE_TOL);
+    /* a solver of another number of joints is refused before anything is read */
+    assert_int_equal(sbik_solver_init(&solver, 6, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &id), SBIK_OK);
+    assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x49u, rest), SBIK_ERR_SIZE);
+    assert_int_equal(sbik_chain_feed_position(&solver, id, &chain, 6, point, 7u, pdes, NULL),
+                     SBIK_ERR_SIZE);
+    /* a task added with more rows than the feed names gets rows of zeros
+     * (valgrind: nothing unwritten is read) */
+    id = single_task(3);
+    assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x3u, rest), SBIK_OK);
+    assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
+    assert_true(all_finite(7, qd));
+    assert_near(qd[0], rest[0] - q[0], SOLVE_TOL);
+    id = single_task(6);
+    assert_int_equal(sbik_chain_feed_orientation(&solver, id, &chain, 8, Rd, NULL), SBIK_OK);
+    assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
+    assert_true(all_finite(7, qd));
+    id = single_task(3);
     /* bad masks and row counts are refused */
     assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x80u, rest), SBIK_ERR_PARAM);
     assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x7Fu, rest), SBIK_ERR_SIZE);

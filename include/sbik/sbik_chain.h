@@ -163,7 +163,8 @@ sbik_status sbik_chain_jacobian(const sbik_chain *chain, int frame, sbik_real *J
  * update; each feed_* evaluates and feeds task id of solver, which the caller
  * added (sbik_solver_add_equality / _add_set) with the rows named here. A
  * feed returns the first failing status (SBIK_ERR_STATE when the chain has
- * no good update, errors of sbik_solver_feed_*). */
+ * no good update, SBIK_ERR_SIZE when the solver has another number of
+ * joints, errors of sbik_solver_feed_*). */
 
 /* Position of a point on a link. axes: bit 0 x, bit 1 y, bit 2 z (nonzero);
  * rows = the bits set. error = p_des - p on those axes; ff = v_des (NULL:
