@@ -119,6 +119,72 @@ static void test_nul_bytes_long_lines_and_too_many_joints_are_refused(void **sta
     assert_non_null(strstr(message, "more than"));
 }
 
+/* Random texts: lines of the format's own shapes with random numbers, one
+ * token in a few replaced by a stray word (NaN, Inf, overflow, hex, bytes,
+ * keywords out of place). The parser returns 0 or a line within the text
+ * with a message; a text it accepts the library accepts or refuses with a
+ * status, and then gives finite frames (valgrind watches the reads). */
+static void test_random_texts_parse_or_fail_cleanly(void **state)
+{
+    (void)state;
+    static const char *const shapes[] = {
+        "joint revolute dh N N N N", "joint prismatic mdh N N N N limits N N speed N",
+        "joint revolute origin N N N N N N axis N N N speed N", "joint prismatic dh N N N N",
+        "joint revolute mdh N N N N limits N N", "base N N N N N N", "tool N N N N N N",
+        "# a comment N", ""};
+    static const char *const numbers[] = {"0", "0.1", "-0.5", "1", "2.5", "-3", "1e-3", "0.333"};
+    static const char *const stray[] = {
+        "nan", "inf", "-inf", "1e999", "0x1p3", "1e7", "\xff", "limits", "axis", "joint",
+        "base", "tool", "speed", "-0", "1e-320", "", "3 4", "#"};
+    static char text[8192];
+    static sbik_chain chain;
+    test_rng rng;
+    int accepted = 0;
+    test_rng_seed(&rng, 11);
+    for (int trial = 0; trial < 3000; trial++) {
+        size_t len = 0;
+        int lines = (int)(1 + test_rng_next(&rng) % 10);
+        for (int l = 0; l < lines; l++) {
+            const char *shape = shapes[test_rng_next(&rng) % (sizeof shapes / sizeof shapes[0])];
+            for (const char *c = shape; *c && len + 40 < sizeof text; c++) {
+                const char *tok = NULL;
+                if (*c == 'N') tok = numbers[test_rng_next(&rng) % 8];
+                if (test_rng_uniform(&rng) < 0.01)
+                    tok = stray[test_rng_next(&rng) % (sizeof stray / sizeof stray[0])];
+                if (!tok) {
+                    text[len++] = *c;
+                    continue;
+                }
+                memcpy(text + len, tok, strlen(tok));
+                len += strlen(tok);
+                if (*c != 'N') text[len++] = *c;
+            }
+            text[len++] = '\n';
+        }
+        int line = kin_parse(text, len, "r.chain", &d, message);
+        assert_true(line >= 0 && line <= lines + 1);
+        if (line) {
+            assert_true(strncmp(message, "r.chain:", 8) == 0);
+            continue;
+        }
+        accepted++;
+        assert_true(d.desc.n >= 1 && d.desc.n <= SBIK_MAX_JOINTS);
+        sbik_status st = sbik_chain_init(&chain, &d.desc);
+        if (st != SBIK_OK) {
+            assert_true(SBIK_FAILED(st));
+            continue;
+        }
+        sbik_real q[SBIK_MAX_JOINTS] = {0}, J[6 * SBIK_MAX_JOINTS], p[3];
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+        assert_int_equal(sbik_chain_jacobian(&chain, d.desc.n + 1, J), SBIK_OK);
+        assert_int_equal(sbik_chain_frame(&chain, d.desc.n + 1, NULL, p), SBIK_OK);
+        for (int k = 0; k < 3; k++) assert_true(isfinite(p[k]));
+        for (int k = 0; k < 6 * d.desc.n; k++) assert_true(isfinite(J[k]));
+    }
+    /* the texts reach past the parser often enough to mean something */
+    if (accepted < 300 || accepted > 2990) fail_msg("%d of 3000 texts parsed", accepted);
+}
+
 /* Runs cmd, returns its exit status; its standard output into out. */
 static int run(const char *cmd, char *out, size_t size)
 {
@@ -197,6 +263,7 @@ int main(void)
         cmocka_unit_test(test_every_form_is_read_into_its_fields),
         cmocka_unit_test(test_malformed_text_is_refused_at_its_line),
         cmocka_unit_test(test_nul_bytes_long_lines_and_too_many_joints_are_refused),
+        cmocka_unit_test(test_random_texts_parse_or_fail_cleanly),
         cmocka_unit_test(test_sbik_kin_prints_the_library_pose_and_jacobian),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
