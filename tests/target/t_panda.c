@@ -44,8 +44,9 @@ static void panda_run_measured(void)
     sbik_real qd[PANDA_DOF];
     sbik_report rep;
     int failures = 0, outside = 0, fast = 0, near = 0;
-    uint32_t largest = 0, active = 0;
-    long k;
+    uint32_t largest = 0, active = 0, largest_active = 0;
+    long k, largest_k = 0;
+    int largest_candidates = 0;
     int i;
 
     CHECK_EQ(panda_scene_typical(&scene, &solver), SBIK_OK);
@@ -56,7 +57,12 @@ static void panda_run_measured(void)
         const sbik_status st = panda_scene_period(&scene, &solver, qd, &rep);
         t1 = sbik_port_now_ns();
         counts[k] = (uint32_t)(t1 - t0 - overhead);
-        if (counts[k] > largest) largest = counts[k];
+        if (counts[k] > largest) {
+            largest = counts[k];
+            largest_k = k;
+            largest_active = rep.active;
+            largest_candidates = rep.candidates;
+        }
         if (SBIK_FAILED(st)) failures += 1;
         active |= rep.active;
         for (i = 0; i < PANDA_DOF; ++i) {
@@ -79,9 +85,9 @@ static void panda_run_measured(void)
     CHECK((active & (1u << PANDA_TASK_TABLE)) != 0);
     CHECK((active & (1u << PANDA_TASK_CONE)) != 0);
     printf("measure: panda-typical period (update, feeds, step): median %lu instructions, "
-           "largest %lu, over %d periods\n",
-           (unsigned long)median_of(counts, PANDA_STEPS + 1), (unsigned long)largest,
-           PANDA_STEPS + 1);
+           "largest %lu (row %ld, active 0x%lx, %d candidates), over %d periods\n",
+           (unsigned long)median_of(counts, PANDA_STEPS + 1), (unsigned long)largest, largest_k,
+           (unsigned long)largest_active, largest_candidates, PANDA_STEPS + 1);
 }
 
 static void worst_thunk(void *ctx)
