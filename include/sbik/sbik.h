@@ -13,5 +13,6 @@
 #include "sbik_linalg.h"
 #include "sbik_solver.h"
 #include "sbik_rate.h"
+#include "sbik_chain.h"
 
 #endif /* SBIK_H */

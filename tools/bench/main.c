@@ -14,7 +14,9 @@
  *   bench NAME median_ns=... min_ns=... max_ns=... candidates=...
  *
  * NAME in gym-worst, gym-worst-naive, gym-run, gym-run-smooth, arm7, arm7-naive, wide,
- * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30 (candidates: per solve; the most
+ * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30, panda-typical, panda-worst
+ * (the Panda's whole period: chain update, feeds and step; panda_scene.h)
+ * (candidates: per solve; the most
  * met in one step for gym-run; 0 for pinv). Scenarios whose sizes exceed the
  * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
  * as skipped; mk/bench.mk builds a second binary with those limits.
@@ -31,6 +33,7 @@
 #include <string.h>
 #include <time.h>
 #include "scenarios.h"
+#include "panda_bench.h"
 
 #define MAX_REPS 20000
 #define MIN_REPS 5
@@ -201,12 +204,13 @@ typedef struct {
     stats st;
 } result;
 
-enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_RUN_SMOOTH, R_ARM7, R_ARM7_NAIVE, R_WIDE, R_WIDE_NAIVE,
-       R_PINV24, R_PINV67, R_PINV630, R_COUNT };
+enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_RUN_SMOOTH, R_ARM7, R_ARM7_NAIVE, R_WIDE,
+       R_WIDE_NAIVE, R_PINV24, R_PINV67, R_PINV630, R_PANDA, R_PANDA_WORST, R_COUNT };
 
 static const char *const result_names[R_COUNT] = {
     "gym-worst", "gym-worst-naive", "gym-run", "gym-run-naive", "gym-run-smooth", "arm7",
-    "arm7-naive", "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30"};
+    "arm7-naive", "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30", "panda-typical",
+    "panda-worst"};
 static result results[R_COUNT];
 
 static void print_row(const result *r)
@@ -268,6 +272,25 @@ static int run_pair(bench_id id, int fast, int naive, double budget_ns, const ch
            (unsigned)rn.mask, max_diff(scene.n, qf, qn));
     for (int i = 0; i < scene.n && i < 8; i++) printf(" %.6g", (double)qf[i]);
     printf("%s\n", scene.n > 8 ? " ..." : "");
+    return 0;
+}
+
+/* The Panda's whole periods (panda_bench.h). */
+static int run_panda(double budget_ns, const char *only)
+{
+    long count;
+    int cand;
+    if (selected(only, "panda-typical")) {
+        if (panda_bench_typical(samples, (long)(sizeof samples / sizeof samples[0]), &count, &cand))
+            return 1;
+        summarise(count, cand, &results[R_PANDA].st);
+        results[R_PANDA].done = 1;
+    }
+    if (selected(only, "panda-worst")) {
+        if (panda_bench_worst(budget_ns, samples, MAX_REPS, &count, &cand)) return 1;
+        summarise(count, cand, &results[R_PANDA_WORST].st);
+        results[R_PANDA_WORST].done = 1;
+    }
     return 0;
 }
 
@@ -410,6 +433,7 @@ int main(int argc, char **argv)
         if (time_pinv(pm[i], pn[i], budget / 4, &results[pr[i]].st)) return 1;
         results[pr[i]].done = 1;
     }
+    if (run_panda(budget, only)) return 1;
 
     printf("%-16s %11s %11s %11s %11s %7s %6s\n", "scenario", "median_ns", "min_ns", "max_ns",
            "mean_ns", "reps", "cand.");

@@ -28,5 +28,6 @@ int main(int argc, char **argv)
     printf("sizeof(sbik_controller) %zu bytes\n", sizeof(sbik_controller));
     printf("sizeof(sbik_svd_work) %zu bytes\n", sizeof(sbik_svd_work));
     printf("sizeof(sbik_report) %zu bytes\n", sizeof(sbik_report));
+    printf("sizeof(sbik_chain) %zu bytes\n", sizeof(sbik_chain));
     return 0;
 }
