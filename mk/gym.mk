@@ -28,4 +28,10 @@ gym: $(BUILD)/sbik-gym
 	@echo; $(BUILD)/sbik-gym --scenario panda --csv $(GYM_OUT)/panda.csv \
 	  --summary $(GYM_OUT)/panda.txt --svg $(GYM_OUT)/panda
 	@cat $(GYM_OUT)/panda.txt
+	@echo; $(BUILD)/sbik-gym --scenario panda --mode smooth --csv $(GYM_OUT)/panda-smooth.csv \
+	  --summary $(GYM_OUT)/panda-smooth.txt --svg $(GYM_OUT)/panda-smooth
+	@cat $(GYM_OUT)/panda-smooth.txt
 	@echo; echo "CSV, summaries and SVG figures in $(GYM_OUT)/ (open $(GYM_OUT)/safe/arm.svg)"
+
+# The Panda's smooth mode (issue 13): its run and summary (PANDA_SRC: mk/chain.mk).
+TEST_EXTRA_test_panda_smooth = $(PANDA_SRC)

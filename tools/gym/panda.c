@@ -104,6 +104,10 @@ void panda_path(const panda_world *w, sbik_real t, panda_target *des)
     des->tilt_rate = rate * (w->wp_tilt[next] - w->wp_tilt[seg]);
 }
 
+/* The Panda's published joint acceleration limits, rad/s^2 (its jerk
+ * limit is 7,500 rad/s^3 on every joint). */
+static const double accel[PANDA_DOF] = {15, 7.5, 10, 12.5, 15, 20, 20};
+
 static void panda_chain_desc(panda_world *w)
 {
     memset(&w->desc, 0, sizeof w->desc);
@@ -117,6 +121,8 @@ static void panda_chain_desc(panda_world *w)
         j->qmin = w->qmin[i] = (sbik_real)lim_min[i];
         j->qmax = w->qmax[i] = (sbik_real)lim_max[i];
         j->qdmax = w->qdmax[i] = (sbik_real)speed[i];
+        w->qddmax[i] = (sbik_real)accel[i];
+        w->qdddmax[i] = SBIK_R(7500.0);
     }
     w->desc.n = PANDA_DOF;
     w->desc.joint = w->joint;
@@ -186,7 +192,12 @@ static sbik_status panda_tasks(const panda_world *w, const sbik_chain *c, sbik_s
                                gym_mode mode)
 {
     sbik_real h_angle = mode == GYM_MODE_HYST ? P_DEG(1.0) : 0;
-    sbik_real h_dist = mode == GYM_MODE_HYST ? SBIK_R(0.005) : 0;
+    /* Smooth mode: a 1 mm band on the distances, as the planar gym's (under
+     * acceleration limits a push-back overshoots its threshold a little
+     * and the task would deactivate for single steps). */
+    sbik_real h_dist = mode == GYM_MODE_HYST     ? SBIK_R(0.005)
+                       : mode == GYM_MODE_SMOOTH ? PANDA_SMOOTH_HYST
+                                                 : 0;
     sbik_status st = sbik_chain_add_joint_limits(s, c, w->qmargin, SBIK_R(10.0), h_angle, NULL);
     if (st == SBIK_OK) st = add_lower(s, w->clear_min, w->clear_act, SBIK_R(10.0), h_dist);
     if (st == SBIK_OK) st = add_lower(s, w->clear_min, w->clear_act, SBIK_R(10.0), h_dist);
@@ -208,7 +219,8 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
 {
     sbik_params params;
     if (!w || !c || !s) return SBIK_ERR_NULL;
-    if (mode != GYM_MODE_PAPER && mode != GYM_MODE_SAFE && mode != GYM_MODE_HYST)
+    if (mode != GYM_MODE_PAPER && mode != GYM_MODE_SAFE && mode != GYM_MODE_HYST &&
+        mode != GYM_MODE_SMOOTH)
         return SBIK_ERR_PARAM;
     memset(w, 0, sizeof *w);
     w->mode = mode;
@@ -222,6 +234,12 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
     if (st == SBIK_OK) st = panda_tasks(w, c, s, mode);
     if (st == SBIK_OK) st = sbik_solver_set_safety(s, mode != GYM_MODE_PAPER);
     if (st == SBIK_OK) st = sbik_solver_set_speed_limits(s, mode == GYM_MODE_PAPER ? NULL : w->qdmax);
+    if (st != SBIK_OK || mode != GYM_MODE_SMOOTH) return st;
+    /* Smooth (issue 13): safe plus continuity and the published
+     * acceleration and jerk limits. */
+    st = sbik_solver_set_continuity(s, PANDA_CONTINUITY);
+    if (st == SBIK_OK) st = sbik_solver_set_accel_limits(s, w->qddmax);
+    if (st == SBIK_OK) st = sbik_solver_set_jerk_limits(s, w->qdddmax);
     return st;
 }
 

@@ -46,6 +46,8 @@ extern "C" {
 #define PANDA_TASK_POSTURE 13
 #define PANDA_SET_MASK 0x7FFu        /* the eleven set-based tasks */
 #define PANDA_POSTURE_JOINTS 0x3Fu   /* joints 1..6 (6 rows: SBIK_MAX_TASK_ROWS) */
+#define PANDA_CONTINUITY SBIK_R(0.3) /* smooth mode's selection continuity */
+#define PANDA_SMOOTH_HYST SBIK_R(0.001) /* smooth mode's band on the distances, m */
 
 /* The scenario, filled by panda_setup and read-only afterwards. */
 typedef struct {
@@ -54,6 +56,8 @@ typedef struct {
     sbik_chain_desc desc;
     sbik_real q0[PANDA_DOF];
     sbik_real qmin[PANDA_DOF], qmax[PANDA_DOF], qdmax[PANDA_DOF];
+    sbik_real qddmax[PANDA_DOF];     /* published acceleration limits, rad/s^2 (smooth mode) */
+    sbik_real qdddmax[PANDA_DOF];    /* published jerk limits, rad/s^3 (smooth mode) */
     sbik_real qmargin;               /* joint bearing areas, rad */
     sbik_capsule capsule[PANDA_CAPSULES]; /* forearm (frame 5), hand (frame 8) */
     sbik_sphere obstacle;

@@ -2,7 +2,8 @@
  * panda_figures.c - the Panda run's SVG figures (panda_run.h): the arm from
  * the side and from above at snapshots with the sphere and the table, the
  * joints against their limits, the clearances, table height and cone angle
- * against their bounds, and the activation of every set-based task.
+ * against their bounds, the activation of every set-based task, and the
+ * joint speeds and accelerations against the Panda's limits.
  */
 #include <math.h>
 #include <stdio.h>
@@ -10,6 +11,7 @@
 #include <string.h>
 #include "panda_run.h"
 #include "svg.h"
+#include "figures.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 #define SNAPSHOT_PERIOD 1.0 /* s */
@@ -232,6 +234,25 @@ static int fig_activation(figdata *fd, const char *path)
     return svg_close(&d);
 }
 
+/* Joint speeds or accelerations with the Panda's limits (issue 13). */
+static int fig_rates(figdata *fd, const char *path, int derivative)
+{
+    const panda_trace *tr = fd->tr;
+    double limit[PANDA_DOF];
+    double *qd = malloc((size_t)tr->rows * PANDA_DOF * sizeof *qd);
+    int rc = -1;
+    if (qd) {
+        for (long k = 0; k < tr->rows; k++)
+            for (int j = 0; j < PANDA_DOF; j++) qd[k * PANDA_DOF + j] = (double)tr->row[k].qd[j];
+        for (int j = 0; j < PANDA_DOF; j++)
+            limit[j] = derivative ? (double)tr->world.qddmax[j] : (double)tr->world.qdmax[j];
+        rc = gym_write_rate_figure(path, PANDA_DOF, tr->rows, fd->t, qd, limit,
+                                   (double)PANDA_DT, derivative, fd->a);
+    }
+    free(qd);
+    return rc;
+}
+
 int panda_write_figures(const panda_trace *tr, const char *dir)
 {
     static figdata fd;
@@ -253,6 +274,11 @@ int panda_write_figures(const panda_trace *tr, const char *dir)
     if (rc == 0 &&
         (path_join(path, sizeof path, dir, "activation.svg") || fig_activation(&fd, path)))
         rc = -1;
+    for (int derivative = 0; rc == 0 && derivative < 2; derivative++) {
+        if (path_join(path, sizeof path, dir, derivative ? "accel.svg" : "speed.svg") ||
+            fig_rates(&fd, path, derivative))
+            rc = -1;
+    }
     free(fd.t);
     free(fd.a);
     free(fd.b);

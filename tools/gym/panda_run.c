@@ -43,6 +43,7 @@ sbik_status panda_run(gym_mode mode, long steps, panda_trace *tr)
         r->included = SBIK_FAILED(r->status) ? 0 : rep.included;
         r->candidates = rep.candidates;
         r->alpha = SBIK_FAILED(r->status) ? 0 : rep.alpha;
+        r->motion = rep.motion.acted;
         sbik_integrate(PANDA_DOF, PANDA_DT, r->qd, q);
     }
     free(s);
@@ -97,6 +98,7 @@ static void summarize_joints(const panda_trace *tr, long k, panda_summary *sum)
     const panda_world *w = &tr->world;
     const panda_row *r = &tr->row[k];
     double t = (double)r->t;
+    int over = 0;
     for (int i = 0; i < PANDA_DOF; i++) {
         double m = fmin((double)(r->q[i] - w->qmin[i]), (double)(w->qmax[i] - r->q[i]));
         double v = fabs((double)r->qd[i]) / (double)w->qdmax[i];
@@ -112,8 +114,23 @@ static void summarize_joints(const panda_trace *tr, long k, panda_summary *sum)
                 sum->acc_steady_max = a;
             if (a > sum->acc_ratio_max) sum->acc_ratio_joint = i;
             keep_max(a, t, &sum->acc_ratio_max, &sum->acc_ratio_t);
+            /* over the limit beyond the rounding of the two speeds */
+            over |= fabs((double)r->qd[i] - (double)tr->row[k - 1].qd[i]) >
+                    panda_acc_limit[i] * (double)PANDA_DT +
+                        4 * (double)SBIK_REAL_EPSILON *
+                            (fabs((double)r->qd[i]) + fabs((double)tr->row[k - 1].qd[i]));
+        }
+        if (k > 1) {
+            const panda_row *p1 = &tr->row[k - 1], *p2 = &tr->row[k - 2];
+            double jerk = fabs((double)r->qd[i] - 2 * (double)p1->qd[i] + (double)p2->qd[i]) /
+                          ((double)PANDA_DT * (double)PANDA_DT);
+            if (jerk > sum->jerk_max) sum->jerk_max_joint = i;
+            keep_max(jerk, t, &sum->jerk_max, &sum->jerk_max_t);
         }
     }
+    sum->acc_over_rows += over;
+    if (r->motion & SBIK_MOTION_OVERRIDE) sum->override_rows++;
+    if (r->motion & SBIK_MOTION_KEPT) sum->kept_rows++;
 }
 
 static void summarize_tasks(const panda_trace *tr, long k, panda_summary *sum)
@@ -126,7 +143,10 @@ static void summarize_tasks(const panda_trace *tr, long k, panda_summary *sum)
             if (sum->first_active_t[i] < 0) sum->first_active_t[i] = (double)r->t;
         }
         if (k > 0 && ((r->active ^ tr->row[k - 1].active) & bit)) sum->active_changes[i]++;
-        if (k > 0 && ((r->included ^ tr->row[k - 1].included) & bit)) sum->chosen_changes[i]++;
+        if (k > 0 && ((r->included ^ tr->row[k - 1].included) & bit)) {
+            sum->chosen_changes[i]++;
+            sum->chosen_changes_total++;
+        }
         if (!(PANDA_SET_MASK & bit)) continue;
         sbik_real lo, hi, alo, ahi, sg = panda_sigma(&r->st, r->q, i);
         panda_task_bounds(&tr->world, i, &lo, &hi, &alo, &ahi);
@@ -193,6 +213,12 @@ int panda_print_summary(FILE *f, const panda_trace *tr, const panda_summary *sum
             sum->acc_ratio_max, sum->acc_ratio_joint + 1, sum->acc_ratio_t);
     fprintf(f, "                      max %.3f of its limit where the chosen set holds\n",
             sum->acc_steady_max);
+    fprintf(f, "                      %ld rows over a limit, %ld safety overrides\n",
+            sum->acc_over_rows, sum->override_rows);
+    fprintf(f, "  joint jerk          max %.0f rad/s^3, joint %d at t = %.3f s (limit 7500)\n",
+            sum->jerk_max, sum->jerk_max_joint + 1, sum->jerk_max_t);
+    fprintf(f, "  selection           %ld changes of the chosen set, %ld rows kept the"
+               " previous choice\n", sum->chosen_changes_total, sum->kept_rows);
     fprintf(f, "  tracking error      rms %.3f mm, max %.3f mm at t = %.3f s\n",
             sum->err_rms * 1e3, sum->err_max * 1e3, sum->err_max_t);
     fprintf(f, "  orientation error   max %.3f deg at t = %.3f s\n",

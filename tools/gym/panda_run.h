@@ -22,6 +22,7 @@ typedef struct {
     int candidates;
     sbik_real alpha;
     sbik_status status;
+    unsigned motion;            /* report.motion.acted */
 } panda_row;
 
 typedef struct {
@@ -62,6 +63,12 @@ typedef struct {
     int candidates_max;
     long bad_steps, warn_steps;
     int all_ok;                            /* no violation, no failed step, speeds within */
+    double jerk_max, jerk_max_t;           /* largest |qddd_i| from the CSV's q-dot, rad/s^3 */
+    int jerk_max_joint;
+    long acc_over_rows;                    /* rows with some joint over its acceleration limit */
+    long override_rows;                    /* rows whose report says SBIK_MOTION_OVERRIDE */
+    long kept_rows;                        /* rows where continuity kept the previous choice */
+    long chosen_changes_total;
 } panda_summary;
 
 /* The Panda's published joint acceleration limits, rad/s^2. */
