@@ -217,6 +217,27 @@ static void test_bound_approached_at_speed_stops_exactly_at_it(void **state)
     }
 }
 
+/* Rate limiting alone cannot keep a bound: the same construction with the
+ * step safety off (so no braking bound) runs through it. */
+static void test_rate_limit_alone_crosses_the_bound(void **state)
+{
+    (void)state;
+    sbik_real q = BRAKE_B - SBIK_R(0.0055), qdot = 1, prev = 1;
+    sbik_report rep;
+    setup_brake(&solver, 0);
+    assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+    set_previous(&solver, &qdot, NULL, 0, 0);
+    /* It accelerates at the limit, 1.1, 1.2, ... rad/s, and is past the
+     * bound after the fifth step (dt (1.1 + ... + 1.5) = 6.5 mm > 5.5 mm). */
+    for (int k = 0; k < 5; k++) {
+        assert_int_equal(step_brake(&solver, q, &qdot, &rep), SBIK_OK);
+        assert_near(qdot - prev, 0.1, 1e3 * TEST_EPS);
+        prev = qdot;
+        sbik_integrate(1, BRAKE_DT, &qdot, &q);
+    }
+    assert_true(q > BRAKE_B);
+}
+
 static void test_without_room_the_hard_bound_wins_and_says_so(void **state)
 {
     (void)state;
@@ -528,6 +549,7 @@ int main(void)
         cmocka_unit_test(test_continuity_lets_go_beyond_its_fraction_or_when_worse),
         cmocka_unit_test(test_a_task_that_just_became_active_maps_to_excluded),
         cmocka_unit_test(test_bound_approached_at_speed_stops_exactly_at_it),
+        cmocka_unit_test(test_rate_limit_alone_crosses_the_bound),
         cmocka_unit_test(test_without_room_the_hard_bound_wins_and_says_so),
         cmocka_unit_test(test_task_space_bound_kept_within_the_limits),
         cmocka_unit_test(test_random_steps_keep_limits_bounds_and_finiteness),
