@@ -544,7 +544,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
                                 : 1;
     for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
     sbik_motion_limit(s, dt, out.best_violated, qdot, &motion, &limit);
-    uint32_t violated = motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)
+    uint32_t violated = (motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)) != 0
                             ? sbik_motion_violated(s, &tree, qdot)
                             : out.best_violated;
     uint32_t included = chosen_tasks(&tree, out.best_mask);
