@@ -74,6 +74,19 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
     return b < 0 || ((mask >> b) & 1u);
 }
 
+/* The trace ran sbik_solver_init on s (which cleared `stepping`): the step
+ * can no longer mean anything, and the step's end returns SBIK_ERR_STATE.
+ * Rather than test for this once per candidate in the hot loops, the loops
+ * run to their end harmlessly: the tables init zeroed are made valid again
+ * (every saved velocity a zero vector; projectors NULL are the identity,
+ * zeroed plans and tasks are rows of zeros), and what they compute into
+ * the scratch is discarded. */
+static void abandon_step(sbik_solver *s, sbik_outcome *out)
+{
+    out->aborted = 1;
+    for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.q_of[l] = s->level_qdot[0];
+}
+
 /* SPEC §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
  * significant, and squared norm) when it beats the best so far: smaller
  * key, then larger norm, then smaller mask. */
@@ -82,7 +95,10 @@ static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uin
 {
     int n = s->n;
     out->candidates++;
-    if (s->trace) s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
+    if (s->trace) {
+        s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
+        if (!s->stepping) abandon_step(s, out);
+    }
 
     int better = !out->have_best || key < out->best_key ||
                  (key == out->best_key &&
@@ -420,8 +436,22 @@ static int classify(const sbik_damping *d, sbik_real sv, sbik_outcome *out)
  * the closed forms compare with: found once per step. */
 typedef struct {
     sbik_damping d;
-    sbik_real tol2, eps2;
+    sbik_real drop2, eps2;  /* max(tol^2, fold_noise2), eps^2 */
 } fold_limits;
+
+/* classify() for a singular value given by its square s2 (the closed forms):
+ * no square root on the way; the smallest square met goes to *min_s2 (its
+ * root joins out->min_singular at the end of the step). */
+/* Within the input range (sbik_solver.h) the squares of the closed forms
+ * need no scaling. Above: a projected row is at most its Jacobian row,
+ * n * SBIK_INPUT_MAX^2, far inside the safe band. Below: a projected row
+ * shorter than eps times its Jacobian row is the rounding the folds above
+ * left, a zero singular value (as the SVD's noise test finds), and a
+ * nonzero Jacobian row is at least SBIK_JACOBIAN_MIN long; squares below
+ * fold_noise2 are dropped whatever tol is, so 1/s2 and every sum of
+ * squares kept stay normal and finite. */
+static const sbik_real fold_noise2 = (SBIK_REAL_EPSILON * SBIK_JACOBIAN_MIN) *
+                                     (SBIK_REAL_EPSILON * SBIK_JACOBIAN_MIN);
 
 /* classify() for a singular value given by its square s2 (the closed forms):
  * no square root on the way; the smallest square met goes to *min_s2 (its
@@ -430,7 +460,7 @@ static int classify_squared(const fold_limits *lim, sbik_real s2, sbik_real *min
                             sbik_outcome *out)
 {
     if (s2 < *min_s2) *min_s2 = s2;
-    if (!(s2 > lim->tol2)) {
+    if (!(s2 > lim->drop2)) {
         out->damped = 1;
         return 0;
     }
@@ -506,9 +536,10 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
 
 /* Make the rows a, b (length n) orthogonal by one plane rotation, the
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
- * svd.c, whose threshold it shares); their squared norms into a2, b2. */
+ * svd.c, whose threshold it shares); their squared norms into a2, b2.
+ * (No scaling: see fold_noise2.) */
 static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
-                               sbik_real *a2, sbik_real *b2)
+                              sbik_real *a2, sbik_real *b2)
 {
     sbik_real alpha = 0, beta = 0, gamma = 0;
     for (int i = 0; i < n; i++) {
@@ -519,13 +550,16 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
     *a2 = alpha;
     *b2 = beta;
     sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)n;
-    /* (alpha * beta stays finite for any row a Jacobian can have) */
+    /* (alpha * beta is in the safe band's square) */
     if (!(sbik_fabs(gamma) > threshold * sbik_sqrt(alpha * beta))) return;
     /* tan of the angle, the smaller root of t^2 + 2 zeta t - 1 = 0 with
      * zeta = (beta - alpha) / (2 gamma), written without the quotient zeta:
      * t = sign(zeta) |2 gamma| / (|beta - alpha| + sqrt((beta - alpha)^2 + (2 gamma)^2)). */
     sbik_real dif = beta - alpha, g2 = 2 * gamma;
     sbik_real t = sbik_fabs(g2) / (sbik_fabs(dif) + sbik_sqrt(dif * dif + g2 * g2));
+    /* |t| <= 1; more only when the squares underflowed (two rows of
+     * rounding noise, dropped by classify_squared): keep it finite */
+    if (t > 1) t = 1;
     if ((dif < 0) != (g2 < 0)) t = -t;
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
     sbik_real sn = c * t;
@@ -572,7 +606,7 @@ static void analyse_fold(sbik_solver *s, const fold_limits *lim, int rows, const
             if (kind == 0) continue;
             f->vec[f->nvec] = w;
             f->coef[f->nvec] = kind == 1 ? 1 / s2
-                                         : sbik_sqrt(s2) * sbik_damping_gain(d, sbik_sqrt(s2)) / s2;
+                                         : sbik_damping_fraction(d, sbik_sqrt(s2)) / s2;
             if (kind == 2) f->exact = 0;
             f->nvec++;
         }
@@ -581,13 +615,13 @@ static void analyse_fold(sbik_solver *s, const fold_limits *lim, int rows, const
 
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
-    if (SBIK_FAILED(st)) return; /* cannot happen: sizes and finiteness are checked */
+    if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
     for (int j = 0; j < s->svd.cols; j++) {
         sbik_real sv = s->svd.s[j];
         int kind = classify(d, sv, out);
         if (kind == 0) continue;
         f->vec[f->nvec] = sbik_svd_vcol(&s->svd, j);
-        f->coef[f->nvec] = kind == 1 ? 1 : sv * sbik_damping_gain(d, sv);
+        f->coef[f->nvec] = kind == 1 ? 1 : sbik_damping_fraction(d, sv);
         if (kind == 2) f->exact = 0;
         f->nvec++;
     }
@@ -616,8 +650,15 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
     add_velocity(n, N, 1, y, ys, q_in, q_out);
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
-        sbik_real a = f->coef[j] * (ys >= 0 ? u[ys] * y[ys] : dot(n, u, y));
-        for (int i = 0; i < n; i++) q_out[i] -= a * u[i];
+        sbik_real uy = ys >= 0 ? u[ys] * y[ys] : dot(n, u, y);
+        sbik_real a = f->coef[j] * uy;
+        if (isfinite(a)) {
+            for (int i = 0; i < n; i++) q_out[i] -= a * u[i];
+        } else {
+            /* coef (u.y) ~ |y| / |u| overflowed for a tiny u: the other
+             * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not */
+            for (int i = 0; i < n; i++) q_out[i] -= (f->coef[j] * u[i]) * uy;
+        }
     }
 }
 
@@ -629,7 +670,8 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
     int last = plan->last_live;
     fold_limits lim;
     lim.d = sbik_solver_damping(s);
-    lim.tol2 = lim.d.tol * lim.d.tol;
+    lim.drop2 = lim.d.tol * lim.d.tol;
+    if (lim.drop2 < fold_noise2) lim.drop2 = fold_noise2;
     lim.eps2 = lim.d.eps * lim.d.eps;
     sbik_real min_s2 = out->min_singular * out->min_singular;
     /* What is in force before the current level: q the velocity sum, N the

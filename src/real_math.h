@@ -9,11 +9,41 @@
 #ifdef SBIK_USE_FLOAT
 static inline sbik_real sbik_sqrt(sbik_real x) { return sqrtf(x); }
 static inline sbik_real sbik_fabs(sbik_real x) { return fabsf(x); }
+static inline sbik_real sbik_ldexp(sbik_real x, int e) { return ldexpf(x, e); }
+static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexpf(x, e); }
 #define SBIK_REAL_MIN 1.17549435e-38f /* FLT_MIN */
+#define SBIK_REAL_MAX 3.40282347e+38f /* FLT_MAX */
 #else
 static inline sbik_real sbik_sqrt(sbik_real x) { return sqrt(x); }
 static inline sbik_real sbik_fabs(sbik_real x) { return fabs(x); }
+static inline sbik_real sbik_ldexp(sbik_real x, int e) { return ldexp(x, e); }
+static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexp(x, e); }
 #define SBIK_REAL_MIN 2.2250738585072014e-308 /* DBL_MIN */
+#define SBIK_REAL_MAX 1.7976931348623157e+308 /* DBL_MAX */
 #endif
+
+/*
+ * The band of squares that the plain formulas (x . x, s^2 + l^2, 1 / s^2)
+ * may use: a sum of squares inside it lost nothing to underflow that
+ * matters (entries whose squares underflow are below eps of its root), and
+ * its reciprocal is finite and normal. Outside it the scaled forms take
+ * over (sbik_norm, ratios to the larger term, powers of two). The test is
+ * two comparisons, so the common case pays nothing else.
+ */
+#define SBIK_SQUARE_MIN (SBIK_REAL_MIN / SBIK_REAL_EPSILON)
+#define SBIK_SQUARE_MAX (SBIK_REAL_EPSILON / SBIK_REAL_MIN)
+
+/* The scaled forms are rare: kept out of line so that the hot loops they
+ * branch from keep their registers. */
+#if defined(__GNUC__)
+#define SBIK_COLD __attribute__((noinline, cold))
+#else
+#define SBIK_COLD
+#endif
+
+static inline int sbik_square_is_safe(sbik_real x2)
+{
+    return x2 >= SBIK_SQUARE_MIN && x2 <= SBIK_SQUARE_MAX;
+}
 
 #endif /* SBIK_REAL_MATH_H */

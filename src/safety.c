@@ -34,6 +34,10 @@ static sbik_real set_scale(const sbik_set_spec *set, sbik_real sigma, sbik_real 
     } else {
         return 1;
     }
+    /* At the bound any motion out of the set crosses it; elsewhere dt * rate
+     * may under- or overflow (to 0 or inf), which gives alpha inf or 0: the
+     * right sides of a scale that is that large or that small. */
+    if (room == 0) return 0;
     return room / (dt * rate);
 }
 

@@ -55,22 +55,59 @@ sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *para
     return SBIK_OK;
 }
 
-/* Common guard of every configuration call. */
+static int initialised(const sbik_solver *s)
+{
+    return s && s->n >= 1 && s->n <= SBIK_MAX_JOINTS;
+}
+
+/* Common guard of every call that changes a solver: initialised, and not
+ * inside one of its own steps (a trace callback calling back). */
 static sbik_status check_solver(const sbik_solver *s)
 {
     if (!s) return SBIK_ERR_NULL;
-    if (s->n < 1 || s->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
+    if (!initialised(s) || s->stepping) return SBIK_ERR_STATE;
     return SBIK_OK;
 }
 
 int sbik_solver_joints(const sbik_solver *solver)
 {
-    return check_solver(solver) == SBIK_OK ? solver->n : 0;
+    return initialised(solver) ? solver->n : 0;
 }
 
 int sbik_solver_tasks(const sbik_solver *solver)
 {
-    return check_solver(solver) == SBIK_OK ? solver->ntasks : 0;
+    return initialised(solver) ? solver->ntasks : 0;
+}
+
+/* ---- the input range (sbik_solver.h) ---- */
+
+/* A finite configuration value within SBIK_INPUT_MAX; infinite ones are
+ * for the callers to allow or not. */
+static int in_range(sbik_real x)
+{
+    return !(sbik_fabs(x) > SBIK_INPUT_MAX) || !isfinite(x);
+}
+
+/* SBIK_OK, SBIK_ERR_NONFINITE (first) or SBIK_ERR_RANGE for n values of
+ * data; nonzero magnitudes below floor are out of range too. One pass, a
+ * comparison pair per value: the feeds' finiteness test, widened. */
+static sbik_status check_data(int n, const sbik_real *x, sbik_real floor)
+{
+    sbik_status st = SBIK_OK;
+    for (int i = 0; i < n; i++) {
+        sbik_real a = sbik_fabs(x[i]);
+        if (a <= SBIK_INPUT_MAX && (a >= floor || a == 0)) continue;
+        if (!isfinite(x[i])) return SBIK_ERR_NONFINITE;
+        st = SBIK_ERR_RANGE;
+    }
+    return st;
+}
+
+/* The first refusal of two statuses of check_data, NaN/Inf first. */
+static sbik_status worse(sbik_status a, sbik_status b)
+{
+    if (a == SBIK_ERR_NONFINITE || b == SBIK_ERR_NONFINITE) return SBIK_ERR_NONFINITE;
+    return a != SBIK_OK ? a : b;
 }
 
 sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params)
@@ -97,6 +134,7 @@ sbik_status sbik_solver_add_equality(sbik_solver *solver, int rows, sbik_real ga
     if (st != SBIK_OK) return st;
     if (rows < 1 || rows > SBIK_MAX_TASK_ROWS) return SBIK_ERR_SIZE;
     if (!(gain > 0) || !isfinite(gain)) return SBIK_ERR_GAIN;
+    if (!in_range(gain)) return SBIK_ERR_RANGE;
     if (solver->ntasks >= SBIK_MAX_TASKS) return SBIK_ERR_TOO_MANY_TASKS;
     if (total_rows(solver) + rows > SBIK_MAX_STACK_ROWS) return SBIK_ERR_SIZE;
     sbik_task_record *t = &solver->task[solver->ntasks];
@@ -120,6 +158,10 @@ static sbik_status check_set_spec(const sbik_set_spec *sp)
     }
     if (!(sp->gain >= 0) || !isfinite(sp->gain)) return SBIK_ERR_GAIN;
     if (!(sp->hyst >= 0) || !isfinite(sp->hyst)) return SBIK_ERR_GAIN;
+    if (!in_range(sp->min) || !in_range(sp->max) || !in_range(sp->amin) || !in_range(sp->amax) ||
+        !in_range(sp->gain) || !in_range(sp->hyst)) {
+        return SBIK_ERR_RANGE;
+    }
     return SBIK_OK;
 }
 
@@ -156,6 +198,7 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *q
     if (st != SBIK_OK) return st;
     if (!qmin || !qmax) return SBIK_ERR_NULL;
     if (!(margin >= 0) || !isfinite(margin)) return SBIK_ERR_BOUNDS;
+    if (!in_range(margin)) return SBIK_ERR_RANGE;
     int n = solver->n;
     /* Validate all before adding any, so that a refusal changes nothing. */
     for (int i = 0; i < n; i++) {
@@ -261,9 +304,10 @@ sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_re
         memset(t->ff, 0, sizeof t->ff);
     }
     t->fed = 1;
-    t->nonfinite = !(sbik_all_finite(m * n, t->J) && sbik_all_finite(m, t->error) &&
-                     sbik_all_finite(m, t->ff));
-    return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
+    st = worse(check_data(m * n, t->J, SBIK_JACOBIAN_MIN),
+               worse(check_data(m, t->error, 0), check_data(m, t->ff, 0)));
+    t->nonfinite = (int)st;
+    return st;
 }
 
 sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J,
@@ -277,8 +321,9 @@ sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J
     memcpy(t->J, J, (size_t)n * sizeof *J);
     t->sigma = sigma;
     t->fed = 1;
-    t->nonfinite = !(sbik_all_finite(n, t->J) && isfinite(sigma));
-    return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
+    st = worse(check_data(n, t->J, SBIK_JACOBIAN_MIN), check_data(1, &t->sigma, 0));
+    t->nonfinite = (int)st;
+    return st;
 }
 
 sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
@@ -288,7 +333,8 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
     if (st != SBIK_OK) return st;
     if (!q) return SBIK_ERR_NULL;
     int n = solver->n;
-    if (first_id < 0 || first_id + n > solver->ntasks) return SBIK_ERR_TASK_ID;
+    /* (first_id + n would overflow for first_id near INT_MAX) */
+    if (first_id < 0 || first_id > solver->ntasks - n) return SBIK_ERR_TASK_ID;
     for (int i = 0; i < n; i++) {
         if (solver->task[first_id + i].kind != SBIK_KIND_SET) return SBIK_ERR_TASK_ID;
     }
@@ -298,8 +344,9 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
         for (int j = 0; j < n; j++) t->J[j] = (i == j) ? 1 : 0;
         t->sigma = q[i];
         t->fed = 1;
-        t->nonfinite = !isfinite(q[i]);
-        if (t->nonfinite) st = SBIK_ERR_NONFINITE;
+        sbik_status qi = check_data(1, &q[i], 0);
+        t->nonfinite = (int)qi;
+        st = worse(st, qi);
     }
     return st;
 }
@@ -402,13 +449,21 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
      * row, in any sane units); sbik_norm's scaling only where it could
      * overflow or lose bits to underflow. */
     sbik_real sv2 = sbik_dot(n, task->J, task->J);
-    sbik_real sv = sv2 >= SBIK_REAL_MIN && sv2 <= 1 / SBIK_REAL_MIN ? sbik_sqrt(sv2)
-                                                                   : sbik_norm(n, task->J);
+    int plain = sbik_square_is_safe(sv2);
+    sbik_real sv = plain ? sbik_sqrt(sv2) : sbik_norm(n, task->J);
     if (sv < out->min_singular) out->min_singular = sv;
     if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);
-    sbik_real c = g > 0 ? g / sv * s->sigma_ref[t][0] : 0;
-    for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
+    sbik_real ref = s->sigma_ref[t][0];
+    sbik_real c = g > 0 ? g / sv * ref : 0;
+    sbik_real size = sbik_fabs(c);
+    if (plain && (size == 0 || (size >= SBIK_REAL_MIN && size <= SBIK_REAL_MAX))) {
+        for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
+    } else {
+        /* g / ||J|| * ref over- or underflowed: (g ref) times the unit row */
+        sbik_real a = g * ref;
+        for (int i = 0; i < n; i++) s->y[t][i] = a * (task->J[i] / sv);
+    }
 }
 
 static void fail_step(sbik_solver *s, sbik_real *qdot, sbik_report *report)
@@ -427,43 +482,70 @@ static sbik_status validate_step(const sbik_solver *s, sbik_real dt)
 {
     if (!isfinite(dt)) return SBIK_ERR_NONFINITE;
     if (!(dt > 0)) return SBIK_ERR_DT;
+    if (!(dt <= SBIK_INPUT_MAX)) return SBIK_ERR_RANGE;
     for (int t = 0; t < s->ntasks; t++) {
         if (!s->task[t].fed) return SBIK_ERR_MISSING_DATA;
     }
     for (int t = 0; t < s->ntasks; t++) {
-        if (s->task[t].nonfinite) return SBIK_ERR_NONFINITE;
+        if (s->task[t].nonfinite) return (sbik_status)s->task[t].nonfinite;
     }
     return SBIK_OK;
+}
+
+/* A step refused before it could start: zero what has a known length. */
+static sbik_status refuse_call(const sbik_solver *s, sbik_real *qdot, sbik_report *report,
+                               sbik_status st)
+{
+    if (report) memset(report, 0, sizeof *report);
+    if (qdot && initialised(s)) {
+        for (int i = 0; i < s->n; i++) qdot[i] = 0;
+    }
+    return st;
 }
 
 sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
                              sbik_report *report)
 {
-    if (!solver || !qdot) return SBIK_ERR_NULL;
-    if (solver->n < 1 || solver->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK || !qdot) return refuse_call(solver, qdot, report, st != SBIK_OK ? st : SBIK_ERR_NULL);
     sbik_solver *s = solver;
-    sbik_status st = validate_step(s, dt);
+    st = validate_step(s, dt);
     if (st != SBIK_OK) {
         fail_step(s, qdot, report);
         clear_fed(s);
         return st;
     }
+    int n = s->n;
+    s->stepping = 1;
 
     sbik_tree tree;
     build_tree(s, &tree);
 
     sbik_outcome out;
     memset(&out, 0, sizeof out);
-    out.min_singular = SBIK_R(1e30);
+    out.min_singular = SBIK_REAL_MAX;
     for (int l = 0; l < tree.nlevels; l++) {
         int t = tree.level_task[l];
         reference_velocity(s, t);
         task_velocity(s, t, &out);
     }
     sbik_enumerate(s, &tree, &out);
+    if (out.aborted) {
+        /* The trace re-initialised the solver: it is not this step's any more. */
+        for (int i = 0; i < n; i++) qdot[i] = 0;
+        if (report) memset(report, 0, sizeof *report);
+        return SBIK_ERR_STATE;
+    }
+    s->stepping = 0;
 
     sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated) : 1;
-    for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
+    for (int i = 0; i < n; i++) qdot[i] = alpha * s->best_qdot[i];
+    if (!sbik_all_finite(n, qdot)) {
+        /* The backstop: inside the input range this cannot happen. */
+        fail_step(s, qdot, report);
+        clear_fed(s);
+        return SBIK_ERR_RANGE;
+    }
 
     /* The step succeeded: keep its sides for the hysteresis of the next. */
     for (int t = 0; t < s->ntasks; t++) s->task[t].side = s->step_side[t];

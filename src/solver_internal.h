@@ -34,6 +34,7 @@ typedef struct {
     sbik_real min_singular;
     int damped;
     int not_converged;
+    int aborted;            /* the trace re-initialised the solver: stop */
 } sbik_outcome;
 
 /* Damping parameters of the solver as the linalg module wants them. */

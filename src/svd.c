@@ -39,24 +39,16 @@ static void swap_columns(sbik_real *a, sbik_real *b, int len)
     }
 }
 
-/* Rotate the column pair (p, q) so that they become orthogonal. Returns 0
- * when they already are, to working precision, or when either column is no
- * more than its own rounding error (its direction is noise: rotating it
- * would only chase that noise through every sweep). */
-static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
-                              sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
-                              sbik_real threshold)
+/* Apply to the pair (p, q) the rotation that makes them orthogonal, given
+ * zeta = (|q|^2 - |p|^2) / (2 p . q). Returns 0 when its angle is below
+ * the resolution of the scalar type (zeta overflowed or t underflowed):
+ * the pair is then as orthogonal as it can be made. */
+static int rotate_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
+                       sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
+                       sbik_real zeta)
 {
-    sbik_real alpha = sbik_dot(rows, wp, wp);
-    sbik_real beta = sbik_dot(rows, wq, wq);
-    sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
-    if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
-    sbik_real gamma = sbik_dot(rows, wp, wq);
-    if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
-
     /* tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0.
      * For huge |zeta| the square would overflow; t -> 1/(2 zeta) there. */
-    sbik_real zeta = (beta - alpha) / (2 * gamma);
     sbik_real t;
     if (sbik_fabs(zeta) > 1 / SBIK_REAL_EPSILON) {
         t = 1 / (2 * zeta);
@@ -64,6 +56,7 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
         t = 1 / (sbik_fabs(zeta) + sbik_sqrt(1 + zeta * zeta));
         if (zeta < 0) t = -t;
     }
+    if (t == 0) return 0;
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
     sbik_real s = c * t;
     for (int i = 0; i < rows; i++) {
@@ -80,6 +73,86 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
     *noise_p = sbik_fabs(c) * np + sbik_fabs(s) * nq;
     *noise_q = sbik_fabs(s) * np + sbik_fabs(c) * nq;
     return 1;
+}
+
+/* orthogonalise_pair() for columns whose squared norms leave the safe band
+ * (a column far smaller than the matrix's largest entry): the angle from
+ * the scaled norms and the cosine of unit columns, no square formed. */
+static SBIK_COLD int orthogonalise_pair_scaled(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
+                                     sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
+                                     sbik_real threshold)
+{
+    sbik_real norm_p = sbik_norm(rows, wp), norm_q = sbik_norm(rows, wq);
+    if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
+    sbik_real cosine = 0;
+    for (int i = 0; i < rows; i++) cosine += (wp[i] / norm_p) * (wq[i] / norm_q);
+    if (!(sbik_fabs(cosine) > threshold)) return 0;
+    /* zeta = (|q|^2 - |p|^2) / (2 |p| |q| cos) = (r - 1/r) / (2 cos), r = |q| / |p| */
+    sbik_real ratio = norm_q / norm_p;
+    sbik_real zeta = (ratio - 1 / ratio) / (2 * cosine);
+    return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
+}
+
+/* Rotate the column pair (p, q) so that they become orthogonal. Returns 0
+ * when they already are, to working precision, or when either column is no
+ * more than its own rounding error (its direction is noise: rotating it
+ * would only chase that noise through every sweep). */
+static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
+                              sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
+                              sbik_real threshold)
+{
+    sbik_real alpha = sbik_dot(rows, wp, wp);
+    sbik_real beta = sbik_dot(rows, wq, wq);
+    if (!sbik_square_is_safe(alpha) || !sbik_square_is_safe(beta)) {
+        return orthogonalise_pair_scaled(wp, wq, vp, vq, noise_p, noise_q, rows, cols, threshold);
+    }
+    sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
+    if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
+    sbik_real gamma = sbik_dot(rows, wp, wq);
+    if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
+    sbik_real zeta = (beta - alpha) / (2 * gamma);
+    return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
+}
+
+/*
+ * W = A (m >= n) or A^T, column-major, scaled by 2^-e when A's largest
+ * entry is outside [2^-SCALE_BITS, 2^SCALE_BITS]: then the largest entry
+ * of W is in [1/2, 1), so no column's square overflows and a matrix of
+ * denormals keeps all its bits. A power of two scales exactly (but for
+ * entries that fall below the smallest normal, far under eps of the
+ * largest). Returns e (0: not scaled, the common case, one pass).
+ */
+#ifdef SBIK_USE_FLOAT
+#define SCALE_BITS 40
+#else
+#define SCALE_BITS 300
+#endif
+static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_real *w)
+{
+    int rows = transposed ? n : m;
+    sbik_real largest = 0;
+    if (transposed) {
+        for (int i = 0; i < m * n; i++) {
+            w[i] = A[i];
+            sbik_real a = sbik_fabs(A[i]);
+            if (a > largest) largest = a;
+        }
+    } else {
+        for (int i = 0; i < m; i++) {
+            for (int j = 0; j < n; j++) {
+                sbik_real x = A[i * n + j];
+                w[j * rows + i] = x;
+                sbik_real a = sbik_fabs(x);
+                if (a > largest) largest = a;
+            }
+        }
+    }
+    const sbik_real high = sbik_ldexp(1, SCALE_BITS), low = sbik_ldexp(1, -SCALE_BITS);
+    if (largest == 0 || (largest >= low && largest <= high)) return 0;
+    int e = 0;
+    (void)sbik_frexp(largest, &e);
+    for (int i = 0; i < m * n; i++) w[i] = sbik_ldexp(w[i], -e);
+    return e;
 }
 
 sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
@@ -104,13 +177,7 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
 
     /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
      * storage as it stands. */
-    if (transposed) {
-        for (int i = 0; i < m * n; i++) w[i] = A[i];
-    } else {
-        for (int i = 0; i < m; i++) {
-            for (int j = 0; j < n; j++) w[j * rows + i] = A[i * n + j];
-        }
-    }
+    int shift = load_scaled(m, n, A, transposed, w);
     for (int i = 0; i < cols * cols; i++) v[i] = 0;
     for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
     sbik_real *noise = work->noise;
@@ -163,6 +230,12 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
             s[j] = 0;
             for (int i = 0; i < rows; i++) w[j * rows + i] = 0;
         }
+    }
+    if (shift != 0) {
+        /* Back to A's scale; only a matrix with entries near the largest
+         * finite number has a singular value beyond it. */
+        for (int j = 0; j < cols; j++) s[j] = sbik_ldexp(s[j], shift);
+        if (!isfinite(s[0])) return SBIK_ERR_RANGE;
     }
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
@@ -220,19 +293,51 @@ sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
 sbik_status sbik_damping_check(const sbik_damping *d)
 {
     if (!d) return SBIK_ERR_NULL;
-    if (!(d->eps > 0) || !isfinite(d->eps)) return SBIK_ERR_PARAM;
+    if (!(d->eps >= 0) || !isfinite(d->eps)) return SBIK_ERR_PARAM;
     if (!(d->lambda_max >= 0) || !isfinite(d->lambda_max)) return SBIK_ERR_PARAM;
-    if (!(d->tol >= 0) || !(d->tol < d->eps)) return SBIK_ERR_PARAM;
+    if (!(d->tol >= 0) || !(d->tol <= d->eps)) return SBIK_ERR_PARAM;
     return SBIK_OK;
+}
+
+/* Inside the damped band (tol < s < eps, so eps > 0): g(s) and s g(s) from
+ * s and l(s) = lambda_max sqrt(1 - (s/eps)^2). While s^2 + l^2 is in the
+ * safe band the plain quotients; otherwise both terms are divided by the
+ * larger first, so nothing overflows or underflows on the way. */
+static void damped_band(const sbik_damping *d, sbik_real s, sbik_real *gain,
+                        sbik_real *fraction)
+{
+    sbik_real ratio = s / d->eps;
+    sbik_real s2 = s * s;
+    sbik_real den = s2 + (1 - ratio * ratio) * d->lambda_max * d->lambda_max;
+    if (sbik_square_is_safe(den)) {
+        *gain = s / den;
+        *fraction = s2 / den;
+        return;
+    }
+    sbik_real l = d->lambda_max * sbik_sqrt((1 - ratio) * (1 + ratio));
+    sbik_real big = s > l ? s : l;
+    sbik_real a = s / big, b = l / big;
+    sbik_real sum = a * a + b * b; /* in [1, 2] */
+    *gain = a / (big * sum);
+    *fraction = a * a / sum;
 }
 
 sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s)
 {
     if (!(s > d->tol)) return 0;
-    if (s >= d->eps) return 1 / s;
-    sbik_real ratio = s / d->eps;
-    sbik_real lambda2 = (1 - ratio * ratio) * d->lambda_max * d->lambda_max;
-    return s / (s * s + lambda2);
+    if (s >= d->eps || d->lambda_max == 0) return 1 / s;
+    sbik_real g, c;
+    damped_band(d, s, &g, &c);
+    return g;
+}
+
+sbik_real sbik_damping_fraction(const sbik_damping *d, sbik_real s)
+{
+    if (!(s > d->tol)) return 0;
+    if (s >= d->eps || d->lambda_max == 0) return 1;
+    sbik_real g, c;
+    damped_band(d, s, &g, &c);
+    return c;
 }
 
 int sbik_damping_acts(const sbik_damping *d, sbik_real s)
@@ -264,6 +369,12 @@ sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
     int sweeps = 0;
     st = sbik_svd_factor(m, n, A, 0, work, &sweeps);
     if (SBIK_FAILED(st)) return st;
+    /* |entry| <= sum_j g(s_j) (unit u_j, v_j): when that sum is finite so is
+     * every entry; otherwise A^+ has no finite representation (singular
+     * values near the smallest numbers and no tol to drop them). */
+    sbik_real bound = 0;
+    for (int j = 0; j < work->cols; j++) bound += sbik_damping_gain(d, work->s[j]);
+    if (!isfinite(bound)) return SBIK_ERR_RANGE;
 
     /* A^+ = sum_j g(s_j) v_j u_j^T, n x m. */
     for (int i = 0; i < n * m; i++) Aplus[i] = 0;
@@ -306,7 +417,7 @@ sbik_status sbik_nullspace(int m, int n, const sbik_real *A, const sbik_damping 
         for (int k = 0; k < n; k++) N[i * n + k] = (i == k) ? 1 : 0;
     }
     for (int j = 0; j < work->cols; j++) {
-        sbik_real c = work->s[j] * sbik_damping_gain(d, work->s[j]);
+        sbik_real c = sbik_damping_fraction(d, work->s[j]);
         if (c == 0) continue;
         const sbik_real *v = sbik_svd_vcol(work, j);
         for (int i = 0; i < n; i++) {

@@ -18,6 +18,10 @@
 sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
                             sbik_svd_work *work, int *sweeps);
 
+/* s g(s) of SPEC §2 (in [0, 1]: the weight of a direction in A^+ A),
+ * computed without forming g, which overflows for tiny s. */
+sbik_real sbik_damping_fraction(const sbik_damping *d, sbik_real s);
+
 /* Column j of U (length m) and of V (length n) of the last factorisation. */
 static inline const sbik_real *sbik_svd_ucol(const sbik_svd_work *w, int j)
 {

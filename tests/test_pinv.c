@@ -49,14 +49,16 @@ static int damps(const sbik_damping *d, double s)
 static void test_damping_check_accepts_valid_refuses_invalid(void **state)
 {
     (void)state;
+    /* SPEC §2's domain 0 <= tol <= eps, lambda_max >= 0: tol = eps (pure
+     * truncation) and eps = tol = 0 (Moore-Penrose) included */
     const double ok[][3] = { { 1e-3, 0.1, 1e-6 }, { 1, 0, 0 }, { 1e-30, 0, 0 }, { 0.5, 2, 0.25 },
-                             { 1e20, 1e20, 1 } };
+                             { 1e20, 1e20, 1 }, { 1e-3, 0.1, 1e-3 }, { 0, 0, 0 }, { 0, 0.1, 0 } };
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
         sbik_damping d = damping(ok[i][0], ok[i][1], ok[i][2]);
         assert_int_equal(sbik_damping_check(&d), SBIK_OK);
     }
     const double nan = (double)NAN, inf = (double)INFINITY;
-    const double bad[][3] = { { 0, 0.1, 0 }, { -1e-3, 0.1, 0 }, { nan, 0.1, 0 }, { inf, 0.1, 0 },
+    const double bad[][3] = { { 1e-3, 0.1, 2e-3 }, { 0, 0.1, 1e-9 }, { -1e-3, 0.1, 0 }, { nan, 0.1, 0 }, { inf, 0.1, 0 },
                               { -inf, 0.1, 0 }, { 1e-3, -1e-9, 0 }, { 1e-3, nan, 0 },
                               { 1e-3, inf, 0 }, { 1e-3, 0.1, -1e-9 }, { 1e-3, 0.1, nan },
                               { 1e-3, 0.1, -inf }, { 1e-3, 0.1, inf } };
@@ -561,7 +563,7 @@ static void test_pinv_nullspace_refuse_null_and_bad_damping(void **state)
     assert_int_equal(sbik_nullspace(2, 3, A, &d, NULL, &out.info, &work), SBIK_ERR_NULL);
     assert_untouched();
     const double nan = (double)NAN;
-    const double bad[][3] = { { 0, 0.1, 0 }, { -1, 0.1, 0 }, { nan, 0.1, 0 }, { 1e-3, -1, 0 },
+    const double bad[][3] = { { 1e-3, 0.1, 2e-3 }, { -1, 0.1, 0 }, { nan, 0.1, 0 }, { 1e-3, -1, 0 },
                               { 1e-3, nan, 0 }, { 1e-3, 0.1, -1 }, { 1e-3, 0.1, nan } };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         sbik_damping b = damping(bad[i][0], bad[i][1], bad[i][2]);

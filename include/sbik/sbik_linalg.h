@@ -42,10 +42,16 @@ typedef struct {
  * sweeps (may be NULL) receives the number of sweeps made.
  * U or V may be NULL when not wanted.
  *
+ * Any finite A is handled: a matrix whose largest entry is far from 1 is
+ * scaled by a power of two first, and a column whose square would underflow
+ * is rotated by its scaled norm, so the whole exponent range (denormals
+ * included) gets the accuracy of a well-scaled one.
+ *
  * Returns SBIK_OK; SBIK_WARN_NOT_CONVERGED with the best result after
  * max_sweeps sweeps; SBIK_ERR_NULL, SBIK_ERR_SIZE, SBIK_ERR_PARAM (max_sweeps),
- * or SBIK_ERR_NONFINITE (NaN/Inf anywhere in A, checked before any work), in
- * which case no output is written.
+ * SBIK_ERR_NONFINITE (NaN/Inf anywhere in A, checked before any work), or
+ * SBIK_ERR_RANGE (a singular value beyond the largest finite number: entries
+ * near it), in which case no output is written.
  */
 sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
                      sbik_real *U, sbik_real *s, sbik_real *V,
@@ -56,7 +62,10 @@ sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
  *   g(s) = 0                   if s <= tol
  *   g(s) = 1/s                 if s >= eps
  *   g(s) = s / (s^2 + l(s)^2)  otherwise, l(s)^2 = (1 - (s/eps)^2) lambda_max^2
- * Valid when 0 <= tol < eps, 0 <= lambda_max, all finite.
+ * Valid when 0 <= tol <= eps, 0 <= lambda_max, all finite: tol = eps is
+ * pure truncation, eps = tol = 0 the Moore-Penrose pseudoinverse. g and
+ * the projector's s g(s) are computed without overflow or underflow on the
+ * way (g(s) = 1/s itself overflows for s below 1 / the largest number).
  */
 typedef struct {
     sbik_real eps;        /* singular values below this are damped */
@@ -87,7 +96,9 @@ typedef struct {
  * Damped pseudoinverse Aplus (n x m) of the m x n matrix A (SPEC §2).
  * info may be NULL. Returns SBIK_OK, SBIK_WARN_DAMPED when a singular value
  * was damped or dropped, SBIK_WARN_NOT_CONVERGED (takes precedence) when the
- * SVD hit its cap, or an error of sbik_svd / SBIK_ERR_PARAM with Aplus untouched.
+ * SVD hit its cap, or an error of sbik_svd / SBIK_ERR_PARAM with Aplus untouched;
+ * SBIK_ERR_RANGE too when A^+ has an entry beyond the largest finite number
+ * (singular values near the smallest numbers that tol does not drop).
  */
 sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
                       sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work);

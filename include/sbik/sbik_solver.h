@@ -27,11 +27,39 @@ extern "C" {
 
 /* Solver parameters (SPEC §2-§3). */
 typedef struct {
-    sbik_real eps;        /* damping threshold on singular values, > 0 */
+    sbik_real eps;        /* damping threshold on singular values, >= 0 */
     sbik_real lambda_max; /* damping at a zero singular value, >= 0 */
-    sbik_real tol;        /* singular values <= tol are dropped, 0 <= tol < eps */
+    sbik_real tol;        /* singular values <= tol are dropped, 0 <= tol <= eps */
     sbik_real vtol;       /* validity slack of a set-based task: side*(J qdot) <= vtol, >= 0 */
 } sbik_params;
+
+/*
+ * The input range of a step (SPEC §2's badly scaled input, as a contract):
+ * every finite value a step uses (Jacobian entries, errors, feed-forwards,
+ * gains, sigma, finite bounds and thresholds, hysteresis bands, the
+ * joint-limit margin, dt) has magnitude <= SBIK_INPUT_MAX, and every
+ * nonzero Jacobian entry has magnitude >= SBIK_JACOBIAN_MIN. The checks
+ * run where the values come in, the same for both methods: configuration
+ * calls and feeds refuse with SBIK_ERR_RANGE and change nothing (a refused
+ * feed makes the next step refuse, as NaN does), a step refuses dt.
+ *
+ * Inside the range a step is finite by construction. With X the input
+ * bound: |sigma_ref| <= X + X^2; a kept singular value of a task's J is
+ * above its rounding noise, >= eps_mach * SBIK_JACOBIAN_MIN, so g(s) <= 1/s
+ * is bounded; projectors have norm <= 1; so |qdot| <= tasks * rows * 2 X^2 /
+ * (eps_mach * SBIK_JACOBIAN_MIN): about 1e168 in double, 2e35 in float (the
+ * largest float is 3.4e38). The SVD, the damping law and the closed forms
+ * scale where a square could overflow or underflow. A last check of qdot
+ * stays as a backstop: a step never returns a non-finite qdot with a
+ * non-error status (it would return SBIK_ERR_RANGE and qdot = 0).
+ */
+#ifdef SBIK_USE_FLOAT
+#define SBIK_INPUT_MAX 1e8f
+#define SBIK_JACOBIAN_MIN 1e-10f
+#else
+#define SBIK_INPUT_MAX 1e50
+#define SBIK_JACOBIAN_MIN 1e-50
+#endif
 
 /* Defaults: eps 1e-2, lambda_max 5e-2, tol = vtol = 1e-9 (1e-5 in the float
  * build, where a frozen task's J qdot is zero only to float rounding). */
@@ -100,7 +128,7 @@ typedef struct {
     sbik_real ff[SBIK_MAX_TASK_ROWS];
     sbik_real sigma;
     int fed;                        /* given its data since the last step */
-    int nonfinite;                  /* the data it was given holds NaN or Inf */
+    int nonfinite;                  /* 0, or the status refusing its data (NaN/Inf, range) */
     int side;                       /* activation side kept for hysteresis */
 } sbik_task_record;
 
@@ -156,6 +184,7 @@ typedef struct {
     sbik_real qdmax[SBIK_MAX_JOINTS];
     sbik_trace_fn trace;
     void *trace_user;
+    int stepping;                   /* 1 while a step runs: refuse re-entry from the trace */
     sbik_task_record task[SBIK_MAX_TASKS];
 
     /* step scratch: everything a step needs, so the stack stays small */
@@ -209,7 +238,11 @@ sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *q
 /* Candidate construction (sbik_method). */
 sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method);
 
-/* Per-candidate callback, or NULL (the default). */
+/* Per-candidate callback, or NULL (the default). The callback must not use
+ * the solver: while a step runs every call that changes it (configuration,
+ * feeds, a nested step) is refused with SBIK_ERR_STATE, and a
+ * sbik_solver_init of it ends the running step with SBIK_ERR_STATE and
+ * qdot = 0, leaving the new solver as init made it. */
 sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *user);
 
 /* Seed the hysteresis state of set-based task id (-1, 0, +1), e.g. to replay
@@ -248,7 +281,10 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
  * Returns SBIK_OK or SBIK_WARN_NOT_CONVERGED (an SVD hit its cap; the
  * result is still used); on SBIK_ERR_* qdot is all zero, the report says
  * nothing was chosen, and the solver is unchanged but for the fed flags:
- * every task must be fed again before the next step.
+ * every task must be fed again before the next step. (With a NULL or
+ * uninitialised solver there is no n: the report is zeroed, qdot is not
+ * written.) SBIK_ERR_RANGE: dt above SBIK_INPUT_MAX, data fed out of the
+ * range, or (the backstop, never expected) a non-finite qdot.
  */
 sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
                              sbik_report *report);
