@@ -457,7 +457,7 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
     sbik_real ref = s->sigma_ref[t][0];
     sbik_real c = g > 0 ? g / sv * ref : 0;
     sbik_real size = sbik_fabs(c);
-    if (plain && (size == 0 || (size >= SBIK_REAL_MIN && size <= SBIK_REAL_MAX))) {
+    if (g == 0 || (plain && (size == 0 || (size >= SBIK_REAL_MIN && size <= SBIK_REAL_MAX)))) {
         for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
     } else {
         /* g / ||J|| * ref over- or underflowed: (g ref) times the unit row */
