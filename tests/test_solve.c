@@ -282,6 +282,45 @@ static void expect_malformed(const char *text, int line, const char *what)
     result_free(&r);
 }
 
+/* expect_malformed for input holding NUL bytes (len bytes of text). */
+static void expect_malformed_bytes(const char *text, size_t len, int line, const char *what)
+{
+    result r = {0};
+    char where[32];
+    FILE *in = tmpfile();
+    assert_non_null(in);
+    assert_int_equal(fwrite(text, 1, len, in), len);
+    rewind(in);
+    run_stream(in, 0, &r);
+    fclose(in);
+    snprintf(where, sizeof where, "case.sbik:%d: ", line);
+    if (r.rc != SBIK_SOLVE_EXIT_MALFORMED || strstr(r.err, where) == NULL ||
+        strstr(r.err, what) == NULL || r.outlen != 0) {
+        fail_msg("expected exit 2, '%s' and '%s'; got exit %d, stderr '%s'", where, what, r.rc,
+                 r.err);
+    }
+    result_free(&r);
+}
+
+/* A NUL byte used to cut the line silently (trailing garbage, even 1e999,
+ * accepted), and one in a long comment got past the length check. */
+static void test_malformed_nul_byte(void **state)
+{
+    (void)state;
+    static const char cut[] = "dof 1\neq gain 1 error 1 J 1\0 1e999\n";
+    expect_malformed_bytes(cut, sizeof cut - 1, 2, "NUL byte");
+    static char comment[SBIK_SOLVE_MAX_LINE + 64];
+    size_t n = 0;
+    comment[n++] = '#';
+    while (n < 100) comment[n++] = 'x';
+    comment[n++] = '\0';
+    while (n < SBIK_SOLVE_MAX_LINE + 10) comment[n++] = 'y';
+    static const char task[] = "\ndof 1\neq gain 1 error 1 J 1\n";
+    memcpy(comment + n, task, sizeof task - 1);
+    n += sizeof task - 1;
+    expect_malformed_bytes(comment, n, 1, "NUL byte");
+}
+
 static void test_malformed_unknown_line_keyword(void **state)
 {
     (void)state;
@@ -882,6 +921,7 @@ int main(void)
         cmocka_unit_test(test_malformed_missing_number_after_sigma),
         cmocka_unit_test(test_malformed_missing_number_after_J),
         cmocka_unit_test(test_malformed_missing_error_values),
+        cmocka_unit_test(test_malformed_nul_byte),
         cmocka_unit_test(test_malformed_missing_required_keyword),
         cmocka_unit_test(test_malformed_bad_number),
         cmocka_unit_test(test_malformed_number_out_of_range),

@@ -418,6 +418,24 @@ static int parse_line(parser *ps, sbik_solve_problem *pb, int *param_seen)
     return malformed(ps, "unknown keyword '%s' (expected dof, param, step, eq or set)", kw);
 }
 
+/* fgets that also says whether the line holds a NUL byte: reads up to a
+ * newline or cap - 1 characters into buf (NUL-terminated), *len of them.
+ * Returns 0 at end of input with nothing read. */
+static int read_line(FILE *in, char *buf, size_t cap, size_t *len, int *nul)
+{
+    size_t n = 0;
+    int c = 0;
+    *nul = 0;
+    while (n + 1 < cap && (c = getc(in)) != EOF) {
+        if (c == '\0') *nul = 1;
+        buf[n++] = (char)c;
+        if (c == '\n') break;
+    }
+    buf[n] = '\0';
+    *len = n;
+    return n > 0;
+}
+
 int sbik_solve_parse(FILE *in, const char *name, sbik_solve_problem *problem, FILE *err)
 {
     static const size_t cap = SBIK_SOLVE_MAX_LINE;
@@ -439,9 +457,16 @@ int sbik_solve_parse(FILE *in, const char *name, sbik_solve_problem *problem, FI
     ps->err = err;
     ps->line = 0;
 
-    while (rc == SBIK_SOLVE_EXIT_OK && fgets(buf, (int)cap, in) != NULL) {
-        size_t len = strlen(buf);
+    size_t len = 0;
+    int nul = 0;
+    while (rc == SBIK_SOLVE_EXIT_OK && read_line(in, buf, cap, &len, &nul)) {
         ps->line++;
+        if (nul) {
+            /* strlen and strtod would stop at it and take the line's
+             * start for all of it */
+            rc = malformed(ps, "NUL byte in the line");
+            break;
+        }
         if (len == cap - 1 && buf[len - 1] != '\n' && !feof(in)) {
             rc = malformed(ps, "line longer than %d characters", SBIK_SOLVE_MAX_LINE - 2);
             break;
