@@ -1,4 +1,80 @@
-# Reliability (issue 11): tests across the exponent range, fuzzing,
+# Reliability (issue 11): the tests across the exponent range, fuzzing,
 # sanitizers, static analysis, coverage and the static stack bound.
+#
+#   make sanitize   the whole suite under ASan + UBSan (-fno-sanitize-recover=all),
+#                   double and float builds, no valgrind (build/asan*/)
+#   make fuzz       every libFuzzer harness tests/fuzz/fuzz_NAME.c for FUZZ_S
+#                   seconds each (default 60), double and float; fails on any finding
+#   make analyze    cppcheck, gcc -fanalyzer and clang-tidy on src/ and port/:
+#                   zero findings or the target fails
+#   make coverage   gcov line and branch coverage per file of src/ (the suite, double)
+#   make stack      worst-case stack of a step and a controller cycle on the
+#                   Cortex-M4 from -fstack-usage and -fcallgraph-info
+
 TEST_EXTRA_test_svd_range := tests/la_check.c
 $(BUILD)/obj/tests/test_svd_range.o: tests/la_check.h
+
+.PHONY: sanitize fuzz analyze coverage stack
+
+# ---- sanitizers ----
+SAN_CC ?= clang
+# (-Wno-double-promotion: glibc's INFINITY and NAN are float constants, which
+# clang flags in double expressions of the tests and gcc does not)
+SAN_FLAGS := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all \
+             -Wno-double-promotion
+SAN_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+sanitize:
+	$(SAN_ENV) $(MAKE) --no-print-directory check SBIK_REAL=double BUILD=build/asan \
+	  CC=$(SAN_CC) CFLAGS="$(SAN_FLAGS)" VALGRIND=
+	$(SAN_ENV) $(MAKE) --no-print-directory check SBIK_REAL=float BUILD=build/asan-float \
+	  CC=$(SAN_CC) CFLAGS="$(SAN_FLAGS)" VALGRIND=
+	@echo "sanitize: every test passed under ASan + UBSan in the double and float builds"
+
+# ---- fuzzing (libFuzzer) ----
+# A harness is tests/fuzz/fuzz_NAME.c (see tests/fuzz/fuzz_check.h); its
+# seeds are tests/fuzz/corpus/NAME/, its dictionary tests/fuzz/NAME.dict
+# when present; sources beyond the library: FUZZ_EXTRA_NAME below.
+FUZZ_CC ?= clang
+FUZZ_S ?= 60
+FUZZ_REALS ?= double float
+FUZZ_FLAGS := -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
+# the library without the runner (its port functions are the platform's)
+FUZZ_LIB_SRC := $(filter-out src/rate.c src/controller.c,$(LIB_SRC))
+FUZZ_EXTRA_solve := tools/solve/problem.c
+
+define fuzz_build
+build/fuzz-$(1)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h $(FUZZ_LIB_SRC) $$$$(FUZZ_EXTRA_$$$$*) \
+                       $(wildcard include/sbik/*.h src/*.h tools/*/*.h)
+	@mkdir -p $$(dir $$@)
+	$$(FUZZ_CC) $$(FUZZ_FLAGS) $(if $(filter float,$(1)),-DSBIK_USE_FLOAT) -Iinclude -Isrc \
+	  -Itests/fuzz $$(addprefix -I,$$(sort $$(dir $$(FUZZ_EXTRA_$$*)))) -o $$@ $$< \
+	  $(FUZZ_LIB_SRC) $$(FUZZ_EXTRA_$$*) -lm
+endef
+$(foreach r,double float,$(eval $(call fuzz_build,$(r))))
+
+.PHONY: fuzz-build
+fuzz-build: $(foreach r,$(FUZZ_REALS),$(addprefix build/fuzz-$(r)/fuzz_,$(FUZZ_NAMES)))
+
+# Each harness for FUZZ_S seconds per scalar type; the generated corpus is
+# kept in build/fuzz-REAL/corpus/NAME (the seeds in the repository are read
+# only). Any crash, sanitizer report, leak, timeout or broken check stops
+# the target with the fuzzer's log; each run's executions and coverage go
+# to build/fuzz-REAL/NAME.log and into the summary.
+fuzz: fuzz-build
+	@set -e; for r in $(FUZZ_REALS); do for h in $(FUZZ_NAMES); do \
+	  mkdir -p build/fuzz-$$r/corpus/$$h; \
+	  dict=; [ -f tests/fuzz/$$h.dict ] && dict=-dict=tests/fuzz/$$h.dict; \
+	  log=build/fuzz-$$r/$$h.log; \
+	  if ! build/fuzz-$$r/fuzz_$$h build/fuzz-$$r/corpus/$$h tests/fuzz/corpus/$$h $$dict \
+	       -max_total_time=$(FUZZ_S) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	       -artifact_prefix=build/fuzz-$$r/ > $$log 2>&1; then \
+	    tail -60 $$log; echo "fuzz: $$h ($$r) found a problem: see $$log and build/fuzz-$$r/crash-*"; exit 1; fi; \
+	  execs=$$(sed -n 's/^stat::number_of_executed_units: *//p' $$log); \
+	  cov=$$(grep -o 'cov: [0-9]*' $$log | tail -1 | cut -d' ' -f2); \
+	  ft=$$(grep -o 'ft: [0-9]*' $$log | tail -1 | cut -d' ' -f2); \
+	  corp=$$(ls build/fuzz-$$r/corpus/$$h | wc -l); \
+	  printf 'fuzz %-8s %-6s %3ss: %10s executions, coverage %s edges (%s features), corpus %s, no finding\n' \
+	    $$h $$r $(FUZZ_S) "$$execs" "$$cov" "$$ft" "$$corp"; \
+	done; done

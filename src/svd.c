@@ -75,6 +75,21 @@ static int rotate_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *v
     return 1;
 }
 
+/* The rotation's limit for a column x far shorter than y (|x| < eps |y|):
+ * its angle, about cos |x| / |y|, may be below the smallest number while
+ * what it takes from x, cos |x| along y, is not. x loses its component
+ * along y (Gram-Schmidt); y would change by less than its rounding. */
+static void project_out(sbik_real *wx, const sbik_real *wy, sbik_real *vx, const sbik_real *vy,
+                        sbik_real *noise_x, const sbik_real *noise_y, int rows, int cols,
+                        sbik_real cosine, sbik_real norm_x, sbik_real norm_y)
+{
+    sbik_real along = cosine * norm_x;          /* x's component along unit y */
+    sbik_real coef = (cosine * norm_x) / norm_y; /* the same in units of y: tiny */
+    for (int i = 0; i < rows; i++) wx[i] -= along * (wy[i] / norm_y);
+    for (int i = 0; i < cols; i++) vx[i] -= coef * vy[i];
+    *noise_x += sbik_fabs(coef) * *noise_y + SBIK_REAL_EPSILON * sbik_fabs(along);
+}
+
 /* orthogonalise_pair() for columns whose squared norms leave the safe band
  * (a column far smaller than the matrix's largest entry): the angle from
  * the scaled norms and the cosine of unit columns, no square formed. */
@@ -89,6 +104,14 @@ static SBIK_COLD int orthogonalise_pair_scaled(sbik_real *wp, sbik_real *wq, sbi
     if (!(sbik_fabs(cosine) > threshold)) return 0;
     /* zeta = (|q|^2 - |p|^2) / (2 |p| |q| cos) = (r - 1/r) / (2 cos), r = |q| / |p| */
     sbik_real ratio = norm_q / norm_p;
+    if (ratio < SBIK_REAL_EPSILON) {
+        project_out(wq, wp, vq, vp, noise_q, noise_p, rows, cols, cosine, norm_q, norm_p);
+        return 1;
+    }
+    if (ratio > 1 / SBIK_REAL_EPSILON) {
+        project_out(wp, wq, vp, vq, noise_p, noise_q, rows, cols, cosine, norm_p, norm_q);
+        return 1;
+    }
     sbik_real zeta = (ratio - 1 / ratio) / (2 * cosine);
     return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
 }
