@@ -78,3 +78,45 @@ fuzz: fuzz-build
 	  printf 'fuzz %-8s %-6s %3ss: %10s executions, coverage %s edges (%s features), corpus %s, no finding\n' \
 	    $$h $$r $(FUZZ_S) "$$execs" "$$cov" "$$ft" "$$corp"; \
 	done; done
+
+# ---- static analysis ----
+# Checks: cppcheck's warning, style, performance and portability classes;
+# gcc -fanalyzer; clang-tidy's bugprone, cert, clang-analyzer, misc,
+# performance and portability groups but for two that flag the design, not
+# bugs: easily-swappable-parameters (the API's (m, n) and (value, value)
+# signatures, CMSIS style) and implicit-widening-of-multiplication-result
+# (row * n index products, bounded by the compile-time caps). Every false
+# positive left is suppressed inline with its reason. Both scalar types;
+# port/cortex-m with the ARM compiler and target. Any finding fails.
+ANALYZE_HOST_SRC := $(LIB_SRC) $(wildcard port/posix/*.c port/template/*.c)
+ANALYZE_ARM_SRC := $(wildcard port/cortex-m/*.c)
+TIDY_CHECKS := -*,bugprone-*,cert-*,clang-analyzer-*,misc-*,performance-*,portability-*,$\
+-bugprone-easily-swappable-parameters,-bugprone-implicit-widening-of-multiplication-result
+ARM_TIDY_TARGET := --target=arm-none-eabi -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 \
+                   -isystem /usr/lib/arm-none-eabi/include
+
+analyze:
+	@echo "== cppcheck"
+	cppcheck --enable=warning,style,performance,portability --std=c99 --inline-suppr \
+	  --error-exitcode=1 -q -Iinclude -Isrc -Iport -USBIK_USER_CONFIG src port
+	cppcheck --enable=warning,style,performance,portability --std=c99 --inline-suppr \
+	  --error-exitcode=1 -q -Iinclude -Isrc -Iport -USBIK_USER_CONFIG -DSBIK_USE_FLOAT src port
+	@echo "== gcc -fanalyzer"
+	@set -e; for f in $(ANALYZE_HOST_SRC); do for r in "" -DSBIK_USE_FLOAT; do \
+	  gcc -std=c99 -O2 -fanalyzer -Wall -Wextra -Werror $$r -Iinclude -Isrc -Iport -c $$f -o /dev/null; \
+	done; done
+	@set -e; for f in $(ANALYZE_ARM_SRC); do \
+	  $(ARM_CC) -std=c99 -O2 -fanalyzer -Wall -Wextra -Werror $(ARM_FLAGS) -DSBIK_USE_FLOAT \
+	    -Iinclude -Isrc -Iport -c $$f -o /dev/null; done
+	@echo "== clang-tidy"
+	@mkdir -p build
+	clang-tidy --quiet -checks='$(TIDY_CHECKS)' -warnings-as-errors='*' $(ANALYZE_HOST_SRC) -- \
+	  -std=c99 -Iinclude -Isrc -Iport > build/analyze.log 2>&1 \
+	  || { grep -v 'warnings generated' build/analyze.log; exit 1; }
+	clang-tidy --quiet -checks='$(TIDY_CHECKS)' -warnings-as-errors='*' $(LIB_SRC) -- \
+	  -std=c99 -DSBIK_USE_FLOAT -Iinclude -Isrc -Iport > build/analyze.log 2>&1 \
+	  || { grep -v 'warnings generated' build/analyze.log; exit 1; }
+	clang-tidy --quiet -checks='$(TIDY_CHECKS)' -warnings-as-errors='*' $(ANALYZE_ARM_SRC) -- \
+	  -std=c99 $(ARM_TIDY_TARGET) -DSBIK_USE_FLOAT -Iinclude -Isrc -Iport > build/analyze.log 2>&1 \
+	  || { grep -v 'warnings generated' build/analyze.log; exit 1; }
+	@echo "analyze: cppcheck, gcc -fanalyzer and clang-tidy: no findings in src/ and port/"

@@ -548,7 +548,7 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
     }
 
     /* The step succeeded: keep its sides for the hysteresis of the next. */
-    for (int t = 0; t < s->ntasks; t++) s->task[t].side = s->step_side[t];
+    for (int t = 0; t < s->ntasks; t++) s->task[t].side = (int)s->step_side[t];
     clear_fed(s);
 
     if (report) {

@@ -37,6 +37,8 @@
 #endif
 
 /* ---- the few core registers used (ARMv7-M ARM, B3.2 and C1.8) ---- */
+/* NOLINTBEGIN(performance-no-int-to-ptr): a memory-mapped register is an
+ * integer address by definition; the cast is the only way to reach it. */
 #define REG(addr) (*(volatile uint32_t *)(addr))
 #define SYST_CSR REG(0xE000E010u)   /* SysTick control and status */
 #define SYST_RVR REG(0xE000E014u)   /* reload value */
@@ -180,3 +182,4 @@ void sbik_port_critical_exit(sbik_port_state state)
 {
     irq_restore(state);
 }
+/* NOLINTEND(performance-no-int-to-ptr) */

@@ -4,7 +4,8 @@
  * mutex for the critical section. No cycle counter: there is no portable
  * one, and the monotonic clock's nanoseconds already time a solve.
  */
-#define _POSIX_C_SOURCE 200809L
+/* the feature-test macro POSIX defines for its 2008 interfaces */
+#define _POSIX_C_SOURCE 200809L /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) */
 #include <errno.h>
 #include <pthread.h>
 #include <sched.h>
@@ -78,21 +79,21 @@ unsigned sbik_posix_realtime(int priority, char *msg, size_t len)
     rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
     if (rc != 0) {
         missing |= SBIK_POSIX_NO_FIFO;
-        snprintf(fifo_text, sizeof fifo_text,
+        (void)snprintf(fifo_text, sizeof fifo_text,
                  "SCHED_FIFO %d refused (%s): run as root, or grant CAP_SYS_NICE or an rtprio limit",
                  priority, strerror(rc));
     }
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
         missing |= SBIK_POSIX_NO_MLOCK;
-        snprintf(lock_text, sizeof lock_text,
+        (void)snprintf(lock_text, sizeof lock_text,
                  "mlockall refused (%s): grant CAP_IPC_LOCK or raise the memlock limit",
                  strerror(errno));
     }
     if (msg != NULL && len > 0) {
         if (missing == 0) {
-            snprintf(msg, len, "SCHED_FIFO priority %d, memory locked", priority);
+            (void)snprintf(msg, len, "SCHED_FIFO priority %d, memory locked", priority);
         } else {
-            snprintf(msg, len, "%s%s%s; running without them", fifo_text,
+            (void)snprintf(msg, len, "%s%s%s; running without them", fifo_text,
                      (fifo_text[0] && lock_text[0]) ? "; " : "", lock_text);
         }
     }
