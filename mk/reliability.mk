@@ -12,6 +12,7 @@
 #                   Cortex-M4 from -fstack-usage and -fcallgraph-info
 
 TEST_EXTRA_test_svd_range := tests/la_check.c
+TEST_EXTRA_test_controller_refusals := port/posix/sbik_port_posix.c
 $(BUILD)/obj/tests/test_svd_range.o: tests/la_check.h
 
 .PHONY: sanitize fuzz analyze coverage stack
@@ -120,3 +121,25 @@ analyze:
 	  -std=c99 $(ARM_TIDY_TARGET) -DSBIK_USE_FLOAT -Iinclude -Isrc -Iport > build/analyze.log 2>&1 \
 	  || { grep -v 'warnings generated' build/analyze.log; exit 1; }
 	@echo "analyze: cppcheck, gcc -fanalyzer and clang-tidy: no findings in src/ and port/"
+
+# ---- coverage (gcov) ----
+# The whole suite (double build, -O0 --coverage, no valgrind), then line
+# and branch coverage per file of src/ and in total.
+COV_BUILD := build/coverage
+coverage:
+	@mkdir -p $(COV_BUILD)
+	@find $(COV_BUILD) -name '*.gcda' -delete
+	$(MAKE) --no-print-directory check SBIK_REAL=double BUILD=$(COV_BUILD) \
+	  CFLAGS="--coverage -O0" VALGRIND= > $(COV_BUILD)/check.log 2>&1 \
+	  || { tail -40 $(COV_BUILD)/check.log; exit 1; }
+	@printf '%-18s %16s %18s\n' file lines branches
+	@for f in $(LIB_SRC); do gcov -b -n -o $(COV_BUILD)/obj/src $$f 2>/dev/null | awk -v f=$$f ' \
+	  /^File/ { on = ($$2 == "'"'"'" f "'"'"'") } \
+	  on && /^Lines executed/ { split($$2, a, ":"); l = a[2]; ln = $$4 } \
+	  on && /^Taken at least once/ { split($$4, b, ":"); t = b[2]; bn = $$6 } \
+	  END { printf "%-18s %7s of %5s %8s of %6s\n", f, l, ln, t, bn }'; done \
+	  | tee $(COV_BUILD)/summary.txt
+	@awk '{ split($$2, a, "%"); L += a[1] / 100 * $$4; LN += $$4; split($$5, b, "%"); \
+	        B += b[1] / 100 * $$7; BN += $$7 } \
+	      END { printf "%-18s %6.2f%% of %5d %7.2f%% of %6d\n", "total", 100 * L / LN, LN, 100 * B / BN, BN }' \
+	  $(COV_BUILD)/summary.txt

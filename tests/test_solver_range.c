@@ -301,6 +301,14 @@ static void test_params_domain_and_tiny_jacobian(void **state)
     assert_int_equal(sbik_solver_init(&solver, 3, &p), SBIK_OK);
     p.tol = p.eps * 2;
     assert_int_equal(sbik_solver_init(&solver, 3, &p), SBIK_ERR_PARAM);
+    save();
+    assert_int_equal(sbik_solver_set_params(&solver, &p), SBIK_ERR_PARAM);
+    assert_unchanged("refused parameters");
+    p.tol = 0;
+    p.eps = 0;
+    p.lambda_max = 0;
+    assert_int_equal(sbik_solver_set_params(&solver, &p), SBIK_OK);
+    assert_true(solver.params.eps == 0 && solver.params.tol == 0);
     sbik_params mp = {0, 0, 0, 0};
     for (int method = 0; method < 2; method++) {
         assert_int_equal(sbik_solver_init(&solver, 3, &mp), SBIK_OK);
@@ -403,6 +411,10 @@ static void test_trace_cannot_reenter(void **state)
         sbik_real plain[3], qdot[3];
         setup_two_tasks(method, NULL);
         assert_int_equal(sbik_solver_step(&solver, 1, plain, NULL), SBIK_OK);
+
+        assert_int_equal(sbik_solver_set_side(&solver, 1, -1), SBIK_OK);
+        assert_int_equal(sbik_solver_reset_sides(&solver), SBIK_OK);
+        assert_int_equal(solver.task[1].side, 0);
 
         reentry r = {1, 0, 0, 0};
         setup_two_tasks(method, &r);

@@ -191,6 +191,110 @@ static void test_svd_beyond_largest_is_range_error(void **state)
     assert_true(s[0] == (sbik_real)(REAL_BIG / 2) && s[1] == (sbik_real)(REAL_BIG / 4));
 }
 
+/* A column far shorter than the other, at an angle theta to it: the two
+ * singular values obey s1 s2 = |x| |y| sin(theta) and s1^2 + s2^2 = |x|^2
+ * + |y|^2, so for |x| = 1, |y| = t: s2 = t sin(theta) / s1, s1 = sqrt(1 +
+ * t^2 - s2^2) (in the wider type). The short column's square underflows:
+ * the scaled rotation and, below eps, its Gram-Schmidt limit take it; one-
+ * sided Jacobi keeps the small value to high relative accuracy. Also as
+ * rows (the transposed path). */
+static void test_svd_column_far_shorter_than_the_other(void **state)
+{
+    (void)state;
+#ifdef SBIK_USE_FLOAT
+    const int shifts[] = {10, 30, 60, 100, 120};
+#else
+    const int shifts[] = {30, 100, 300, 600, 900, 1000};
+#endif
+    const double x[3] = {1.0 / 3, 2.0 / 3, 2.0 / 3};
+    /* a unit vector at cos 0.6 to x: 0.6 x + 0.8 z with z orthogonal */
+    const double z[3] = {2.0 / 3, 1.0 / 3, -2.0 / 3};
+    for (size_t k = 0; k < COUNT(shifts); k++) {
+        for (int variant = 0; variant < 4; variant++) {
+            int transposed = variant & 1, short_first = variant >> 1;
+            double t = ldexp(1.0, -shifts[k]);
+            sbik_real A[6];
+            for (int i = 0; i < 3; i++) {
+                double y = t * (0.6 * x[i] + 0.8 * z[i]);
+                double first = short_first ? y : x[i], second = short_first ? x[i] : y;
+                if (transposed) {
+                    A[i] = (sbik_real)first;
+                    A[3 + i] = (sbik_real)second;
+                } else {
+                    A[i * 2] = (sbik_real)first;
+                    A[i * 2 + 1] = (sbik_real)second;
+                }
+            }
+            sbik_real s[2], U[6], V[6];
+            sbik_svd_work work;
+            int m = transposed ? 2 : 3, n = transposed ? 3 : 2;
+            assert_int_equal(sbik_svd(m, n, A, 0, U, s, V, NULL, &work), SBIK_OK);
+            wide tw = (wide)t;
+            wide s2 = tw * (wide)0.8, s1 = 1;
+            for (int it = 0; it < 3; it++) { /* the fixed point of the two identities */
+                s1 = (wide)sqrtl((long double)(1 + tw * tw - s2 * s2));
+                s2 = tw * (wide)0.8 / s1;
+            }
+            assert_near(s[0], (double)s1, 8 * TEST_EPS);
+            /* relative accuracy of the small one, but for the rounding
+             * of y's entries when they are denormals */
+            double tol = 64 * TEST_EPS * (double)s2 + 8 * DENORM_MIN;
+            if (!(fabs((double)s[1] - (double)s2) <= tol))
+                fail_msg("shift %d variant %d: s2 = %.17g, expected %.17g", shifts[k], variant,
+                         (double)s[1], (double)s2);
+            assert_true(la_orth_err(m, 2, U) <= 16 * TEST_EPS);
+            assert_true(la_orth_err(n, 2, V) <= 16 * TEST_EPS);
+        }
+    }
+}
+
+/* Two short columns at an angle, beside a long one orthogonal to both:
+ * the SVD splits into 1 and t times the singular values of two unit
+ * vectors at cos 0.6, sqrt(1.6) and sqrt(0.4): the short pair rotates by
+ * its scaled norms (its squares underflow, their ratio does not). */
+static void test_svd_two_short_columns(void **state)
+{
+    (void)state;
+#ifdef SBIK_USE_FLOAT
+    const int shift = 70;
+#else
+    const int shift = 600;
+#endif
+    double t = ldexp(1.0, -shift);
+    /* x = e1, y = 0.6 e1 + 0.8 e2, long column e3 */
+    const sbik_real A[9] = {0, (sbik_real)t, (sbik_real)(0.6 * t), 0, 0, (sbik_real)(0.8 * t), 1, 0, 0};
+    sbik_real s[3], U[9], V[9];
+    sbik_svd_work work;
+    assert_int_equal(sbik_svd(3, 3, A, 0, U, s, V, NULL, &work), SBIK_OK);
+    assert_near(s[0], 1, 4 * TEST_EPS);
+    assert_near(s[1], sqrt(1.6) * t, 16 * TEST_EPS * t);
+    assert_near(s[2], sqrt(0.4) * t, 16 * TEST_EPS * t);
+    assert_true(la_orth_err(3, 3, U) <= 16 * TEST_EPS && la_orth_err(3, 3, V) <= 16 * TEST_EPS);
+}
+
+/* Found by the linalg fuzzer: a tiny column that is a combination of the
+ * others (4 columns in 3 dimensions) must come out as a zero singular
+ * value with an orthonormal U, not as a copy of a large column's
+ * direction. */
+static void test_svd_tiny_dependent_column(void **state)
+{
+    (void)state;
+#ifdef SBIK_USE_FLOAT
+    const sbik_real tiny = 2.1e-38f;
+#else
+    const sbik_real tiny = 2.1730702215561505e-304;
+#endif
+    const sbik_real A[6 * 4] = {-180, 196608, SBIK_R(2.86102294921875e-06), 0,
+                                SBIK_R(0.025390625), -786432, SBIK_R(0.00079345703125), tiny,
+                                0, 491520, 0, 0};
+    sbik_real s[4], U[24], V[16];
+    sbik_svd_work work;
+    assert_int_equal(sbik_svd(6, 4, A, 0, U, s, V, NULL, &work), SBIK_OK);
+    assert_true(la_orth_err(6, 4, U) <= 64 * TEST_EPS);
+    assert_true(la_orth_err(4, 4, V) <= 64 * TEST_EPS);
+    assert_true((double)s[3] <= 8 * TEST_EPS * (double)s[0]);
+}
+
 /* The damping law against a wider reference type, where s^2 + l^2 of the
  * formula as SPEC §2 writes it neither over- nor underflows. */
 static wide gain_wide(wide eps, wide lambda, wide tol, wide s)
@@ -332,6 +436,9 @@ int main(void)
         cmocka_unit_test(test_svd_decimal_extremes),
         cmocka_unit_test(test_svd_issue_example_scaled),
         cmocka_unit_test(test_svd_beyond_largest_is_range_error),
+        cmocka_unit_test(test_svd_column_far_shorter_than_the_other),
+        cmocka_unit_test(test_svd_tiny_dependent_column),
+        cmocka_unit_test(test_svd_two_short_columns),
         cmocka_unit_test(test_damping_gain_tiny_and_huge),
         cmocka_unit_test(test_pinv_moore_penrose_across_scales),
         cmocka_unit_test(test_nullspace_scale_invariant_damping),
