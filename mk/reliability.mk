@@ -143,3 +143,22 @@ coverage:
 	        B += b[1] / 100 * $$7; BN += $$7 } \
 	      END { printf "%-18s %6.2f%% of %5d %7.2f%% of %6d\n", "total", 100 * L / LN, LN, 100 * B / BN, BN }' \
 	  $(COV_BUILD)/summary.txt
+
+# ---- static stack bound (Cortex-M4F) ----
+# The library compiled as `make cortex-m4` does, plus -fcallgraph-info=su;
+# newlib's frames from the disassembly of the linked test image (port.mk's
+# TARGET_ELF); the longest path from a step and from a controller cycle
+# (tools/stack/README.md).
+STACK_DIR := $(ARM_BUILD)/stack
+STACK_EXTERNALS := memcpy memset sqrtf ldexpf frexpf __aeabi_uldivmod
+stack: $(TARGET_ELF)
+	@rm -rf $(STACK_DIR) && mkdir -p $(STACK_DIR)
+	@set -e; for f in $(LIB_SRC); do \
+	  $(ARM_CC) $(ARM_CFLAGS) -fcallgraph-info=su -c $$f -o $(STACK_DIR)/$$(basename $$f .c).o \
+	    -dumpbase $(STACK_DIR)/$$(basename $$f .c).c; done
+	@$(ARM_OBJDUMP) -d $(TARGET_ELF) > $(STACK_DIR)/target.dis
+	@awk -v want="$(STACK_EXTERNALS)" -f tools/stack/frames_from_elf.awk $(STACK_DIR)/target.dis \
+	  > $(STACK_DIR)/newlib.ext
+	@awk -v roots="sbik_solver_step sbik_controller_cycle" -f tools/stack/stack_bound.awk \
+	  $(STACK_DIR)/*.ci $(STACK_DIR)/newlib.ext
+ARM_OBJDUMP ?= arm-none-eabi-objdump

@@ -33,14 +33,6 @@ static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexp(x, e); }
 #define SBIK_SQUARE_MIN (SBIK_REAL_MIN / SBIK_REAL_EPSILON)
 #define SBIK_SQUARE_MAX (SBIK_REAL_EPSILON / SBIK_REAL_MIN)
 
-/* The scaled forms are rare: kept out of line so that the hot loops they
- * branch from keep their registers. */
-#if defined(__GNUC__)
-#define SBIK_COLD __attribute__((noinline, cold))
-#else
-#define SBIK_COLD
-#endif
-
 static inline int sbik_square_is_safe(sbik_real x2)
 {
     return x2 >= SBIK_SQUARE_MIN && x2 <= SBIK_SQUARE_MAX;

@@ -93,7 +93,7 @@ static void project_out(sbik_real *wx, const sbik_real *wy, sbik_real *vx, const
 /* orthogonalise_pair() for columns whose squared norms leave the safe band
  * (a column far smaller than the matrix's largest entry): the angle from
  * the scaled norms and the cosine of unit columns, no square formed. */
-static SBIK_COLD int orthogonalise_pair_scaled(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
+static int orthogonalise_pair_scaled(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
                                      sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
                                      sbik_real threshold)
 {
