@@ -23,7 +23,6 @@
 static const int binary_scales[] = { -140, -135, -126, -120, -100, -80, -63, -60, -40, -20, 0,
                                      20, 40, 60, 63, 64, 80, 100, 120 };
 static const double decimal_scales[] = { 1e-35, 1e-30, 1e-20, 1e20, 1e30, 1e35 };
-typedef double wide; /* the references of the damping law */
 #else
 #define DENORM_MIN 4.9406564584124654e-324
 #define REAL_BIG 1.7976931348623157e+308
@@ -31,7 +30,6 @@ static const int binary_scales[] = { -1060, -1045, -1022, -1000, -900, -700, -53
                                      -300, -100, 0, 100, 300, 500, 512, 530, 700, 900, 1000 };
 static const double decimal_scales[] = { 1e-300, 1e-250, 1e-200, 1e-160, 1e-154, 1e154,
                                          1e160, 1e200, 1e250, 1e300 };
-typedef long double wide;
 #endif
 
 #define MAXR SBIK_SVD_MAX_ROWS
@@ -194,7 +192,7 @@ static void test_svd_beyond_largest_is_range_error(void **state)
 /* A column far shorter than the other, at an angle theta to it: the two
  * singular values obey s1 s2 = |x| |y| sin(theta) and s1^2 + s2^2 = |x|^2
  * + |y|^2, so for |x| = 1, |y| = t: s2 = t sin(theta) / s1, s1 = sqrt(1 +
- * t^2 - s2^2) (in the wider type). The short column's square underflows:
+ * t^2 - s2^2). The short column's square underflows:
  * the scaled rotation and, below eps, its Gram-Schmidt limit take it; one-
  * sided Jacobi keeps the small value to high relative accuracy. Also as
  * rows (the transposed path). */
@@ -229,11 +227,10 @@ static void test_svd_column_far_shorter_than_the_other(void **state)
             sbik_svd_work work;
             int m = transposed ? 2 : 3, n = transposed ? 3 : 2;
             assert_int_equal(sbik_svd(m, n, A, 0, U, s, V, NULL, &work), SBIK_OK);
-            wide tw = (wide)t;
-            wide s2 = tw * (wide)0.8, s1 = 1;
+            double s2 = t * 0.8, s1 = 1;
             for (int it = 0; it < 3; it++) { /* the fixed point of the two identities */
-                s1 = (wide)sqrtl((long double)(1 + tw * tw - s2 * s2));
-                s2 = tw * (wide)0.8 / s1;
+                s1 = sqrt(1 + t * t - s2 * s2);
+                s2 = t * 0.8 / s1;
             }
             assert_near(s[0], (double)s1, 8 * TEST_EPS);
             /* relative accuracy of the small one, but for the rounding
@@ -295,14 +292,18 @@ static void test_svd_tiny_dependent_column(void **state)
     assert_true((double)s[3] <= 8 * TEST_EPS * (double)s[0]);
 }
 
-/* The damping law against a wider reference type, where s^2 + l^2 of the
- * formula as SPEC §2 writes it neither over- nor underflows. */
-static wide gain_wide(wide eps, wide lambda, wide tol, wide s)
+/* The damping law as SPEC §2 writes it, evaluated in double after taking
+ * out a power of two 2^k from s, eps and lambda_max together (g scales as
+ * 2^-k): the squares of the scaled values neither over- nor underflow. (A
+ * long double reference would not do: valgrind computes it in double.) */
+static double gain_reference(double eps, double lambda, double tol, double s)
 {
     if (!(s > tol)) return 0;
     if (s >= eps) return 1 / s;
-    wide r = s / eps;
-    return s / (s * s + (1 - r * r) * lambda * lambda);
+    int k = ilogb(s > lambda ? s : lambda);
+    double sk = ldexp(s, -k), ek = ldexp(eps, -k), lk = ldexp(lambda, -k);
+    double r = sk / ek;
+    return ldexp(sk / (sk * sk + (1 - r * r) * lk * lk), -k);
 }
 
 static void test_damping_gain_tiny_and_huge(void **state)
@@ -323,10 +324,10 @@ static void test_damping_gain_tiny_and_huge(void **state)
         sbik_damping d = { (sbik_real)cases[k][0], (sbik_real)cases[k][1], (sbik_real)cases[k][2] };
         assert_int_equal(sbik_damping_check(&d), SBIK_OK);
         sbik_real s = (sbik_real)cases[k][3];
-        wide expect = gain_wide(d.eps, d.lambda_max, d.tol, s);
+        double expect = gain_reference((double)d.eps, (double)d.lambda_max, (double)d.tol, (double)s);
         double got = (double)sbik_damping_gain(&d, s);
-        if (!isfinite(got) || !(fabs((double)(got - expect)) <= 8 * TEST_EPS * (double)expect))
-            fail_msg("case %zu: g(%g) = %.17g, reference %.17g", k, (double)s, got, (double)expect);
+        if (!isfinite(got) || !(fabs(got - expect) <= 8 * TEST_EPS * expect))
+            fail_msg("case %zu: g(%g) = %.17g, reference %.17g", k, (double)s, got, expect);
     }
 }
 
@@ -386,8 +387,7 @@ static void test_nullspace_scale_invariant_damping(void **state)
     const double eps = 2, lambda = 0.5;
     double coef[2];
     for (int i = 0; i < 2; i++) {
-        wide g = gain_wide(eps, lambda, 0, c.s[i]);
-        coef[i] = (double)(g * (wide)c.s[i]);
+        coef[i] = gain_reference(eps, lambda, 0, c.s[i]) * c.s[i];
     }
     double N_ref[9], VCV[9];
     la_compose(3, 3, 2, c.Q2, coef, c.Q2, VCV);
