@@ -178,6 +178,52 @@ static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_re
     return e;
 }
 
+/* After the sweeps: the singular values are the column norms of W, sorted
+ * descending with their columns (selection sort: at most
+ * SBIK_SVD_MAX_COLS), W's columns normalised, and the values taken back to
+ * A's scale (2^shift). Returns 0 when one exceeds the largest finite
+ * number (only for entries near it). */
+static int collect_values(sbik_svd_work *work, int shift)
+{
+    int rows = work->rows, cols = work->cols;
+    sbik_real *w = work->w, *v = work->v, *noise = work->noise;
+    /* A column down to its rounding error is a zero singular value. */
+    sbik_real *s = work->s;
+    for (int j = 0; j < cols; j++) {
+        s[j] = column_norm(rows, w + j * rows);
+        if (!(s[j] > noise[j])) s[j] = 0;
+    }
+    for (int j = 0; j < cols - 1; j++) {
+        int best = j;
+        for (int k = j + 1; k < cols; k++) {
+            if (s[k] > s[best]) best = k;
+        }
+        if (best != j) {
+            sbik_real t = s[j];
+            s[j] = s[best];
+            s[best] = t;
+            swap_columns(w + j * rows, w + best * rows, rows);
+            swap_columns(v + j * cols, v + best * cols, cols);
+        }
+    }
+    for (int j = 0; j < cols; j++) {
+        if (s[j] > SBIK_REAL_MIN) {
+            sbik_real inv = 1 / s[j];
+            for (int i = 0; i < rows; i++) w[j * rows + i] *= inv;
+        } else {
+            s[j] = 0;
+            for (int i = 0; i < rows; i++) w[j * rows + i] = 0;
+        }
+    }
+    if (shift != 0) {
+        /* Back to A's scale; only a matrix with entries near the largest
+         * finite number has a singular value beyond it. */
+        for (int j = 0; j < cols; j++) s[j] = sbik_ldexp(s[j], shift);
+        if (!isfinite(s[0])) return 0;
+    }
+    return 1;
+}
+
 sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
                             sbik_svd_work *work, int *sweeps)
 {
@@ -222,44 +268,8 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
             }
         }
     }
+    if (!collect_values(work, shift)) return SBIK_ERR_RANGE;
     if (sweeps) *sweeps = sweep;
-
-    /* Singular values are the column norms; sort descending (selection sort:
-     * at most SBIK_SVD_MAX_COLS columns). */
-    /* A column down to its rounding error is a zero singular value. */
-    sbik_real *s = work->s;
-    for (int j = 0; j < cols; j++) {
-        s[j] = column_norm(rows, w + j * rows);
-        if (!(s[j] > noise[j])) s[j] = 0;
-    }
-    for (int j = 0; j < cols - 1; j++) {
-        int best = j;
-        for (int k = j + 1; k < cols; k++) {
-            if (s[k] > s[best]) best = k;
-        }
-        if (best != j) {
-            sbik_real t = s[j];
-            s[j] = s[best];
-            s[best] = t;
-            swap_columns(w + j * rows, w + best * rows, rows);
-            swap_columns(v + j * cols, v + best * cols, cols);
-        }
-    }
-    for (int j = 0; j < cols; j++) {
-        if (s[j] > SBIK_REAL_MIN) {
-            sbik_real inv = 1 / s[j];
-            for (int i = 0; i < rows; i++) w[j * rows + i] *= inv;
-        } else {
-            s[j] = 0;
-            for (int i = 0; i < rows; i++) w[j * rows + i] = 0;
-        }
-    }
-    if (shift != 0) {
-        /* Back to A's scale; only a matrix with entries near the largest
-         * finite number has a singular value beyond it. */
-        for (int j = 0; j < cols; j++) s[j] = sbik_ldexp(s[j], shift);
-        if (!isfinite(s[0])) return SBIK_ERR_RANGE;
-    }
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 
