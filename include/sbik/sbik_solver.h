@@ -40,8 +40,8 @@ typedef struct {
  * joint-limit margin, dt) has magnitude <= SBIK_INPUT_MAX, and every
  * nonzero Jacobian entry has magnitude >= SBIK_JACOBIAN_MIN. The checks
  * run where the values come in, the same for both methods: configuration
- * calls and feeds refuse with SBIK_ERR_RANGE and change nothing (a refused
- * feed makes the next step refuse, as NaN does), a step refuses dt.
+ * calls refuse with SBIK_ERR_RANGE and change nothing; a feed refuses with
+ * it and, as for NaN, makes the next step refuse; a step refuses dt.
  *
  * Inside the range a step is finite by construction. With X the input
  * bound: |sigma_ref| <= X + X^2; a kept singular value of a task's J is
