@@ -273,30 +273,46 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 
+/* Column j of W <- the coordinate vector e with the columns before j
+ * taken out (Gram-Schmidt, twice for accuracy); returns its length. */
+static sbik_real residual_of(sbik_svd_work *work, int j, int e)
+{
+    int rows = work->rows;
+    sbik_real *u = work->w + j * rows;
+    for (int i = 0; i < rows; i++) u[i] = (i == e) ? 1 : 0;
+    for (int pass = 0; pass < 2; pass++) {
+        for (int k = 0; k < j; k++) {
+            const sbik_real *b = work->w + k * rows;
+            sbik_real d = sbik_dot(rows, b, u);
+            for (int i = 0; i < rows; i++) u[i] -= d * b[i];
+        }
+    }
+    return sbik_norm(rows, u);
+}
+
 /* Replace the zero columns of W (those of zero singular values, at the end)
- * by unit vectors orthogonal to all the others: Gram-Schmidt of the
- * coordinate vectors, twice for accuracy, keeping the first that survives. */
+ * by unit vectors orthogonal to all the others: the first coordinate
+ * vector whose residual keeps more than half its length, else the one that
+ * keeps the most (the squared residuals of all of them sum to the
+ * complement's dimension, so the best keeps at least 1/sqrt(rows)). */
 static void complete_basis(sbik_svd_work *work)
 {
     int rows = work->rows;
     for (int j = 0; j < work->cols; j++) {
         if (work->s[j] > 0) continue;
-        sbik_real *u = work->w + j * rows;
+        int best = 0;
+        sbik_real best_len = -1, len = 0;
         for (int e = 0; e < rows; e++) {
-            for (int i = 0; i < rows; i++) u[i] = (i == e) ? 1 : 0;
-            for (int pass = 0; pass < 2; pass++) {
-                for (int k = 0; k < j; k++) {
-                    const sbik_real *b = work->w + k * rows;
-                    sbik_real d = sbik_dot(rows, b, u);
-                    for (int i = 0; i < rows; i++) u[i] -= d * b[i];
-                }
-            }
-            sbik_real len = sbik_norm(rows, u);
-            if (len > SBIK_R(0.5)) {
-                for (int i = 0; i < rows; i++) u[i] /= len;
-                break;
+            len = residual_of(work, j, e);
+            if (len > SBIK_R(0.5)) break;
+            if (len > best_len) {
+                best_len = len;
+                best = e;
             }
         }
+        if (!(len > SBIK_R(0.5))) len = residual_of(work, j, best);
+        sbik_real *u = work->w + j * rows;
+        for (int i = 0; i < rows; i++) u[i] /= len;
     }
 }
 

@@ -292,6 +292,24 @@ static void test_svd_tiny_dependent_column(void **state)
     assert_true((double)s[3] <= 8 * TEST_EPS * (double)s[0]);
 }
 
+/* Found by the linalg fuzzer: I - n n^T (8 x 8, n = (1, .., 1) / sqrt 8)
+ * has rank 7; its null vector's components are all 0.35, so no coordinate
+ * vector keeps half its length once the other seven columns of U are taken
+ * out. U must still come out orthonormal, its last column +-n. */
+static void test_svd_completion_without_a_good_coordinate(void **state)
+{
+    (void)state;
+    if (SBIK_SVD_MAX_COLS < 8) skip();
+    sbik_real A[64], U[64], V[64], s[8];
+    for (int i = 0; i < 8; i++)
+        for (int j = 0; j < 8; j++) A[i * 8 + j] = (sbik_real)((i == j ? 1.0 : 0.0) - 1.0 / 8);
+    sbik_svd_work work;
+    assert_int_equal(sbik_svd(8, 8, A, 0, U, s, V, NULL, &work), SBIK_OK);
+    assert_true((double)s[7] <= 8 * TEST_EPS);
+    assert_true(la_orth_err(8, 8, U) <= 64 * TEST_EPS);
+    for (int i = 0; i < 8; i++) assert_near(fabs((double)U[i * 8 + 7]), sqrt(1.0 / 8), 64 * TEST_EPS);
+}
+
 /* The damping law as SPEC §2 writes it, evaluated in double after taking
  * out a power of two 2^k from s, eps and lambda_max together (g scales as
  * 2^-k): the squares of the scaled values neither over- nor underflow. (A
@@ -439,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_svd_column_far_shorter_than_the_other),
         cmocka_unit_test(test_svd_tiny_dependent_column),
         cmocka_unit_test(test_svd_two_short_columns),
+        cmocka_unit_test(test_svd_completion_without_a_good_coordinate),
         cmocka_unit_test(test_damping_gain_tiny_and_huge),
         cmocka_unit_test(test_pinv_moore_penrose_across_scales),
         cmocka_unit_test(test_nullspace_scale_invariant_damping),
