@@ -1,6 +1,6 @@
 /*
- * enumerate.c - the candidates of one step (SPEC §4) and the a-posteriori
- * choice among them (SPEC §5).
+ * enumerate.c - the candidates of one step (reference §4) and the a-posteriori
+ * choice among them (reference §5).
  *
  * Candidate c (0 <= c < 2^e, e enumerated tasks) includes enumerated task b
  * when bit (e-1-b) of c is set, so that consecutive values of c agree on the
@@ -11,11 +11,11 @@
  * is computed once. The candidate's mask (bit b: task b included) is c with
  * its e bits reversed.
  *
- * The shared-prefix method builds projectors by SPEC §4's recursive form
+ * The shared-prefix method builds projectors by reference §4's recursive form
  * (see "the shared-prefix method" below for how it is made cheap); where a
  * singular value lies in the damped band (tol < s < eps) it is that form as
  * written, which differs from the stacked reference near singularities, as
- * SPEC §4 allows. The reference method is SPEC §4's definition, unchanged.
+ * reference §4 allows. The reference method is reference §4's definition, unchanged.
  */
 #include <limits.h>
 #include <string.h>
@@ -81,16 +81,16 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
  * (every saved velocity a zero vector; projectors NULL are the identity,
  * zeroed plans and tasks are rows of zeros), and what they compute into
  * the scratch is discarded. */
-static void abandon_step(sbik_solver *s, sbik_outcome *out)
+static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 {
     out->aborted = 1;
     for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.q_of[l] = s->level_qdot[0];
 }
 
-/* SPEC §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
+/* reference §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
  * significant, and squared norm) when it beats the best so far: smaller
  * key, then larger norm, then smaller mask. */
-static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uint32_t violated,
+static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
                          const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
     int n = s->n;
@@ -112,9 +112,9 @@ static inline void keep_if_best(sbik_solver *s, uint32_t mask, uint32_t key, uin
     memcpy(s->best_qdot, qdot, (size_t)n * sizeof *qdot);
 }
 
-/* SPEC §5 step 1 and the rest: the violation vector of candidate qdot over
+/* reference §5 step 1 and the rest: the violation vector of candidate qdot over
  * the active tasks, by their definition (the reference path). */
-static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
+static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
                      const sbik_real *qdot, sbik_outcome *out)
 {
     uint32_t key = 0, violated = 0;
@@ -132,7 +132,7 @@ static void consider(sbik_solver *s, const sbik_tree *tree, uint32_t mask,
 /*
  * ---- the shared-prefix method ----
  *
- * Projectors by the recursive form of SPEC §4, N' = N (I - W^+ W) with
+ * Projectors by the recursive form of reference §4, N' = N (I - W^+ W) with
  * W = J N, W^+ W = V diag(c_j) V^T and c_j = s_j g(s_j) the damped gains of
  * W's singular values. Two facts make it cheap:
  *
@@ -173,7 +173,7 @@ static int single_nonzero(int n, const sbik_real *x)
 /* The per-step tables (sbik_prefix_plan, sbik_fold) live in the solver,
  * not on the stack: see sbik_solver.h. */
 
-static void make_plan(const sbik_solver *s, const sbik_tree *tree, sbik_prefix_plan *plan)
+static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
     plan->last_live = -1;
@@ -210,7 +210,7 @@ static void make_plan(const sbik_solver *s, const sbik_tree *tree, sbik_prefix_p
 
 /* consider() with the rows classified by the plan: the first two dense
  * rows' rates share the pass of the norm. */
-static void consider_fast(sbik_solver *s, const sbik_prefix_plan *plan, uint32_t mask,
+static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uint32_t mask,
                           const sbik_real *restrict qdot, sbik_outcome *out)
 {
     int n = s->n, nd = plan->ndense;
@@ -436,22 +436,15 @@ static int classify(const sbik_damping *d, sbik_real sv, sbik_outcome *out)
  * the closed forms compare with: found once per step. */
 typedef struct {
     sbik_damping d;
-    sbik_real drop2, eps2;  /* max(tol^2, fold_noise2), eps^2 */
+    sbik_real drop2, eps2;  /* tol^2 (tol >= SBIK_SINGULAR_MIN), eps^2 */
 } fold_limits;
 
-/* classify() for a singular value given by its square s2 (the closed forms):
- * no square root on the way; the smallest square met goes to *min_s2 (its
- * root joins out->min_singular at the end of the step). */
 /* Within the input range (sbik_solver.h) the squares of the closed forms
  * need no scaling. Above: a projected row is at most its Jacobian row,
- * n * SBIK_INPUT_MAX^2, far inside the safe band. Below: a projected row
- * shorter than eps times its Jacobian row is the rounding the folds above
- * left, a zero singular value (as the SVD's noise test finds), and a
- * nonzero Jacobian row is at least SBIK_JACOBIAN_MIN long; squares below
- * fold_noise2 are dropped whatever tol is, so 1/s2 and every sum of
- * squares kept stay normal and finite. */
-static const sbik_real fold_noise2 = (SBIK_REAL_EPSILON * SBIK_JACOBIAN_MIN) *
-                                     (SBIK_REAL_EPSILON * SBIK_JACOBIAN_MIN);
+ * n * SBIK_INPUT_MAX^2, far inside the safe band. Below: the step's tol is
+ * at least SBIK_SINGULAR_MIN, whose square is normal, and a square at or
+ * below tol^2 is dropped, so 1/s2 and every sum of squares kept stay
+ * normal and finite. */
 
 /* classify() for a singular value given by its square s2 (the closed forms):
  * no square root on the way; the smallest square met goes to *min_s2 (its
@@ -537,7 +530,7 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
 /* Make the rows a, b (length n) orthogonal by one plane rotation, the
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
  * svd.c, whose threshold it shares); their squared norms into a2, b2.
- * (No scaling: see fold_noise2.) */
+ * (No scaling: see classify_squared.) */
 static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
                               sbik_real *a2, sbik_real *b2)
 {
@@ -580,7 +573,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
 /* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
  * s->stack, its singular values (recorded in out) and W^+ W into f. The
  * vectors live in s->stack or s->svd until the next fold. */
-static void analyse_fold(sbik_solver *s, const fold_limits *lim, int rows, const sbik_real *J,
+static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, const sbik_real *J,
                          int single, const sbik_real *Nin, int have_W, sbik_fold *f,
                          sbik_real *min_s2, sbik_outcome *out)
 {
@@ -654,9 +647,9 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
         sbik_real a = f->coef[j] * uy;
 #ifdef SBIK_USE_FLOAT
         /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
-         * (|y| up to 2e35, |u| down to eps * SBIK_JACOBIAN_MIN): the other
+         * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
          * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not. In
-         * double the bound is 1e168 / 2e-66, far from overflow. */
+         * double the bound is 2e202 / 1e-100, finite. */
         if (!isfinite(a)) {
             for (int i = 0; i < n; i++) q_out[i] -= (f->coef[j] * u[i]) * uy;
             continue;
@@ -666,7 +659,7 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
     }
 }
 
-static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
+static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated, nlevels = tree->nlevels;
     sbik_prefix_plan *plan = &s->prefix.plan;
@@ -675,7 +668,6 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
     fold_limits lim;
     lim.d = sbik_solver_damping(s);
     lim.drop2 = lim.d.tol * lim.d.tol;
-    if (lim.drop2 < fold_noise2) lim.drop2 = fold_noise2;
     lim.eps2 = lim.d.eps * lim.d.eps;
     sbik_real min_s2 = out->min_singular * out->min_singular;
     /* What is in force before the current level: q the velocity sum, N the
@@ -757,10 +749,10 @@ static void enumerate_shared_prefix(sbik_solver *s, const sbik_tree *tree, sbik_
     if (min_sv < out->min_singular) out->min_singular = min_sv;
 }
 
-/* SPEC §4 by its definition, every candidate from scratch: at each level the
+/* reference §4 by its definition, every candidate from scratch: at each level the
  * stacked Jacobian of the included tasks above it, its projector, and the
  * task's own pseudoinverse. */
-static void enumerate_reference(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
+static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated;
     sbik_damping d = sbik_solver_damping(s);
@@ -776,7 +768,7 @@ static void enumerate_reference(sbik_solver *s, const sbik_tree *tree, sbik_outc
             int t = tree->level_task[l];
             const sbik_task_record *task = &s->task[t];
             sbik_pinv_info info;
-            sbik_status st = sbik_nullspace(stacked, n, s->stack, &d, N, &info, &s->svd);
+            sbik_status st = sbik_nullspace_of(stacked, n, s->stack, &d, N, &info, &s->svd);
             if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
             if (stacked > 0 && info.min_singular < out->min_singular) {
                 out->min_singular = info.min_singular;
@@ -791,7 +783,7 @@ static void enumerate_reference(sbik_solver *s, const sbik_tree *tree, sbik_outc
     }
 }
 
-void sbik_enumerate(sbik_solver *s, const sbik_tree *tree, sbik_outcome *out)
+void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     if (s->method == SBIK_METHOD_REFERENCE) {
         enumerate_reference(s, tree, out);
@@ -807,7 +799,7 @@ static int has_later_level(const sbik_tree *tree, int l)
     return l + 1 < tree->nlevels;
 }
 
-void sbik_enumeration_work(const sbik_solver *s, const sbik_tree *tree, long *candidates,
+void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows)
 {
     int e = tree->nenumerated;

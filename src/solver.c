@@ -1,6 +1,6 @@
 /*
  * solver.c - configuration, per-step validation and the orchestration of one
- * step (SPEC §3, §7): sides, references, per-task pseudoinverses, then the
+ * step (reference §3, §7): sides, references, per-task pseudoinverses, then the
  * enumeration (enumerate.c) and the step safety (safety.c).
  */
 #include <string.h>
@@ -30,15 +30,46 @@ static sbik_status check_params(const sbik_params *p)
     return SBIK_OK;
 }
 
-sbik_damping sbik_solver_damping(const sbik_solver *s)
+/* The damping a step uses: tol and eps raised to SBIK_SINGULAR_MIN, below
+ * which a singular value counts as zero (sbik_solver.h: what keeps every
+ * step finite, and the closed forms' squares normal). */
+sbik_damping sbik_solver_damping(const sbik_solver_impl *s)
 {
     sbik_damping d = {s->params.eps, s->params.lambda_max, s->params.tol};
+    if (!(d.tol >= SBIK_SINGULAR_MIN)) d.tol = SBIK_SINGULAR_MIN;
+    if (!(d.eps >= SBIK_SINGULAR_MIN)) d.eps = SBIK_SINGULAR_MIN;
     return d;
 }
 
-sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *params)
+/* The public storage must hold the private layout, aligned. */
+SBIK_STATIC_ASSERT(solver_storage_fits, sizeof(sbik_solver_impl) <= sizeof(sbik_solver));
+
+const char *sbik_params_why(const sbik_params *params)
 {
+    if (!params) return "no parameters given";
+    if (!(params->eps > 0) || !isfinite(params->eps)) return "eps must be finite and > 0";
+    if (!(params->lambda_max >= 0) || !isfinite(params->lambda_max)) {
+        return "lambda_max must be finite and >= 0";
+    }
+    if (!(params->tol >= 0)) return "tol must be >= 0";
+    if (!(params->tol <= params->eps)) return "tol must be <= eps";
+    sbik_damping d = {params->eps, params->lambda_max, params->tol};
+    if (sbik_damping_check(&d) != SBIK_OK) return "tol must be < eps"; /* tol = eps, refused */
+    if (!(params->vtol >= 0) || !isfinite(params->vtol)) return "vtol must be finite and >= 0";
+    return NULL;
+}
+
+/* Init never reads the storage (it may be uninitialised); it starts afresh
+ * for a matching caller, and marks the storage refused for another. */
+sbik_status sbik_solver_init_abi(sbik_solver *handle, int n, const sbik_params *params,
+                                 sbik_abi abi)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     if (!solver) return SBIK_ERR_NULL;
+    if (sbik_abi_check(&abi, sizeof(sbik_solver)) != SBIK_OK) {
+        sbik_abi_mark_refused(handle, &abi);
+        return SBIK_ERR_CONFIG;
+    }
     if (n < 1 || n > SBIK_MAX_JOINTS) return SBIK_ERR_SIZE;
     sbik_params p;
     if (params) {
@@ -48,6 +79,7 @@ sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *para
         sbik_params_default(&p);
     }
     memset(solver, 0, sizeof *solver);
+    solver->abi_state = SBIK_ABI_STATE_READY;
     solver->n = n;
     solver->params = p;
     solver->method = SBIK_METHOD_SHARED_PREFIX;
@@ -55,28 +87,42 @@ sbik_status sbik_solver_init(sbik_solver *solver, int n, const sbik_params *para
     return SBIK_OK;
 }
 
-static int initialised(const sbik_solver *s)
-{
-    return s && s->n >= 1 && s->n <= SBIK_MAX_JOINTS;
-}
-
-/* Common guard of every call that changes a solver: initialised, and not
- * inside one of its own steps (a trace callback calling back). */
-static sbik_status check_solver(const sbik_solver *s)
+/* Initialised and not refused: what the read-only calls need. A refused
+ * one answers SBIK_ERR_CONFIG for good. */
+static sbik_status check_usable(const sbik_solver_impl *s)
 {
     if (!s) return SBIK_ERR_NULL;
-    if (!initialised(s) || s->stepping) return SBIK_ERR_STATE;
+    sbik_status st = sbik_abi_state_status(s->abi_state);
+    if (st != SBIK_OK) return st;
+    if (s->n < 1 || s->n > SBIK_MAX_JOINTS) return SBIK_ERR_STATE;
     return SBIK_OK;
 }
 
-int sbik_solver_joints(const sbik_solver *solver)
+/* Common guard of every call that changes a solver: usable, and not inside
+ * one of its own steps (a trace callback calling back). */
+static sbik_status check_solver(const sbik_solver_impl *s)
 {
-    return initialised(solver) ? solver->n : 0;
+    sbik_status st = check_usable(s);
+    if (st != SBIK_OK) return st;
+    if (s->stepping) return SBIK_ERR_STATE;
+    return SBIK_OK;
 }
 
-int sbik_solver_tasks(const sbik_solver *solver)
+sbik_status sbik_solver_status(const sbik_solver *handle)
 {
-    return initialised(solver) ? solver->ntasks : 0;
+    return check_usable(sbik_solver_impl_of_const(handle));
+}
+
+int sbik_solver_joints(const sbik_solver *handle)
+{
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
+    return check_usable(solver) == SBIK_OK ? solver->n : 0;
+}
+
+int sbik_solver_tasks(const sbik_solver *handle)
+{
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
+    return check_usable(solver) == SBIK_OK ? solver->ntasks : 0;
 }
 
 /* ---- the input range (sbik_solver.h) ---- */
@@ -89,14 +135,13 @@ static int in_range(sbik_real x)
 }
 
 /* SBIK_OK, SBIK_ERR_NONFINITE (first) or SBIK_ERR_RANGE for n values of
- * data; nonzero magnitudes below floor are out of range too. One pass, a
- * comparison pair per value: the feeds' finiteness test, widened. */
-static sbik_status check_data(int n, const sbik_real *x, sbik_real floor)
+ * data. One pass, one comparison per value: the feeds' finiteness test,
+ * widened. */
+static sbik_status check_data(int n, const sbik_real *x)
 {
     sbik_status st = SBIK_OK;
     for (int i = 0; i < n; i++) {
-        sbik_real a = sbik_fabs(x[i]);
-        if (a <= SBIK_INPUT_MAX && (a >= floor || a == 0)) continue;
+        if (sbik_fabs(x[i]) <= SBIK_INPUT_MAX) continue;
         if (!isfinite(x[i])) return SBIK_ERR_NONFINITE;
         st = SBIK_ERR_RANGE;
     }
@@ -110,8 +155,9 @@ static sbik_status worse(sbik_status a, sbik_status b)
     return a != SBIK_OK ? a : b;
 }
 
-sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *params)
+sbik_status sbik_solver_set_params(sbik_solver *handle, const sbik_params *params)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!params) return SBIK_ERR_NULL;
@@ -120,16 +166,17 @@ sbik_status sbik_solver_set_params(sbik_solver *solver, const sbik_params *param
     return SBIK_OK;
 }
 
-/* Rows of all tasks so far: the stacked Jacobian of SPEC §4 must fit. */
-static int total_rows(const sbik_solver *s)
+/* Rows of all tasks so far: the stacked Jacobian of reference §4 must fit. */
+static int total_rows(const sbik_solver_impl *s)
 {
     int rows = 0;
     for (int t = 0; t < s->ntasks; t++) rows += s->task[t].rows;
     return rows;
 }
 
-sbik_status sbik_solver_add_equality(sbik_solver *solver, int rows, sbik_real gain, int *id)
+sbik_status sbik_solver_add_equality(sbik_solver *handle, int rows, sbik_real gain, int *id)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (rows < 1 || rows > SBIK_MAX_TASK_ROWS) return SBIK_ERR_SIZE;
@@ -165,7 +212,7 @@ static sbik_status check_set_spec(const sbik_set_spec *sp)
     return SBIK_OK;
 }
 
-static void append_set(sbik_solver *s, const sbik_set_spec *spec)
+static void append_set(sbik_solver_impl *s, const sbik_set_spec *spec)
 {
     sbik_task_record *t = &s->task[s->ntasks];
     memset(t, 0, sizeof *t);
@@ -176,8 +223,9 @@ static void append_set(sbik_solver *s, const sbik_set_spec *spec)
     s->ntasks++;
 }
 
-sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, int *id)
+sbik_status sbik_solver_add_set(sbik_solver *handle, const sbik_set_spec *spec, int *id)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!spec) return SBIK_ERR_NULL;
@@ -190,10 +238,11 @@ sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, 
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *qmin,
+sbik_status sbik_solver_add_joint_limits(sbik_solver *handle, const sbik_real *qmin,
                                          const sbik_real *qmax, sbik_real margin,
                                          sbik_real gain, sbik_real hyst, int *first_id)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!qmin || !qmax) return SBIK_ERR_NULL;
@@ -216,8 +265,9 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *q
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled)
+sbik_status sbik_solver_set_safety(sbik_solver *handle, int enabled)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
@@ -225,8 +275,9 @@ sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *qdmax)
+sbik_status sbik_solver_set_speed_limits(sbik_solver *handle, const sbik_real *qdmax)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!qdmax) {
@@ -241,8 +292,9 @@ sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *q
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method)
+sbik_status sbik_solver_set_method(sbik_solver *handle, sbik_method method)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (method != SBIK_METHOD_SHARED_PREFIX && method != SBIK_METHOD_REFERENCE) {
@@ -252,8 +304,9 @@ sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *user)
+sbik_status sbik_solver_set_trace(sbik_solver *handle, sbik_trace_fn fn, void *user)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     solver->trace = fn;
@@ -261,7 +314,7 @@ sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *u
     return SBIK_OK;
 }
 
-static sbik_status check_task(const sbik_solver *s, int id, int kind)
+static sbik_status check_task(const sbik_solver_impl *s, int id, int kind)
 {
     sbik_status st = check_solver(s);
     if (st != SBIK_OK) return st;
@@ -269,8 +322,9 @@ static sbik_status check_task(const sbik_solver *s, int id, int kind)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side)
+sbik_status sbik_solver_set_side(sbik_solver *handle, int id, int side)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_SET);
     if (st != SBIK_OK) return st;
     if (side < -1 || side > 1) return SBIK_ERR_PARAM;
@@ -278,8 +332,9 @@ sbik_status sbik_solver_set_side(sbik_solver *solver, int id, int side)
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_reset_sides(sbik_solver *solver)
+sbik_status sbik_solver_reset_sides(sbik_solver *handle)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     for (int t = 0; t < solver->ntasks; t++) solver->task[t].side = 0;
@@ -288,9 +343,10 @@ sbik_status sbik_solver_reset_sides(sbik_solver *solver)
 
 /* ---- feeding ---- */
 
-sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_real *J,
+sbik_status sbik_solver_feed_equality(sbik_solver *handle, int id, const sbik_real *J,
                                       const sbik_real *error, const sbik_real *ff)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_EQUALITY);
     if (st != SBIK_OK) return st;
     if (!J || !error) return SBIK_ERR_NULL;
@@ -304,15 +360,16 @@ sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_re
         memset(t->ff, 0, sizeof t->ff);
     }
     t->fed = 1;
-    st = worse(check_data(m * n, t->J, SBIK_JACOBIAN_MIN),
-               worse(check_data(m, t->error, 0), check_data(m, t->ff, 0)));
+    st = worse(check_data(m * n, t->J),
+               worse(check_data(m, t->error), check_data(m, t->ff)));
     t->nonfinite = (int)st;
     return st;
 }
 
-sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J,
+sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J,
                                  sbik_real sigma)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_SET);
     if (st != SBIK_OK) return st;
     if (!J) return SBIK_ERR_NULL;
@@ -321,14 +378,15 @@ sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J
     memcpy(t->J, J, (size_t)n * sizeof *J);
     t->sigma = sigma;
     t->fed = 1;
-    st = worse(check_data(n, t->J, SBIK_JACOBIAN_MIN), check_data(1, &t->sigma, 0));
+    st = worse(check_data(n, t->J), check_data(1, &t->sigma));
     t->nonfinite = (int)st;
     return st;
 }
 
-sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
+sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
                                           const sbik_real *q)
 {
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (!q) return SBIK_ERR_NULL;
@@ -344,7 +402,7 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
         for (int j = 0; j < n; j++) t->J[j] = (i == j) ? 1 : 0;
         t->sigma = q[i];
         t->fed = 1;
-        sbik_status qi = check_data(1, &q[i], 0);
+        sbik_status qi = check_data(1, &q[i]);
         t->nonfinite = (int)qi;
         st = worse(st, qi);
     }
@@ -353,7 +411,7 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
 
 /* ---- the step ---- */
 
-/* SPEC §3.2: the side of a set-based task from its value and last side. */
+/* reference §3.2: the side of a set-based task from its value and last side. */
 static int activation_side(const sbik_set_spec *sp, sbik_real sigma, int prev)
 {
     if (sigma >= sp->amax) return 1;
@@ -381,7 +439,7 @@ static void tree_add(sbik_tree *tree, int t, int active)
 }
 
 /* The tree of this step: sides into s->step_side, levels, active list. */
-static void build_tree(sbik_solver *s, sbik_tree *tree)
+static void build_tree(sbik_solver_impl *s, sbik_tree *tree)
 {
     memset(tree, 0, sizeof *tree);
     for (int t = 0; t < s->ntasks; t++) {
@@ -393,8 +451,8 @@ static void build_tree(sbik_solver *s, sbik_tree *tree)
     }
 }
 
-/* sigma_dot_ref of a task that takes part (SPEC §3.1, §3.2). */
-static void reference_velocity(sbik_solver *s, int t)
+/* sigma_dot_ref of a task that takes part (reference §3.1, §3.2). */
+static void reference_velocity(sbik_solver_impl *s, int t)
 {
     const sbik_task_record *task = &s->task[t];
     sbik_real *ref = s->sigma_ref[t];
@@ -412,7 +470,7 @@ static void reference_velocity(sbik_solver *s, int t)
     }
 }
 
-void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_real *rhs,
+void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
                      sbik_real *y, sbik_outcome *out)
 {
     int n = s->n;
@@ -435,8 +493,8 @@ void sbik_apply_pinv(sbik_solver *s, int rows, const sbik_real *J, const sbik_re
 
 /* y_t = J_t^+ sigma_ref,t, once per step. A scalar task's 1 x n Jacobian
  * has the one singular value ||J|| with v = J^T / ||J||, so its
- * pseudoinverse is J^T g(||J||) / ||J||: the SVD of SPEC §2 in closed form. */
-static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
+ * pseudoinverse is J^T g(||J||) / ||J||: the SVD of reference §2 in closed form. */
+static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
 {
     const sbik_task_record *task = &s->task[t];
     int n = s->n;
@@ -466,19 +524,22 @@ static void task_velocity(sbik_solver *s, int t, sbik_outcome *out)
     }
 }
 
-static void fail_step(sbik_solver *s, sbik_real *qdot, sbik_report *report)
+static void fail_step(sbik_solver_impl *s, sbik_real *qdot, sbik_report *report)
 {
     for (int i = 0; i < s->n; i++) qdot[i] = 0;
-    if (report) memset(report, 0, sizeof *report);
+    if (report) {
+        memset(report, 0, sizeof *report);
+        report->limit_index = -1;
+    }
 }
 
-static void clear_fed(sbik_solver *s)
+static void clear_fed(sbik_solver_impl *s)
 {
     for (int t = 0; t < s->ntasks; t++) s->task[t].fed = 0;
 }
 
 /* First error among the inputs of a step, or SBIK_OK. */
-static sbik_status validate_step(const sbik_solver *s, sbik_real dt)
+static sbik_status validate_step(const sbik_solver_impl *s, sbik_real dt)
 {
     if (!isfinite(dt)) return SBIK_ERR_NONFINITE;
     if (!(dt > 0)) return SBIK_ERR_DT;
@@ -492,24 +553,39 @@ static sbik_status validate_step(const sbik_solver *s, sbik_real dt)
     return SBIK_OK;
 }
 
-/* A step refused before it could start: zero what has a known length. */
-static sbik_status refuse_call(const sbik_solver *s, sbik_real *qdot, sbik_report *report,
-                               sbik_status st)
+/* A step refused before it could start: zero what has a known length and
+ * layout (nothing for SBIK_ERR_CONFIG or a caller whose sbik_report is not
+ * the library's; qdot only where the solver gives n). */
+static sbik_status refuse_call(const sbik_solver_impl *s, sbik_real *qdot, sbik_report *report,
+                               int report_ok, sbik_status st)
 {
-    if (report) memset(report, 0, sizeof *report);
-    if (qdot && initialised(s)) {
+    if (st == SBIK_ERR_CONFIG) return st;
+    if (report && report_ok) {
+        memset(report, 0, sizeof *report);
+        report->limit_index = -1;
+    }
+    if (qdot && check_usable(s) == SBIK_OK) {
         for (int i = 0; i < s->n; i++) qdot[i] = 0;
     }
     return st;
 }
 
-sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
-                             sbik_report *report)
+/* A caller whose sbik_report (or limits) differ is refused, and so is the
+ * solver from then on; nothing is written. */
+sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *qdot,
+                                 sbik_report *report, sbik_abi abi)
 {
-    sbik_status st = check_solver(solver);
-    if (st != SBIK_OK || !qdot) return refuse_call(solver, qdot, report, st != SBIK_OK ? st : SBIK_ERR_NULL);
-    sbik_solver *s = solver;
-    st = validate_step(s, dt);
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
+    int abi_ok = sbik_abi_check(&abi, sizeof(sbik_report)) == SBIK_OK;
+    if (!solver || !qdot) return refuse_call(solver, qdot, report, abi_ok, SBIK_ERR_NULL);
+    sbik_status guard = check_solver(solver);
+    if (guard == SBIK_OK && !abi_ok) {
+        solver->abi_state = SBIK_ABI_STATE_REFUSED;
+        guard = SBIK_ERR_CONFIG;
+    }
+    if (guard != SBIK_OK) return refuse_call(solver, qdot, report, abi_ok, guard);
+    sbik_solver_impl *s = solver;
+    sbik_status st = validate_step(s, dt);
     if (st != SBIK_OK) {
         fail_step(s, qdot, report);
         clear_fed(s);
@@ -533,12 +609,17 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
     if (out.aborted) {
         /* The trace re-initialised the solver: it is not this step's any more. */
         for (int i = 0; i < n; i++) qdot[i] = 0;
-        if (report) memset(report, 0, sizeof *report);
+        if (report) {
+            memset(report, 0, sizeof *report);
+            report->limit_index = -1;
+        }
         return SBIK_ERR_STATE;
     }
     s->stepping = 0;
 
-    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated) : 1;
+    sbik_limit limit = {SBIK_LIMIT_NONE, -1};
+    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated, &limit)
+                                : 1;
     for (int i = 0; i < n; i++) qdot[i] = alpha * s->best_qdot[i];
     if (!sbik_all_finite(n, qdot)) {
         /* The backstop: inside the input range this cannot happen. */
@@ -566,15 +647,19 @@ sbik_status sbik_solver_step(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
         report->candidates = out.candidates;
         report->saturated = tree.nactive > tree.nenumerated;
         report->alpha = alpha;
-        report->min_singular = out.min_singular;
+        report->limiter = limit.kind;
+        report->limit_index = limit.index;
+        report->singular_met = out.min_singular < SBIK_REAL_MAX;
+        report->min_singular = report->singular_met ? out.min_singular : 0;
         report->damped = out.damped;
     }
     return out.not_converged ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 
-sbik_status sbik_solver_work_bound(const sbik_solver *solver, sbik_work_bound *bound)
+sbik_status sbik_solver_work_bound(const sbik_solver *handle, sbik_work_bound *bound)
 {
-    sbik_status st = check_solver(solver);
+    const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
+    sbik_status st = check_usable(solver);
     if (st != SBIK_OK) return st;
     if (!bound) return SBIK_ERR_NULL;
     /* The worst case: every set-based task active. */

@@ -1,10 +1,10 @@
 /*
  * test_pinv.c - the damping law, the damped pseudoinverse and the null-space
- * projector of SPEC §2 (issue 2).
+ * projector of reference §2 (issue 2).
  *
- * Expected values come from the SPEC's formula evaluated here in double, from
- * matrices built with known singular values and vectors, and from the
- * Moore-Penrose identities.
+ * Expected values come from the damping formula of docs/reference.md §2
+ * evaluated here in double, from matrices built with known singular values
+ * and vectors, and from the Moore-Penrose identities.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -32,13 +32,13 @@ static sbik_damping damping(double eps, double lambda_max, double tol)
     return d;
 }
 
-/* g of SPEC §2 with the parameters as the build rounds them. */
+/* g of reference §2 with the parameters as the build rounds them. */
 static double gain_of(const sbik_damping *d, double s)
 {
     return la_gain((double)d->eps, (double)d->lambda_max, (double)d->tol, s);
 }
 
-/* Whether SPEC §2's damping changes the plain gain 1/s, or drops s. */
+/* Whether reference §2's damping changes the plain gain 1/s, or drops s. */
 static int damps(const sbik_damping *d, double s)
 {
     return s <= (double)d->tol || (s < (double)d->eps && d->lambda_max > 0);
@@ -49,7 +49,7 @@ static int damps(const sbik_damping *d, double s)
 static void test_damping_check_accepts_valid_refuses_invalid(void **state)
 {
     (void)state;
-    /* SPEC §2's domain 0 <= tol <= eps, lambda_max >= 0: tol = eps (pure
+    /* reference §2's domain 0 <= tol <= eps, lambda_max >= 0: tol = eps (pure
      * truncation) and eps = tol = 0 (Moore-Penrose) included */
     const double ok[][3] = { { 1e-3, 0.1, 1e-6 }, { 1, 0, 0 }, { 1e-30, 0, 0 }, { 0.5, 2, 0.25 },
                              { 1e20, 1e20, 1 }, { 1e-3, 0.1, 1e-3 }, { 0, 0, 0 }, { 0, 0.1, 0 } };

@@ -1,6 +1,6 @@
 /*
- * test_solver.c - the solver of SPEC §3-§7 on cases whose answer is known:
- * the paper's case study (SPEC §8), constructions solved by hand, an
+ * test_solver.c - the solver of reference §3-§7 on cases whose answer is known:
+ * the paper's case study (reference §8), constructions solved by hand, an
  * independent implementation of the NSB composition, and every error path.
  */
 #include <math.h>
@@ -48,7 +48,7 @@ static sbik_set_spec upper_set(sbik_real amax, sbik_real max, sbik_real gain)
     return sp;
 }
 
-/* ---- SPEC §8: the paper's case study ---- */
+/* ---- reference §8: the paper's case study ---- */
 
 static void setup_paper(sbik_solver *s, int method, capture *cap)
 {
@@ -259,7 +259,7 @@ static void test_hysteresis_holds_then_releases(void **state)
     (void)state;
     const sbik_real J[1] = {1};
     const sbik_real path[4] = {SBIK_R(0.92), SBIK_R(0.87), SBIK_R(0.86), SBIK_R(0.84)};
-    /* SPEC §3.2 with amax 0.9 and h = 0.05: active from 0.92, held while
+    /* reference §3.2 with amax 0.9 and h = 0.05: active from 0.92, held while
      * sigma > 0.85, released at 0.84. Without the band, released at 0.87. */
     const int held[4] = {1, 1, 1, 0}, plain[4] = {1, 0, 0, 0};
     for (int with_band = 0; with_band < 2; with_band++) {
@@ -317,7 +317,7 @@ static void test_safety_respects_speed_limits(void **state)
     assert_true((double)qdot[0] <= 5 * (1 + 4 * TEST_EPS));
 }
 
-/* SPEC §6 as safety.c reads it: a set-based task below an equality task,
+/* reference §6 as safety.c reads it: a set-based task below an equality task,
  * violated by every candidate, does not scale the velocity down (that would
  * hand it the priority of the task above). */
 static void test_safety_does_not_protect_a_task_the_method_let_go(void **state)
@@ -339,7 +339,7 @@ static void test_safety_does_not_protect_a_task_the_method_let_go(void **state)
     assert_near(qdot[0], 1, TOL);
 }
 
-/* A rate within vtol is valid (SPEC §3.2) and does not stop the arm at the
+/* A rate within vtol is valid (reference §3.2) and does not stop the arm at the
  * bound either. */
 static void test_safety_accepts_a_valid_rate_at_the_bound(void **state)
 {
@@ -533,7 +533,7 @@ static void test_nsb_matches_formulas_on_random_problems(void **state)
     assert_true(checked >= 250);
 }
 
-/* ---- SPEC §7: errors ---- */
+/* ---- reference §7: errors ---- */
 
 static void test_configuration_errors_change_nothing(void **state)
 {
@@ -785,6 +785,73 @@ static void test_work_bound_counts_the_tree(void **state)
     assert_int_equal(wb.projector_rows, 2);
 }
 
+/* sbik_params_why names the field a refused parameter set gets wrong, and
+ * agrees with sbik_solver_init on what is refused. */
+static void test_params_why_names_the_offending_field(void **state)
+{
+    (void)state;
+    sbik_params ok;
+    sbik_params_default(&ok);
+    assert_null(sbik_params_why(&ok));
+    const struct {
+        int field;
+        double value;
+        const char *why;
+    } cases[] = {
+        {0, -1, "eps must be finite and > 0"}, {0, INFINITY, "eps must be finite and > 0"},
+        {1, -1, "lambda_max must be finite and >= 0"}, {1, NAN, "lambda_max must be finite and >= 0"},
+        {2, -1e-3, "tol must be >= 0"}, {2, 0.5, "tol must be <= eps"},
+        {3, -1, "vtol must be finite and >= 0"}, {3, INFINITY, "vtol must be finite and >= 0"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        sbik_params p = ok;
+        sbik_real *f = cases[i].field == 0 ? &p.eps : cases[i].field == 1 ? &p.lambda_max
+                     : cases[i].field == 2 ? &p.tol : &p.vtol;
+        *f = (sbik_real)cases[i].value;
+        assert_string_equal(sbik_params_why(&p), cases[i].why);
+        memset(&solver, 0, sizeof solver);
+        assert_int_equal(sbik_solver_init(&solver, 2, &p), SBIK_ERR_PARAM);
+    }
+    assert_non_null(sbik_params_why(NULL));
+}
+
+/* The report names what bound the step-safety scale: the joint whose
+ * speed limit gives the smallest ratio, else nothing. */
+static void test_report_names_the_limiting_joint(void **state)
+{
+    (void)state;
+    memset(&solver, 0, sizeof solver);
+    assert_int_equal(sbik_solver_init(&solver, 3, NULL), SBIK_OK);
+    int id;
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, &id), SBIK_OK);
+    const sbik_real J[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, e[3] = {1, -3, 2};
+    const sbik_real qdmax[3] = {2, 2, 2}; /* ratios 2, 2/3, 1: joint 1 binds */
+    assert_int_equal(sbik_solver_set_speed_limits(&solver, qdmax), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_OK);
+    sbik_real qdot[3];
+    sbik_report rep;
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_OK);
+    assert_int_equal(rep.limiter, SBIK_LIMIT_JOINT_SPEED);
+    assert_int_equal(rep.limit_index, 1);
+    assert_near(rep.alpha, 2.0 / 3.0, 8 * TEST_EPS);
+    assert_string_equal(sbik_limiter_str(rep.limiter), "joint speed");
+
+    assert_int_equal(sbik_solver_set_speed_limits(&solver, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(&solver, id, J, e, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_OK);
+    assert_int_equal(rep.limiter, SBIK_LIMIT_NONE);
+    assert_int_equal(rep.limit_index, -1);
+    assert_int_equal(rep.singular_met, 1);
+    assert_near(rep.min_singular, 1, 8 * TEST_EPS);
+
+    /* A failed step says nothing limited it. */
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.01), qdot, &rep), SBIK_ERR_MISSING_DATA);
+    assert_int_equal(rep.limiter, SBIK_LIMIT_NONE);
+    assert_int_equal(rep.limit_index, -1);
+    assert_int_equal(rep.singular_met, 0);
+    assert_string_equal(sbik_limiter_str((sbik_limiter)77), "unknown");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -805,6 +872,8 @@ int main(void)
         cmocka_unit_test(test_failed_step_keeps_hysteresis_state),
         cmocka_unit_test(test_identical_inputs_give_identical_outputs),
         cmocka_unit_test(test_work_bound_counts_the_tree),
+        cmocka_unit_test(test_params_why_names_the_offending_field),
+        cmocka_unit_test(test_report_names_the_limiting_joint),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,13 +15,13 @@
 #include <math.h>
 #include <string.h>
 #include "sbik_test.h"
+#include "solver_internal.h" /* to read a parameter and a side back */
 
 static sbik_solver solver;
 static sbik_solver snapshot;
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
 #define BIG (SBIK_INPUT_MAX * 2)       /* just outside the range */
-#define TINY (SBIK_JACOBIAN_MIN / 2)   /* a Jacobian entry below it */
 
 static void save(void) { memcpy(&snapshot, &solver, sizeof solver); }
 static void assert_unchanged(const char *what)
@@ -105,13 +105,13 @@ static void test_data_out_of_range_refuses_the_step(void **state)
         const sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), 1, 0};
         assert_int_equal(sbik_solver_add_set(&solver, &sp, &set), SBIK_OK);
         const sbik_real good[3] = {1, 0, 1}, row[3] = {0, 1, 0}, e = SBIK_R(0.1);
-        const sbik_real huge_J[3] = {1, BIG, 0}, tiny_J[3] = {1, TINY, 0};
+        const sbik_real huge_J[3] = {1, BIG, 0}, huge_J0[3] = {-BIG, 0, 1};
         const sbik_real big = BIG;
         for (int k = 0; k < 6; k++) {
             sbik_status fed = SBIK_OK;
             switch (k) {
             case 0: fed = sbik_solver_feed_equality(&solver, eq, huge_J, &e, NULL); break;
-            case 1: fed = sbik_solver_feed_equality(&solver, eq, tiny_J, &e, NULL); break;
+            case 1: fed = sbik_solver_feed_equality(&solver, eq, huge_J0, &e, NULL); break;
             case 2: fed = sbik_solver_feed_equality(&solver, eq, good, &big, NULL); break;
             case 3: fed = sbik_solver_feed_equality(&solver, eq, good, &e, &big); break;
             case 4: fed = sbik_solver_feed_set(&solver, set, huge_J, 0); break;
@@ -185,7 +185,11 @@ static sbik_real magnitude(test_rng *rng, double lo, double hi)
 static void random_problem(test_rng *rng, int method, int *n_out)
 {
     const double top = log10((double)SBIK_INPUT_MAX) - 0.01;
-    const double jlo = log10((double)SBIK_JACOBIAN_MIN) + 0.01;
+#ifdef SBIK_USE_FLOAT
+    const double jlo = -40; /* denormals included */
+#else
+    const double jlo = -310;
+#endif
     int n = 2 + (int)(test_rng_uniform(rng) * (SBIK_MAX_JOINTS < 7 ? SBIK_MAX_JOINTS - 1 : 6));
     sbik_params p;
     sbik_params_default(&p);
@@ -289,9 +293,10 @@ static void test_undamped_step_is_scale_invariant(void **state)
     }
 }
 
-/* SPEC §2's domain in the solver: tol = eps and eps = tol = 0 with
+/* reference §2's domain in the solver: tol = eps and eps = tol = 0 with
  * lambda_max = 0 are accepted; a scalar task then gets its exact pinv
- * even for a Jacobian entry at the bottom of the range. */
+ * down to a singular value just above SBIK_SINGULAR_MIN, and none (a
+ * dropped value, qdot = 0, status ok) at or below it. */
 static void test_params_domain_and_tiny_jacobian(void **state)
 {
     (void)state;
@@ -308,19 +313,25 @@ static void test_params_domain_and_tiny_jacobian(void **state)
     p.eps = 0;
     p.lambda_max = 0;
     assert_int_equal(sbik_solver_set_params(&solver, &p), SBIK_OK);
-    assert_true(solver.params.eps == 0 && solver.params.tol == 0);
+    const sbik_solver_impl *impl = sbik_solver_impl_of_const(&solver);
+    assert_true(impl->params.eps == 0 && impl->params.tol == 0);
     sbik_params mp = {0, 0, 0, 0};
     for (int method = 0; method < 2; method++) {
         assert_int_equal(sbik_solver_init(&solver, 3, &mp), SBIK_OK);
         assert_int_equal(sbik_solver_set_method(&solver, (sbik_method)method), SBIK_OK);
         assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
-        const sbik_real c = SBIK_JACOBIAN_MIN * 4;
+        const sbik_real c = SBIK_SINGULAR_MIN * 4;
         const sbik_real J[3] = {c, 0, 0}, e = 1;
         assert_int_equal(sbik_solver_feed_equality(&solver, 0, J, &e, NULL), SBIK_OK);
         sbik_real qdot[3];
         assert_int_equal(sbik_solver_step(&solver, 1, qdot, NULL), SBIK_OK);
         assert_near(qdot[0] * c, 1, 8 * TEST_EPS);
         assert_true(qdot[1] == 0 && qdot[2] == 0);
+        const sbik_real below[3] = {SBIK_SINGULAR_MIN / 2, 0, 0};
+        assert_int_equal(sbik_solver_feed_equality(&solver, 0, below, &e, NULL), SBIK_OK);
+        sbik_report rep;
+        assert_int_equal(sbik_solver_step(&solver, 1, qdot, &rep), SBIK_OK);
+        assert_true(qdot[0] == 0 && rep.damped == 1);
     }
 }
 
@@ -414,7 +425,7 @@ static void test_trace_cannot_reenter(void **state)
 
         assert_int_equal(sbik_solver_set_side(&solver, 1, -1), SBIK_OK);
         assert_int_equal(sbik_solver_reset_sides(&solver), SBIK_OK);
-        assert_int_equal(solver.task[1].side, 0);
+        assert_int_equal(sbik_solver_impl_of_const(&solver)->task[1].side, 0);
 
         reentry r = {1, 0, 0, 0};
         setup_two_tasks(method, &r);

@@ -310,7 +310,7 @@ static void test_svd_completion_without_a_good_coordinate(void **state)
     for (int i = 0; i < 8; i++) assert_near(fabs((double)U[i * 8 + 7]), sqrt(1.0 / 8), 64 * TEST_EPS);
 }
 
-/* The damping law as SPEC §2 writes it, evaluated in double after taking
+/* The damping law as reference §2 writes it, evaluated in double after taking
  * out a power of two 2^k from s, eps and lambda_max together (g scales as
  * 2^-k): the squares of the scaled values neither over- nor underflow. (A
  * long double reference would not do: valgrind computes it in double.) */
@@ -429,7 +429,7 @@ static void test_nullspace_scale_invariant_damping(void **state)
     }
 }
 
-/* SPEC §2's domain: tol = eps is pure truncation (nothing damped), and
+/* reference §2's domain: tol = eps is pure truncation (nothing damped), and
  * eps = tol = 0 the untruncated pseudoinverse. */
 static void test_damping_domain_edges(void **state)
 {

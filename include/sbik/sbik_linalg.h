@@ -1,6 +1,6 @@
 /*
  * sbik_linalg.h - small dense linear algebra: the bounded one-sided Jacobi
- * SVD, the damped pseudoinverse and null-space projector of SPEC §2, and the
+ * SVD, the damped pseudoinverse and null-space projector of reference §2, and the
  * few kernels they need.
  *
  * Matrices are row-major with explicit dimensions: element (i, j) of an
@@ -11,6 +11,7 @@
 #define SBIK_LINALG_H
 
 #include "sbik_types.h"
+#include "sbik_abi.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,14 +52,20 @@ typedef struct {
  * max_sweeps sweeps; SBIK_ERR_NULL, SBIK_ERR_SIZE, SBIK_ERR_PARAM (max_sweeps),
  * SBIK_ERR_NONFINITE (NaN/Inf anywhere in A, checked before any work), or
  * SBIK_ERR_RANGE (a singular value beyond the largest finite number: entries
- * near it), in which case no output is written.
+ * near it), in which case no output is written; SBIK_ERR_CONFIG when the
+ * caller's sbik_svd_work (its limits, scalar type) is not the library's
+ * (sbik_abi.h), checked first. The same guard is in sbik_pinv and
+ * sbik_nullspace.
  */
-sbik_status sbik_svd(int m, int n, const sbik_real *A, int max_sweeps,
-                     sbik_real *U, sbik_real *s, sbik_real *V,
-                     int *sweeps, sbik_svd_work *work);
+sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps,
+                         sbik_real *U, sbik_real *s, sbik_real *V,
+                         int *sweeps, sbik_svd_work *work, sbik_abi abi);
+#define sbik_svd(m, n, A, max_sweeps, U, s, V, sweeps, work) \
+    sbik_svd_abi((m), (n), (A), (max_sweeps), (U), (s), (V), (sweeps), (work), \
+                 SBIK_ABI_OF(sbik_svd_work))
 
 /*
- * Parameters of the damping law of SPEC §2:
+ * Parameters of the damping law of reference §2:
  *   g(s) = 0                   if s <= tol
  *   g(s) = 1/s                 if s >= eps
  *   g(s) = s / (s^2 + l(s)^2)  otherwise, l(s)^2 = (1 - (s/eps)^2) lambda_max^2
@@ -76,7 +83,7 @@ typedef struct {
 /* SBIK_OK when the damping parameters are valid, else SBIK_ERR_PARAM. */
 sbik_status sbik_damping_check(const sbik_damping *d);
 
-/* The gain g(s) of SPEC §2 for one singular value s >= 0. */
+/* The gain g(s) of reference §2 for one singular value s >= 0. */
 sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s);
 
 /* 1 when g(s) differs from 1/s: s is dropped (s <= tol) or damped
@@ -93,23 +100,29 @@ typedef struct {
 } sbik_pinv_info;
 
 /*
- * Damped pseudoinverse Aplus (n x m) of the m x n matrix A (SPEC §2).
+ * Damped pseudoinverse Aplus (n x m) of the m x n matrix A (reference §2).
  * info may be NULL. Returns SBIK_OK, SBIK_WARN_DAMPED when a singular value
  * was damped or dropped, SBIK_WARN_NOT_CONVERGED (takes precedence) when the
  * SVD hit its cap, or an error of sbik_svd / SBIK_ERR_PARAM with Aplus untouched;
  * SBIK_ERR_RANGE too when A^+ has an entry beyond the largest finite number
  * (singular values near the smallest numbers that tol does not drop).
  */
-sbik_status sbik_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
-                      sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work);
+sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
+                          sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work,
+                          sbik_abi abi);
+#define sbik_pinv(m, n, A, d, Aplus, info, work) \
+    sbik_pinv_abi((m), (n), (A), (d), (Aplus), (info), (work), SBIK_ABI_OF(sbik_svd_work))
 
 /*
  * Null-space projector N = I - A^+ A (n x n) of the m x n matrix A with the
- * damped pseudoinverse of SPEC §2; m = 0 gives the identity (A unused).
+ * damped pseudoinverse of reference §2; m = 0 gives the identity (A unused).
  * Statuses as sbik_pinv.
  */
-sbik_status sbik_nullspace(int m, int n, const sbik_real *A, const sbik_damping *d,
-                           sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work);
+sbik_status sbik_nullspace_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
+                               sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work,
+                               sbik_abi abi);
+#define sbik_nullspace(m, n, A, d, N, info, work) \
+    sbik_nullspace_abi((m), (n), (A), (d), (N), (info), (work), SBIK_ABI_OF(sbik_svd_work))
 
 /* ---- kernels (no checks: internal sizes, used in the hot path) ---- */
 

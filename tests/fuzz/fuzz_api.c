@@ -13,6 +13,7 @@
  */
 #include <limits.h>
 #include "fuzz_check.h"
+#include "solver_internal.h" /* the state a refused call must not change */
 
 static sbik_solver solver, before;
 static fuzz_input *g_in;
@@ -20,8 +21,10 @@ static int trace_mode;     /* 0 none, 1 counts, 2 calls back, 3 re-inits */
 static int reinitialised;
 
 /* The solver's state: everything but the step scratch; fed flags optional. */
-static int same_state(const sbik_solver *a, const sbik_solver *b, int with_fed)
+static int same_state(const sbik_solver *ha, const sbik_solver *hb, int with_fed)
 {
+    const sbik_solver_impl *a = sbik_solver_impl_of_const(ha), *b = sbik_solver_impl_of_const(hb);
+    if (a->abi_state != b->abi_state) return 0;
     if (a->n != b->n || a->ntasks != b->ntasks || a->method != b->method ||
         a->safety != b->safety || a->has_speed_limits != b->has_speed_limits ||
         a->trace != b->trace || a->trace_user != b->trace_user || a->stepping != b->stepping)
@@ -118,10 +121,11 @@ static void feed_all(fuzz_input *in)
     int n = sbik_solver_joints(&solver);
     for (int t = 0; t < sbik_solver_tasks(&solver); t++) {
         sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS], e[SBIK_MAX_TASK_ROWS];
-        int rows = solver.task[t].rows;
+        const sbik_task_record *task = &sbik_solver_impl_of(&solver)->task[t];
+        int rows = task->rows;
         fuzz_vec(in, rows * n, J);
         fuzz_vec(in, rows, e);
-        if (solver.task[t].kind == 0) (void)sbik_solver_feed_equality(&solver, t, J, e, NULL);
+        if (task->kind == 0) (void)sbik_solver_feed_equality(&solver, t, J, e, NULL);
         else (void)sbik_solver_feed_set(&solver, t, J, e[0]);
     }
 }

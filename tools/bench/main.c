@@ -14,14 +14,16 @@
  *   bench NAME median_ns=... min_ns=... max_ns=... candidates=...
  *
  * NAME in gym-worst, gym-worst-naive, gym-run, arm7, arm7-naive, wide,
- * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30 (candidates: per solve; the most
+ * wide-naive, pinv-2x4, pinv-6x7, pinv-6x30, panda-typical, panda-worst
+ * (the Panda's whole period: chain update, feeds and step; panda_scene.h)
+ * (candidates: per solve; the most
  * met in one step for gym-run; 0 for pinv). Scenarios whose sizes exceed the
  * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
  * as skipped; mk/bench.mk builds a second binary with those limits.
  *
  * --once NAME runs exactly one solve of NAME (gym-worst, arm7, wide, with
  * -naive for the reference path) and prints its result, for instruction
- * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step
+ * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step_abi
  *          build/sbik-bench --once gym-worst
  */
 #define _POSIX_C_SOURCE 200809L
@@ -31,6 +33,7 @@
 #include <string.h>
 #include <time.h>
 #include "scenarios.h"
+#include "panda_bench.h"
 
 #define MAX_REPS 20000
 #define MIN_REPS 5
@@ -201,11 +204,11 @@ typedef struct {
 } result;
 
 enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_ARM7, R_ARM7_NAIVE, R_WIDE, R_WIDE_NAIVE,
-       R_PINV24, R_PINV67, R_PINV630, R_COUNT };
+       R_PINV24, R_PINV67, R_PINV630, R_PANDA, R_PANDA_WORST, R_COUNT };
 
 static const char *const result_names[R_COUNT] = {
     "gym-worst", "gym-worst-naive", "gym-run", "gym-run-naive", "arm7", "arm7-naive",
-    "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30"};
+    "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30", "panda-typical", "panda-worst"};
 static result results[R_COUNT];
 
 static void print_row(const result *r)
@@ -270,6 +273,25 @@ static int run_pair(bench_id id, int fast, int naive, double budget_ns, const ch
     return 0;
 }
 
+/* The Panda's whole periods (panda_bench.h). */
+static int run_panda(double budget_ns, const char *only)
+{
+    long count;
+    int cand;
+    if (selected(only, "panda-typical")) {
+        if (panda_bench_typical(samples, (long)(sizeof samples / sizeof samples[0]), &count, &cand))
+            return 1;
+        summarise(count, cand, &results[R_PANDA].st);
+        results[R_PANDA].done = 1;
+    }
+    if (selected(only, "panda-worst")) {
+        if (panda_bench_worst(budget_ns, samples, MAX_REPS, &count, &cand)) return 1;
+        summarise(count, cand, &results[R_PANDA_WORST].st);
+        results[R_PANDA_WORST].done = 1;
+    }
+    return 0;
+}
+
 static int run_once(const char *name)
 {
     static const struct { const char *name; bench_id id; sbik_method method; } once[] = {
@@ -300,21 +322,70 @@ static int run_once(const char *name)
     return 2;
 }
 
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] [--once NAME]\n"
+               "       sbik-bench --help\n"
+               "Times the solver (fast path and naive reference) and the damped pinv.\n"
+               "  --only       run only these scenarios\n"
+               "  --budget-ms  solving time per scenario, ms (default 600, > 0)\n"
+               "  --once       one solve of NAME, printed (for callgrind); NAME of\n"
+               "               gym-worst, arm7, wide, with -naive for the reference path\n"
+               "Scenarios:");
+    for (int i = 0; i < R_COUNT; i++) fprintf(f, " %s", result_names[i]);
+    fprintf(f, "\n");
+}
+
+/* 1 when every comma-separated name of list is a scenario. */
+static int known_names(const char *list)
+{
+    const char *p = list;
+    while (*p) {
+        size_t len = strcspn(p, ",");
+        int found = 0;
+        for (int i = 0; i < R_COUNT; i++) {
+            found |= strlen(result_names[i]) == len && strncmp(p, result_names[i], len) == 0;
+        }
+        if (!found) return 0;
+        p += len;
+        if (*p == ',') p++;
+    }
+    return 1;
+}
+
+static int bad_usage(const char *what, const char *arg)
+{
+    fprintf(stderr, "sbik-bench: %s '%s'\n", what, arg);
+    usage(stderr);
+    return 2;
+}
+
 int main(int argc, char **argv)
 {
     const char *only = NULL;
     double budget_ms = 600;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (v == NULL && (strcmp(a, "--only") == 0 || strcmp(a, "--budget-ms") == 0 ||
+                                 strcmp(a, "--once") == 0)) {
+            return bad_usage("a value must follow", a);
+        } else if (strcmp(a, "--only") == 0) {
+            if (!known_names(v)) return bad_usage("unknown scenario in", v);
             only = argv[++i];
-        } else if (strcmp(argv[i], "--budget-ms") == 0 && i + 1 < argc) {
-            budget_ms = atof(argv[++i]);
-        } else if (strcmp(argv[i], "--once") == 0 && i + 1 < argc) {
+        } else if (strcmp(a, "--budget-ms") == 0) {
+            char *end;
+            budget_ms = strtod(v, &end);
+            if (*end != '\0' || !(budget_ms > 0) || budget_ms > 1e7) {
+                return bad_usage("--budget-ms takes milliseconds > 0, not", v);
+            }
+            i++;
+        } else if (strcmp(a, "--once") == 0) {
             return run_once(argv[++i]);
         } else {
-            fprintf(stderr, "usage: sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] "
-                            "[--once NAME]\n");
-            return 2;
+            return bad_usage("unknown option", a);
         }
     }
     double budget = budget_ms * 1e6;
@@ -348,6 +419,7 @@ int main(int argc, char **argv)
         if (time_pinv(pm[i], pn[i], budget / 4, &results[pr[i]].st)) return 1;
         results[pr[i]].done = 1;
     }
+    if (run_panda(budget, only)) return 1;
 
     printf("%-16s %11s %11s %11s %11s %7s %6s\n", "scenario", "median_ns", "min_ns", "max_ns",
            "mean_ns", "reps", "cand.");

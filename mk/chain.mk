@@ -1,0 +1,14 @@
+# Serial-chain kinematics (issue 9): src/chain.c and src/chain_tasks.c are
+# library sources (picked up by the top Makefile); sbik-kin is tools/kin.
+#
+#   make build/sbik-kin   the description tool (docs/chain.md)
+#
+# The tests link the description parser and the gym's planar kinematics
+# (the independent reference of the planar arm).
+TEST_EXTRA_test_chain := tools/kin/desc.c tools/gym/gym.c
+
+# The Panda scenario (tools/gym/panda.c) and its run, linked into its test.
+PANDA_SRC := tools/gym/panda.c tools/gym/panda_run.c tools/gym/gym.c
+TEST_EXTRA_test_panda := $(PANDA_SRC) tools/gym/panda_figures.c tools/gym/svg.c \
+                         tools/bench/panda_scene.c
+TEST_EXTRA_test_chain_desc := tools/kin/desc.c

@@ -1,0 +1,69 @@
+/* panda_bench.c - sbik-bench's Panda periods (panda_bench.h). */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <time.h>
+#include "panda_bench.h"
+#include "panda_scene.h"
+
+static sbik_solver panda_solver;
+static panda_scene panda_sc;
+
+static double clock_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static int failed(const char *what, sbik_status st)
+{
+    fprintf(stderr, "sbik-bench: %s: %s\n", what, sbik_status_str(st));
+    return 1;
+}
+
+int panda_bench_typical(double *samples, long cap, long *count, int *candidates)
+{
+    sbik_real qd[PANDA_DOF];
+    sbik_report rep;
+    if (cap < PANDA_STEPS + 1) return failed("panda-typical", SBIK_ERR_SIZE);
+    sbik_status st = panda_scene_typical(&panda_sc, &panda_solver);
+    if (SBIK_FAILED(st)) return failed("panda-typical", st);
+    *candidates = 0;
+    for (long k = 0; k <= PANDA_STEPS; k++) {
+        panda_sc.t = panda_time(k);
+        double t0 = clock_ns();
+        st = panda_scene_period(&panda_sc, &panda_solver, qd, &rep);
+        double t1 = clock_ns();
+        if (SBIK_FAILED(st)) return failed("panda-typical period", st);
+        samples[k] = t1 - t0;
+        if (rep.candidates > *candidates) *candidates = rep.candidates;
+        sbik_integrate(PANDA_DOF, PANDA_DT, qd, panda_sc.q);
+    }
+    *count = PANDA_STEPS + 1;
+    return 0;
+}
+
+int panda_bench_worst(double budget_ns, double *samples, long cap, long *count,
+                      int *candidates)
+{
+    sbik_real qd[PANDA_DOF];
+    sbik_report rep;
+    double spent = 0;
+    long n = 0;
+    sbik_status st = panda_scene_worst(&panda_sc, &panda_solver);
+    if (SBIK_FAILED(st)) return failed("panda-worst", st);
+    while (n < cap && (n < 5 || spent < budget_ns)) {
+        double t0 = clock_ns();
+        st = panda_scene_period(&panda_sc, &panda_solver, qd, &rep);
+        double t1 = clock_ns();
+        if (SBIK_FAILED(st)) return failed("panda-worst period", st);
+        samples[n++] = t1 - t0;
+        spent += t1 - t0;
+    }
+    printf("# panda-worst: active 0x%x (%d set-based tasks), %d candidates%s\n",
+           (unsigned)rep.active, __builtin_popcount(rep.active), rep.candidates,
+           rep.saturated ? ", the rest forced in" : "");
+    *count = n;
+    *candidates = rep.candidates;
+    return 0;
+}
