@@ -318,7 +318,7 @@ static void point_columns(const sbik_chain_state *c, int frame, const sbik_real 
         const sbik_real *w = c->joint_axis[j];
         sbik_real lin[3] = {0, 0, 0}, rot[3] = {0, 0, 0};
         if (j < moving && c->type[j] == SBIK_JOINT_REVOLUTE) {
-            sbik_real r[3] = {pw[0] - c->joint_point[j][0], pw[1] - c->joint_point[j][1],
+            const sbik_real r[3] = {pw[0] - c->joint_point[j][0], pw[1] - c->joint_point[j][1],
                               pw[2] - c->joint_point[j][2]};
             lin[0] = w[1] * r[2] - w[2] * r[1];
             lin[1] = w[2] * r[0] - w[0] * r[2];

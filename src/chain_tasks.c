@@ -9,6 +9,8 @@
 
 static void cross(const sbik_real a[3], const sbik_real b[3], sbik_real c[3])
 {
+    /* cppcheck-suppress ctuArrayIndex ; false positive: every caller passes
+     * three-element arrays, fully set (any_normal's e included) */
     c[0] = a[1] * b[2] - a[2] * b[1];
     c[1] = a[2] * b[0] - a[0] * b[2];
     c[2] = a[0] * b[1] - a[1] * b[0];
@@ -18,7 +20,10 @@ static void cross(const sbik_real a[3], const sbik_real b[3], sbik_real c[3])
 static sbik_real normalise(const sbik_real x[3], sbik_real u[3])
 {
     sbik_real len = sbik_norm(3, x);
-    if (!(len > 0) || !isfinite(len)) return 0;
+    if (!(len > 0) || !isfinite(len)) {
+        u[0] = u[1] = u[2] = 0; /* (always written: the callers' arrays stay defined) */
+        return 0;
+    }
     for (int k = 0; k < 3; k++) u[k] = x[k] / len;
     return len;
 }
@@ -52,7 +57,9 @@ static sbik_status ready_state(const sbik_chain *chain, const sbik_chain_state *
  * reads as many rows as the task was added with), at least the six of a
  * pose. Zeroed, so that a task added with more rows than the feed names
  * gets rows of zeros, never unwritten memory. */
-#define FEED_ROWS (SBIK_MAX_TASK_ROWS > 6 ? SBIK_MAX_TASK_ROWS : 6)
+/* (an enum: one place for clang-tidy's branch-clone, whose arms are equal
+ * at the default limits by design) */
+enum { FEED_ROWS = SBIK_MAX_TASK_ROWS > 6 ? SBIK_MAX_TASK_ROWS : 6 }; /* NOLINT(bugprone-branch-clone) */
 
 /* Common guard of the feeds: a usable chain and a solver of as many joints
  * (the solver reads n entries per row; a narrower chain would leave some
