@@ -151,7 +151,7 @@ coverage:
 # TARGET_ELF); the longest path from a step and from a controller cycle
 # (tools/stack/README.md).
 STACK_DIR := $(ARM_BUILD)/stack
-STACK_EXTERNALS := memcpy memset sqrtf ldexpf frexpf __aeabi_uldivmod
+STACK_EXTERNALS := memcpy memset memmove sqrtf ldexpf frexpf sinf cosf atan2f __aeabi_uldivmod
 stack: $(TARGET_ELF)
 	@rm -rf $(STACK_DIR) && mkdir -p $(STACK_DIR)
 	@set -e; for f in $(LIB_SRC); do \
@@ -160,6 +160,6 @@ stack: $(TARGET_ELF)
 	@$(ARM_OBJDUMP) -d $(TARGET_ELF) > $(STACK_DIR)/target.dis
 	@awk -v want="$(STACK_EXTERNALS)" -f tools/stack/frames_from_elf.awk $(STACK_DIR)/target.dis \
 	  > $(STACK_DIR)/newlib.ext
-	@awk -v roots="sbik_solver_step sbik_controller_cycle" -f tools/stack/stack_bound.awk \
+	@awk -v roots="sbik_solver_step_abi sbik_controller_cycle" -f tools/stack/stack_bound.awk \
 	  $(STACK_DIR)/*.ci $(STACK_DIR)/newlib.ext
 ARM_OBJDUMP ?= arm-none-eabi-objdump
