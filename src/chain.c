@@ -165,7 +165,7 @@ static void set_joint(sbik_chain_state *c, int i, const sbik_joint_spec *j)
         xform_of_spec(&j->origin, pre);
         for (int k = 0; k < 3; k++) c->axis[i][k] = j->axis[k] / len;
     }
-    c->type[i] = j->type;
+    c->type[i] = (int)j->type;
     c->offset[i] = j->offset;
     c->qmin[i] = j->qmin;
     c->qmax[i] = j->qmax;
