@@ -146,9 +146,11 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
  * largest). Returns e (0: not scaled, the common case, one pass).
  */
 #ifdef SBIK_USE_FLOAT
-#define SCALE_BITS 40
+#define SCALE_HIGH 0x1p40f /* 2^SCALE_BITS, SCALE_BITS = 40 */
+#define SCALE_LOW 0x1p-40f
 #else
-#define SCALE_BITS 300
+#define SCALE_HIGH 0x1p300 /* 2^SCALE_BITS, SCALE_BITS = 300 */
+#define SCALE_LOW 0x1p-300
 #endif
 static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_real *w)
 {
@@ -170,8 +172,7 @@ static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_re
             }
         }
     }
-    const sbik_real high = sbik_ldexp(1, SCALE_BITS), low = sbik_ldexp(1, -SCALE_BITS);
-    if (largest == 0 || (largest >= low && largest <= high)) return 0;
+    if (largest == 0 || (largest >= SCALE_LOW && largest <= SCALE_HIGH)) return 0;
     int e = 0;
     (void)sbik_frexp(largest, &e);
     for (int i = 0; i < m * n; i++) w[i] = sbik_ldexp(w[i], -e);
