@@ -165,7 +165,7 @@ static void set_joint(sbik_chain_state *c, int i, const sbik_joint_spec *j)
         xform_of_spec(&j->origin, pre);
         for (int k = 0; k < 3; k++) c->axis[i][k] = j->axis[k] / len;
     }
-    c->type[i] = j->type;
+    c->type[i] = (int)j->type;
     c->offset[i] = j->offset;
     c->qmin[i] = j->qmin;
     c->qmax[i] = j->qmax;
@@ -318,7 +318,7 @@ static void point_columns(const sbik_chain_state *c, int frame, const sbik_real 
         const sbik_real *w = c->joint_axis[j];
         sbik_real lin[3] = {0, 0, 0}, rot[3] = {0, 0, 0};
         if (j < moving && c->type[j] == SBIK_JOINT_REVOLUTE) {
-            sbik_real r[3] = {pw[0] - c->joint_point[j][0], pw[1] - c->joint_point[j][1],
+            const sbik_real r[3] = {pw[0] - c->joint_point[j][0], pw[1] - c->joint_point[j][1],
                               pw[2] - c->joint_point[j][2]};
             lin[0] = w[1] * r[2] - w[2] * r[1];
             lin[1] = w[2] * r[0] - w[0] * r[2];

@@ -37,6 +37,10 @@ static sbik_real set_scale(const sbik_solver_impl *s, const sbik_task_record *ta
     } else {
         return 1;
     }
+    /* At the bound any motion out of the set crosses it; elsewhere dt * rate
+     * may under- or overflow (to 0 or inf), which gives alpha inf or 0: the
+     * right sides of a scale that is that large or that small. */
+    if (room == 0) return 0;
     return room / (dt * rate);
 }
 

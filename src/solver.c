@@ -30,9 +30,14 @@ static sbik_status check_params(const sbik_params *p)
     return SBIK_OK;
 }
 
+/* The damping a step uses: tol and eps raised to SBIK_SINGULAR_MIN, below
+ * which a singular value counts as zero (sbik_solver.h: what keeps every
+ * step finite, and the closed forms' squares normal). */
 sbik_damping sbik_solver_damping(const sbik_solver_impl *s)
 {
     sbik_damping d = {s->params.eps, s->params.lambda_max, s->params.tol};
+    if (!(d.tol >= SBIK_SINGULAR_MIN)) d.tol = SBIK_SINGULAR_MIN;
+    if (!(d.eps >= SBIK_SINGULAR_MIN)) d.eps = SBIK_SINGULAR_MIN;
     return d;
 }
 
@@ -82,9 +87,9 @@ sbik_status sbik_solver_init_abi(sbik_solver *handle, int n, const sbik_params *
     return SBIK_OK;
 }
 
-/* Common guard of every call on an initialised solver: a refused one
- * answers SBIK_ERR_CONFIG for good. */
-static sbik_status check_solver(const sbik_solver_impl *s)
+/* Initialised and not refused: what the read-only calls need. A refused
+ * one answers SBIK_ERR_CONFIG for good. */
+static sbik_status check_usable(const sbik_solver_impl *s)
 {
     if (!s) return SBIK_ERR_NULL;
     sbik_status st = sbik_abi_state_status(s->abi_state);
@@ -93,21 +98,61 @@ static sbik_status check_solver(const sbik_solver_impl *s)
     return SBIK_OK;
 }
 
+/* Common guard of every call that changes a solver: usable, and not inside
+ * one of its own steps (a trace callback calling back). */
+static sbik_status check_solver(const sbik_solver_impl *s)
+{
+    sbik_status st = check_usable(s);
+    if (st != SBIK_OK) return st;
+    if (s->stepping) return SBIK_ERR_STATE;
+    return SBIK_OK;
+}
+
 sbik_status sbik_solver_status(const sbik_solver *handle)
 {
-    return check_solver(sbik_solver_impl_of_const(handle));
+    return check_usable(sbik_solver_impl_of_const(handle));
 }
 
 int sbik_solver_joints(const sbik_solver *handle)
 {
     const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
-    return check_solver(solver) == SBIK_OK ? solver->n : 0;
+    return check_usable(solver) == SBIK_OK ? solver->n : 0;
 }
 
 int sbik_solver_tasks(const sbik_solver *handle)
 {
     const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
-    return check_solver(solver) == SBIK_OK ? solver->ntasks : 0;
+    return check_usable(solver) == SBIK_OK ? solver->ntasks : 0;
+}
+
+/* ---- the input range (sbik_solver.h) ---- */
+
+/* A finite configuration value within SBIK_INPUT_MAX; infinite ones are
+ * for the callers to allow or not. */
+static int in_range(sbik_real x)
+{
+    return !(sbik_fabs(x) > SBIK_INPUT_MAX) || !isfinite(x);
+}
+
+/* SBIK_OK, SBIK_ERR_NONFINITE (first) or SBIK_ERR_RANGE for n values of
+ * data. One pass, one comparison per value: the feeds' finiteness test,
+ * widened. */
+static sbik_status check_data(int n, const sbik_real *x)
+{
+    sbik_status st = SBIK_OK;
+    for (int i = 0; i < n; i++) {
+        if (sbik_fabs(x[i]) <= SBIK_INPUT_MAX) continue;
+        if (!isfinite(x[i])) return SBIK_ERR_NONFINITE;
+        st = SBIK_ERR_RANGE;
+    }
+    return st;
+}
+
+/* The first refusal of two statuses of check_data, NaN/Inf first. */
+static sbik_status worse(sbik_status a, sbik_status b)
+{
+    if (a == SBIK_ERR_NONFINITE || b == SBIK_ERR_NONFINITE) return SBIK_ERR_NONFINITE;
+    return a != SBIK_OK ? a : b;
 }
 
 sbik_status sbik_solver_set_params(sbik_solver *handle, const sbik_params *params)
@@ -136,6 +181,7 @@ sbik_status sbik_solver_add_equality(sbik_solver *handle, int rows, sbik_real ga
     if (st != SBIK_OK) return st;
     if (rows < 1 || rows > SBIK_MAX_TASK_ROWS) return SBIK_ERR_SIZE;
     if (!(gain > 0) || !isfinite(gain)) return SBIK_ERR_GAIN;
+    if (!in_range(gain)) return SBIK_ERR_RANGE;
     if (solver->ntasks >= SBIK_MAX_TASKS) return SBIK_ERR_TOO_MANY_TASKS;
     if (total_rows(solver) + rows > SBIK_MAX_STACK_ROWS) return SBIK_ERR_SIZE;
     sbik_task_record *t = &solver->task[solver->ntasks];
@@ -159,6 +205,10 @@ static sbik_status check_set_spec(const sbik_set_spec *sp)
     }
     if (!(sp->gain >= 0) || !isfinite(sp->gain)) return SBIK_ERR_GAIN;
     if (!(sp->hyst >= 0) || !isfinite(sp->hyst)) return SBIK_ERR_GAIN;
+    if (!in_range(sp->min) || !in_range(sp->max) || !in_range(sp->amin) || !in_range(sp->amax) ||
+        !in_range(sp->gain) || !in_range(sp->hyst)) {
+        return SBIK_ERR_RANGE;
+    }
     return SBIK_OK;
 }
 
@@ -197,6 +247,7 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *handle, const sbik_real *q
     if (st != SBIK_OK) return st;
     if (!qmin || !qmax) return SBIK_ERR_NULL;
     if (!(margin >= 0) || !isfinite(margin)) return SBIK_ERR_BOUNDS;
+    if (!in_range(margin)) return SBIK_ERR_RANGE;
     int n = solver->n;
     /* Validate all before adding any, so that a refusal changes nothing. */
     for (int i = 0; i < n; i++) {
@@ -309,9 +360,10 @@ sbik_status sbik_solver_feed_equality(sbik_solver *handle, int id, const sbik_re
         memset(t->ff, 0, sizeof t->ff);
     }
     t->fed = 1;
-    t->nonfinite = !(sbik_all_finite(m * n, t->J) && sbik_all_finite(m, t->error) &&
-                     sbik_all_finite(m, t->ff));
-    return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
+    st = worse(check_data(m * n, t->J),
+               worse(check_data(m, t->error), check_data(m, t->ff)));
+    t->nonfinite = (int)st;
+    return st;
 }
 
 sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J,
@@ -326,8 +378,9 @@ sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J
     memcpy(t->J, J, (size_t)n * sizeof *J);
     t->sigma = sigma;
     t->fed = 1;
-    t->nonfinite = !(sbik_all_finite(n, t->J) && isfinite(sigma));
-    return t->nonfinite ? SBIK_ERR_NONFINITE : SBIK_OK;
+    st = worse(check_data(n, t->J), check_data(1, &t->sigma));
+    t->nonfinite = (int)st;
+    return st;
 }
 
 sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
@@ -338,7 +391,8 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
     if (st != SBIK_OK) return st;
     if (!q) return SBIK_ERR_NULL;
     int n = solver->n;
-    if (first_id < 0 || first_id + n > solver->ntasks) return SBIK_ERR_TASK_ID;
+    /* (first_id + n would overflow for first_id near INT_MAX) */
+    if (first_id < 0 || first_id > solver->ntasks - n) return SBIK_ERR_TASK_ID;
     for (int i = 0; i < n; i++) {
         if (solver->task[first_id + i].kind != SBIK_KIND_SET) return SBIK_ERR_TASK_ID;
     }
@@ -348,8 +402,9 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
         for (int j = 0; j < n; j++) t->J[j] = (i == j) ? 1 : 0;
         t->sigma = q[i];
         t->fed = 1;
-        t->nonfinite = !isfinite(q[i]);
-        if (t->nonfinite) st = SBIK_ERR_NONFINITE;
+        sbik_status qi = check_data(1, &q[i]);
+        t->nonfinite = (int)qi;
+        st = worse(st, qi);
     }
     return st;
 }
@@ -452,13 +507,21 @@ static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
      * row, in any sane units); sbik_norm's scaling only where it could
      * overflow or lose bits to underflow. */
     sbik_real sv2 = sbik_dot(n, task->J, task->J);
-    sbik_real sv = sv2 >= SBIK_REAL_MIN && sv2 <= 1 / SBIK_REAL_MIN ? sbik_sqrt(sv2)
-                                                                   : sbik_norm(n, task->J);
+    int plain = sbik_square_is_safe(sv2);
+    sbik_real sv = plain ? sbik_sqrt(sv2) : sbik_norm(n, task->J);
     if (sv < out->min_singular) out->min_singular = sv;
     if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);
-    sbik_real c = g > 0 ? g / sv * s->sigma_ref[t][0] : 0;
-    for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
+    sbik_real ref = s->sigma_ref[t][0];
+    sbik_real c = g > 0 ? g / sv * ref : 0;
+    sbik_real size = sbik_fabs(c);
+    if (g == 0 || (plain && (size == 0 || (size >= SBIK_REAL_MIN && size <= SBIK_REAL_MAX)))) {
+        for (int i = 0; i < n; i++) s->y[t][i] = c * task->J[i];
+    } else {
+        /* g / ||J|| * ref over- or underflowed: (g ref) times the unit row */
+        sbik_real a = g * ref;
+        for (int i = 0; i < n; i++) s->y[t][i] = a * (task->J[i] / sv);
+    }
 }
 
 /* The tasks the candidate of mask includes (task bits): the enumerated
@@ -493,13 +556,31 @@ static sbik_status validate_step(const sbik_solver_impl *s, sbik_real dt)
 {
     if (!isfinite(dt)) return SBIK_ERR_NONFINITE;
     if (!(dt > 0)) return SBIK_ERR_DT;
+    if (!(dt <= SBIK_INPUT_MAX)) return SBIK_ERR_RANGE;
     for (int t = 0; t < s->ntasks; t++) {
         if (!s->task[t].fed) return SBIK_ERR_MISSING_DATA;
     }
     for (int t = 0; t < s->ntasks; t++) {
-        if (s->task[t].nonfinite) return SBIK_ERR_NONFINITE;
+        if (s->task[t].nonfinite) return (sbik_status)s->task[t].nonfinite;
     }
     return SBIK_OK;
+}
+
+/* A step refused before it could start: zero what has a known length and
+ * layout (nothing for SBIK_ERR_CONFIG or a caller whose sbik_report is not
+ * the library's; qdot only where the solver gives n). */
+static sbik_status refuse_call(const sbik_solver_impl *s, sbik_real *qdot, sbik_report *report,
+                               int report_ok, sbik_status st)
+{
+    if (st == SBIK_ERR_CONFIG) return st;
+    if (report && report_ok) {
+        memset(report, 0, sizeof *report);
+        report->limit_index = -1;
+    }
+    if (qdot && check_usable(s) == SBIK_OK) {
+        for (int i = 0; i < s->n; i++) qdot[i] = 0;
+    }
+    return st;
 }
 
 /* A caller whose sbik_report (or limits) differ is refused, and so is the
@@ -508,13 +589,14 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
                                  sbik_report *report, sbik_abi abi)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
-    if (!solver || !qdot) return SBIK_ERR_NULL;
+    int abi_ok = sbik_abi_check(&abi, sizeof(sbik_report)) == SBIK_OK;
+    if (!solver || !qdot) return refuse_call(solver, qdot, report, abi_ok, SBIK_ERR_NULL);
     sbik_status guard = check_solver(solver);
-    if (guard == SBIK_OK && sbik_abi_check(&abi, sizeof(sbik_report)) != SBIK_OK) {
+    if (guard == SBIK_OK && !abi_ok) {
         solver->abi_state = SBIK_ABI_STATE_REFUSED;
         guard = SBIK_ERR_CONFIG;
     }
-    if (guard != SBIK_OK) return guard;
+    if (guard != SBIK_OK) return refuse_call(solver, qdot, report, abi_ok, guard);
     sbik_solver_impl *s = solver;
     sbik_status st = validate_step(s, dt);
     if (st != SBIK_OK) {
@@ -522,13 +604,15 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
         clear_fed(s);
         return st;
     }
+    int n = s->n;
+    s->stepping = 1;
 
     sbik_tree tree;
     build_tree(s, &tree);
 
     sbik_outcome out;
     memset(&out, 0, sizeof out);
-    out.min_singular = SBIK_R(1e30);
+    out.min_singular = SBIK_REAL_MAX;
     out.keep_mask = sbik_motion_keep_mask(s, &tree);
     for (int l = 0; l < tree.nlevels; l++) {
         int t = tree.level_task[l];
@@ -536,14 +620,30 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
         task_velocity(s, t, &out);
     }
     sbik_enumerate(s, &tree, &out);
+    if (out.aborted) {
+        /* The trace re-initialised the solver: it is not this step's any more. */
+        for (int i = 0; i < n; i++) qdot[i] = 0;
+        if (report) {
+            memset(report, 0, sizeof *report);
+            report->limit_index = -1;
+        }
+        return SBIK_ERR_STATE;
+    }
+    s->stepping = 0;
     sbik_motion_report motion = {0, 1, 1};
     if (sbik_motion_select(s, &out)) motion.acted |= SBIK_MOTION_KEPT;
 
     sbik_limit limit = {SBIK_LIMIT_NONE, -1};
     sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated, &limit)
                                 : 1;
-    for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
+    for (int i = 0; i < n; i++) qdot[i] = alpha * s->best_qdot[i];
     sbik_motion_limit(s, dt, out.best_violated, qdot, &motion, &limit);
+    if (!sbik_all_finite(n, qdot)) {
+        /* The backstop: inside the input range this cannot happen. */
+        fail_step(s, qdot, report);
+        clear_fed(s);
+        return SBIK_ERR_RANGE;
+    }
     uint32_t violated = (motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)) != 0
                             ? sbik_motion_violated(s, &tree, qdot)
                             : out.best_violated;
@@ -551,7 +651,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
 
     /* The step succeeded: keep its sides for the hysteresis of the next,
      * its command and choice for the motion rules. */
-    for (int t = 0; t < s->ntasks; t++) s->task[t].side = s->step_side[t];
+    for (int t = 0; t < s->ntasks; t++) s->task[t].side = (int)s->step_side[t];
     sbik_motion_commit(s, qdot, included);
     clear_fed(s);
 
@@ -568,7 +668,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
         report->alpha = alpha;
         report->limiter = limit.kind;
         report->limit_index = limit.index;
-        report->singular_met = out.min_singular < SBIK_R(1e30);
+        report->singular_met = out.min_singular < SBIK_REAL_MAX;
         report->min_singular = report->singular_met ? out.min_singular : 0;
         report->damped = out.damped;
         report->motion = motion;
@@ -579,7 +679,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
 sbik_status sbik_solver_work_bound(const sbik_solver *handle, sbik_work_bound *bound)
 {
     const sbik_solver_impl *solver = sbik_solver_impl_of_const(handle);
-    sbik_status st = check_solver(solver);
+    sbik_status st = check_usable(solver);
     if (st != SBIK_OK) return st;
     if (!bound) return SBIK_ERR_NULL;
     /* The worst case: every set-based task active. */

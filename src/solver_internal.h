@@ -21,7 +21,7 @@ typedef struct {
     sbik_real ff[SBIK_MAX_TASK_ROWS];
     sbik_real sigma;
     int fed;                        /* given its data since the last step */
-    int nonfinite;                  /* the data it was given holds NaN or Inf */
+    int nonfinite;                  /* 0, or the status refusing its data (NaN/Inf, range) */
     int side;                       /* activation side kept for hysteresis */
 } sbik_task_record;
 
@@ -88,6 +88,7 @@ typedef struct {
     int method;
     int safety;
     int has_speed_limits;
+    int stepping;                   /* 1 while a step runs: refuse re-entry from the trace */
     sbik_real qdmax[SBIK_MAX_JOINTS];
     sbik_trace_fn trace;
     void *trace_user;
@@ -147,6 +148,7 @@ typedef struct {
     int have_keep;
     uint32_t keep_key, keep_violated;
     sbik_real keep_norm2;
+    int aborted;            /* the trace re-initialised the solver: stop */
 } sbik_outcome;
 
 #define SBIK_NO_MASK 0xFFFFFFFFu

@@ -18,6 +18,10 @@
 sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
                             sbik_svd_work *work, int *sweeps);
 
+/* s g(s) of reference §2 (in [0, 1]: the weight of a direction in A^+ A),
+ * computed without forming g, which overflows for tiny s. */
+sbik_real sbik_damping_fraction(const sbik_damping *d, sbik_real s);
+
 /* sbik_nullspace for the library's own scratch, whose configuration is the
  * library's by construction: no guard. */
 sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d,

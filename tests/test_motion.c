@@ -303,7 +303,8 @@ static void test_task_space_bound_kept_within_the_limits(void **state)
 }
 
 /* Seeded random problems over wide ranges (previous speeds to 1e3 rad/s,
- * limits 1e-3 .. 1e6 rad/s^2, distances 1e-9 .. 1e9, dt 1e-6 .. 1): the
+ * limits 1e-3 .. 1e6 rad/s^2, distances 1e-9 .. 1e9 (1e7 in float), dt
+ * 1e-6 .. 1): the
  * command is finite, within the limit unless the report lists an override,
  * and never carries the joint past its bound (to first order). */
 static void test_random_steps_keep_limits_bounds_and_finiteness(void **state)
@@ -314,7 +315,8 @@ static void test_random_steps_keep_limits_bounds_and_finiteness(void **state)
     for (int trial = 0; trial < 400; trial++) {
         sbik_real qddmax = (sbik_real)pow(10, test_rng_range(&rng, -3, 6));
         sbik_real dt = (sbik_real)pow(10, test_rng_range(&rng, -6, 0));
-        sbik_real dist = (sbik_real)pow(10, test_rng_range(&rng, -9, 9));
+        /* within the input range of sbik_solver.h (1e8 in float) */
+        sbik_real dist = (sbik_real)pow(10, test_rng_range(&rng, -9, sizeof(sbik_real) == 4 ? 7 : 9));
         sbik_real prev = (sbik_real)test_rng_range(&rng, -1e3, 1e3);
         sbik_real pull = (sbik_real)test_rng_range(&rng, -1e3, 1e3);
         sbik_set_spec lim = {-INFINITY, 0, -INFINITY, 0, 1, 0};

@@ -33,11 +33,43 @@ extern "C" {
 
 /* Solver parameters (reference §2-§3). */
 typedef struct {
-    sbik_real eps;        /* damping threshold on singular values, > 0 */
+    sbik_real eps;        /* damping threshold on singular values, >= 0 */
     sbik_real lambda_max; /* damping at a zero singular value, >= 0 */
-    sbik_real tol;        /* singular values <= tol are dropped, 0 <= tol < eps */
+    sbik_real tol;        /* singular values <= tol are dropped, 0 <= tol <= eps */
     sbik_real vtol;       /* validity slack of a set-based task: side*(J qdot) <= vtol, >= 0 */
 } sbik_params;
+
+/*
+ * The input range of a step (reference §2's badly scaled input, as a contract):
+ * every finite value a step uses (Jacobian entries, errors, feed-forwards,
+ * gains, sigma, finite bounds and thresholds, hysteresis bands, the
+ * joint-limit margin, dt) has magnitude <= SBIK_INPUT_MAX. The checks
+ * run where the values come in, the same for both methods: configuration
+ * calls refuse with SBIK_ERR_RANGE and change nothing; a feed refuses with
+ * it and, as for NaN, makes the next step refuse; a step refuses dt.
+ *
+ * Singular values at or below SBIK_SINGULAR_MIN count as zero whatever tol
+ * is: a step uses max(tol, SBIK_SINGULAR_MIN) and max(eps, SBIK_SINGULAR_MIN)
+ * (a difference only for tol or eps below it, 0 included).
+ *
+ * Inside the range a step is finite by construction. With X the input
+ * bound: |sigma_ref| <= X + X^2; a kept singular value is above
+ * SBIK_SINGULAR_MIN, so g(s) <= 1/s is bounded; projectors have norm <= 1;
+ * so |qdot| <= tasks * rows * 2 X^2 / SBIK_SINGULAR_MIN: about 2e202 in
+ * double, 2e35 in float (the largest float is 3.4e38); the closed forms'
+ * squares stay normal (SBIK_SINGULAR_MIN^2 is), and in double even |qdot| /
+ * SBIK_SINGULAR_MIN (2e302) is finite. The SVD and the damping law scale
+ * where a square could overflow or underflow. A last check of qdot
+ * stays as a backstop: a step never returns a non-finite qdot with a
+ * non-error status (it would return SBIK_ERR_RANGE and qdot = 0).
+ */
+#ifdef SBIK_USE_FLOAT
+#define SBIK_INPUT_MAX 1e8f
+#define SBIK_SINGULAR_MIN 1e-17f
+#else
+#define SBIK_INPUT_MAX 1e50
+#define SBIK_SINGULAR_MIN 1e-100
+#endif
 
 /* Defaults: eps 1e-2, lambda_max 5e-2, tol = vtol = 1e-9 (1e-5 in the float
  * build, where a frozen task's J qdot is zero only to float rounding). */
@@ -149,7 +181,7 @@ typedef struct {
     (SBIK_SZ_R_(1) + SBIK_SZ_I_(2) + 3 * SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
      SBIK_PADDED(sizeof(sbik_motion_state)))
 #define SBIK_SOLVER_SIZE \
-    (SBIK_SZ_U_(1) + SBIK_SZ_I_(5) + SBIK_SZ_R_(4) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
+    (SBIK_SZ_U_(1) + SBIK_SZ_I_(6) + SBIK_SZ_R_(4) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
      SBIK_SZ_P_(2) + SBIK_MAX_TASKS * SBIK_SZ_TASK_ + SBIK_PADDED(SBIK_MAX_TASKS) + \
      SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS) + \
      SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_JOINTS) + \
@@ -219,7 +251,11 @@ sbik_status sbik_solver_set_speed_limits(sbik_solver *solver, const sbik_real *q
 /* Candidate construction (sbik_method). */
 sbik_status sbik_solver_set_method(sbik_solver *solver, sbik_method method);
 
-/* Per-candidate callback, or NULL (the default). */
+/* Per-candidate callback, or NULL (the default). The callback must not use
+ * the solver: while a step runs every call that changes it (configuration,
+ * feeds, a nested step) is refused with SBIK_ERR_STATE, and a
+ * sbik_solver_init of it ends the running step with SBIK_ERR_STATE and
+ * qdot = 0, leaving the new solver as init made it. */
 sbik_status sbik_solver_set_trace(sbik_solver *solver, sbik_trace_fn fn, void *user);
 
 /* Seed the hysteresis state of set-based task id (-1, 0, +1), e.g. to replay
@@ -295,9 +331,12 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
  * Returns SBIK_OK or SBIK_WARN_NOT_CONVERGED (an SVD hit its cap; the
  * result is still used); on SBIK_ERR_* qdot is all zero, the report says
  * nothing was chosen, and the solver is unchanged but for the fed flags:
- * every task must be fed again before the next step. SBIK_ERR_CONFIG (a
- * caller whose sbik_report or limits differ from the library's, or a solver
- * refused before) writes nothing, and the solver stays refused.
+ * every task must be fed again before the next step. (With a NULL or
+ * uninitialised solver there is no n: the report is zeroed, qdot is not
+ * written.) SBIK_ERR_RANGE: dt above SBIK_INPUT_MAX, data fed out of the
+ * range, or (the backstop, never expected) a non-finite qdot. SBIK_ERR_CONFIG
+ * (a caller whose sbik_report or limits differ from the library's, or a
+ * solver refused before) writes nothing, and the solver stays refused.
  */
 sbik_status sbik_solver_step_abi(sbik_solver *solver, sbik_real dt, sbik_real *qdot,
                                  sbik_report *report, sbik_abi abi);
