@@ -147,19 +147,22 @@ coverage:
 
 # ---- static stack bound (Cortex-M4F) ----
 # The library compiled as `make cortex-m4` does, plus -fcallgraph-info=su;
-# newlib's frames from the disassembly of the linked test image (port.mk's
-# TARGET_ELF); the longest path from a step and from a controller cycle
+# the frames of what the archive needs from outside (newlib, libgcc) from the
+# disassembly of the linked test image (port.mk's TARGET_ELF); the longest path from a step and from a controller cycle
 # (tools/stack/README.md).
 STACK_DIR := $(ARM_BUILD)/stack
-STACK_EXTERNALS := memcpy memset memmove sqrtf ldexpf frexpf sinf cosf atan2f __aeabi_uldivmod
 stack: $(TARGET_ELF)
 	@rm -rf $(STACK_DIR) && mkdir -p $(STACK_DIR)
 	@set -e; for f in $(LIB_SRC); do \
 	  $(ARM_CC) $(ARM_CFLAGS) -fcallgraph-info=su -c $$f -o $(STACK_DIR)/$$(basename $$f .c).o \
 	    -dumpbase $(STACK_DIR)/$$(basename $$f .c).c; done
 	@$(ARM_OBJDUMP) -d $(TARGET_ELF) > $(STACK_DIR)/target.dis
-	@awk -v want="$(STACK_EXTERNALS)" -f tools/stack/frames_from_elf.awk $(STACK_DIR)/target.dis \
-	  > $(STACK_DIR)/newlib.ext
+	@# what the archive needs from outside (newlib, libgcc, the port), as make cortex-m4 finds it
+	@$(ARM_NM) --defined-only $(ARM_BUILD)/libsbik.a | awk 'NF==3{print $$3}' | sort -u > $(STACK_DIR)/defined.txt
+	@$(ARM_NM) -u $(ARM_BUILD)/libsbik.a | awk 'NF==2{print $$2}' | sort -u \
+	  | comm -23 - $(STACK_DIR)/defined.txt > $(STACK_DIR)/externals.txt
+	@awk -v want="$$(tr '\n' ' ' < $(STACK_DIR)/externals.txt)" -f tools/stack/frames_from_elf.awk \
+	  $(STACK_DIR)/target.dis > $(STACK_DIR)/newlib.ext
 	@awk -v roots="sbik_solver_step_abi sbik_controller_cycle" -f tools/stack/stack_bound.awk \
 	  $(STACK_DIR)/*.ci $(STACK_DIR)/newlib.ext
 ARM_OBJDUMP ?= arm-none-eabi-objdump
