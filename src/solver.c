@@ -47,14 +47,12 @@ SBIK_STATIC_ASSERT(solver_storage_fits, sizeof(sbik_solver_impl) <= sizeof(sbik_
 const char *sbik_params_why(const sbik_params *params)
 {
     if (!params) return "no parameters given";
-    if (!(params->eps > 0) || !isfinite(params->eps)) return "eps must be finite and > 0";
+    if (!(params->eps >= 0) || !isfinite(params->eps)) return "eps must be finite and >= 0";
     if (!(params->lambda_max >= 0) || !isfinite(params->lambda_max)) {
         return "lambda_max must be finite and >= 0";
     }
     if (!(params->tol >= 0)) return "tol must be >= 0";
     if (!(params->tol <= params->eps)) return "tol must be <= eps";
-    sbik_damping d = {params->eps, params->lambda_max, params->tol};
-    if (sbik_damping_check(&d) != SBIK_OK) return "tol must be < eps"; /* tol = eps, refused */
     if (!(params->vtol >= 0) || !isfinite(params->vtol)) return "vtol must be finite and >= 0";
     return NULL;
 }

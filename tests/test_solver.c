@@ -798,7 +798,7 @@ static void test_params_why_names_the_offending_field(void **state)
         double value;
         const char *why;
     } cases[] = {
-        {0, -1, "eps must be finite and > 0"}, {0, INFINITY, "eps must be finite and > 0"},
+        {0, -1, "eps must be finite and >= 0"}, {0, INFINITY, "eps must be finite and >= 0"},
         {1, -1, "lambda_max must be finite and >= 0"}, {1, NAN, "lambda_max must be finite and >= 0"},
         {2, -1e-3, "tol must be >= 0"}, {2, 0.5, "tol must be <= eps"},
         {3, -1, "vtol must be finite and >= 0"}, {3, INFINITY, "vtol must be finite and >= 0"},
