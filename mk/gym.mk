@@ -11,7 +11,7 @@ GYM_OUT := $(BUILD)/gym
 # The test links everything of the tool but its main.
 TEST_EXTRA_test_gym := $(GYM_SRC)
 # The smooth mode's test replays CSV rows through sbik-solve's runner.
-TEST_EXTRA_test_smooth := $(GYM_SRC) tools/solve/problem.c
+TEST_EXTRA_test_smooth = $(GYM_SRC) $(SOLVE_SRC)
 
 
 .PHONY: gym

@@ -43,7 +43,7 @@ FUZZ_FLAGS := -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-
 FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 # the library without the runner (its port functions are the platform's)
 FUZZ_LIB_SRC := $(filter-out src/rate.c src/controller.c,$(LIB_SRC))
-FUZZ_EXTRA_solve := tools/solve/problem.c
+FUZZ_EXTRA_solve = $(SOLVE_SRC)
 FUZZ_EXTRA_kin := tools/kin/desc.c
 
 define fuzz_build

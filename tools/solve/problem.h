@@ -1,7 +1,9 @@
 /*
  * problem.h - the text format of reference §9 (one solver step in a file), its
- * parser and the runner that feeds it to the solver and prints the result.
- * Split from main.c so that the tests link these functions directly.
+ * parser and the runner that feeds it to the solver and prints the result:
+ * parse.c reads the text, run.c sets up the solver and steps it, report.c
+ * prints the result and the --explain account (report.h), cli.c is the
+ * command line. All but main.c are linked into the tests directly.
  *
  * Where reference §9 is silent, this tool decides (and --help says so):
  *   - keywords within a line may come in any order, each at most once;

@@ -1,0 +1,192 @@
+/* run.c - a parsed problem (problem.h) set up in a solver and stepped once;
+ * report.c prints the outcome. */
+#include <stdlib.h>
+#include <string.h>
+#include "report.h"
+
+typedef struct {
+    sbik_solver solver;
+    sbik_solve_log log;
+} run_state;
+
+/* Which part of the problem a setup call refused: the problem's line of it
+ * (0: not a task line) and what it was, for the message. */
+typedef struct {
+    int line;
+    const char *what;
+} refusal;
+
+/* The dof and the parameters; on a refusal, why (into what). */
+static sbik_status init_solver(sbik_solver *s, const sbik_solve_problem *pb, char *what,
+                               size_t cap)
+{
+    sbik_status st = sbik_solver_init(s, pb->n, &pb->params);
+    if (SBIK_FAILED(st)) {
+        sbik_abi mine = SBIK_ABI_OF(sbik_solver);
+        char why[96];
+        const char *reason = st == SBIK_ERR_CONFIG ? sbik_abi_explain(&mine, 0, why, sizeof why)
+                                                   : sbik_params_why(&pb->params);
+        snprintf(what, cap, "the dof or the parameters (%s)", reason ? reason : "dof out of range");
+    }
+    return st;
+}
+
+/* The step line: without one, exactly the paper's algorithm. */
+static sbik_status configure_step(sbik_solver *s, const sbik_solve_problem *pb)
+{
+    sbik_status st = sbik_solver_set_safety(s, pb->has_step ? 1 : 0);
+    if (!SBIK_FAILED(st) && pb->has_qdmax) {
+        st = sbik_solver_set_speed_limits(s, pb->qdmax);
+    }
+    return st;
+}
+
+/* The task lines in order; the solver's ids must be the line order, which
+ * the masks of the report assume. */
+static sbik_status add_tasks(sbik_solver *s, const sbik_solve_problem *pb, refusal *why)
+{
+    for (int t = 0; t < pb->ntasks; t++) {
+        const sbik_solve_task *task = &pb->task[t];
+        sbik_status st;
+        int id = -1;
+        if (task->kind == SBIK_SOLVE_EQ) {
+            st = sbik_solver_add_equality(s, task->rows, task->gain, &id);
+        } else {
+            st = sbik_solver_add_set(s, &task->set, &id);
+            if (!SBIK_FAILED(st) && task->prev != 0) {
+                st = sbik_solver_set_side(s, id, task->prev);
+            }
+        }
+        if (!SBIK_FAILED(st) && id != t) {
+            st = SBIK_ERR_TASK_ID;
+        }
+        if (SBIK_FAILED(st)) {
+            why->line = task->line;
+            why->what = "this task";
+            return st;
+        }
+    }
+    return SBIK_OK;
+}
+
+/* The motion and previous lines, after the tasks (the previous choice
+ * names tasks). */
+static sbik_status configure_motion(sbik_solver *s, const sbik_solve_problem *pb)
+{
+    sbik_status st = SBIK_OK;
+    if (pb->has_motion) {
+        st = sbik_solver_set_continuity(s, pb->continuity);
+        if (!SBIK_FAILED(st) && pb->has_qddmax) {
+            st = sbik_solver_set_accel_limits(s, pb->qddmax);
+        }
+        if (!SBIK_FAILED(st) && pb->has_qdddmax) {
+            st = sbik_solver_set_jerk_limits(s, pb->qdddmax);
+        }
+    }
+    if (!SBIK_FAILED(st) && pb->has_previous) {
+        st = sbik_solver_set_motion_state(s, &pb->previous);
+    }
+    return st;
+}
+
+/* Each task's Jacobian and error (or sigma) of this step. */
+static sbik_status feed_tasks(sbik_solver *s, const sbik_solve_problem *pb, refusal *why)
+{
+    for (int t = 0; t < pb->ntasks; t++) {
+        const sbik_solve_task *task = &pb->task[t];
+        sbik_status st;
+        if (task->kind == SBIK_SOLVE_EQ) {
+            st = sbik_solver_feed_equality(s, t, task->J, task->error,
+                                           task->has_ff ? task->ff : NULL);
+        } else {
+            st = sbik_solver_feed_set(s, t, task->J, task->sigma);
+        }
+        if (SBIK_FAILED(st)) {
+            why->line = task->line;
+            why->what = "this task's data";
+            return st;
+        }
+    }
+    return SBIK_OK;
+}
+
+/* Everything before the step, in the solver's order; on a refusal, what
+ * refused. */
+static sbik_status set_up(run_state *rs, const sbik_solve_problem *pb, int explain_flag,
+                          refusal *why, char *what, size_t cap)
+{
+    sbik_solver *s = &rs->solver;
+    sbik_status st = init_solver(s, pb, what, cap);
+    if (SBIK_FAILED(st)) {
+        why->what = what;
+        return st;
+    }
+    st = configure_step(s, pb);
+    if (SBIK_FAILED(st)) {
+        why->what = "the step line";
+        return st;
+    }
+    st = add_tasks(s, pb, why);
+    if (SBIK_FAILED(st)) {
+        return st;
+    }
+    st = configure_motion(s, pb);
+    if (SBIK_FAILED(st)) {
+        why->what = "the motion or previous line";
+        return st;
+    }
+    if (explain_flag) {
+        st = sbik_solver_set_trace(s, sbik_solve_log_candidate, &rs->log);
+        if (SBIK_FAILED(st)) {
+            why->what = "the trace";
+            return st;
+        }
+    }
+    return feed_tasks(s, pb, why);
+}
+
+int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_flag, FILE *out,
+                   FILE *err)
+{
+    run_state *rs = calloc(1, sizeof(*rs));
+    sbik_report rep;
+    sbik_real qdot[SBIK_MAX_JOINTS];
+    refusal why = {0, "the step"};
+    char what[160];
+    sbik_status st;
+    int rc;
+
+    if (rs == NULL) {
+        return sbik_solve_refuse(pb, name, 0, "to start (out of memory)", SBIK_ERR_STATE, out,
+                                 err);
+    }
+    st = set_up(rs, pb, explain_flag, &why, what, sizeof what);
+    if (!SBIK_FAILED(st)) {
+        memset(&rep, 0, sizeof(rep));
+        st = sbik_solver_step(&rs->solver, pb->dt, qdot, &rep);
+    }
+    if (SBIK_FAILED(st)) {
+        rc = sbik_solve_refuse(pb, name, why.line, why.what, st, out, err);
+    } else {
+        sbik_solve_print(out, pb, st, qdot, &rep, explain_flag ? &rs->log : NULL);
+        rc = SBIK_SOLVE_EXIT_OK;
+    }
+    free(rs);
+    return rc;
+}
+
+int sbik_solve_stream(FILE *in, const char *name, int explain_flag, FILE *out, FILE *err)
+{
+    sbik_solve_problem *pb = malloc(sizeof(*pb));
+    int rc;
+    if (pb == NULL) {
+        fprintf(err, "sbik-solve: out of memory\n");
+        return SBIK_SOLVE_EXIT_MALFORMED;
+    }
+    rc = sbik_solve_parse(in, name, pb, err);
+    if (rc == SBIK_SOLVE_EXIT_OK) {
+        rc = sbik_solve_run(pb, name, explain_flag, out, err);
+    }
+    free(pb);
+    return rc;
+}
