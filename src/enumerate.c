@@ -87,13 +87,16 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
     for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.q_of[l] = s->level_qdot[0];
 }
 
-/* reference §5 steps 2-4: keep the candidate (its violation vector key, j_1 most
- * significant, and squared norm) when it beats the best so far: smaller
- * key, then larger norm, then smaller mask. */
+/* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
+ * when it beats the best so far (sbik_candidate_better). */
 static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
-                         const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
+                                const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
     int n = s->n;
+    sbik_candidate_rank rank;
+    rank.key = key;
+    rank.norm2 = norm2;
+    rank.mask = mask;
     out->candidates++;
     if (s->trace) {
         s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
@@ -101,20 +104,13 @@ static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key
     }
     if (mask == out->keep_mask) { /* the previous choice, for continuity (motion.c) */
         out->have_keep = 1;
-        out->keep_key = key;
-        out->keep_norm2 = norm2;
+        out->keep = rank;
         out->keep_violated = violated;
         memcpy(s->motion.kept_qdot, qdot, (size_t)n * sizeof *qdot);
     }
-
-    int better = !out->have_best || key < out->best_key ||
-                 (key == out->best_key &&
-                  (norm2 > out->best_norm2 || (norm2 == out->best_norm2 && mask < out->best_mask)));
-    if (!better) return;
+    if (out->have_best && !sbik_candidate_better(&rank, &out->best)) return;
     out->have_best = 1;
-    out->best_key = key;
-    out->best_norm2 = norm2;
-    out->best_mask = mask;
+    out->best = rank;
     out->best_violated = violated;
     memcpy(s->best_qdot, qdot, (size_t)n * sizeof *qdot);
 }
@@ -129,7 +125,7 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
         int t = tree->active_task[i];
         sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(s->n, s->task[t].J, qdot);
         if (!(rate <= s->params.vtol)) {
-            key |= (uint32_t)1 << (tree->nactive - 1 - i);
+            key |= sbik_violation_bit(tree->nactive, i);
             violated |= (uint32_t)1 << t;
         }
     }
@@ -197,7 +193,7 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         int t = tree->active_task[i];
         const sbik_real *J = s->task[t].J;
         sbik_real side = (sbik_real)s->step_side[t];
-        uint32_t key = (uint32_t)1 << (tree->nactive - 1 - i), task = (uint32_t)1 << t;
+        uint32_t key = sbik_violation_bit(tree->nactive, i), task = (uint32_t)1 << t;
         int at = single_nonzero(n, J);
         if (at >= 0) {
             int u = plan->nunit++;

@@ -145,13 +145,12 @@ uint32_t sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree)
 
 int sbik_motion_select(sbik_solver_impl *s, sbik_outcome *out)
 {
-    if (!out->have_keep || out->keep_mask == out->best_mask) return 0;
+    if (!out->have_keep || out->keep.mask == out->best.mask) return 0;
     /* No worse by reference §5 step 2, and close enough by step 3. */
-    if (out->keep_key != out->best_key) return 0;
+    if (out->keep.key != out->best.key) return 0;
     sbik_real share = 1 - s->motion.continuity;
-    if (!(out->keep_norm2 >= share * share * out->best_norm2)) return 0;
-    out->best_mask = out->keep_mask;
-    out->best_norm2 = out->keep_norm2;
+    if (!(out->keep.norm2 >= share * share * out->best.norm2)) return 0;
+    out->best = out->keep;
     out->best_violated = out->keep_violated;
     memcpy(s->best_qdot, s->motion.kept_qdot, (size_t)s->n * sizeof *s->best_qdot);
     return 1;

@@ -647,7 +647,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
     uint32_t violated = (motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)) != 0
                             ? sbik_motion_violated(s, &tree, qdot)
                             : out.best_violated;
-    uint32_t included = chosen_tasks(&tree, out.best_mask);
+    uint32_t included = chosen_tasks(&tree, out.best.mask);
 
     /* The step succeeded: keep its sides for the hysteresis of the next,
      * its command and choice for the motion rules. */
@@ -661,7 +661,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
         report->included = included;
         for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
         report->violated = violated;
-        report->mask = out.best_mask;
+        report->mask = out.best.mask;
         report->enumerated = tree.nenumerated;
         report->candidates = out.candidates;
         report->saturated = tree.nactive > tree.nenumerated;

@@ -7,6 +7,7 @@
 #define SBIK_SOLVER_INTERNAL_H
 
 #include "sbik/sbik_solver.h"
+#include "sbik/sbik_select.h"
 
 enum { SBIK_KIND_EQUALITY = 0, SBIK_KIND_SET = 1 };
 
@@ -133,10 +134,8 @@ typedef struct {
 /* What the enumeration found, and what the step met on the way. */
 typedef struct {
     int have_best;
-    uint32_t best_key;      /* violation vector, j_1 most significant */
-    sbik_real best_norm2;
-    uint32_t best_mask;
-    uint32_t best_violated; /* task bits */
+    sbik_candidate_rank best; /* reference §5's rank of the best so far */
+    uint32_t best_violated;   /* task bits */
     int candidates;
     sbik_real min_singular;
     int damped;
@@ -146,8 +145,8 @@ typedef struct {
      * enumeration met it, its qdot in s->motion.kept_qdot. */
     uint32_t keep_mask;
     int have_keep;
-    uint32_t keep_key, keep_violated;
-    sbik_real keep_norm2;
+    sbik_candidate_rank keep;
+    uint32_t keep_violated;
     int aborted;            /* the trace re-initialised the solver: stop */
 } sbik_outcome;
 

@@ -12,6 +12,7 @@
 #include "sbik_abi.h"
 #include "sbik_linalg.h"
 #include "sbik_solver.h"
+#include "sbik_select.h"
 #include "sbik_rate.h"
 #include "sbik_chain.h"
 
