@@ -4,7 +4,7 @@
  * does not carry a set-based task across a bound (to first order), which
  * the continuous-time method alone cannot promise at a finite dt.
  *
- * Three readings of reference §6 that its text leaves open, chosen so that the
+ * Two readings of reference §6 that its text leaves open, chosen so that the
  * scale corrects the discretisation and never the priorities:
  * - A task that the chosen candidate already violates (reference §5: no
  *   candidate could keep it valid together with the tasks above it) has

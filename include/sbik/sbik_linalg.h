@@ -91,8 +91,8 @@ sbik_real sbik_damping_gain(const sbik_damping *d, sbik_real s);
 int sbik_damping_acts(const sbik_damping *d, sbik_real s);
 
 /* What a pseudoinverse met: its smallest singular value (of the r = min(m, n)),
- * whether damping changed any gain (s < eps), whether any value was dropped
- * (s <= tol), and the SVD's sweeps. */
+ * whether damping changed any gain (damped: some s < eps with lambda_max > 0,
+ * or some s <= tol, dropped; sbik_damping_acts), and the SVD's sweeps. */
 typedef struct {
     sbik_real min_singular;
     int damped;
