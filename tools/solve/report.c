@@ -81,20 +81,6 @@ static uint32_t task_bits(uint32_t mask, const int *act, int k, int enumerated)
     return bits;
 }
 
-/* Lexicographic comparison of two violation vectors over act (priority
- * order): <0, 0, >0. */
-static int compare_violations(uint32_t a, uint32_t b, const int *act, int k)
-{
-    for (int i = 0; i < k; i++) {
-        int va = (int)((a >> act[i]) & 1u);
-        int vb = (int)((b >> act[i]) & 1u);
-        if (va != vb) {
-            return va - vb;
-        }
-    }
-    return 0;
-}
-
 /* A set of tasks, "{1,4}". */
 static void print_task_list(FILE *out, uint32_t bits, int ntasks)
 {
@@ -201,20 +187,36 @@ typedef struct {
     int slots; /* candidate masks the log can hold, 0 .. slots-1 */
 } account;
 
-/* Reference §5's order over traced candidates: a beats b when its
- * violation vector is lexicographically smaller, or equal with a larger
- * norm, or equal with an equal norm and a smaller mask. */
-static int beats(const account *ac, uint32_t a, uint32_t b)
+/* A traced candidate's rank for reference §5's order (sbik_select.h): the
+ * violation key over the active tasks in priority order, the squared norm,
+ * the mask. */
+static sbik_candidate_rank traced_rank(const account *ac, uint32_t m)
 {
     const sbik_solve_log *log = ac->log;
-    int c = compare_violations(log->violated[a], log->violated[b], ac->act, ac->k);
-    if (c != 0) {
-        return c < 0;
+    sbik_candidate_rank rank;
+    rank.key = 0;
+    for (int i = 0; i < ac->k; i++) {
+        if ((log->violated[m] >> ac->act[i]) & 1u) {
+            rank.key |= sbik_violation_bit(ac->k, i);
+        }
     }
-    if (log->norm[a] != log->norm[b]) {
-        return log->norm[a] > log->norm[b];
-    }
-    return a < b;
+    rank.norm2 = log->norm[m] * log->norm[m];
+    rank.mask = m;
+    return rank;
+}
+
+/* a ranks before b by the library's own selection rule. */
+static int beats(const account *ac, uint32_t a, uint32_t b)
+{
+    sbik_candidate_rank ra = traced_rank(ac, a);
+    sbik_candidate_rank rb = traced_rank(ac, b);
+    return sbik_candidate_better(&ra, &rb);
+}
+
+/* a violates exactly the active tasks b violates. */
+static int same_violations(const account *ac, uint32_t a, uint32_t b)
+{
+    return traced_rank(ac, a).key == traced_rank(ac, b).key;
 }
 
 /* A traced candidate with the chosen one's violations and norm (a tie that
@@ -223,8 +225,7 @@ static int ties_chosen(const account *ac, int m)
 {
     const sbik_solve_log *log = ac->log;
     uint32_t chosen = ac->rep->mask;
-    return log->filled[m] && (uint32_t)m != chosen &&
-           compare_violations(log->violated[m], log->violated[chosen], ac->act, ac->k) == 0 &&
+    return log->filled[m] && (uint32_t)m != chosen && same_violations(ac, (uint32_t)m, chosen) &&
            log->norm[m] == log->norm[chosen];
 }
 
@@ -288,7 +289,7 @@ static void explain_choice(FILE *out, const account *ac)
         if (!log->filled[m]) {
             continue;
         }
-        if (compare_violations(log->violated[m], log->violated[chosen], ac->act, ac->k) == 0) {
+        if (same_violations(ac, (uint32_t)m, chosen)) {
             kept++;
         }
         nties += ties_chosen(ac, m);
