@@ -12,9 +12,9 @@ BENCH_WIDE_BUILD ?= $(BUILD)/bench-wide
 BENCH_WIDE_FLAGS := -DSBIK_MAX_JOINTS=30 -DSBIK_MAX_TASKS=24
 BENCH_ARGS ?=
 
-TOOL_EXTRA_bench = tools/gym/gym.c tools/gym/panda.c
-TEST_EXTRA_test_bench_scenarios = tools/bench/scenarios.c tools/gym/gym.c
-TEST_EXTRA_test_equivalence = tools/gym/gym.c
+TOOL_EXTRA_bench = $(GYM_ARM) tools/gym/panda.c
+TEST_EXTRA_test_bench_scenarios = tools/bench/scenarios.c $(GYM_ARM)
+TEST_EXTRA_test_equivalence = $(GYM_ARM)
 
 .PHONY: bench
 bench: $(BUILD)/sbik-bench

@@ -5,8 +5,11 @@
 #               the summaries; then the Panda scenario (docs/panda.md) into
 #               $(BUILD)/gym/panda*. Needs only a C compiler and make.
 
-GYM_SRC := tools/gym/gym.c tools/gym/run.c tools/gym/svg.c tools/gym/figures.c
+GYM_SRC := $(GYM_ARM) tools/gym/run.c tools/gym/svg.c tools/gym/figures.c
 GYM_OUT := $(BUILD)/gym
+
+# sbik-gym links the planar arm fixture (mk/fixtures.mk) beside its own files.
+TOOL_EXTRA_gym = $(GYM_ARM)
 
 # The test links everything of the tool but its main.
 TEST_EXTRA_test_gym := $(GYM_SRC)

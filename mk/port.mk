@@ -6,7 +6,7 @@
 POSIX_PORT := port/posix/sbik_port_posix.c
 
 TEST_EXTRA_test_posix_port := $(POSIX_PORT)
-TOOL_EXTRA_rt := $(POSIX_PORT) tools/gym/gym.c
+TOOL_EXTRA_rt := $(POSIX_PORT) $(GYM_ARM)
 
 .PHONY: rt
 rt: $(BUILD)/sbik-rt
@@ -16,20 +16,21 @@ QEMU ?= qemu-system-arm
 TARGET_TIMEOUT ?= 150
 TARGET_ELF := $(ARM_BUILD)/sbik-target.elf
 TARGET_LD := port/cortex-m/mps2_an386.ld
-TARGET_C := $(wildcard tests/target/*.c) port/cortex-m/sbik_port_cortex_m.c tools/gym/gym.c \
+TARGET_C := $(wildcard tests/target/*.c) port/cortex-m/sbik_port_cortex_m.c $(GYM_ARM) \
             tools/gym/panda.c tools/bench/panda_scene.c
 TARGET_OBJ := $(patsubst %.c,$(ARM_BUILD)/obj/%.o,$(TARGET_C)) \
               $(ARM_BUILD)/obj/port/cortex-m/startup.o
 QEMU_RUN := $(QEMU) -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
             -icount shift=0,sleep=off -kernel
 
-TARGET_HDR := $(wildcard include/sbik/*.h port/*.h tests/target/*.h tools/gym/*.h tools/bench/*.h)
+TARGET_HDR := $(wildcard include/sbik/*.h port/*.h tests/target/*.h tools/gym/*.h tools/bench/*.h \
+              tools/fixtures/*.h)
 define target_compile
 $(ARM_BUILD)/obj/$(1)/%.o: $(1)/%.c $(TARGET_HDR)
 	@mkdir -p $$(dir $$@)
 	$$(ARM_CC) $$(ARM_CFLAGS) -c $$< -o $$@
 endef
-$(foreach d,tests/target port/cortex-m port/template tools/gym tools/bench,$(eval $(call target_compile,$(d))))
+$(foreach d,tests/target port/cortex-m port/template tools/gym tools/bench tools/fixtures,$(eval $(call target_compile,$(d))))
 
 $(ARM_BUILD)/obj/port/cortex-m/startup.o: port/cortex-m/startup.S
 	@mkdir -p $(dir $@)

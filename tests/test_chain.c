@@ -16,7 +16,7 @@
 #include "sbik_test.h"
 #include "sbik/sbik_chain.h"
 #include "../tools/kin/desc.h"
-#include "../tools/gym/gym.h"
+#include "../tools/fixtures/gym_arm.h"
 
 #define PI 3.14159265358979323846
 

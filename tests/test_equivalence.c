@@ -15,7 +15,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "sbik_test.h"
-#include "../tools/gym/gym.h"
+#include "../tools/fixtures/gym_arm.h"
 
 #define MAXN SBIK_MAX_JOINTS
 #define NPROBLEMS 300

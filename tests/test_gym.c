@@ -20,7 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "support/sbik_test.h"
-#include "../tools/gym/gym.h"
+#include "../tools/fixtures/gym_arm.h"
 #include "../tools/gym/run.h"
 #include "../tools/gym/figures.h"
 

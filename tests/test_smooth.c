@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "support/sbik_test.h"
-#include "../tools/gym/gym.h"
+#include "../tools/fixtures/gym_arm.h"
 #include "../tools/gym/run.h"
 #include "../tools/solve/problem.h"
 

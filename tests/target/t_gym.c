@@ -11,7 +11,7 @@
 #include "t_suites.h"
 #include "sbik/sbik_rate.h"
 #include "../../port/sbik_port.h"
-#include "../../tools/gym/gym.h"
+#include "../../tools/fixtures/gym_arm.h"
 
 #ifndef TARGET_GYM_STEPS
 #define TARGET_GYM_STEPS 15000 /* the whole 15 s run */

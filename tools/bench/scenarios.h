@@ -23,7 +23,7 @@
 #define SBIK_BENCH_SCENARIOS_H
 
 #include "sbik/sbik.h"
-#include "../gym/gym.h"
+#include "../fixtures/gym_arm.h"
 
 #define BENCH_ARM_MAX_DOF 30
 #define BENCH_WIDE_DOF 30

@@ -77,7 +77,7 @@ void panda_desired_rotation(const panda_world *w, const panda_target *des, sbik_
     omega[2] = P_COS(des->tilt) * des->yaw_rate;
 }
 
-/* The cosine blend of gym.c (docs/gym.md) for every coordinate. */
+/* The cosine blend of gym_arm.c (docs/gym.md) for every coordinate. */
 void panda_path(const panda_world *w, sbik_real t, panda_target *des)
 {
     int last = w->waypoints - 1, seg;

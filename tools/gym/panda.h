@@ -4,7 +4,7 @@
  * force, in turn, a joint limit, the forearm and hand near a sphere, the
  * table and the pointing cone. docs/panda.md records it exactly.
  *
- * A reusable module like gym.c: no stdio, no malloc, no globals. One run:
+ * A reusable module like ../fixtures/gym_arm.c: no stdio, no malloc, no globals. One run:
  *
  *     panda_world w; sbik_chain c; sbik_solver s; sbik_real q[7], qd[7];
  *     panda_setup(&w, &c, &s, GYM_MODE_SAFE);
@@ -23,7 +23,7 @@
 #define SBIK_GYM_PANDA_H
 
 #include "sbik/sbik.h"
-#include "gym.h"
+#include "../fixtures/gym_arm.h"
 
 #ifdef __cplusplus
 extern "C" {

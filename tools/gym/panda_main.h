@@ -2,7 +2,7 @@
 #ifndef SBIK_GYM_PANDA_MAIN_H
 #define SBIK_GYM_PANDA_MAIN_H
 
-#include "gym.h"
+#include "../fixtures/gym_arm.h"
 
 /* Run the Panda in mode; csv ("-": standard output), summary (NULL:
  * standard error), svg (folder) as sbik-gym's options. Exit status. */

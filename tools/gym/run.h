@@ -7,7 +7,7 @@
 
 #include <stdio.h>
 #include <stdint.h>
-#include "gym.h"
+#include "../fixtures/gym_arm.h"
 
 /* CSV header, exactly as docs/gym.md specifies it. */
 #define GYM_CSV_HEADER "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,x,y,xd,yd,dist,phi,active,chosen"

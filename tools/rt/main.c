@@ -20,7 +20,7 @@
 #include "sbik/sbik.h"
 #include "sbik/sbik_rate.h"
 #include "../../port/posix/sbik_port_posix.h"
-#include "../gym/gym.h"
+#include "../fixtures/gym_arm.h"
 
 #define PERIOD_NS 1000000u
 
