@@ -16,7 +16,8 @@ QEMU ?= qemu-system-arm
 TARGET_TIMEOUT ?= 150
 TARGET_ELF := $(ARM_BUILD)/sbik-target.elf
 TARGET_LD := port/cortex-m/mps2_an386.ld
-TARGET_C := $(wildcard tests/target/*.c) port/cortex-m/sbik_port_cortex_m.c $(GYM_ARM) \
+TARGET_C := $(wildcard tests/target/*.c) tests/support/sbik_test_common.c \
+            port/cortex-m/sbik_port_cortex_m.c $(GYM_ARM) \
             tools/gym/panda.c tools/bench/panda_scene.c
 TARGET_OBJ := $(patsubst %.c,$(ARM_BUILD)/obj/%.o,$(TARGET_C)) \
               $(ARM_BUILD)/obj/port/cortex-m/startup.o
@@ -24,13 +25,13 @@ QEMU_RUN := $(QEMU) -M mps2-an386 -nographic -semihosting-config enable=on,targe
             -icount shift=0,sleep=off -kernel
 
 TARGET_HDR := $(wildcard include/sbik/*.h port/*.h tests/target/*.h tools/gym/*.h tools/bench/*.h \
-              tools/fixtures/*.h)
+              tools/fixtures/*.h tests/support/sbik_test_common.h)
 define target_compile
 $(ARM_BUILD)/obj/$(1)/%.o: $(1)/%.c $(TARGET_HDR)
 	@mkdir -p $$(dir $$@)
 	$$(ARM_CC) $$(ARM_CFLAGS) -c $$< -o $$@
 endef
-$(foreach d,tests/target port/cortex-m port/template tools/gym tools/bench tools/fixtures,$(eval $(call target_compile,$(d))))
+$(foreach d,tests/target tests/support port/cortex-m port/template tools/gym tools/bench tools/fixtures,$(eval $(call target_compile,$(d))))
 
 $(ARM_BUILD)/obj/port/cortex-m/startup.o: port/cortex-m/startup.S
 	@mkdir -p $(dir $@)

@@ -163,22 +163,3 @@ void la_guard_free(la_guarded *g)
     free(g->raw);
     g->raw = NULL;
 }
-
-void la_poison(void *p, size_t size)
-{
-    memset(p, LA_UNTOUCHED, size);
-}
-
-int la_untouched(const void *p, size_t size)
-{
-    static unsigned char pattern[4096];
-    if (pattern[0] != LA_UNTOUCHED) memset(pattern, LA_UNTOUCHED, sizeof pattern);
-    const unsigned char *b = p;
-    while (size > 0) {
-        size_t len = size < sizeof pattern ? size : sizeof pattern;
-        if (memcmp(b, pattern, len) != 0) return 0;
-        b += len;
-        size -= len;
-    }
-    return 1;
-}

@@ -57,9 +57,4 @@ void la_guard_check_at(const la_guarded *g, const char *file, int line);
 #define la_guard_check(g) la_guard_check_at((g), __FILE__, __LINE__)
 void la_guard_free(la_guarded *g);
 
-/* An output that must stay untouched: fill with a pattern, check it later. */
-#define LA_UNTOUCHED 0x5A
-void la_poison(void *p, size_t size);
-int la_untouched(const void *p, size_t size);
-
 #endif /* LA_CHECK_H */

@@ -7,7 +7,6 @@
 #include "sbik_test.h"
 #include "../tools/bench/scenarios.h"
 
-#define PI 3.14159265358979323846
 
 static sbik_solver solver;
 static bench_scene scene;
@@ -40,8 +39,8 @@ static void check_gym_worst(sbik_method method)
     assert_near(qd[3], -0.0698, 5e-5);
     /* Joints 1 and 4 sit 2 deg past their thresholds (85, 115 deg): at gain
      * 2 the included unit rows, on top, give exactly -4 deg/s each. */
-    assert_near(qd[0], -4 * PI / 180, 20 * TEST_EPS);
-    assert_near(qd[3], -4 * PI / 180, 20 * TEST_EPS);
+    assert_near(qd[0], -4 * TEST_PI / 180, 20 * TEST_EPS);
+    assert_near(qd[3], -4 * TEST_PI / 180, 20 * TEST_EPS);
 }
 
 static void test_gym_worst_matches_issue_shared_prefix(void **state)
@@ -117,7 +116,7 @@ static void test_arm7_enumerates_128_and_methods_agree(void **state)
      * its threshold (upper side for even joints). */
     for (int i = 0; i < BENCH_ARM7_DOF; i++) {
         if (!((rf.included >> i) & 1u)) continue;
-        double expect = (i % 2 == 0 ? -4.0 : 4.0) * PI / 180;
+        double expect = (i % 2 == 0 ? -4.0 : 4.0) * TEST_PI / 180;
         assert_near(qf[i], expect, 1e3 * TEST_EPS);
     }
 }

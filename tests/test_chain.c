@@ -18,7 +18,6 @@
 #include "../tools/kin/desc.h"
 #include "../tools/fixtures/gym_arm.h"
 
-#define PI 3.14159265358979323846
 
 #ifdef SBIK_USE_FLOAT
 #define FK_TOL 3e-5
@@ -278,7 +277,7 @@ static void random_frame(test_rng *rng, sbik_frame_spec *f)
 {
     for (int k = 0; k < 3; k++) {
         f->xyz[k] = (sbik_real)test_rng_range(rng, -0.5, 0.5);
-        f->rpy[k] = (sbik_real)test_rng_range(rng, -PI, PI);
+        f->rpy[k] = (sbik_real)test_rng_range(rng, -TEST_PI, TEST_PI);
     }
 }
 
@@ -294,7 +293,7 @@ static void random_chain(test_rng *rng, int n, sbik_joint_spec *joints, sbik_cha
         if (test_rng_uniform(rng) < 0.3) j->type = (sbik_joint_type)(1 - j->type);
         j->form = (sbik_joint_form)(i % 3);
         j->a = (sbik_real)test_rng_range(rng, -0.5, 0.5);
-        j->alpha = (sbik_real)test_rng_range(rng, -PI, PI);
+        j->alpha = (sbik_real)test_rng_range(rng, -TEST_PI, TEST_PI);
         j->fixed = (sbik_real)test_rng_range(rng, -0.5, 0.5);
         j->offset = (sbik_real)test_rng_range(rng, -1, 1);
         random_frame(rng, &j->origin);
@@ -395,7 +394,7 @@ static void test_zero_poses_match_the_published_geometry(void **state)
     /* The Panda's elbow at q4 = -pi/2 (others zero): the forearm horizontal,
      * so the wrist centre (frame 5) is 0.384 m out from the elbow (x =
      * 0.0825) and the -0.0825 offset lifts it: z = 0.333 + 0.316 + 0.0825. */
-    sbik_real q[7] = {0, 0, 0, (sbik_real)(-PI / 2), 0, 0, 0};
+    sbik_real q[7] = {0, 0, 0, (sbik_real)(-TEST_PI / 2), 0, 0, 0};
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
     assert_int_equal(sbik_chain_frame(&chain, 5, NULL, p), SBIK_OK);
     const sbik_real wrist[3] = {SBIK_R(0.4665), 0, SBIK_R(0.7315)};

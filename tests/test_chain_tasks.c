@@ -10,7 +10,6 @@
 #include "sbik_test.h"
 #include "sbik/sbik_chain.h"
 
-#define PI 3.14159265358979323846
 
 #ifdef SBIK_USE_FLOAT
 #define FD_STEP 3e-3
@@ -32,7 +31,7 @@ static void panda(void)
 {
     static const double a[7] = {0, 0, 0, 0.0825, -0.0825, 0, 0.088};
     static const double d[7] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
-    static const double alpha[7] = {0, -PI / 2, PI / 2, PI / 2, -PI / 2, PI / 2, PI / 2};
+    static const double alpha[7] = {0, -TEST_PI / 2, TEST_PI / 2, TEST_PI / 2, -TEST_PI / 2, TEST_PI / 2, TEST_PI / 2};
     static sbik_joint_spec j[7];
     sbik_chain_desc desc;
     memset(&desc, 0, sizeof desc);
@@ -98,13 +97,6 @@ static void random_q(test_rng *rng, sbik_real q[7])
     for (int i = 0; i < 7; i++) q[i] = (sbik_real)test_rng_range(rng, -2, 2);
 }
 
-static int all_finite(int n, const sbik_real *x)
-{
-    for (int i = 0; i < n; i++)
-        if (!isfinite(x[i])) return 0;
-    return 1;
-}
-
 static void test_pointing_jacobian_matches_finite_differences(void **state)
 {
     (void)state;
@@ -138,8 +130,8 @@ static void test_pointing_singular_at_zero_and_pi(void **state)
     /* angle pi: a nonzero gradient, and a step against it turns the axis
      * back (the angle falls below pi at first order) */
     assert_int_equal(sbik_chain_eval_pointing(&chain, 8, axis, up, &sigma, J), SBIK_OK);
-    assert_near(sigma, PI, 1e-6);
-    assert_true(all_finite(7, J));
+    assert_near(sigma, TEST_PI, 1e-6);
+    assert_true(test_all_finite(7, J));
     double norm2 = 0;
     for (int j = 0; j < 7; j++) norm2 += (double)(J[j] * J[j]);
     assert_true(norm2 > 0.5);
@@ -148,7 +140,7 @@ static void test_pointing_singular_at_zero_and_pi(void **state)
     sbik_real after, Ja[7];
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
     assert_int_equal(sbik_chain_eval_pointing(&chain, 8, axis, up, &after, Ja), SBIK_OK);
-    assert_true((double)after < PI - 0.5 * h * norm2);
+    assert_true((double)after < TEST_PI - 0.5 * h * norm2);
     /* a zero axis or direction is refused */
     const sbik_real nil[3] = {0, 0, 0};
     assert_int_equal(sbik_chain_eval_pointing(&chain, 8, nil, up, &sigma, J), SBIK_ERR_PARAM);
@@ -175,7 +167,7 @@ static void test_rotation_error_recovers_the_rotation_vector(void **state)
     (void)state;
     test_rng rng;
     static const double angles[] = {0, 1e-12, 1e-6, 0.3, 1.5, 1.5707963, 1.6, 2.5, 3.0,
-                                    PI - 1e-4, PI - 1e-7, PI};
+                                    TEST_PI - 1e-4, TEST_PI - 1e-7, TEST_PI};
     test_rng_seed(&rng, 5);
     for (int s = 0; s < 60; s++) {
         double base[3], v[3], Rb[9], Rv[9], Rd[9];
@@ -196,7 +188,7 @@ static void test_rotation_error_recovers_the_rotation_vector(void **state)
             Rdes[k] = (sbik_real)Rd[k];
         }
         sbik_rotation_error(Rdes, R, err);
-        assert_true(all_finite(3, err));
+        assert_true(test_all_finite(3, err));
         /* at pi the opposite vector is the same rotation */
         double same = 0, opposite = 0;
         for (int k = 0; k < 3; k++) {
@@ -208,7 +200,7 @@ static void test_rotation_error_recovers_the_rotation_vector(void **state)
 #else
         double tol = angle > 3.0 ? 1e-7 : 1e-12;
 #endif
-        if (angle < PI - 1e-3) assert_true(same <= tol);
+        if (angle < TEST_PI - 1e-3) assert_true(same <= tol);
         else assert_true(fmin(same, opposite) <= tol);
     }
 }
@@ -256,7 +248,7 @@ static void test_clearance_degenerate_capsules_are_finite(void **state)
         memcpy(c.sphere.centre, p, sizeof p);
         assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J), SBIK_OK);
         assert_near(sigma, -0.14, TOL);
-        assert_true(all_finite(7, J));
+        assert_true(test_all_finite(7, J));
         double norm2 = 0;
         for (int j = 0; j < 7; j++) norm2 += (double)(J[j] * J[j]);
         assert_true(norm2 > 1e-4);
@@ -393,12 +385,12 @@ static void test_equality_feeds_give_the_solver_the_chain_rows(void **state)
     id = single_task(3);
     assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x3u, rest), SBIK_OK);
     assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
-    assert_true(all_finite(7, qd));
+    assert_true(test_all_finite(7, qd));
     assert_near(qd[0], rest[0] - q[0], SOLVE_TOL);
     id = single_task(6);
     assert_int_equal(sbik_chain_feed_orientation(&solver, id, &chain, 8, Rd, NULL), SBIK_OK);
     assert_true(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep) >= 0);
-    assert_true(all_finite(7, qd));
+    assert_true(test_all_finite(7, qd));
     id = single_task(3);
     /* bad masks and row counts are refused */
     assert_int_equal(sbik_chain_feed_posture(&solver, id, &chain, 0x80u, rest), SBIK_ERR_PARAM);

@@ -24,7 +24,7 @@
 #include "../tools/gym/run.h"
 #include "../tools/gym/figures.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG (TEST_PI / 180.0)
 #define NCOL 17
 #define ROWS (GYM_STEPS + 1)
 
@@ -195,12 +195,12 @@ static void test_path_passes_gym_md_waypoints_at_rest(void **state)
     assert_near(pd[0], p0[0], tol);
     assert_near(pd[1], (double)p0[1] + 0.3, tol);
     assert_near(pv[0], 0, tol);
-    assert_near(pv[1], 0.1 * 3.14159265358979323846, tol);
+    assert_near(pv[1], 0.1 * TEST_PI, tol);
     /* Mid-segment 3 (t = 11.5): half way between (-1.5, 0.5) and p0. */
     gym_path(&w, SBIK_R(11.5), pd, pv);
     assert_near(pd[0], 0.5 * (-1.5 + (double)p0[0]), tol);
     assert_near(pd[1], 0.5 * (0.5 + (double)p0[1]), tol);
-    assert_near(pv[0], 3.14159265358979323846 / 2 * ((double)p0[0] + 1.5) / 7, tol);
+    assert_near(pv[0], TEST_PI / 2 * ((double)p0[0] + 1.5) / 7, tol);
     free(s);
 }
 

@@ -485,7 +485,7 @@ static sbik_svd_work work;
 
 static void assert_untouched(void)
 {
-    assert_true(la_untouched(&out, sizeof out));
+    assert_true(test_untouched(&out, sizeof out));
 }
 
 static void test_pinv_nullspace_refuse_nonfinite_anywhere(void **state)
@@ -501,7 +501,7 @@ static void test_pinv_nullspace_refuse_nonfinite_anywhere(void **state)
         la_gaussian(&rng, m, n, T1);
         la_round(m * n, T1, A_buf);
         /* poisoned once: a refused call writes nothing, so the pattern must last */
-        la_poison(&out, sizeof out);
+        test_poison(&out, sizeof out);
         for (int pos = 0; pos < m * n; pos++) {
             sbik_real keep = A_buf[pos];
             for (int b = 0; b < 3; b++) {
@@ -510,9 +510,9 @@ static void test_pinv_nullspace_refuse_nonfinite_anywhere(void **state)
                 if (st != SBIK_ERR_NONFINITE) fail_msg("pinv %dx%d bad at %d: %s", m, n, pos, sbik_status_str(st));
                 st = sbik_nullspace(m, n, A_buf, &d, out.N, &out.info, &work);
                 if (st != SBIK_ERR_NONFINITE) fail_msg("nullspace %dx%d bad at %d: %s", m, n, pos, sbik_status_str(st));
-                if (!la_untouched(out.P, sizeof(sbik_real) * (size_t)(n * m)) ||
-                    !la_untouched(out.N, sizeof(sbik_real) * (size_t)(n * n)) ||
-                    !la_untouched(&out.info, sizeof out.info))
+                if (!test_untouched(out.P, sizeof(sbik_real) * (size_t)(n * m)) ||
+                    !test_untouched(out.N, sizeof(sbik_real) * (size_t)(n * n)) ||
+                    !test_untouched(&out.info, sizeof out.info))
                     fail_msg("%dx%d bad at %d: an output was written", m, n, pos);
             }
             A_buf[pos] = keep;
@@ -531,7 +531,7 @@ static void test_pinv_nullspace_refuse_bad_sizes(void **state)
                               { 1, MAXR + 1 }, { MAXC + 1, MAXC + 1 }, { MAXR, MAXC + 1 } };
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1];
-        la_poison(&out, sizeof out);
+        test_poison(&out, sizeof out);
         sbik_status st = sbik_pinv(m, n, big, &d, out.P, &out.info, &work);
         if (st != SBIK_ERR_SIZE) fail_msg("pinv %dx%d: %s", m, n, sbik_status_str(st));
         if (!(m == 0 && n > 0 && n <= MAXR)) { /* m = 0 is the empty task */
@@ -541,7 +541,7 @@ static void test_pinv_nullspace_refuse_bad_sizes(void **state)
         assert_untouched();
     }
     /* the empty task still needs a valid n */
-    la_poison(&out, sizeof out);
+    test_poison(&out, sizeof out);
     assert_int_equal(sbik_nullspace(0, MAXR + 1, big, &d, out.N, &out.info, &work), SBIK_ERR_SIZE);
     assert_int_equal(sbik_nullspace(0, -2, big, &d, out.N, &out.info, &work), SBIK_ERR_SIZE);
     assert_untouched();
@@ -552,7 +552,7 @@ static void test_pinv_nullspace_refuse_null_and_bad_damping(void **state)
     (void)state;
     sbik_real A[6] = { 1, 2, 3, 4, 5, 7 };
     sbik_damping d = damping(1e-3, 1e-2, 1e-6);
-    la_poison(&out, sizeof out);
+    test_poison(&out, sizeof out);
     assert_int_equal(sbik_pinv(2, 3, NULL, &d, out.P, &out.info, &work), SBIK_ERR_NULL);
     assert_int_equal(sbik_pinv(2, 3, A, NULL, out.P, &out.info, &work), SBIK_ERR_NULL);
     assert_int_equal(sbik_pinv(2, 3, A, &d, out.P, &out.info, NULL), SBIK_ERR_NULL);

@@ -302,13 +302,6 @@ static void hilbert(int n, sbik_real *A)
         for (int j = 0; j < n; j++) A[i * n + j] = (sbik_real)(1.0 / (double)(i + j + 1));
 }
 
-static int all_finite(int count, const sbik_real *x)
-{
-    for (int i = 0; i < count; i++)
-        if (!isfinite(x[i])) return 0;
-    return 1;
-}
-
 /*
  * A cap of 1 sweep cannot diagonalise a dense 12 x 12 or a Hilbert matrix:
  * the call must stop after exactly one sweep, say so, and still write finite
@@ -337,9 +330,9 @@ static void test_svd_sweep_cap_one_is_not_converged(void **state)
         assert_int_equal(st, SBIK_WARN_NOT_CONVERGED);
         assert_false(SBIK_FAILED(st));
         assert_int_equal(sweeps, 1);
-        assert_true(all_finite(n * n, U));
-        assert_true(all_finite(n * n, V));
-        assert_true(all_finite(n, s));
+        assert_true(test_all_finite(n * n, U));
+        assert_true(test_all_finite(n * n, V));
+        assert_true(test_all_finite(n, s));
         for (int i = 0; i < n; i++) assert_true(s[i] >= 0);
 
         /* The same matrix uncapped converges; every smaller cap stops at it. */
@@ -366,10 +359,10 @@ typedef struct {
     int sweeps;
 } svd_out;
 
-static void poison_out(svd_out *o) { la_poison(o, sizeof *o); }
+static void poison_out(svd_out *o) { test_poison(o, sizeof *o); }
 static void assert_out_untouched(const svd_out *o)
 {
-    assert_true(la_untouched(o, sizeof *o));
+    assert_true(test_untouched(o, sizeof *o));
 }
 
 static void test_svd_rejects_nonfinite_anywhere(void **state)
@@ -395,10 +388,10 @@ static void test_svd_rejects_nonfinite_anywhere(void **state)
                 if (st != SBIK_ERR_NONFINITE)
                     fail_msg("%dx%d, %g at %d: status %s", m, n, (double)bad[b], pos, sbik_status_str(st));
                 int r = rmin(m, n);
-                if (!la_untouched(out.U, sizeof(sbik_real) * (size_t)(m * r)) ||
-                    !la_untouched(out.s, sizeof(sbik_real) * (size_t)r) ||
-                    !la_untouched(out.V, sizeof(sbik_real) * (size_t)(n * r)) ||
-                    !la_untouched(&out.sweeps, sizeof out.sweeps))
+                if (!test_untouched(out.U, sizeof(sbik_real) * (size_t)(m * r)) ||
+                    !test_untouched(out.s, sizeof(sbik_real) * (size_t)r) ||
+                    !test_untouched(out.V, sizeof(sbik_real) * (size_t)(n * r)) ||
+                    !test_untouched(&out.sweeps, sizeof out.sweeps))
                     fail_msg("%dx%d, %g at %d: an output was written", m, n, (double)bad[b], pos);
             }
             A_buf[pos] = keep;

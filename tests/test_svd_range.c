@@ -367,7 +367,7 @@ static void test_pinv_moore_penrose_across_scales(void **state)
         double scale = ldexp(1.0, binary_scales[e]);
         sbik_real A[9], Aplus[9];
         scaled(&c, scale, A);
-        la_poison(Aplus, sizeof Aplus);
+        test_poison(Aplus, sizeof Aplus);
         static sbik_svd_work work;
         sbik_status st = sbik_pinv(3, 3, A, &d, Aplus, NULL, &work);
         /* the sum of the gains 1/s_i bounds the entries of A^+: far beyond
@@ -376,7 +376,7 @@ static void test_pinv_moore_penrose_across_scales(void **state)
         if (bound > 4 * REAL_BIG || (bound > REAL_BIG / 4 && st == SBIK_ERR_RANGE)) {
             if (st != SBIK_ERR_RANGE)
                 fail_msg("scale 2^%d: status %s", binary_scales[e], sbik_status_str(st));
-            assert_true(la_untouched(Aplus, sizeof Aplus));
+            assert_true(test_untouched(Aplus, sizeof Aplus));
             continue;
         }
         if (SBIK_FAILED(st)) fail_msg("scale 2^%d: status %s", binary_scales[e], sbik_status_str(st));

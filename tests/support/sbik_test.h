@@ -1,8 +1,8 @@
 /*
- * sbik_test.h - what every test file shares: a tolerance assert that fails
- * on NaN, guard bytes around output buffers, a seeded random generator that
- * gives the same numbers on every machine, and tolerances scaled to the
- * scalar type. Include after <cmocka.h>'s prerequisites.
+ * sbik_test.h - what every cmocka test file shares: a tolerance assert that
+ * fails on NaN, guard bytes around output buffers, tolerances scaled to the
+ * scalar type, and (sbik_test_common.h) the seeded random generator, the
+ * finiteness scan and the untouched-output pattern. Includes <cmocka.h>.
  */
 #ifndef SBIK_TEST_H
 #define SBIK_TEST_H
@@ -13,6 +13,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include "sbik/sbik.h"
+#include "sbik_test_common.h"
 
 /* Machine epsilon of the build's scalar, as double. */
 #define TEST_EPS ((double)SBIK_REAL_EPSILON)
@@ -29,14 +30,6 @@ void sbik_test_assert_near(double a, double b, double tol, const char *sa, const
     sbik_test_assert_vec_near((n), (a), (b), (double)(tol), #a, #b, __FILE__, __LINE__)
 void sbik_test_assert_vec_near(int n, const sbik_real *a, const sbik_real *b, double tol,
                                const char *sa, const char *sb, const char *file, int line);
-
-/* Deterministic generator (xorshift64*), independent of libc's rand. */
-typedef struct { uint64_t state; } test_rng;
-void test_rng_seed(test_rng *rng, uint64_t seed);
-uint64_t test_rng_next(test_rng *rng);
-double test_rng_uniform(test_rng *rng);             /* [0, 1) */
-double test_rng_range(test_rng *rng, double lo, double hi);
-double test_rng_normal(test_rng *rng);              /* standard normal */
 
 /* Guard bytes: a buffer of `size` bytes with GUARD_BYTES of pattern on both
  * sides. guard_init fills everything with the pattern and returns the usable

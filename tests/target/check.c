@@ -82,21 +82,3 @@ int check_tests_failed(void)
 {
     return tests_failed;
 }
-
-void check_rng_seed(check_rng *rng, uint32_t seed)
-{
-    rng->state = seed * 2654435761u + 1u;
-    if (rng->state == 0) {
-        rng->state = 1;
-    }
-}
-
-double check_rng_range(check_rng *rng, double lo, double hi)
-{
-    uint32_t x = rng->state;
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    rng->state = x;
-    return lo + (hi - lo) * ((double)x / 4294967296.0);
-}

@@ -8,6 +8,7 @@
 #define SBIK_TARGET_CHECK_H
 
 #include "sbik/sbik.h"
+#include "../support/sbik_test_common.h" /* the random generator, shared with the host tests */
 
 /* Fails unless cond holds. */
 #define CHECK(cond) check_true((cond) ? 1 : 0, #cond, __FILE__, __LINE__)
@@ -37,10 +38,5 @@ int check_tests_failed(void);
 
 /* Tolerance scale of the build's scalar (float on the target). */
 #define CHECK_EPS ((double)SBIK_REAL_EPSILON)
-
-/* A deterministic generator (xorshift32), the same numbers everywhere. */
-typedef struct { uint32_t state; } check_rng;
-void check_rng_seed(check_rng *rng, uint32_t seed);
-double check_rng_range(check_rng *rng, double lo, double hi);
 
 #endif /* SBIK_TARGET_CHECK_H */

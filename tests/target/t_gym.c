@@ -23,7 +23,7 @@ static gym_world world;
 
 static sbik_real deg(double d)
 {
-    return (sbik_real)(d * 3.14159265358979323846 / 180.0);
+    return (sbik_real)(d * TEST_PI / 180.0);
 }
 
 /* docs/gym.md safe mode: the joints stay inside their limits, the obstacle

@@ -33,13 +33,13 @@ static void identity(int n, double *Q)
 }
 
 /* Q <- Q G for random plane rotations G: columns stay orthonormal. */
-static void random_rotations(check_rng *rng, int n, double *Q)
+static void random_rotations(test_rng *rng, int n, double *Q)
 {
     int k, i;
     for (k = 0; k < 3 * n * n; ++k) {
-        const int a = (int)check_rng_range(rng, 0, n);
-        const int b = (int)check_rng_range(rng, 0, n);
-        const double t = check_rng_range(rng, -3.14159265, 3.14159265);
+        const int a = (int)test_rng_range(rng, 0, n);
+        const int b = (int)test_rng_range(rng, 0, n);
+        const double t = test_rng_range(rng, -TEST_PI, TEST_PI);
         const double c = cos(t), sn = sin(t);
         if (a == b || a >= n || b >= n) {
             continue;
@@ -52,7 +52,7 @@ static void random_rotations(check_rng *rng, int n, double *Q)
     }
 }
 
-static void build(built *b, check_rng *rng, int m, int n, const double *s)
+static void build(built *b, test_rng *rng, int m, int n, const double *s)
 {
     int i, j, k;
     b->m = m;
@@ -155,11 +155,11 @@ static void svd_known_singular_values(void)
 {
     static const int shapes[][2] = {{3, 4}, {4, 3}, {2, 7}, {6, 6}, {12, 4}, {5, 12}};
     static built b;
-    check_rng rng;
+    test_rng rng;
     unsigned t;
     int k;
 
-    check_rng_seed(&rng, 11);
+    test_rng_seed(&rng, 11);
     for (t = 0; t < sizeof shapes / sizeof shapes[0]; ++t) {
         double s[MAXD];
         for (k = 0; k < MAXD; ++k) {
@@ -175,10 +175,10 @@ static void svd_rank_deficient_and_zero(void)
     static built b;
     static sbik_real U[MAXD * MAXD], V[MAXD * MAXD], s[MAXD];
     const double s3[4] = {2.0, 0.5, 0.0, 0.0};
-    check_rng rng;
+    test_rng rng;
     int i;
 
-    check_rng_seed(&rng, 12);
+    test_rng_seed(&rng, 12);
     build(&b, &rng, 4, 5, s3);
     check_svd_of(&b);
     memset(b.A, 0, sizeof b.A);
@@ -205,9 +205,9 @@ static void pinv_undamped_and_damped(void)
     const double well[4] = {2.0, 1.0, 0.5, 0.25};
     const double near_singular[4] = {1.5, 0.8, 0.004, 0.0};
     sbik_damping d;
-    check_rng rng;
+    test_rng rng;
 
-    check_rng_seed(&rng, 13);
+    test_rng_seed(&rng, 13);
     /* every s >= eps: the Moore-Penrose inverse */
     d.eps = SBIK_R(0.01);
     d.lambda_max = SBIK_R(0.05);
