@@ -4,18 +4,7 @@
 
 #include <math.h>
 #include "sbik/sbik_chain.h"
-
-/* The transcendental functions of the chain, for sbik_real (real_math.h has
- * the solver's). */
-#ifdef SBIK_USE_FLOAT
-static inline sbik_real sbik_sin(sbik_real x) { return sinf(x); }
-static inline sbik_real sbik_cos(sbik_real x) { return cosf(x); }
-static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2f(y, x); }
-#else
-static inline sbik_real sbik_sin(sbik_real x) { return sin(x); }
-static inline sbik_real sbik_cos(sbik_real x) { return cos(x); }
-static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2(y, x); }
-#endif
+#include "real_math.h"
 
 /* A rigid transform: x -> R x + p, R row-major. */
 typedef struct {

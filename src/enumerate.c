@@ -648,16 +648,15 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
         const sbik_real *u = f->vec[j];
         sbik_real uy = ys >= 0 ? u[ys] * y[ys] : dot(n, u, y);
         sbik_real a = f->coef[j] * uy;
-#ifdef SBIK_USE_FLOAT
         /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
          * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
          * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not. In
-         * double the bound is 2e202 / 1e-100, finite. */
-        if (!isfinite(a)) {
+         * double the bound is 2e202 / 1e-100, finite, and the test
+         * compiles away. */
+        if (SBIK_REAL_IS_FLOAT && !isfinite(a)) {
             for (int i = 0; i < n; i++) q_out[i] -= (f->coef[j] * u[i]) * uy;
             continue;
         }
-#endif
         for (int i = 0; i < n; i++) q_out[i] -= a * u[i];
     }
 }

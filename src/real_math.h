@@ -1,5 +1,7 @@
-/* real_math.h - libm functions for sbik_real, so that the float build calls
- * the float functions and nothing is promoted to double behind our back. */
+/* real_math.h - the library's one scalar switch: the libm functions for
+ * sbik_real (so that the float build calls the float functions and nothing
+ * is promoted to double behind our back) and every constant whose value
+ * depends on the scalar type. No other file in src/ tests SBIK_USE_FLOAT. */
 #ifndef SBIK_REAL_MATH_H
 #define SBIK_REAL_MATH_H
 
@@ -12,16 +14,32 @@ static inline sbik_real sbik_fabs(sbik_real x) { return fabsf(x); }
 static inline sbik_real sbik_floor(sbik_real x) { return floorf(x); }
 static inline sbik_real sbik_ldexp(sbik_real x, int e) { return ldexpf(x, e); }
 static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexpf(x, e); }
+static inline sbik_real sbik_sin(sbik_real x) { return sinf(x); }
+static inline sbik_real sbik_cos(sbik_real x) { return cosf(x); }
+static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2f(y, x); }
+#define SBIK_REAL_IS_FLOAT 1
 #define SBIK_REAL_MIN 1.17549435e-38f /* FLT_MIN */
 #define SBIK_REAL_MAX 3.40282347e+38f /* FLT_MAX */
+/* svd.c scales a matrix whose largest entry is outside [2^-40, 2^40] */
+#define SBIK_SCALE_HIGH 0x1p40f
+#define SBIK_SCALE_LOW 0x1p-40f
+/* sbik_params_default's singular value and validity tolerances */
+#define SBIK_DEFAULT_TOL 1e-5f
 #else
 static inline sbik_real sbik_sqrt(sbik_real x) { return sqrt(x); }
 static inline sbik_real sbik_fabs(sbik_real x) { return fabs(x); }
 static inline sbik_real sbik_floor(sbik_real x) { return floor(x); }
 static inline sbik_real sbik_ldexp(sbik_real x, int e) { return ldexp(x, e); }
 static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexp(x, e); }
+static inline sbik_real sbik_sin(sbik_real x) { return sin(x); }
+static inline sbik_real sbik_cos(sbik_real x) { return cos(x); }
+static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2(y, x); }
+#define SBIK_REAL_IS_FLOAT 0
 #define SBIK_REAL_MIN 2.2250738585072014e-308 /* DBL_MIN */
 #define SBIK_REAL_MAX 1.7976931348623157e+308 /* DBL_MAX */
+#define SBIK_SCALE_HIGH 0x1p300
+#define SBIK_SCALE_LOW 0x1p-300
+#define SBIK_DEFAULT_TOL 1e-9
 #endif
 
 /*

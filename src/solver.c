@@ -13,13 +13,8 @@ void sbik_params_default(sbik_params *params)
     if (!params) return;
     params->eps = SBIK_R(1e-2);
     params->lambda_max = SBIK_R(5e-2);
-#ifdef SBIK_USE_FLOAT
-    params->tol = SBIK_R(1e-5);
-    params->vtol = SBIK_R(1e-5);
-#else
-    params->tol = SBIK_R(1e-9);
-    params->vtol = SBIK_R(1e-9);
-#endif
+    params->tol = SBIK_DEFAULT_TOL;
+    params->vtol = SBIK_DEFAULT_TOL;
 }
 
 static sbik_status check_params(const sbik_params *p)

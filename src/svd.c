@@ -139,19 +139,12 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
 
 /*
  * W = A (m >= n) or A^T, column-major, scaled by 2^-e when A's largest
- * entry is outside [2^-SCALE_BITS, 2^SCALE_BITS]: then the largest entry
+ * entry is outside [SBIK_SCALE_LOW, SBIK_SCALE_HIGH] (real_math.h): then the largest entry
  * of W is in [1/2, 1), so no column's square overflows and a matrix of
  * denormals keeps all its bits. A power of two scales exactly (but for
  * entries that fall below the smallest normal, far under eps of the
  * largest). Returns e (0: not scaled, the common case, one pass).
  */
-#ifdef SBIK_USE_FLOAT
-#define SCALE_HIGH 0x1p40f /* 2^SCALE_BITS, SCALE_BITS = 40 */
-#define SCALE_LOW 0x1p-40f
-#else
-#define SCALE_HIGH 0x1p300 /* 2^SCALE_BITS, SCALE_BITS = 300 */
-#define SCALE_LOW 0x1p-300
-#endif
 static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_real *w)
 {
     int rows = transposed ? n : m;
@@ -172,7 +165,7 @@ static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_re
             }
         }
     }
-    if (largest == 0 || (largest >= SCALE_LOW && largest <= SCALE_HIGH)) return 0;
+    if (largest == 0 || (largest >= SBIK_SCALE_LOW && largest <= SBIK_SCALE_HIGH)) return 0;
     int e = 0;
     (void)sbik_frexp(largest, &e);
     for (int i = 0; i < m * n; i++) w[i] = sbik_ldexp(w[i], -e);
