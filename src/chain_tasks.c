@@ -6,6 +6,7 @@
 #include <string.h>
 #include "chain_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 static void cross(const sbik_real a[3], const sbik_real b[3], sbik_real c[3])
 {
@@ -132,7 +133,7 @@ void sbik_rotation_error(const sbik_real R_des[9], const sbik_real R[9], sbik_re
         for (int i = 0; i < 3; i++) err[i] = 0;
         return;
     }
-    if (sbik_dot(3, u, v) < 0)
+    if (sbik_vdot(3, u, v) < 0)
         for (int i = 0; i < 3; i++) u[i] = -u[i];
     for (int i = 0; i < 3; i++) err[i] = angle * u[i];
 }
@@ -195,7 +196,7 @@ sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
     int n = sbik_chain_joints(chain);
     for (int k = 0; k < 3; k++) a[k] = R[k * 3] * u[0] + R[k * 3 + 1] * u[1] + R[k * 3 + 2] * u[2];
     cross(a, d, m);
-    sbik_real s = sbik_norm(3, m), c = sbik_dot(3, a, d);
+    sbik_real s = sbik_norm(3, m), c = sbik_vdot(3, a, d);
     *sigma = sbik_atan2(s, c);
     /* d(angle) = -w . (a x d) / |a x d|. Where |a x d| is at rounding level
      * its direction is noise: at the apex (c > 0) the gradient is taken as
@@ -253,9 +254,9 @@ sbik_status sbik_chain_eval_clearance(const sbik_chain *chain, const sbik_capsul
         diff[k] = sphere->centre[k] - A[k];
     }
     /* The nearest point of the segment, t in [0, 1] (0 for a point). */
-    sbik_real len2 = sbik_dot(3, ab, ab), t = 0;
+    sbik_real len2 = sbik_vdot(3, ab, ab), t = 0;
     if (len2 > 0) {
-        t = sbik_dot(3, diff, ab) / len2;
+        t = sbik_vdot(3, diff, ab) / len2;
         t = t < 0 ? 0 : (t > 1 ? 1 : t);
     }
     for (int k = 0; k < 3; k++) {
@@ -303,7 +304,7 @@ sbik_status sbik_chain_eval_height(const sbik_chain *chain, const sbik_capsule *
     st = sbik_chain_point(chain, capsule->frame, capsule->a, A, NULL);
     if (st == SBIK_OK) st = sbik_chain_point(chain, capsule->frame, capsule->b, B, NULL);
     if (st != SBIK_OK) return st;
-    sbik_real ha = sbik_dot(3, nrm, A), hb = sbik_dot(3, nrm, B);
+    sbik_real ha = sbik_vdot(3, nrm, A), hb = sbik_vdot(3, nrm, B);
     const sbik_real *lowest = hb < ha ? capsule->b : capsule->a;
     *sigma = (hb < ha ? hb : ha) - capsule->radius;
     st = sbik_chain_point(chain, capsule->frame, lowest, A, Jp);

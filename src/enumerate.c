@@ -22,21 +22,7 @@
 #include "solver_internal.h"
 #include "svd_internal.h"
 #include "real_math.h"
-
-/* x . y over n for the hot loops: inlined here (linalg.c's sbik_dot is in
- * another translation unit), with two accumulators so that the additions
- * of a short dot product are not one chain of dependent latencies. */
-static inline sbik_real dot(int n, const sbik_real *x, const sbik_real *y)
-{
-    sbik_real a0 = 0, a1 = 0;
-    int i = 0;
-    for (; i + 1 < n; i += 2) {
-        a0 += x[i] * y[i];
-        a1 += x[i + 1] * y[i + 1];
-    }
-    if (i < n) a0 += x[i] * y[i];
-    return a0 + a1;
-}
+#include "vec.h"
 
 static uint32_t reverse_bits(uint32_t c, int bits)
 {
@@ -123,13 +109,13 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
     uint32_t key = 0, violated = 0;
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
-        sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(s->n, s->task[t].J, qdot);
+        sbik_real rate = (sbik_real)s->step_side[t] * sbik_vdot(s->n, s->task[t].J, qdot);
         if (!(rate <= s->params.vtol)) {
             key |= sbik_violation_bit(tree->nactive, i);
             violated |= (uint32_t)1 << t;
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, dot(s->n, qdot, qdot), out);
+    keep_if_best(s, mask, key, violated, qdot, sbik_vdot(s->n, qdot, qdot), out);
 }
 
 /*
@@ -243,7 +229,7 @@ static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uin
         violated |= plan->dense_task[1];
     }
     for (int d = 2; d < nd; d++) {
-        if (!(plan->dense_side[d] * dot(n, plan->dense_J[d], qdot) <= vtol)) {
+        if (!(plan->dense_side[d] * sbik_vdot(n, plan->dense_J[d], qdot) <= vtol)) {
             key |= plan->dense_key[d];
             violated |= plan->dense_task[d];
         }
@@ -287,7 +273,7 @@ static void add_velocity(int n, const sbik_real *restrict N, int sym,
             q_out[i] = a;
         }
     } else {
-        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + dot(n, N + i * n, y);
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + sbik_vdot(n, N + i * n, y);
     }
 }
 
@@ -522,7 +508,7 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
         sbik_real Nu[SBIK_MAX_JOINTS];
-        for (int i = 0; i < n; i++) Nu[i] = Nin ? dot(n, Nin + i * n, u) : u[i];
+        for (int i = 0; i < n; i++) Nu[i] = Nin ? sbik_vdot(n, Nin + i * n, u) : u[i];
         for (int i = 0; i < n; i++) {
             sbik_real cNu = f->coef[j] * Nu[i];
             for (int k = 0; k < n; k++) Nout[i * n + k] -= cNu * u[k];
@@ -593,7 +579,7 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
         if (rows == 2) {
             orthogonalise_rows(n, W, W + n, &norm2[0], &norm2[1]);
         } else {
-            norm2[0] = dot(n, W, W);
+            norm2[0] = sbik_vdot(n, W, W);
         }
         for (int r = 0; r < rows; r++) {
             sbik_real *w = W + r * n;
@@ -646,7 +632,7 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
     add_velocity(n, N, 1, y, ys, q_in, q_out);
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
-        sbik_real uy = ys >= 0 ? u[ys] * y[ys] : dot(n, u, y);
+        sbik_real uy = ys >= 0 ? u[ys] * y[ys] : sbik_vdot(n, u, y);
         sbik_real a = f->coef[j] * uy;
         /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
          * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
@@ -777,7 +763,7 @@ static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik
             }
             if (info.damped) out->damped = 1;
             sbik_apply_pinv(s, task->rows, task->J, s->sigma_ref[t], y, out);
-            for (int i = 0; i < n; i++) qdot[i] += sbik_dot(n, N + i * n, y);
+            for (int i = 0; i < n; i++) qdot[i] += sbik_vdot(n, N + i * n, y);
             memcpy(s->stack + stacked * n, task->J, (size_t)(task->rows * n) * sizeof *task->J);
             stacked += task->rows;
         }

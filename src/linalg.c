@@ -1,6 +1,7 @@
 /* linalg.c - the small dense kernels. Sizes are trusted: callers check. */
 #include "sbik/sbik_linalg.h"
 #include "real_math.h"
+#include "vec.h"
 
 void sbik_mat_vec(int m, int n, const sbik_real *A, const sbik_real *x, sbik_real *y)
 {
@@ -20,9 +21,7 @@ void sbik_mat_mul(int m, int n, int p, const sbik_real *A, const sbik_real *B, s
 
 sbik_real sbik_dot(int n, const sbik_real *x, const sbik_real *y)
 {
-    sbik_real acc = 0;
-    for (int i = 0; i < n; i++) acc += x[i] * y[i];
-    return acc;
+    return sbik_vdot(n, x, y);
 }
 
 sbik_real sbik_norm(int n, const sbik_real *x)

@@ -22,6 +22,7 @@
 #include <string.h>
 #include "solver_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 /* The guard of every call (sbik_solver_status: initialised, not refused). */
 static sbik_status check_solver(const sbik_solver_impl *s)
@@ -291,7 +292,7 @@ static sbik_real hard_floor(const sbik_solver_impl *s, sbik_real dt, uint32_t vi
         const sbik_set_spec *set = &task->set;
         sbik_real sigma = task->sigma, f = 0;
         if (!(sigma >= set->min && sigma <= set->max)) continue;
-        sbik_real r0 = sbik_dot(n, task->J, base), r1 = sbik_dot(n, task->J, target);
+        sbik_real r0 = sbik_vdot(n, task->J, base), r1 = sbik_vdot(n, task->J, target);
         if (isfinite(set->max)) {
             sbik_real room = set->max - sigma + (slack ? rounding(sigma, set->max) : 0);
             f = floor_for(r0, r1, approach_speed(s, task->J, room, dt) + vtol);
@@ -381,7 +382,7 @@ uint32_t sbik_motion_violated(const sbik_solver_impl *s, const sbik_tree *tree,
     uint32_t bits = 0;
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
-        sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(s->n, s->task[t].J, qdot);
+        sbik_real rate = (sbik_real)s->step_side[t] * sbik_vdot(s->n, s->task[t].J, qdot);
         if (!(rate <= s->params.vtol)) bits |= (uint32_t)1 << t;
     }
     return bits;

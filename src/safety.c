@@ -19,6 +19,7 @@
  */
 #include "solver_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 /* The largest alpha keeping task's sigma + alpha * dt * rate inside its set;
  * with acceleration limits, within what they can still stop (motion.c). */
@@ -67,7 +68,7 @@ sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sb
     for (int t = 0; t < s->ntasks; t++) {
         const sbik_task_record *task = &s->task[t];
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
-        sbik_real rate = sbik_dot(n, task->J, qdot);
+        sbik_real rate = sbik_vdot(n, task->J, qdot);
         sbik_real a = set_scale(s, task, rate, dt);
         if (a < alpha) {
             alpha = a;

@@ -7,6 +7,7 @@
 #include "solver_internal.h"
 #include "svd_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 void sbik_params_default(sbik_params *params)
 {
@@ -480,7 +481,7 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
         if (sbik_damping_acts(&d, sv)) out->damped = 1;
         sbik_real g = sbik_damping_gain(&d, sv);
         if (g == 0) continue;
-        sbik_real c = g * sbik_dot(rows, sbik_svd_ucol(&s->svd, j), rhs);
+        sbik_real c = g * sbik_vdot(rows, sbik_svd_ucol(&s->svd, j), rhs);
         const sbik_real *v = sbik_svd_vcol(&s->svd, j);
         for (int i = 0; i < n; i++) y[i] += c * v[i];
     }
@@ -498,12 +499,8 @@ static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
         return;
     }
     sbik_damping d = sbik_solver_damping(s);
-    /* ||J|| as sqrt(J . J) while the square is a normal number (a Jacobian
-     * row, in any sane units); sbik_norm's scaling only where it could
-     * overflow or lose bits to underflow. */
-    sbik_real sv2 = sbik_dot(n, task->J, task->J);
-    int plain = sbik_square_is_safe(sv2);
-    sbik_real sv = plain ? sbik_sqrt(sv2) : sbik_norm(n, task->J);
+    int plain;
+    sbik_real sv = sbik_vnorm(n, task->J, &plain);
     if (sv < out->min_singular) out->min_singular = sv;
     if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);

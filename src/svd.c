@@ -11,23 +11,13 @@
 #include "sbik/sbik_linalg.h"
 #include "svd_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 static int dims_ok(int m, int n)
 {
     int big = m > n ? m : n;
     int small = m > n ? n : m;
     return small >= 1 && big <= SBIK_SVD_MAX_ROWS && small <= SBIK_SVD_MAX_COLS;
-}
-
-/* ||x|| as sqrt(x . x) while the square is a normal number (the columns
- * of the small matrices met here); sbik_norm's scaling, with a division
- * per entry, only where the square could overflow or underflow. */
-static sbik_real column_norm(int n, const sbik_real *x)
-{
-    sbik_real x2 = 0;
-    for (int i = 0; i < n; i++) x2 += x[i] * x[i];
-    if (x2 >= SBIK_REAL_MIN && x2 <= 1 / SBIK_REAL_MIN) return sbik_sqrt(x2);
-    return sbik_norm(n, x);
 }
 
 static void swap_columns(sbik_real *a, sbik_real *b, int len)
@@ -124,14 +114,14 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
                               sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
                               sbik_real threshold)
 {
-    sbik_real alpha = sbik_dot(rows, wp, wp);
-    sbik_real beta = sbik_dot(rows, wq, wq);
+    sbik_real alpha = sbik_vdot(rows, wp, wp);
+    sbik_real beta = sbik_vdot(rows, wq, wq);
     if (!sbik_square_is_safe(alpha) || !sbik_square_is_safe(beta)) {
         return orthogonalise_pair_scaled(wp, wq, vp, vq, noise_p, noise_q, rows, cols, threshold);
     }
     sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
     if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
-    sbik_real gamma = sbik_dot(rows, wp, wq);
+    sbik_real gamma = sbik_vdot(rows, wp, wq);
     if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
     sbik_real zeta = (beta - alpha) / (2 * gamma);
     return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
@@ -184,7 +174,7 @@ static int collect_values(sbik_svd_work *work, int shift)
     /* A column down to its rounding error is a zero singular value. */
     sbik_real *s = work->s;
     for (int j = 0; j < cols; j++) {
-        s[j] = column_norm(rows, w + j * rows);
+        s[j] = sbik_vnorm(rows, w + j * rows, NULL);
         if (!(s[j] > noise[j])) s[j] = 0;
     }
     for (int j = 0; j < cols - 1; j++) {
@@ -244,7 +234,7 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
     for (int i = 0; i < cols * cols; i++) v[i] = 0;
     for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
     sbik_real *noise = work->noise;
-    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * column_norm(rows, w + j * rows);
+    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * sbik_vnorm(rows, w + j * rows, NULL);
 
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
      * factor rows allows for the rounding of a dot product of that length. */
@@ -277,7 +267,7 @@ static sbik_real residual_of(sbik_svd_work *work, int j, int e)
     for (int pass = 0; pass < 2; pass++) {
         for (int k = 0; k < j; k++) {
             const sbik_real *b = work->w + k * rows;
-            sbik_real d = sbik_dot(rows, b, u);
+            sbik_real d = sbik_vdot(rows, b, u);
             for (int i = 0; i < rows; i++) u[i] -= d * b[i];
         }
     }
