@@ -2,6 +2,16 @@
  * enumerate.c - the candidates of one step (reference §4) and the a-posteriori
  * choice among them (reference §5).
  *
+ * The steps, in the order a reader meets them below:
+ *   1. the candidate order (next_candidate), shared by both methods and by
+ *      sbik_enumeration_work;
+ *   2. the choice (keep_if_best, with sbik_candidate_better of select.c);
+ *   3. the shared-prefix method: the plan of the step (make_plan), the
+ *      kernels, a level's velocity and fold (walk_level, whose
+ *      specialisations are chosen in velocity_form_of and analyse_fold
+ *      only), the walk over the candidates (enumerate_shared_prefix);
+ *   4. the reference method (enumerate_reference).
+ *
  * Candidate c (0 <= c < 2^e, e enumerated tasks) includes enumerated task b
  * when bit (e-1-b) of c is set, so that consecutive values of c agree on the
  * decisions of the highest-priority tasks and differ only below the highest
@@ -24,12 +34,7 @@
 #include "real_math.h"
 #include "vec.h"
 
-static uint32_t reverse_bits(uint32_t c, int bits)
-{
-    uint32_t r = 0;
-    for (int b = 0; b < bits; b++) r |= ((c >> b) & 1u) << (bits - 1 - b);
-    return r;
-}
+/* ---- 1. the candidate order ---- */
 
 /* Index of the lowest set bit of x > 0 (bounded: x has at most 32 bits).
  * GCC and Clang have it as one or two instructions (rbit + clz on a
@@ -45,12 +50,16 @@ static int lowest_bit(uint32_t x)
 #endif
 }
 
-/* The level at which candidate c > 0 first differs from c - 1: the
- * decisions at and below its lowest set bit changed, the highest of them is
- * enumerated task e - 1 - lowest_bit(c). */
-static int restart_level(const sbik_tree *tree, uint32_t c)
+/* Candidate c > 0 after candidate c - 1, whose mask is *mask: c's bits
+ * 0..h flipped (h its lowest set bit), which are the decisions of
+ * enumerated tasks e-1-h .. e-1, the top h+1 bits of the mask. Updates
+ * *mask and returns the level of the highest decision that changed, where
+ * c's walk restarts. */
+static int next_candidate(const sbik_tree *tree, uint32_t c, uint32_t *mask)
 {
-    return tree->branch_level[tree->nenumerated - 1 - lowest_bit(c)];
+    int e = tree->nenumerated, h = lowest_bit(c);
+    *mask ^= (((uint32_t)2 << h) - 1) << (e - 1 - h);
+    return tree->branch_level[e - 1 - h];
 }
 
 /* Whether level l of tree is included in the candidate of mask. */
@@ -59,6 +68,8 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
     int b = tree->level_branch[l];
     return b < 0 || ((mask >> b) & 1u);
 }
+
+/* ---- 2. the choice ---- */
 
 /* The trace ran sbik_solver_init on s (which cleared `stepping`): the step
  * can no longer mean anything, and the step's end returns SBIK_ERR_STATE.
@@ -70,7 +81,7 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
 static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 {
     out->aborted = 1;
-    for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.q_of[l] = s->level_qdot[0];
+    for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.saved[l].q = s->level_qdot[0];
 }
 
 /* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
@@ -88,7 +99,7 @@ static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key
         s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
         if (!s->stepping) abandon_step(s, out);
     }
-    if (mask == out->keep_mask) { /* the previous choice, for continuity (motion.c) */
+    if (out->keep_wanted && mask == out->keep_mask) { /* the previous choice (motion.c) */
         out->have_keep = 1;
         out->keep = rank;
         out->keep_violated = violated;
@@ -119,7 +130,7 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
 }
 
 /*
- * ---- the shared-prefix method ----
+ * ---- 3. the shared-prefix method ----
  *
  * Projectors by the recursive form of reference §4, N' = N (I - W^+ W) with
  * W = J N, W^+ W = V diag(c_j) V^T and c_j = s_j g(s_j) the damped gains of
@@ -144,34 +155,58 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
  * N y a scaled column. A level's projector is built only if some later level
  * contributes a nonzero velocity (a frozen task at the bottom needs none,
  * and its singular values are then not met: report.min_singular and damped
- * cover the projectors built).
+ * cover the projectors built); the level just above the last live one
+ * keeps its exact fold pending instead of building the projector, and the
+ * last live level applies it to its velocity directly (the lazy last fold).
  */
 
-/* -2: all n entries of x are zero; k >= 0: only x[k] is nonzero; -1: more. */
-static int single_nonzero(int n, const sbik_real *x)
+static sbik_vec_shape shape_of(int n, const sbik_real *x)
 {
-    int at = -2;
+    sbik_vec_shape shape = {SBIK_SHAPE_ZERO, 0};
     for (int i = 0; i < n; i++) {
         if (x[i] == 0) continue;
-        if (at != -2) return -1;
-        at = i;
+        if (shape.kind != SBIK_SHAPE_ZERO) {
+            shape.kind = SBIK_SHAPE_DENSE;
+            return shape;
+        }
+        shape.kind = SBIK_SHAPE_UNIT;
+        shape.at = i;
     }
-    return at;
+    return shape;
 }
 
-/* The per-step tables (sbik_prefix_plan, sbik_fold) live in the solver,
- * not on the stack: see sbik_solver.h. */
+/* Whether some level after l has a velocity: then l needs a projector. */
+static int later_level_moves(const sbik_prefix_plan *plan, int l)
+{
+    return l + 1 < plan->live_end;
+}
 
+/* Level l is the last with a velocity of its own. */
+static int is_last_live(const sbik_prefix_plan *plan, int l)
+{
+    return l + 1 == plan->live_end;
+}
+
+/* Level l is just above the last live level: its fold may stay pending. */
+static int is_above_last_live(const sbik_prefix_plan *plan, int l)
+{
+    return l + 2 == plan->live_end;
+}
+
+/* The shapes of the levels' rows and velocities, and the active rows
+ * sorted by shape for the validity test. */
 static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
-    plan->last_live = -1;
+    plan->live_end = 0;
     for (int l = 0; l < tree->nlevels; l++) {
         const sbik_task_record *task = &s->task[tree->level_task[l]];
-        plan->row_single[l] = task->rows == 1 ? single_nonzero(n, task->J) : -1;
-        if (plan->row_single[l] == -2) plan->row_single[l] = -1; /* zero row: general path */
-        plan->y_single[l] = single_nonzero(n, s->y[tree->level_task[l]]);
-        if (plan->y_single[l] != -2) plan->last_live = l;
+        sbik_vec_shape row = {SBIK_SHAPE_DENSE, 0};
+        if (task->rows == 1) row = shape_of(n, task->J);
+        if (row.kind == SBIK_SHAPE_ZERO) row.kind = SBIK_SHAPE_DENSE; /* the general path */
+        plan->row_shape[l] = row;
+        plan->y_shape[l] = shape_of(n, s->y[tree->level_task[l]]);
+        if (plan->y_shape[l].kind != SBIK_SHAPE_ZERO) plan->live_end = l + 1;
     }
     plan->nunit = 0;
     plan->ndense = 0;
@@ -180,14 +215,14 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         const sbik_real *J = s->task[t].J;
         sbik_real side = (sbik_real)s->step_side[t];
         uint32_t key = sbik_violation_bit(tree->nactive, i), task = (uint32_t)1 << t;
-        int at = single_nonzero(n, J);
-        if (at >= 0) {
+        sbik_vec_shape shape = shape_of(n, J);
+        if (shape.kind == SBIK_SHAPE_UNIT) {
             int u = plan->nunit++;
-            plan->unit_at[u] = at;
-            plan->unit_coef[u] = side * J[at];
+            plan->unit_at[u] = shape.at;
+            plan->unit_coef[u] = side * J[shape.at];
             plan->unit_key[u] = key;
             plan->unit_task[u] = task;
-        } else if (at == -1) {
+        } else if (shape.kind == SBIK_SHAPE_DENSE) {
             int d = plan->ndense++;
             plan->dense_J[d] = J;
             plan->dense_side[d] = side;
@@ -196,7 +231,6 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         }
     }
 }
-
 /* consider() with the rows classified by the plan: the first two dense
  * rows' rates share the pass of the norm. */
 static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uint32_t mask,
@@ -237,18 +271,18 @@ static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uin
     keep_if_best(s, mask, key, violated, qdot, norm2, out);
 }
 
-/* q_out = q_in + N y; N NULL is the identity; ys is single_nonzero(y) != -2;
- * sym: N is symmetric, so N y is a sum of N's rows (independent per entry,
- * no chain of additions per dot product). */
+/* q_out = q_in + N y; N NULL is the identity; ys the shape of y (not
+ * zero); sym: N is symmetric, so N y is a sum of N's rows (independent per
+ * entry, no chain of additions per dot product). */
 static void add_velocity(int n, const sbik_real *restrict N, int sym,
-                         const sbik_real *restrict y, int ys, const sbik_real *restrict q_in,
-                         sbik_real *restrict q_out)
+                         const sbik_real *restrict y, sbik_vec_shape ys,
+                         const sbik_real *restrict q_in, sbik_real *restrict q_out)
 {
     if (!N) {
         for (int i = 0; i < n; i++) q_out[i] = q_in[i] + y[i];
-    } else if (ys >= 0) {
-        sbik_real yk = y[ys];
-        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i * n + ys] * yk;
+    } else if (ys.kind == SBIK_SHAPE_UNIT) {
+        sbik_real yk = y[ys.at];
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i * n + ys.at] * yk;
     } else if (sym) {
         /* q_out += sum_k y_k N_k (rows of N), four entries at a time */
         int i = 0;
@@ -277,18 +311,18 @@ static void add_velocity(int n, const sbik_real *restrict N, int sym,
     }
 }
 
-/* W (rows x n) = J N; N NULL is the identity; single: the only nonzero of
- * a 1-row J, or -1. */
-static void project_rows(int n, int rows, const sbik_real *restrict J, int single,
+/* W (rows x n) = J N; N NULL is the identity; row: the shape of a 1-row J
+ * (dense for more rows). */
+static void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
                          const sbik_real *restrict N, sbik_real *restrict W)
 {
     if (!N) {
         memcpy(W, J, (size_t)(rows * n) * sizeof *J);
         return;
     }
-    if (single >= 0) {
-        sbik_real a = J[single];
-        const sbik_real *Nk = N + single * n;
+    if (row.kind == SBIK_SHAPE_UNIT) {
+        sbik_real a = J[row.at];
+        const sbik_real *Nk = N + row.at * n;
         for (int i = 0; i < n; i++) W[i] = a * Nk[i];
         return;
     }
@@ -304,6 +338,69 @@ static void project_rows(int n, int rows, const sbik_real *restrict J, int singl
     }
 }
 
+#if defined(__GNUC__)
+#define SBIK_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define SBIK_ALWAYS_INLINE inline
+#endif
+
+/* The most rows velocity_and_rows fuses into its pass. */
+#define FUSED_ROWS 2
+
+/* velocity_and_rows for R <= FUSED_ROWS rows, R a constant where it is
+ * inlined, so that the compiler keeps the 4 (R + 1) sums in registers:
+ * the one definition of the 1-row and 2-row forms. */
+static SBIK_ALWAYS_INLINE void fused_pass(int n, int R, const sbik_real *restrict N,
+                                          const sbik_real *restrict y,
+                                          const sbik_real *restrict J,
+                                          const sbik_real *restrict q_in,
+                                          sbik_real *restrict q_out, sbik_real *restrict W)
+{
+    int i = 0;
+    for (; i + 4 <= n; i += 4) { /* four columns at a time */
+        sbik_real q0 = q_in[i], q1 = q_in[i + 1], q2 = q_in[i + 2], q3 = q_in[i + 3];
+        sbik_real u0[FUSED_ROWS], u1[FUSED_ROWS], u2[FUSED_ROWS], u3[FUSED_ROWS];
+        for (int r = 0; r < R; r++) u0[r] = u1[r] = u2[r] = u3[r] = 0;
+        for (int k = 0; k < n; k++) {
+            const sbik_real *Nk = N + k * n + i;
+            sbik_real yk = y[k], n0 = Nk[0], n1 = Nk[1], n2 = Nk[2], n3 = Nk[3];
+            q0 += n0 * yk;
+            q1 += n1 * yk;
+            q2 += n2 * yk;
+            q3 += n3 * yk;
+            for (int r = 0; r < R; r++) {
+                sbik_real jrk = J[r * n + k];
+                u0[r] += jrk * n0;
+                u1[r] += jrk * n1;
+                u2[r] += jrk * n2;
+                u3[r] += jrk * n3;
+            }
+        }
+        q_out[i] = q0;
+        q_out[i + 1] = q1;
+        q_out[i + 2] = q2;
+        q_out[i + 3] = q3;
+        for (int r = 0; r < R; r++) {
+            sbik_real *Wr = W + r * n + i;
+            Wr[0] = u0[r];
+            Wr[1] = u1[r];
+            Wr[2] = u2[r];
+            Wr[3] = u3[r];
+        }
+    }
+    for (; i < n; i++) {
+        sbik_real q = q_in[i], u[FUSED_ROWS];
+        for (int r = 0; r < R; r++) u[r] = 0;
+        for (int k = 0; k < n; k++) {
+            sbik_real nk = N[k * n + i];
+            q += nk * y[k];
+            for (int r = 0; r < R; r++) u[r] += J[r * n + k] * nk;
+        }
+        q_out[i] = q;
+        for (int r = 0; r < R; r++) W[r * n + i] = u[r];
+    }
+}
+
 /* The level's velocity and the rows of its fold in one pass over the
  * symmetric N: q_out = q_in + N y and W (rows x n) = J N. */
 static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
@@ -311,115 +408,20 @@ static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
                               const sbik_real *restrict q_in, sbik_real *restrict q_out,
                               sbik_real *restrict W)
 {
-    int i = 0;
+    sbik_vec_shape dense = {SBIK_SHAPE_DENSE, 0};
     if (rows == 1) {
-        /* four columns at a time, in registers: q_out, W's row */
-        for (; i + 4 <= n; i += 4) {
-            sbik_real q0 = q_in[i], q1 = q_in[i + 1], q2 = q_in[i + 2], q3 = q_in[i + 3];
-            sbik_real u0 = 0, u1 = 0, u2 = 0, u3 = 0;
-            for (int k = 0; k < n; k++) {
-                const sbik_real *Nk = N + k * n + i;
-                sbik_real yk = y[k], ja = J[k];
-                sbik_real n0 = Nk[0], n1 = Nk[1], n2 = Nk[2], n3 = Nk[3];
-                q0 += n0 * yk;
-                q1 += n1 * yk;
-                q2 += n2 * yk;
-                q3 += n3 * yk;
-                u0 += ja * n0;
-                u1 += ja * n1;
-                u2 += ja * n2;
-                u3 += ja * n3;
-            }
-            q_out[i] = q0;
-            q_out[i + 1] = q1;
-            q_out[i + 2] = q2;
-            q_out[i + 3] = q3;
-            W[i] = u0;
-            W[i + 1] = u1;
-            W[i + 2] = u2;
-            W[i + 3] = u3;
-        }
-        for (; i < n; i++) {
-            sbik_real q = q_in[i], u = 0;
-            for (int k = 0; k < n; k++) {
-                sbik_real nk = N[k * n + i];
-                q += nk * y[k];
-                u += J[k] * nk;
-            }
-            q_out[i] = q;
-            W[i] = u;
-        }
-        return;
+        fused_pass(n, 1, N, y, J, q_in, q_out, W);
+    } else if (rows == 2) {
+        fused_pass(n, 2, N, y, J, q_in, q_out, W);
+    } else {
+        add_velocity(n, N, 1, y, dense, q_in, q_out);
+        project_rows(n, rows, J, dense, N, W);
     }
-    if (rows == 2) {
-        /* four columns at a time: q_out, W's two rows */
-        const sbik_real *J1 = J + n;
-        sbik_real *W1 = W + n;
-        for (; i + 4 <= n; i += 4) {
-            sbik_real q0 = q_in[i], q1 = q_in[i + 1], q2 = q_in[i + 2], q3 = q_in[i + 3];
-            sbik_real u0 = 0, u1 = 0, u2 = 0, u3 = 0, v0 = 0, v1 = 0, v2 = 0, v3 = 0;
-            for (int k = 0; k < n; k++) {
-                const sbik_real *Nk = N + k * n + i;
-                sbik_real yk = y[k], ja = J[k], jb = J1[k];
-                sbik_real n0 = Nk[0], n1 = Nk[1], n2 = Nk[2], n3 = Nk[3];
-                q0 += n0 * yk;
-                q1 += n1 * yk;
-                q2 += n2 * yk;
-                q3 += n3 * yk;
-                u0 += ja * n0;
-                u1 += ja * n1;
-                u2 += ja * n2;
-                u3 += ja * n3;
-                v0 += jb * n0;
-                v1 += jb * n1;
-                v2 += jb * n2;
-                v3 += jb * n3;
-            }
-            q_out[i] = q0;
-            q_out[i + 1] = q1;
-            q_out[i + 2] = q2;
-            q_out[i + 3] = q3;
-            W[i] = u0;
-            W[i + 1] = u1;
-            W[i + 2] = u2;
-            W[i + 3] = u3;
-            W1[i] = v0;
-            W1[i + 1] = v1;
-            W1[i + 2] = v2;
-            W1[i + 3] = v3;
-        }
-        for (; i < n; i++) {
-            sbik_real q = q_in[i], u = 0, v = 0;
-            for (int k = 0; k < n; k++) {
-                sbik_real nk = N[k * n + i];
-                q += nk * y[k];
-                u += J[k] * nk;
-                v += J1[k] * nk;
-            }
-            q_out[i] = q;
-            W[i] = u;
-            W1[i] = v;
-        }
-        return;
-    }
-    add_velocity(n, N, 1, y, -1, q_in, q_out);
-    project_rows(n, rows, J, -1, N, W);
 }
 
-/* Record singular value sv of a projector in out and say what its gain
- * c = sv g(sv) is: 0 (dropped), 1 (exactly one: not damped) or 2 (damped,
- * 0 < c < 1). The damped flag as sbik_apply_pinv sets it. */
-static int classify(const sbik_damping *d, sbik_real sv, sbik_outcome *out)
-{
-    if (sv < out->min_singular) out->min_singular = sv;
-    if (!(sv > d->tol)) {
-        out->damped = 1;
-        return 0;
-    }
-    if (sv >= d->eps || d->lambda_max == 0) return 1;
-    out->damped = 1;
-    return 2;
-}
+/* What a projector's singular value does to its fold: c = s g(s) is 0
+ * (dropped), exactly 1 (not damped) or in (0, 1) (damped). */
+typedef enum { GAIN_DROPPED, GAIN_ONE, GAIN_DAMPED } gain_kind;
 
 /* The step's damping parameters and the squares of its thresholds, which
  * the closed forms compare with: found once per step. */
@@ -435,22 +437,21 @@ typedef struct {
  * below tol^2 is dropped, so 1/s2 and every sum of squares kept stay
  * normal and finite. */
 
-/* classify() for a singular value given by its square s2 (the closed forms):
- * no square root on the way; the smallest square met goes to *min_s2 (its
- * root joins out->min_singular at the end of the step). */
-static int classify_squared(const fold_limits *lim, sbik_real s2, sbik_real *min_s2,
-                            sbik_outcome *out)
+/* The gain kind of a singular value x given against thresholds drop (tol)
+ * and one (eps) in the same power: x = s with (tol, eps) for the general
+ * SVD, x = s^2 with (tol^2, eps^2) for the closed forms, which need no
+ * square root. Sets out's damped flag as sbik_apply_pinv does. */
+static gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real drop, sbik_real one,
+                               sbik_outcome *out)
 {
-    if (s2 < *min_s2) *min_s2 = s2;
-    if (!(s2 > lim->drop2)) {
+    if (!(x > drop)) {
         out->damped = 1;
-        return 0;
+        return GAIN_DROPPED;
     }
-    if (s2 >= lim->eps2 || lim->d.lambda_max == 0) return 1;
+    if (x >= one || d->lambda_max == 0) return GAIN_ONE;
     out->damped = 1;
-    return 2;
+    return GAIN_DAMPED;
 }
-
 
 /* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
  * identity). Entry (i, k) subtracts coef[j] * (u_j[i] * u_j[k]), the same
@@ -519,7 +520,7 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
 /* Make the rows a, b (length n) orthogonal by one plane rotation, the
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
  * svd.c, whose threshold it shares); their squared norms into a2, b2.
- * (No scaling: see classify_squared.) */
+ * (No scaling: see classify_gain.) */
 static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
                               sbik_real *a2, sbik_real *b2)
 {
@@ -540,7 +541,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
     sbik_real dif = beta - alpha, g2 = 2 * gamma;
     sbik_real t = sbik_fabs(g2) / (sbik_fabs(dif) + sbik_sqrt(dif * dif + g2 * g2));
     /* |t| <= 1; more only when the squares underflowed (two rows of
-     * rounding noise, dropped by classify_squared): keep it finite */
+     * rounding noise, dropped by classify_gain): keep it finite */
     if (t > 1) t = 1;
     if ((dif < 0) != (g2 < 0)) t = -t;
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
@@ -559,11 +560,24 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
     *b2 = beta;
 }
 
+/* Adds vector u with its gain to the fold f (nothing for a dropped one). */
+static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real one_coef,
+                     sbik_real damped_coef)
+{
+    if (kind == GAIN_DROPPED) return;
+    f->vec[f->nvec] = u;
+    f->coef[f->nvec] = kind == GAIN_ONE ? one_coef : damped_coef;
+    if (kind == GAIN_DAMPED) f->exact = 0;
+    f->nvec++;
+}
+
 /* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
- * s->stack, its singular values (recorded in out) and W^+ W into f. The
- * vectors live in s->stack or s->svd until the next fold. */
+ * s->stack unless have_W (velocity_and_rows made it), its singular values
+ * (recorded in out; the smallest square of the closed forms in *min_s2)
+ * and W^+ W into f. The vectors live in s->stack or s->svd until the next
+ * fold. The closed forms for one and two rows are chosen here. */
 static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, const sbik_real *J,
-                         int single, const sbik_real *Nin, int have_W, sbik_fold *f,
+                         sbik_vec_shape row, const sbik_real *Nin, int have_W, sbik_fold *f,
                          sbik_real *min_s2, sbik_outcome *out)
 {
     int n = s->n;
@@ -571,10 +585,10 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
     sbik_real *W = s->stack;
     f->nvec = 0;
     f->exact = 1;
-    if (!have_W) project_rows(n, rows, J, single, Nin, W);
+    if (!have_W) project_rows(n, rows, J, row, Nin, W);
 
     if (rows <= 2 && rows < n) {
-        /* Closed forms: the (rotated) rows are s_j v_j. */
+        /* Closed forms: the (rotated) rows are s_j v_j, coef c_j / s_j^2. */
         sbik_real norm2[2];
         if (rows == 2) {
             orthogonalise_rows(n, W, W + n, &norm2[0], &norm2[1]);
@@ -582,15 +596,11 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
             norm2[0] = sbik_vdot(n, W, W);
         }
         for (int r = 0; r < rows; r++) {
-            sbik_real *w = W + r * n;
             sbik_real s2 = norm2[r];
-            int kind = classify_squared(lim, s2, min_s2, out);
-            if (kind == 0) continue;
-            f->vec[f->nvec] = w;
-            f->coef[f->nvec] = kind == 1 ? 1 / s2
-                                         : sbik_damping_fraction(d, sbik_sqrt(s2)) / s2;
-            if (kind == 2) f->exact = 0;
-            f->nvec++;
+            if (s2 < *min_s2) *min_s2 = s2;
+            gain_kind kind = classify_gain(d, s2, lim->drop2, lim->eps2, out);
+            sbik_real damped = kind == GAIN_DAMPED ? sbik_damping_fraction(d, sbik_sqrt(s2)) / s2 : 0;
+            fold_add(f, W + r * n, kind, 1 / s2, damped);
         }
         return;
     }
@@ -600,12 +610,10 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
     for (int j = 0; j < s->svd.cols; j++) {
         sbik_real sv = s->svd.s[j];
-        int kind = classify(d, sv, out);
-        if (kind == 0) continue;
-        f->vec[f->nvec] = sbik_svd_vcol(&s->svd, j);
-        f->coef[f->nvec] = kind == 1 ? 1 : sbik_damping_fraction(d, sv);
-        if (kind == 2) f->exact = 0;
-        f->nvec++;
+        if (sv < out->min_singular) out->min_singular = sv;
+        gain_kind kind = classify_gain(d, sv, d->tol, d->eps, out);
+        sbik_real damped = kind == GAIN_DAMPED ? sbik_damping_fraction(d, sv) : 0;
+        fold_add(f, sbik_svd_vcol(&s->svd, j), kind, 1, damped);
     }
 }
 
@@ -626,13 +634,13 @@ static int apply_fold(int n, const sbik_real *Nin, int exact, const sbik_fold *f
  * (symmetric, NULL the identity) and an exact fold f of it not applied yet:
  * the last live level needs only this product, not the projector. */
 static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
-                                const sbik_real *y, int ys, const sbik_real *q_in,
+                                const sbik_real *y, sbik_vec_shape ys, const sbik_real *q_in,
                                 sbik_real *q_out)
 {
     add_velocity(n, N, 1, y, ys, q_in, q_out);
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
-        sbik_real uy = ys >= 0 ? u[ys] * y[ys] : sbik_vdot(n, u, y);
+        sbik_real uy = ys.kind == SBIK_SHAPE_UNIT ? u[ys.at] * y[ys.at] : sbik_vdot(n, u, y);
         sbik_real a = f->coef[j] * uy;
         /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
          * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
@@ -647,95 +655,142 @@ static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
     }
 }
 
+/* The walk of one step over its candidates: what every level reads. */
+typedef struct {
+    sbik_solver_impl *s;
+    const sbik_tree *tree;
+    const sbik_prefix_plan *plan;
+    fold_limits lim;
+    sbik_real min_s2;       /* smallest squared singular value of the closed forms */
+    sbik_fold *fold;        /* the fold being built */
+    sbik_fold *pending;     /* the exact fold above the last live level, not applied */
+    int pending_live;       /* pending holds the fold the last live level needs */
+    sbik_outcome *out;
+} prefix_walk;
+
+/* How a level's velocity is computed: the specialisations, chosen here. */
+typedef enum {
+    VELOCITY_NONE,     /* y_t = 0: q passes unchanged */
+    VELOCITY_FOLDED,   /* the last live level under the pending fold */
+    VELOCITY_AND_ROWS, /* N y and the fold's rows J N in one pass over N */
+    VELOCITY_PLAIN     /* N y alone (add_velocity picks its loop by N and y) */
+} velocity_form;
+
+static velocity_form velocity_form_of(const prefix_walk *w, int l, int builds,
+                                      const sbik_level_state *st)
+{
+    const sbik_prefix_plan *plan = w->plan;
+    if (plan->y_shape[l].kind == SBIK_SHAPE_ZERO) return VELOCITY_NONE;
+    if (is_last_live(plan, l) && w->pending_live) return VELOCITY_FOLDED;
+    if (builds && st->N && st->exact && plan->y_shape[l].kind == SBIK_SHAPE_DENSE &&
+        plan->row_shape[l].kind == SBIK_SHAPE_DENSE) {
+        return VELOCITY_AND_ROWS;
+    }
+    return VELOCITY_PLAIN;
+}
+
+/* Level l's velocity into st->q; returns whether the fold's rows J N are
+ * in s->stack already. */
+static int level_velocity(prefix_walk *w, int l, int builds, sbik_level_state *st)
+{
+    sbik_solver_impl *s = w->s;
+    int n = s->n, t = w->tree->level_task[l];
+    const sbik_task_record *task = &s->task[t];
+    sbik_vec_shape ys = w->plan->y_shape[l];
+    sbik_real *q_next = s->level_qdot[l + 1];
+    int have_W = 0;
+    switch (velocity_form_of(w, l, builds, st)) {
+    case VELOCITY_NONE:
+        return 0;
+    case VELOCITY_FOLDED:
+        add_velocity_folded(n, st->N, w->pending, s->y[t], ys, st->q, q_next);
+        break;
+    case VELOCITY_AND_ROWS:
+        velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
+        have_W = 1;
+        break;
+    case VELOCITY_PLAIN:
+        add_velocity(n, st->N, st->exact, s->y[t], ys, st->q, q_next);
+        break;
+    }
+    st->q = q_next;
+    return have_W;
+}
+
+/* An included level: its velocity, then (when a later level moves) its
+ * fold, applied into the projector of the next level or kept pending. */
+static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
+{
+    sbik_solver_impl *s = w->s;
+    const sbik_task_record *task = &s->task[w->tree->level_task[l]];
+    int builds = later_level_moves(w->plan, l);
+    int have_W = level_velocity(w, l, builds, st);
+    if (!builds) return; /* nothing below moves: no projector needed */
+    analyse_fold(s, &w->lim, task->rows, task->J, w->plan->row_shape[l], st->N, have_W, w->fold,
+                 &w->min_s2, w->out);
+    if (is_above_last_live(w->plan, l)) {
+        w->pending_live = st->exact && w->fold->exact;
+        if (w->pending_live) {
+            sbik_fold *swap = w->pending;
+            w->pending = w->fold;
+            w->fold = swap;
+            return;
+        }
+    }
+    st->exact = apply_fold(s->n, st->N, st->exact, w->fold, s->level_N[l + 1]);
+    st->N = s->level_N[l + 1];
+}
+
+static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out,
+                       prefix_walk *w)
+{
+    make_plan(s, tree, &s->prefix.plan);
+    w->s = s;
+    w->tree = tree;
+    w->plan = &s->prefix.plan;
+    w->lim.d = sbik_solver_damping(s);
+    w->lim.drop2 = w->lim.d.tol * w->lim.d.tol;
+    w->lim.eps2 = w->lim.d.eps * w->lim.d.eps;
+    w->min_s2 = out->min_singular * out->min_singular;
+    w->fold = &s->prefix.folds[0];
+    w->pending = &s->prefix.folds[1];
+    w->pending_live = 0;
+    w->out = out;
+    for (int i = 0; i < s->n; i++) s->level_qdot[0][i] = 0;
+    sbik_level_state top = {s->level_qdot[0], NULL, 1};
+    s->prefix.saved[0] = top;
+}
+
+/* Every candidate in order, each restarting from the state saved at the
+ * level of its first changed decision: a candidate that restarts at l
+ * agrees with the previous one above l. */
 static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
-    int n = s->n, e = tree->nenumerated, nlevels = tree->nlevels;
-    sbik_prefix_plan *plan = &s->prefix.plan;
-    make_plan(s, tree, plan);
-    int last = plan->last_live;
-    fold_limits lim;
-    lim.d = sbik_solver_damping(s);
-    lim.drop2 = lim.d.tol * lim.d.tol;
-    lim.eps2 = lim.d.eps * lim.d.eps;
-    sbik_real min_s2 = out->min_singular * out->min_singular;
-    /* What is in force before the current level: q the velocity sum, N the
-     * projector (NULL = identity), exact whether that is an orthogonal
-     * projector; an excluded level passes them on unchanged. They are saved
-     * at each branch level (q_of[l], N_of[l], exact_of[l]), where later
-     * candidates restart: a candidate that restarts at l agrees with the
-     * previous one above l. The level just above the last live one keeps
-     * an exact fold in pending instead of building the projector
-     * (pending_live). */
-    const sbik_real **q_of = s->prefix.q_of;
-    const sbik_real **N_of = s->prefix.N_of;
-    int *exact_of = s->prefix.exact_of;
-    sbik_fold *fold = &s->prefix.folds[0], *pending = &s->prefix.folds[1];
-    int pending_live = 0;
-    for (int i = 0; i < n; i++) s->level_qdot[0][i] = 0;
-    q_of[0] = s->level_qdot[0];
-    N_of[0] = NULL;
-    exact_of[0] = 1;
-    uint32_t count = (uint32_t)1 << e;
-    uint32_t mask = 0;
+    prefix_walk w;
+    start_walk(s, tree, out, &w);
+    sbik_level_state *saved = s->prefix.saved;
+    uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
     for (uint32_t c = 0; c < count; c++) {
-        int start = 0;
-        if (c > 0) {
-            /* c's bits 0..h flipped (h its lowest set bit): mask's top h+1 of e */
-            int h = lowest_bit(c);
-            mask ^= (((uint32_t)2 << h) - 1) << (e - 1 - h);
-            start = tree->branch_level[e - 1 - h];
-        }
-        const sbik_real *q = q_of[start], *N = N_of[start];
-        int exact = exact_of[start];
-        for (int l = start; l < nlevels; l++) {
+        int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
+        sbik_level_state st = saved[start];
+        for (int l = start; l < tree->nlevels; l++) {
             int b = tree->level_branch[l];
             if (b >= 0) {
-                q_of[l] = q;
-                N_of[l] = N;
-                exact_of[l] = exact;
-                if (!((mask >> b) & 1u)) {
-                    if (l + 1 == last) pending_live = 0;
+                saved[l] = st;
+                if (!((mask >> b) & 1u)) { /* excluded: the state passes on */
+                    if (is_above_last_live(w.plan, l)) w.pending_live = 0;
                     continue;
                 }
             }
-            int t = tree->level_task[l];
-            const sbik_task_record *task = &s->task[t];
-            int ys = plan->y_single[l];
-            int builds = l < last, have_W = 0;
-            sbik_real *q_next = s->level_qdot[l + 1];
-            if (ys == -2) {
-                /* no velocity of its own: q passes */
-            } else if (l == last && pending_live) {
-                add_velocity_folded(n, N, pending, s->y[t], ys, q, q_next);
-                q = q_next;
-            } else if (builds && N && exact && ys == -1 && plan->row_single[l] == -1) {
-                velocity_and_rows(n, task->rows, N, s->y[t], task->J, q, q_next, s->stack);
-                have_W = 1;
-                q = q_next;
-            } else {
-                add_velocity(n, N, exact, s->y[t], ys, q, q_next);
-                q = q_next;
-            }
-            if (!builds) continue; /* nothing below moves: no projector needed */
-            analyse_fold(s, &lim, task->rows, task->J, plan->row_single[l], N, have_W, fold,
-                         &min_s2, out);
-            if (l + 1 == last) {
-                pending_live = exact && fold->exact;
-                if (pending_live) {
-                    sbik_fold *swap = pending;
-                    pending = fold;
-                    fold = swap;
-                    continue;
-                }
-            }
-            exact = apply_fold(n, N, exact, fold, s->level_N[l + 1]);
-            N = s->level_N[l + 1];
+            walk_level(&w, l, &st);
         }
-        consider_fast(s, plan, mask, q, out);
+        consider_fast(s, w.plan, mask, st.q, out);
     }
-    sbik_real min_sv = sbik_sqrt(min_s2);
+    sbik_real min_sv = sbik_sqrt(w.min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
 }
+
+/* ---- 4. the reference method ---- */
 
 /* reference §4 by its definition, every candidate from scratch: at each level the
  * stacked Jacobian of the included tasks above it, its projector, and the
@@ -747,8 +802,9 @@ static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik
     sbik_real *qdot = s->level_qdot[0];
     sbik_real *N = s->level_N[0];
     sbik_real *y = s->level_qdot[1];
-    uint32_t count = (uint32_t)1 << e;
-    for (uint32_t mask = 0; mask < count; mask++) {
+    uint32_t count = (uint32_t)1 << e, mask = 0;
+    for (uint32_t c = 0; c < count; c++) {
+        if (c > 0) next_candidate(tree, c, &mask);
         int stacked = 0;
         for (int i = 0; i < n; i++) qdot[i] = 0;
         for (int l = 0; l < tree->nlevels; l++) {
@@ -780,25 +836,17 @@ void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *ou
     }
 }
 
-/* Whether level l has levels after it (every level is included in some
- * candidate: an equality task always, an active task in half of them). */
-static int has_later_level(const sbik_tree *tree, int l)
-{
-    return l + 1 < tree->nlevels;
-}
-
 void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows)
 {
-    int e = tree->nenumerated;
     long svds = 0, rows = 0;
-    uint32_t count = (uint32_t)1 << e;
+    uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
     for (uint32_t c = 0; c < count; c++) {
-        int start = 0;
-        if (c > 0) start = restart_level(tree, c);
-        uint32_t mask = reverse_bits(c, e);
-        for (int l = start; l < tree->nlevels; l++) {
-            if (level_included(tree, l, mask) && has_later_level(tree, l)) {
+        int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
+        /* every level but the last has levels after it, which some
+         * candidate includes: its projector is counted */
+        for (int l = start; l + 1 < tree->nlevels; l++) {
+            if (level_included(tree, l, mask)) {
                 svds++;
                 rows += s->task[tree->level_task[l]].rows;
             }

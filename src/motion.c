@@ -131,17 +131,17 @@ sbik_status sbik_solver_brake(sbik_solver *handle, sbik_real dt, sbik_real *qdot
 
 /* ---- selection continuity ---- */
 
-uint32_t sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree)
+int sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree, uint32_t *mask)
 {
     const sbik_motion *m = &s->motion;
-    if (!(m->continuity > 0) || !m->state.has_choice) return SBIK_NO_MASK;
+    *mask = 0;
+    if (!(m->continuity > 0) || !m->state.has_choice) return 0;
     /* An active task is included iff the previous choice included it: a task
      * that has just become active was not in the previous stack. */
-    uint32_t mask = 0;
     for (int b = 0; b < tree->nenumerated; b++) {
-        if ((m->state.included >> tree->active_task[b]) & 1u) mask |= (uint32_t)1 << b;
+        if ((m->state.included >> tree->active_task[b]) & 1u) *mask |= (uint32_t)1 << b;
     }
-    return mask;
+    return 1;
 }
 
 int sbik_motion_select(sbik_solver_impl *s, sbik_outcome *out)

@@ -605,7 +605,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
     sbik_outcome out;
     memset(&out, 0, sizeof out);
     out.min_singular = SBIK_REAL_MAX;
-    out.keep_mask = sbik_motion_keep_mask(s, &tree);
+    out.keep_wanted = sbik_motion_keep_mask(s, &tree, &out.keep_mask);
     for (int l = 0; l < tree.nlevels; l++) {
         int t = tree.level_task[l];
         reference_velocity(s, t);

@@ -38,12 +38,22 @@ typedef struct {
     sbik_real coef[SBIK_MAX_JOINTS];
 } sbik_fold;
 
+/* The shape of a vector, for the sparse specialisations: all zero, one
+ * nonzero entry (at), or more. */
+typedef enum { SBIK_SHAPE_ZERO, SBIK_SHAPE_UNIT, SBIK_SHAPE_DENSE } sbik_shape_kind;
+typedef struct {
+    sbik_shape_kind kind;
+    int at; /* SBIK_SHAPE_UNIT: the nonzero entry */
+} sbik_vec_shape;
+
 /* What the levels and active tasks of one step look like, found once per
  * step. */
 typedef struct {
-    int row_single[SBIK_MAX_TASKS];   /* per level: single_nonzero of a 1-row J, else -1 */
-    int y_single[SBIK_MAX_TASKS];     /* per level: single_nonzero of y_t */
-    int last_live;                    /* last level whose y_t is not zero, -1 if none */
+    /* per level: the shape of a 1-row J (a zero row or more rows count as
+     * dense: the general path), and of y_t */
+    sbik_vec_shape row_shape[SBIK_MAX_TASKS];
+    sbik_vec_shape y_shape[SBIK_MAX_TASKS];
+    int live_end;                     /* one past the last level whose y_t is not zero; 0: none */
     /* The active tasks for the validity test, split by the shape of their
      * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
      * ndense others (rate = side * J . qdot); rows of zeros are always
@@ -57,13 +67,19 @@ typedef struct {
     uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
 } sbik_prefix_plan;
 
-/* Per level l, what is in force before it: the velocity sum, the projector
- * (NULL = identity) and whether that is an orthogonal projector. */
+/* What is in force before a level: the velocity sum q, the projector N
+ * (NULL = identity) and whether N is an orthogonal projector (exact). */
+typedef struct {
+    const sbik_real *q;
+    const sbik_real *N;
+    int exact;
+} sbik_level_state;
+
+/* The state saved at each enumerated level, where later candidates
+ * restart, and the two folds in use. */
 typedef struct {
     sbik_prefix_plan plan;
-    const sbik_real *q_of[SBIK_MAX_TASKS + 1];
-    const sbik_real *N_of[SBIK_MAX_TASKS + 1];
-    int exact_of[SBIK_MAX_TASKS + 1];
+    sbik_level_state saved[SBIK_MAX_TASKS + 1];
     sbik_fold folds[2];
 } sbik_prefix_scratch;
 
@@ -140,17 +156,16 @@ typedef struct {
     sbik_real min_singular;
     int damped;
     int not_converged;
-    /* Selection continuity (motion.c): the candidate of keep_mask (the
-     * previous choice; SBIK_NO_MASK when the rule is off) as the
+    /* Selection continuity (motion.c): when keep_wanted, the candidate
+     * of keep_mask (the previous choice) as the
      * enumeration met it, its qdot in s->motion.kept_qdot. */
+    int keep_wanted;
     uint32_t keep_mask;
     int have_keep;
     sbik_candidate_rank keep;
     uint32_t keep_violated;
     int aborted;            /* the trace re-initialised the solver: stop */
 } sbik_outcome;
-
-#define SBIK_NO_MASK 0xFFFFFFFFu
 
 /* Damping parameters of the solver as the linalg module wants them. */
 sbik_damping sbik_solver_damping(const sbik_solver_impl *s);
@@ -183,8 +198,9 @@ sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sb
 
 /* ---- motion.c: issue 13's rules, hooked into the step ---- */
 
-/* The previous choice mapped onto tree's enumerated tasks, or SBIK_NO_MASK. */
-uint32_t sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree);
+/* Whether continuity wants the previous choice kept, and that choice
+ * mapped onto tree's enumerated tasks into *mask. */
+int sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree, uint32_t *mask);
 
 /* Continuity: replace out's best by the kept candidate when it is close
  * enough; returns 1 when it did. */
