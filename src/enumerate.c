@@ -718,11 +718,15 @@ static int level_velocity(prefix_walk *w, int l, int builds, sbik_level_state *s
 }
 
 /* An included level: its velocity, then (when a later level moves) its
- * fold, applied into the projector of the next level or kept pending. */
+ * fold, applied into the projector of the next level or kept pending.
+ * Under an exact projector of rank 0 (the rows above span every joint)
+ * the level and all below it have nothing left to move: N is zero but for
+ * rounding, so they add nothing and build nothing. */
 static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
+    if (st->exact && st->rank == 0) return;
     int builds = later_level_moves(w->plan, l);
     int have_W = level_velocity(w, l, builds, st);
     if (!builds) return; /* nothing below moves: no projector needed */
@@ -739,6 +743,7 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
     }
     st->exact = apply_fold(s->n, st->N, st->exact, w->fold, s->level_N[l + 1]);
     st->N = s->level_N[l + 1];
+    st->rank -= w->fold->nvec;
 }
 
 static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out,
@@ -757,7 +762,7 @@ static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome 
     w->pending_live = 0;
     w->out = out;
     for (int i = 0; i < s->n; i++) s->level_qdot[0][i] = 0;
-    sbik_level_state top = {s->level_qdot[0], NULL, 1};
+    sbik_level_state top = {s->level_qdot[0], NULL, 1, s->n};
     s->prefix.saved[0] = top;
 }
 

@@ -68,11 +68,13 @@ typedef struct {
 } sbik_prefix_plan;
 
 /* What is in force before a level: the velocity sum q, the projector N
- * (NULL = identity) and whether N is an orthogonal projector (exact). */
+ * (NULL = identity), whether N is an orthogonal projector (exact), and
+ * then its rank (n minus the directions folded so far). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
     int exact;
+    int rank;
 } sbik_level_state;
 
 /* The state saved at each enumerated level, where later candidates
