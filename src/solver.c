@@ -7,19 +7,15 @@
 #include "solver_internal.h"
 #include "svd_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 void sbik_params_default(sbik_params *params)
 {
     if (!params) return;
     params->eps = SBIK_R(1e-2);
     params->lambda_max = SBIK_R(5e-2);
-#ifdef SBIK_USE_FLOAT
-    params->tol = SBIK_R(1e-5);
-    params->vtol = SBIK_R(1e-5);
-#else
-    params->tol = SBIK_R(1e-9);
-    params->vtol = SBIK_R(1e-9);
-#endif
+    params->tol = SBIK_DEFAULT_TOL;
+    params->vtol = SBIK_DEFAULT_TOL;
 }
 
 static sbik_status check_params(const sbik_params *p)
@@ -485,7 +481,7 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
         if (sbik_damping_acts(&d, sv)) out->damped = 1;
         sbik_real g = sbik_damping_gain(&d, sv);
         if (g == 0) continue;
-        sbik_real c = g * sbik_dot(rows, sbik_svd_ucol(&s->svd, j), rhs);
+        sbik_real c = g * sbik_vdot(rows, sbik_svd_ucol(&s->svd, j), rhs);
         const sbik_real *v = sbik_svd_vcol(&s->svd, j);
         for (int i = 0; i < n; i++) y[i] += c * v[i];
     }
@@ -503,12 +499,8 @@ static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
         return;
     }
     sbik_damping d = sbik_solver_damping(s);
-    /* ||J|| as sqrt(J . J) while the square is a normal number (a Jacobian
-     * row, in any sane units); sbik_norm's scaling only where it could
-     * overflow or lose bits to underflow. */
-    sbik_real sv2 = sbik_dot(n, task->J, task->J);
-    int plain = sbik_square_is_safe(sv2);
-    sbik_real sv = plain ? sbik_sqrt(sv2) : sbik_norm(n, task->J);
+    int plain;
+    sbik_real sv = sbik_vnorm(n, task->J, &plain);
     if (sv < out->min_singular) out->min_singular = sv;
     if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);
@@ -613,7 +605,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
     sbik_outcome out;
     memset(&out, 0, sizeof out);
     out.min_singular = SBIK_REAL_MAX;
-    out.keep_mask = sbik_motion_keep_mask(s, &tree);
+    out.keep_wanted = sbik_motion_keep_mask(s, &tree, &out.keep_mask);
     for (int l = 0; l < tree.nlevels; l++) {
         int t = tree.level_task[l];
         reference_velocity(s, t);
