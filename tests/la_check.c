@@ -41,8 +41,7 @@ void la_orthogonal(test_rng *rng, int n, double *Q)
     }
 }
 
-void la_compose(int m, int n, int k, const double *Q1, const double *s, const double *Q2,
-                double *A)
+void la_compose(int m, int n, int k, const double *Q1, const double *s, const double *Q2, double *A)
 {
     for (int i = 0; i < m; i++) {
         for (int j = 0; j < n; j++) {
@@ -117,7 +116,8 @@ double la_recon_err(int m, int n, const sbik_real *A, const sbik_real *U, const 
     for (int i = 0; i < m; i++) {
         for (int j = 0; j < n; j++) {
             double x = 0.0;
-            for (int k = 0; k < r; k++) x += (double)U[i * r + k] * (double)s[k] * (double)V[j * r + k];
+            for (int k = 0; k < r; k++)
+                x += (double)U[i * r + k] * (double)s[k] * (double)V[j * r + k];
             double d = x - (double)A[i * n + j];
             acc += d * d;
         }

@@ -134,7 +134,8 @@ static void test_abi_refused_solver_init_writes_only_its_mark(void **state)
                      SBIK_ERR_CONFIG);
     guard_check(raw, SMALL_SOLVER);
     const unsigned char *bytes = (const unsigned char *)solver;
-    for (size_t i = sizeof(uint32_t); i < SMALL_SOLVER; i++) assert_int_equal(bytes[i], GUARD_PATTERN);
+    for (size_t i = sizeof(uint32_t); i < SMALL_SOLVER; i++)
+        assert_int_equal(bytes[i], GUARD_PATTERN);
     assert_int_equal(sbik_solver_status(solver), SBIK_ERR_CONFIG);
 }
 
@@ -216,13 +217,19 @@ static void test_abi_svd_work_of_another_configuration_is_refused(void **state)
 static sbik_status no_update(void *user, sbik_solver *solver, const sbik_real *q,
                              const sbik_rate_tick *tick)
 {
-    (void)user; (void)solver; (void)q; (void)tick;
+    (void)user;
+    (void)solver;
+    (void)q;
+    (void)tick;
     return SBIK_OK;
 }
 
 static void no_actuate(void *user, int n, const sbik_real *q, const sbik_real *qdot)
 {
-    (void)user; (void)n; (void)q; (void)qdot;
+    (void)user;
+    (void)n;
+    (void)q;
+    (void)qdot;
 }
 
 static void test_abi_runner_and_controller_are_guarded(void **state)
@@ -248,13 +255,13 @@ static void test_abi_runner_and_controller_are_guarded(void **state)
     /* A controller cannot bind a refused solver. */
     memset(&ctl, 0, sizeof ctl);
     (void)sbik_solver_init_abi(&refused, 2, NULL, smaller_caller(sizeof refused));
-    assert_int_equal(sbik_controller_init(&ctl, &refused, q0, SBIK_R(0.01), no_update,
-                                          no_actuate, NULL),
-                     SBIK_ERR_CONFIG);
+    assert_int_equal(
+        sbik_controller_init(&ctl, &refused, q0, SBIK_R(0.01), no_update, no_actuate, NULL),
+        SBIK_ERR_CONFIG);
     memset(&ctl, 0, sizeof ctl);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), no_update,
-                                          no_actuate, NULL),
-                     SBIK_OK);
+    assert_int_equal(
+        sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), no_update, no_actuate, NULL),
+        SBIK_OK);
 
     sbik_rate_config cfg = {1000000u, SBIK_OVERRUN_SKIP, 0};
     sbik_abi other = sbik_abi_here(sizeof rate);

@@ -27,8 +27,7 @@ static void check_gym_worst(sbik_method method)
     sbik_real qd[GYM_DOF];
     sbik_report rep;
     solve(BENCH_GYM_WORST, method, qd, &rep);
-    uint32_t set_tasks = GYM_JOINT_MASK | (1u << GYM_TASK_OBSTACLE) |
-                         (1u << GYM_TASK_ORIENTATION);
+    uint32_t set_tasks = GYM_JOINT_MASK | (1u << GYM_TASK_OBSTACLE) | (1u << GYM_TASK_ORIENTATION);
     assert_int_equal(rep.active, set_tasks);
     assert_int_equal(rep.candidates, 64);
     assert_int_equal(rep.included, (1u << GYM_TASK_JOINT1) | (1u << (GYM_TASK_JOINT1 + 3)));

@@ -33,7 +33,9 @@ static sbik_chain chain;
 
 /* ---- the reference: 4x4 homogeneous matrices, double ---- */
 
-typedef struct { double m[4][4]; } mat4;
+typedef struct {
+    double m[4][4];
+} mat4;
 
 static mat4 mat4_identity(void)
 {
@@ -104,7 +106,10 @@ static mat4 joint_mat(const sbik_joint_spec *j, double v)
          * written as a change of basis: R = B Rz(v) B^T, B's third column u. */
         double w[3] = {u[0] / len, u[1] / len, u[2] / len}, e1[3], e2[3];
         double pick[3] = {1, 0, 0};
-        if (fabs(w[0]) > 0.6) { pick[0] = 0; pick[1] = 1; }
+        if (fabs(w[0]) > 0.6) {
+            pick[0] = 0;
+            pick[1] = 1;
+        }
         e1[0] = pick[1] * w[2] - pick[2] * w[1];
         e1[1] = pick[2] * w[0] - pick[0] * w[2];
         e1[2] = pick[0] * w[1] - pick[1] * w[0];
@@ -451,8 +456,8 @@ static void test_init_refuses_a_caller_of_another_configuration(void **state)
         sbik_abi abi = SBIK_ABI_OF(sbik_chain);
         if (which == 0) abi.object_size += 8;
         if (which == 1) abi.max_joints += 1;
-        if (which == 2) abi.scalar = abi.scalar == SBIK_SCALAR_FLOAT ? SBIK_SCALAR_DOUBLE
-                                                                      : SBIK_SCALAR_FLOAT;
+        if (which == 2)
+            abi.scalar = abi.scalar == SBIK_SCALAR_FLOAT ? SBIK_SCALAR_DOUBLE : SBIK_SCALAR_FLOAT;
         if (which == 3) abi.max_tasks += 1;
         memset(&chain, 0, sizeof chain);
         assert_int_equal(sbik_chain_init_abi(&chain, &d, abi), SBIK_ERR_CONFIG);

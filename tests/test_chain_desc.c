@@ -24,15 +24,14 @@ static int parse(const char *text)
 static void test_every_form_is_read_into_its_fields(void **state)
 {
     (void)state;
-    const char *text =
-        "# a comment line\n"
-        "base 0.1 0.2 0.3 0.01 0.02 0.03   # trailing comment\n"
-        "\n"
-        "joint revolute dh 0.5 1.5 0.25 0.1 limits -1 2 speed 3\n"
-        "joint prismatic mdh 0.4 -1.5 0.7 0.05 speed 0.5 limits 0 0.3\n"
-        "joint revolute origin 1 2 3 0.1 0.2 0.3 axis 0 0 2\r\n"
-        "\tjoint prismatic origin 0 0 0 0 0 0 axis 1 1 0\n"
-        "tool 0 0 0.107 0 0 0";
+    const char *text = "# a comment line\n"
+                       "base 0.1 0.2 0.3 0.01 0.02 0.03   # trailing comment\n"
+                       "\n"
+                       "joint revolute dh 0.5 1.5 0.25 0.1 limits -1 2 speed 3\n"
+                       "joint prismatic mdh 0.4 -1.5 0.7 0.05 speed 0.5 limits 0 0.3\n"
+                       "joint revolute origin 1 2 3 0.1 0.2 0.3 axis 0 0 2\r\n"
+                       "\tjoint prismatic origin 0 0 0 0 0 0 axis 1 1 0\n"
+                       "tool 0 0 0.107 0 0 0";
     assert_int_equal(parse(text), 0);
     assert_int_equal(d.desc.n, 4);
     assert_ptr_equal(d.desc.joint, d.joint);
@@ -66,16 +65,19 @@ static void test_every_form_is_read_into_its_fields(void **state)
 static void test_malformed_text_is_refused_at_its_line(void **state)
 {
     (void)state;
-    static const struct { const char *text; int line; } bad[] = {
-        {"", 1},                                                   /* no joint */
+    static const struct {
+        const char *text;
+        int line;
+    } bad[] = {
+        {"", 1}, /* no joint */
         {"# nothing\n", 1},
-        {"joint revolute dh 0 0 0\n", 1},                           /* a number short */
-        {"joint revolute dh 0 0 0 0 0\n", 1},                       /* one too many */
+        {"joint revolute dh 0 0 0\n", 1},     /* a number short */
+        {"joint revolute dh 0 0 0 0 0\n", 1}, /* one too many */
         {"joint revolute dh 0 nan 0 0\n", 1},
         {"joint revolute dh 0 0 inf 0\n", 1},
         {"joint revolute dh 0 0 1e999 0\n", 1},
         {"joint revolute dh 0 0 0x 0\n", 1},
-        {"joint revolute dh 0 0 0 0\njoint revolute dh 2e6 0 0 0\n", 2},  /* over 1e6 */
+        {"joint revolute dh 0 0 0 0\njoint revolute dh 2e6 0 0 0\n", 2}, /* over 1e6 */
         {"joint revolute dh 0 0 0 0 limits 2 1\n", 1},
         {"joint revolute dh 0 0 0 0 limits 0\n", 1},
         {"joint revolute dh 0 0 0 0 speed 0\n", 1},
@@ -85,7 +87,7 @@ static void test_malformed_text_is_refused_at_its_line(void **state)
         {"joint revolute dh 0 0 0 0\njoint revolute xyz 0 0 0 0\n", 2},
         {"joint revolute origin 0 0 0 0 0 0 axis 0 0 0\n", 1},
         {"joint revolute origin 0 0 0 0 0 0 0 0 1\n", 1},
-        {"joint revolute dh 0 0 0 0\nbase 0 0 0 0 0 0\n", 2},        /* base after a joint */
+        {"joint revolute dh 0 0 0 0\nbase 0 0 0 0 0 0\n", 2}, /* base after a joint */
         {"base 0 0 0 0 0 0\nbase 0 0 0 0 0 0\n", 2},
         {"joint revolute dh 0 0 0 0\ntool 0 0 0 0 0 0\ntool 0 0 0 0 0 0\n", 3},
         {"joint revolute dh 0 0 0 0\ntool 0 0 0 0 0\n", 2},
@@ -127,15 +129,19 @@ static void test_nul_bytes_long_lines_and_too_many_joints_are_refused(void **sta
 static void test_random_texts_parse_or_fail_cleanly(void **state)
 {
     (void)state;
-    static const char *const shapes[] = {
-        "joint revolute dh N N N N", "joint prismatic mdh N N N N limits N N speed N",
-        "joint revolute origin N N N N N N axis N N N speed N", "joint prismatic dh N N N N",
-        "joint revolute mdh N N N N limits N N", "base N N N N N N", "tool N N N N N N",
-        "# a comment N", ""};
+    static const char *const shapes[] = {"joint revolute dh N N N N",
+                                         "joint prismatic mdh N N N N limits N N speed N",
+                                         "joint revolute origin N N N N N N axis N N N speed N",
+                                         "joint prismatic dh N N N N",
+                                         "joint revolute mdh N N N N limits N N",
+                                         "base N N N N N N",
+                                         "tool N N N N N N",
+                                         "# a comment N",
+                                         ""};
     static const char *const numbers[] = {"0", "0.1", "-0.5", "1", "2.5", "-3", "1e-3", "0.333"};
-    static const char *const stray[] = {
-        "nan", "inf", "-inf", "1e999", "0x1p3", "1e7", "\xff", "limits", "axis", "joint",
-        "base", "tool", "speed", "-0", "1e-320", "", "3 4", "#"};
+    static const char *const stray[] = {"nan",   "inf",    "-inf",   "1e999", "0x1p3", "1e7",
+                                        "\xff",  "limits", "axis",   "joint", "base",  "tool",
+                                        "speed", "-0",     "1e-320", "",      "3 4",   "#"};
     static char text[8192];
     static sbik_chain chain;
     test_rng rng;
@@ -212,8 +218,8 @@ static void test_sbik_kin_prints_the_library_pose_and_jacobian(void **state)
     fclose(f);
     assert_int_equal(kin_parse(text, len, "panda", &d, message), 0);
     assert_int_equal(sbik_chain_init(&chain, &d.desc), SBIK_OK);
-    const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.5), SBIK_R(0.2), SBIK_R(-2.1), SBIK_R(0.3),
-                            SBIK_R(1.7), SBIK_R(0.4)};
+    const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.5), SBIK_R(0.2), SBIK_R(-2.1),
+                            SBIK_R(0.3), SBIK_R(1.7),  SBIK_R(0.4)};
     sbik_real R[9], p[3], J[42];
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
     assert_int_equal(sbik_chain_frame(&chain, 8, R, p), SBIK_OK);
@@ -238,7 +244,8 @@ static void test_sbik_kin_prints_the_library_pose_and_jacobian(void **state)
     /* standard input: one block per line */
     snprintf(cmd, sizeof cmd,
              "printf '0 0 0 -1 0 1 0\\n0.1 -0.5 0.2 -2.1 0.3 1.7 0.4\\n' | %s/sbik-kin "
-             "robots/panda.chain - | grep -c '^pose'", build);
+             "robots/panda.chain - | grep -c '^pose'",
+             build);
     assert_int_equal(run(cmd, out, sizeof out), 0);
     assert_int_equal(atoi(out), 2);
     /* wrong counts, bad values and bad files: exit 2, FILE:LINE: on stderr */
@@ -252,7 +259,8 @@ static void test_sbik_kin_prints_the_library_pose_and_jacobian(void **state)
     assert_non_null(strstr(out, "-:1: "));
     snprintf(cmd, sizeof cmd,
              "printf 'joint revolute dh 0 0 0 0\\njoint revolute dh 0 0 x 0\\n' > %s/bad.chain && "
-             "%s/sbik-kin %s/bad.chain 0 0 2>&1 >/dev/null", build, build, build);
+             "%s/sbik-kin %s/bad.chain 0 0 2>&1 >/dev/null",
+             build, build, build);
     assert_int_equal(run(cmd, out, sizeof out), 2);
     assert_non_null(strstr(out, "bad.chain:2: "));
 }

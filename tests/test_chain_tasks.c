@@ -31,7 +31,8 @@ static void panda(void)
 {
     static const double a[7] = {0, 0, 0, 0.0825, -0.0825, 0, 0.088};
     static const double d[7] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
-    static const double alpha[7] = {0, -TEST_PI / 2, TEST_PI / 2, TEST_PI / 2, -TEST_PI / 2, TEST_PI / 2, TEST_PI / 2};
+    static const double alpha[7] = {
+        0, -TEST_PI / 2, TEST_PI / 2, TEST_PI / 2, -TEST_PI / 2, TEST_PI / 2, TEST_PI / 2};
     static sbik_joint_spec j[7];
     sbik_chain_desc desc;
     memset(&desc, 0, sizeof desc);
@@ -73,14 +74,21 @@ static void check_scalar_fd(scalar_eval eval, const void *ctx, const sbik_real *
     assert_int_equal(sbik_chain_update(&chain, q0), SBIK_OK);
 }
 
-typedef struct { int frame; sbik_real axis[3], dir[3]; } pointing_ctx;
+typedef struct {
+    int frame;
+    sbik_real axis[3], dir[3];
+} pointing_ctx;
 static sbik_status eval_pointing(const void *ctx, sbik_real *sigma, sbik_real *J)
 {
     const pointing_ctx *c = ctx;
     return sbik_chain_eval_pointing(&chain, c->frame, c->axis, c->dir, sigma, J);
 }
 
-typedef struct { sbik_capsule cap; sbik_sphere sphere; sbik_real normal[3]; } capsule_ctx;
+typedef struct {
+    sbik_capsule cap;
+    sbik_sphere sphere;
+    sbik_real normal[3];
+} capsule_ctx;
 static sbik_status eval_clearance(const void *ctx, sbik_real *sigma, sbik_real *J)
 {
     const capsule_ctx *c = ctx;
@@ -155,9 +163,10 @@ static void expmap(const double v[3], double R[9])
     if (th > 0)
         for (int k = 0; k < 3; k++) u[k] = v[k] / th;
     double c = cos(th), s = sin(th), w = 1 - c;
-    double r[9] = {c + w * u[0] * u[0],        w * u[0] * u[1] - s * u[2], w * u[0] * u[2] + s * u[1],
-                   w * u[1] * u[0] + s * u[2], c + w * u[1] * u[1],        w * u[1] * u[2] - s * u[0],
-                   w * u[2] * u[0] - s * u[1], w * u[2] * u[1] + s * u[0], c + w * u[2] * u[2]};
+    double r[9] = {
+        c + w * u[0] * u[0],        w * u[0] * u[1] - s * u[2], w * u[0] * u[2] + s * u[1],
+        w * u[1] * u[0] + s * u[2], c + w * u[1] * u[1],        w * u[1] * u[2] - s * u[0],
+        w * u[2] * u[0] - s * u[1], w * u[2] * u[1] + s * u[0], c + w * u[2] * u[2]};
     memcpy(R, r, sizeof r);
 }
 
@@ -166,8 +175,9 @@ static void test_rotation_error_recovers_the_rotation_vector(void **state)
 {
     (void)state;
     test_rng rng;
-    static const double angles[] = {0, 1e-12, 1e-6, 0.3, 1.5, 1.5707963, 1.6, 2.5, 3.0,
-                                    TEST_PI - 1e-4, TEST_PI - 1e-7, TEST_PI};
+    static const double angles[] = {
+        0,   1e-12,          1e-6,           0.3,    1.5, 1.5707963, 1.6, 2.5,
+        3.0, TEST_PI - 1e-4, TEST_PI - 1e-7, TEST_PI};
     test_rng_seed(&rng, 5);
     for (int s = 0; s < 60; s++) {
         double base[3], v[3], Rb[9], Rv[9], Rd[9];
@@ -181,7 +191,8 @@ static void test_rotation_error_recovers_the_rotation_vector(void **state)
         expmap(v, Rv);
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
-                Rd[i * 3 + j] = Rv[i * 3] * Rb[j] + Rv[i * 3 + 1] * Rb[3 + j] + Rv[i * 3 + 2] * Rb[6 + j];
+                Rd[i * 3 + j] =
+                    Rv[i * 3] * Rb[j] + Rv[i * 3 + 1] * Rb[3 + j] + Rv[i * 3 + 2] * Rb[6 + j];
         sbik_real R[9], Rdes[9], err[3];
         for (int k = 0; k < 9; k++) {
             R[k] = (sbik_real)Rb[k];
@@ -200,8 +211,10 @@ static void test_rotation_error_recovers_the_rotation_vector(void **state)
 #else
         double tol = angle > 3.0 ? 1e-7 : 1e-12;
 #endif
-        if (angle < TEST_PI - 1e-3) assert_true(same <= tol);
-        else assert_true(fmin(same, opposite) <= tol);
+        if (angle < TEST_PI - 1e-3)
+            assert_true(same <= tol);
+        else
+            assert_true(fmin(same, opposite) <= tol);
     }
 }
 
@@ -241,8 +254,11 @@ static void test_clearance_degenerate_capsules_are_finite(void **state)
         c.cap.frame = 8;
         c.cap.radius = SBIK_R(0.04);
         c.sphere.radius = SBIK_R(0.1);
-        if (shape == 1) c.cap.b[2] = SBIK_R(-0.2);       /* a segment, centre at a */
-        if (shape == 2) { c.cap.a[2] = SBIK_R(-0.1); c.cap.b[2] = SBIK_R(0.1); } /* centre inside */
+        if (shape == 1) c.cap.b[2] = SBIK_R(-0.2); /* a segment, centre at a */
+        if (shape == 2) {
+            c.cap.a[2] = SBIK_R(-0.1);
+            c.cap.b[2] = SBIK_R(0.1);
+        } /* centre inside */
         const sbik_real origin[3] = {0, 0, 0};
         assert_int_equal(sbik_chain_point(&chain, 8, origin, p, NULL), SBIK_OK);
         memcpy(c.sphere.centre, p, sizeof p);
@@ -254,7 +270,8 @@ static void test_clearance_degenerate_capsules_are_finite(void **state)
         assert_true(norm2 > 1e-4);
     }
     c.cap.radius = -1;
-    assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J),
+                     SBIK_ERR_PARAM);
     c.cap.radius = 0;
     c.sphere.centre[1] = (sbik_real)NAN;
     assert_int_equal(sbik_chain_eval_clearance(&chain, &c.cap, &c.sphere, &sigma, J),
@@ -324,8 +341,8 @@ static void check_solves(int rows, const sbik_real *J, const sbik_real *want)
 static void test_equality_feeds_give_the_solver_the_chain_rows(void **state)
 {
     (void)state;
-    const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.4), SBIK_R(0.3), SBIK_R(-2.0), SBIK_R(0.2),
-                            SBIK_R(1.9), SBIK_R(0.5)};
+    const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.4), SBIK_R(0.3), SBIK_R(-2.0),
+                            SBIK_R(0.2), SBIK_R(1.9),  SBIK_R(0.5)};
     const sbik_real point[3] = {0, SBIK_R(0.02), SBIK_R(0.05)};
     const sbik_real pdes[3] = {SBIK_R(0.5), SBIK_R(0.1), SBIK_R(0.4)};
     const sbik_real ff[6] = {SBIK_R(0.1), SBIK_R(-0.2), SBIK_R(0.05), SBIK_R(0.3), 0, SBIK_R(-0.1)};
@@ -337,7 +354,8 @@ static void test_equality_feeds_give_the_solver_the_chain_rows(void **state)
     assert_int_equal(sbik_chain_frame(&chain, 8, R, pf), SBIK_OK);
     /* position of a point of link 6 on x and z only, with feed-forward */
     int id = single_task(2);
-    assert_int_equal(sbik_chain_feed_position(&solver, id, &chain, 6, point, 5u, pdes, ff), SBIK_OK);
+    assert_int_equal(sbik_chain_feed_position(&solver, id, &chain, 6, point, 5u, pdes, ff),
+                     SBIK_OK);
     memcpy(Jxz, Jp, 7 * sizeof *Jp);
     memcpy(Jxz + 7, Jp + 14, 7 * sizeof *Jp);
     want[0] = ff[0] + pdes[0] - p[0];

@@ -35,11 +35,14 @@ static void test_controller_refuses_bad_arguments(void **state)
     sbik_controller ctl;
     static sbik_solver blank;
     const sbik_real q0[2] = {0, 0}, bad_q0[2] = {0, NAN};
-    assert_int_equal(sbik_controller_init(NULL, &solver, q0, 1, update_ok, actuate, NULL), SBIK_ERR_NULL);
-    assert_int_equal(sbik_controller_init(&ctl, &blank, q0, 1, update_ok, actuate, NULL), SBIK_ERR_STATE);
+    assert_int_equal(sbik_controller_init(NULL, &solver, q0, 1, update_ok, actuate, NULL),
+                     SBIK_ERR_NULL);
+    assert_int_equal(sbik_controller_init(&ctl, &blank, q0, 1, update_ok, actuate, NULL),
+                     SBIK_ERR_STATE);
     assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
     assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, 0, update_ok, actuate, NULL), SBIK_ERR_DT);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, 0, update_ok, actuate, NULL),
+                     SBIK_ERR_DT);
     assert_int_equal(sbik_controller_init(&ctl, &solver, bad_q0, 1, update_ok, actuate, NULL),
                      SBIK_ERR_NONFINITE);
     sbik_rate_tick tick;
@@ -52,8 +55,8 @@ static void test_controller_refuses_bad_arguments(void **state)
     memset(&ctl, 0, sizeof ctl);
     assert_int_equal(sbik_controller_cycle(&ctl, &tick), SBIK_ERR_STATE);
 
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), update_ok, actuate, NULL),
-                     SBIK_OK);
+    assert_int_equal(
+        sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), update_ok, actuate, NULL), SBIK_OK);
     actuated = 0;
     assert_int_equal(sbik_controller_cycle(&ctl, &tick), SBIK_OK);
     assert_int_equal(actuated, 1);

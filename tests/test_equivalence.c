@@ -106,7 +106,7 @@ static int near_tie(const rows_info *ri)
 typedef struct {
     int compared, damped_skipped, tie_skipped;
     long candidates; /* candidate velocities compared */
-    double worst; /* largest |qdot diff| / QD_TOL seen */
+    double worst;    /* largest |qdot diff| / QD_TOL seen */
 } tally;
 
 /* Every candidate of the fast solver against the reference's candidate of
@@ -168,8 +168,8 @@ static void compare_step(const rows_info *ri, sbik_real dt, tally *t)
 static void report(const char *what, int total, const tally *t)
 {
     printf("%s: %d, compared %d (%ld candidates), damped (skipped) %d, near-tie masks "
-           "(skipped) %d, worst candidate diff %.3g of the tolerance\n", what, total,
-           t->compared, t->candidates, t->damped_skipped, t->tie_skipped, t->worst);
+           "(skipped) %d, worst candidate diff %.3g of the tolerance\n",
+           what, total, t->compared, t->candidates, t->damped_skipped, t->tie_skipped, t->worst);
 }
 
 /* ---- random problems ---- */
@@ -250,8 +250,8 @@ static void random_problem(test_rng *rng, tally *t)
                              SBIK_OK);
             continue;
         }
-        sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5),
-                            (sbik_real)test_rng_range(rng, 0.5, 3), SBIK_R(0.2)};
+        sbik_set_spec sp = {
+            -1, 1, SBIK_R(-0.5), SBIK_R(0.5), (sbik_real)test_rng_range(rng, 0.5, 3), SBIK_R(0.2)};
         assert_int_equal(sbik_solver_add_set(&fast, &sp, &id), SBIK_OK);
         assert_int_equal(sbik_solver_add_set(&ref, &sp, &id), SBIK_OK);
         double u = test_rng_uniform(rng), sgn = test_rng_uniform(rng) < 0.5 ? -1 : 1;

@@ -98,8 +98,7 @@ static void test_jacobian_matches_finite_differences(void **state)
     test_rng_seed(&rng, 4);
     for (trial = 0; trial < 50; trial++) {
         sbik_real q[GYM_DOF], J[2 * GYM_DOF];
-        for (j = 0; j < GYM_DOF; j++)
-            q[j] = (sbik_real)test_rng_range(&rng, -2.0, 2.0);
+        for (j = 0; j < GYM_DOF; j++) q[j] = (sbik_real)test_rng_range(&rng, -2.0, 2.0);
         gym_jacobian(q, J);
         for (j = 0; j < GYM_DOF; j++) {
             sbik_real qp[GYM_DOF], qm[GYM_DOF], pp[2], pm[2];
@@ -129,15 +128,13 @@ static void test_obstacle_row_matches_finite_differences(void **state)
     for (trial = 0; trial < 50; trial++) {
         sbik_real q[GYM_DOF], Jd[GYM_DOF], p[2];
         double d, dx, dy;
-        for (j = 0; j < GYM_DOF; j++)
-            q[j] = (sbik_real)test_rng_range(&rng, -2.0, 2.0);
+        for (j = 0; j < GYM_DOF; j++) q[j] = (sbik_real)test_rng_range(&rng, -2.0, 2.0);
         d = (double)gym_obstacle_distance(&w, q, Jd);
         gym_forward(q, p, NULL);
         dx = (double)p[0] - 0.45; /* docs/gym.md: o = (0.45, 1.15) */
         dy = (double)p[1] - 1.15;
         assert_near(d, sqrt(dx * dx + dy * dy), 1e-6);
-        if (d < 0.05)
-            continue; /* the gradient is steep near the centre */
+        if (d < 0.05) continue; /* the gradient is steep near the centre */
         for (j = 0; j < GYM_DOF; j++) {
             sbik_real qp[GYM_DOF], qm[GYM_DOF];
             memcpy(qp, q, sizeof qp);
@@ -302,9 +299,9 @@ static void test_block_starts_in_bearing_areas_pulled_outward(void **state)
 
 typedef struct {
     gym_trace tr;
-    char *csv;              /* the CSV text */
+    char *csv; /* the CSV text */
     size_t csv_len;
-    double *v;              /* parsed rows: ROWS x NCOL */
+    double *v; /* parsed rows: ROWS x NCOL */
     long rows;
     int header_ok;
     int fields_ok;
@@ -326,8 +323,7 @@ static char *read_stream(FILE *f, size_t *len)
         free(buf);
         buf = NULL;
     }
-    if (buf)
-        buf[size] = '\0';
+    if (buf) buf[size] = '\0';
     *len = size < 0 ? 0 : (size_t)size;
     fclose(f);
     return buf;
@@ -336,8 +332,7 @@ static char *read_stream(FILE *f, size_t *len)
 static char *write_csv_text(const gym_trace *tr, size_t *len)
 {
     FILE *f = tmpfile();
-    if (!f)
-        return NULL;
+    if (!f) return NULL;
     if (gym_write_csv(f, tr) != 0 || fflush(f) != 0) {
         fclose(f);
         return NULL;
@@ -376,8 +371,7 @@ static void parse_csv(run_data *r)
         }
         for (c = 0; c < NCOL; c++) {
             double x = strtod(p, &end);
-            if (end == p || (c < NCOL - 1 ? *end != ',' : end != next))
-                r->fields_ok = 0;
+            if (end == p || (c < NCOL - 1 ? *end != ',' : end != next)) r->fields_ok = 0;
             r->v[r->rows * NCOL + c] = x;
             p = end + 1;
         }
@@ -389,11 +383,9 @@ static void parse_csv(run_data *r)
 static int do_run(run_data *r, gym_scenario sc, gym_mode mode)
 {
     memset(r, 0, sizeof *r);
-    if (gym_run(sc, mode, &r->tr) != SBIK_OK)
-        return -1;
+    if (gym_run(sc, mode, &r->tr) != SBIK_OK) return -1;
     r->csv = write_csv_text(&r->tr, &r->csv_len);
-    if (!r->csv)
-        return -1;
+    if (!r->csv) return -1;
     parse_csv(r);
     return r->v ? 0 : -1;
 }
@@ -425,11 +417,11 @@ static int runs_teardown(void **state)
     return 0;
 }
 
-#define V(r, k, c) ((r)->v[(k) * NCOL + (c)])
+#define V(r, k, c) ((r)->v[(k)*NCOL + (c)])
 /* columns */
 enum { C_T = 0, C_Q = 1, C_QD = 5, C_X = 9, C_Y, C_XD, C_YD, C_DIST, C_PHI, C_ACTIVE, C_CHOSEN };
 
-static const double qlim_deg[GYM_DOF] = { 90, 100, 90, 120 };
+static const double qlim_deg[GYM_DOF] = {90, 100, 90, 120};
 
 static void check_csv_shape(const run_data *r)
 {
@@ -461,8 +453,8 @@ static void check_euler(const run_data *r)
             sbik_real next = q + GYM_DT * qd;
             double q1 = V(r, k + 1, C_Q + j);
             if (!(fabs(q1 - (double)next) <= 2 * TEST_EPS * (fabs(q1) + 1e-3)))
-                fail_msg("row %ld joint %d: q_{k+1} = %.17g, q_k + dt qd_k = %.17g", k, j + 1,
-                         q1, (double)next);
+                fail_msg("row %ld joint %d: q_{k+1} = %.17g, q_k + dt qd_k = %.17g", k, j + 1, q1,
+                         (double)next);
         }
 }
 
@@ -503,7 +495,8 @@ static long activation_changes(const run_data *r)
 {
     long k, n = 0;
     for (k = 1; k < r->rows; k++) {
-        unsigned long a = (unsigned long)V(r, k, C_ACTIVE), b = (unsigned long)V(r, k - 1, C_ACTIVE);
+        unsigned long a = (unsigned long)V(r, k, C_ACTIVE),
+                      b = (unsigned long)V(r, k - 1, C_ACTIVE);
         unsigned long x = a ^ b;
         while (x) {
             n += (long)(x & 1u);
@@ -518,8 +511,7 @@ static void test_hyst_changes_activation_no_more_than_safe(void **state)
     long safe_n = activation_changes(&safe_run), hyst_n = activation_changes(&hyst_run);
     (void)state;
     assert_true(safe_n > 0); /* the run does switch tasks */
-    if (!(hyst_n <= safe_n))
-        fail_msg("hyst: %ld activation changes, safe: %ld", hyst_n, safe_n);
+    if (!(hyst_n <= safe_n)) fail_msg("hyst: %ld activation changes, safe: %ld", hyst_n, safe_n);
 }
 
 static void test_block_stops_the_arm_while_pulled_outward(void **state)
@@ -535,20 +527,17 @@ static void test_block_stops_the_arm_while_pulled_outward(void **state)
         double ex = V(r, k, C_XD) - V(r, k, C_X), ey = V(r, k, C_YD) - V(r, k, C_Y);
         int outward = 1;
         if ((act & GYM_JOINT_MASK) != GYM_JOINT_MASK) {
-            if (blocked > 0 && released < 0)
-                released = k;
+            if (blocked > 0 && released < 0) released = k;
             continue;
         }
         blocked++;
-        for (j = 0; j < GYM_DOF; j++)
-            q[j] = (sbik_real)V(r, k, C_Q + j);
+        for (j = 0; j < GYM_DOF; j++) q[j] = (sbik_real)V(r, k, C_Q + j);
         gym_jacobian(q, J);
         for (j = 0; j < GYM_DOF; j++) {
             double side = q[j] > 0 ? 1.0 : -1.0;
             double qd = V(r, k, C_QD + j);
             /* moving joint j alone to reduce the error goes toward its limit */
-            if (!(side * (ex * (double)J[j] + ey * (double)J[GYM_DOF + j]) > 0))
-                outward = 0;
+            if (!(side * (ex * (double)J[j] + ey * (double)J[GYM_DOF + j]) > 0)) outward = 0;
             /* never toward the limit: zero or back inside, to rounding */
             if (!(side * qd <= 2 * VTOL))
                 fail_msg("block row %ld: joint %d moves toward its limit (qd %.3g)", k, j + 1, qd);
@@ -572,8 +561,7 @@ static void test_block_stops_the_arm_while_pulled_outward(void **state)
 static char *slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
+    if (!f) return NULL;
     return read_stream(f, len);
 }
 
@@ -606,8 +594,7 @@ static void test_summary_says_why_sets_were_not_satisfied(void **state)
     summary_text(r, &sum, &text);
     assert_int_equal(sum.all_sets_ok, 0);
     char want[96];
-    snprintf(want, sizeof want, "because orientation left its set at t = %.3f s",
-             V(r, first, C_T));
+    snprintf(want, sizeof want, "because orientation left its set at t = %.3f s", V(r, first, C_T));
     if (!strstr(text, want)) fail_msg("summary lacks '%s':\n%s", want, text);
     assert_non_null(strstr(text, "let go by the priorities"));
     assert_true(sum.let_go_t[GYM_TASK_ORIENTATION] >= 0 &&
@@ -628,15 +615,16 @@ static void test_tool_runs_are_byte_identical(void **state)
     char *a, *b;
     size_t alen = 0, blen = 0;
     (void)state;
-    if (!build)
-        build = "build";
+    if (!build) build = "build";
     assert_non_null(mkdtemp(dir));
     snprintf(a_path, sizeof a_path, "%s/a.csv", dir);
     snprintf(b_path, sizeof b_path, "%s/b.csv", dir);
     /* The second run writes to standard output: the summary (standard
      * error) must not get into it. */
-    snprintf(cmd, sizeof cmd, "'%s/sbik-gym' --mode safe --csv '%s' 2>/dev/null && "
-                              "'%s/sbik-gym' > '%s' 2>/dev/null", build, a_path, build, b_path);
+    snprintf(cmd, sizeof cmd,
+             "'%s/sbik-gym' --mode safe --csv '%s' 2>/dev/null && "
+             "'%s/sbik-gym' > '%s' 2>/dev/null",
+             build, a_path, build, b_path);
     assert_int_equal(system(cmd), 0);
     a = slurp(a_path, &alen);
     b = slurp(b_path, &blen);
@@ -677,8 +665,7 @@ static const char *xml_check(const char *s)
             p = e + 1;
             continue;
         }
-        if (*p == '>')
-            return "stray '>'";
+        if (*p == '>') return "stray '>'";
         if (*p != '<') {
             if (depth == 0 && !(*p == ' ' || *p == '\n' || *p == '\r' || *p == '\t'))
                 return "text outside the root element";
@@ -687,52 +674,43 @@ static const char *xml_check(const char *s)
         }
         if (strncmp(p, "<?", 2) == 0) {
             const char *e = strstr(p, "?>");
-            if (!e)
-                return "unclosed processing instruction";
+            if (!e) return "unclosed processing instruction";
             p = e + 2;
             continue;
         }
         if (strncmp(p, "<!--", 4) == 0) {
             const char *e = strstr(p, "-->");
-            if (!e)
-                return "unclosed comment";
+            if (!e) return "unclosed comment";
             p = e + 3;
             continue;
         }
         if (p[1] == '/') {
             const char *n = p + 2, *e = n;
-            while (*e && *e != '>' && *e != ' ')
-                e++;
+            while (*e && *e != '>' && *e != ' ') e++;
             if (depth == 0 || (size_t)(e - n) != stack_len[depth - 1] ||
                 strncmp(n, stack[depth - 1], stack_len[depth - 1]) != 0) {
                 snprintf(msg, sizeof msg, "mismatched closing tag at offset %ld", (long)(p - s));
                 return msg;
             }
-            while (*e == ' ')
-                e++;
-            if (*e != '>')
-                return "bad closing tag";
+            while (*e == ' ') e++;
+            if (*e != '>') return "bad closing tag";
             depth--;
             p = e + 1;
             continue;
         }
         {
             const char *n = p + 1, *e = n;
-            while ((*e >= 'a' && *e <= 'z') || (*e >= 'A' && *e <= 'Z') || (*e >= '0' && *e <= '9') ||
-                   *e == '-' || *e == ':' || *e == '_')
+            while ((*e >= 'a' && *e <= 'z') || (*e >= 'A' && *e <= 'Z') ||
+                   (*e >= '0' && *e <= '9') || *e == '-' || *e == ':' || *e == '_')
                 e++;
-            if (e == n)
-                return "empty tag name";
-            if (depth == 0 && ++roots > 1)
-                return "more than one root element";
-            if (depth >= 256)
-                return "too deep";
+            if (e == n) return "empty tag name";
+            if (depth == 0 && ++roots > 1) return "more than one root element";
+            if (depth >= 256) return "too deep";
             stack[depth] = n;
             stack_len[depth] = (size_t)(e - n);
             /* attributes */
             for (;;) {
-                while (*e == ' ' || *e == '\n' || *e == '\t')
-                    e++;
+                while (*e == ' ' || *e == '\n' || *e == '\t') e++;
                 if (*e == '>') {
                     depth++;
                     p = e + 1;
@@ -747,24 +725,19 @@ static const char *xml_check(const char *s)
                 while ((*e >= 'a' && *e <= 'z') || (*e >= 'A' && *e <= 'Z') || *e == '-' ||
                        *e == ':' || *e == '_' || (*e >= '0' && *e <= '9'))
                     e++;
-                if (e[0] != '=' || e[1] != '"')
-                    return "attribute without =\"value\"";
+                if (e[0] != '=' || e[1] != '"') return "attribute without =\"value\"";
                 e += 2;
                 while (*e && *e != '"') {
-                    if (*e == '<')
-                        return "'<' in an attribute value";
+                    if (*e == '<') return "'<' in an attribute value";
                     e++;
                 }
-                if (*e != '"')
-                    return "unterminated attribute value";
+                if (*e != '"') return "unterminated attribute value";
                 e++;
             }
         }
     }
-    if (depth != 0)
-        return "unclosed element";
-    if (roots != 1)
-        return "no root element";
+    if (depth != 0) return "unclosed element";
+    if (roots != 1) return "no root element";
     return NULL;
 }
 
@@ -789,16 +762,13 @@ static long series_points(const char *svg, const char *id)
     long n = 0;
     snprintf(key, sizeof key, "id=\"%s\"", id);
     g = strstr(svg, key);
-    if (!g)
-        return -1;
+    if (!g) return -1;
     end = strstr(g, "</g>");
-    if (!end)
-        return -1;
+    if (!end) return -1;
     for (p = g; (p = strstr(p, "points=\"")) != NULL && p < end; p++) {
         const char *q = p + 8;
         while (*q && *q != '"') {
-            if (*q == ',')
-                n++;
+            if (*q == ',') n++;
             q++;
         }
     }
@@ -812,16 +782,20 @@ static void test_svg_figures_are_well_formed_with_their_series(void **state)
         const char *ids[12];
         int series; /* the first ids that are curves (polylines with enough points) */
     } figs[] = {
-        { "arm.svg", { "desired-path-1", "actual-path-1", "actual-path-4", "obstacle", NULL }, 2 },
-        { "activation.svg", { "alpha", "candidates", "active-1", "included-1", "active-5",
-                              "included-7", "equality-6", NULL }, 2 },
-        { "joints.svg", { "q1", "q2", "q3", "q4", "q1-limit-max", "q4-limit-min",
-                          "q2-threshold-max", "q3-threshold-min", NULL }, 4 },
-        { "distance.svg", { "dist", "dist-bound", "dist-threshold", NULL }, 1 },
-        { "position.svg", { "x", "xd", "y", "yd", "error", "held-back", NULL }, 5 },
-        { "anim.svg", { "actual-path", "desired-path", "arm", "target", "progress", NULL }, 2 },
-        { "speed.svg", { "qd1", "qd2", "qd3", "qd4", "qd1-limit-max", "qd4-limit-min", NULL }, 4 },
-        { "accel.svg", { "qdd1", "qdd2", "qdd3", "qdd4", NULL }, 4 },
+        {"arm.svg", {"desired-path-1", "actual-path-1", "actual-path-4", "obstacle", NULL}, 2},
+        {"activation.svg",
+         {"alpha", "candidates", "active-1", "included-1", "active-5", "included-7", "equality-6",
+          NULL},
+         2},
+        {"joints.svg",
+         {"q1", "q2", "q3", "q4", "q1-limit-max", "q4-limit-min", "q2-threshold-max",
+          "q3-threshold-min", NULL},
+         4},
+        {"distance.svg", {"dist", "dist-bound", "dist-threshold", NULL}, 1},
+        {"position.svg", {"x", "xd", "y", "yd", "error", "held-back", NULL}, 5},
+        {"anim.svg", {"actual-path", "desired-path", "arm", "target", "progress", NULL}, 2},
+        {"speed.svg", {"qd1", "qd2", "qd3", "qd4", "qd1-limit-max", "qd4-limit-min", NULL}, 4},
+        {"accel.svg", {"qdd1", "qdd2", "qdd3", "qdd4", NULL}, 4},
     };
     char dir[] = "/tmp/sbik_gym_svg_XXXXXX";
     int xmllint = system("command -v xmllint > /dev/null 2>&1") == 0;
@@ -839,16 +813,14 @@ static void test_svg_figures_are_well_formed_with_their_series(void **state)
         svg = slurp(path, &len);
         assert_non_null(svg);
         err = xml_check(svg);
-        if (err)
-            fail_msg("%s: %s", figs[i].file, err);
+        if (err) fail_msg("%s: %s", figs[i].file, err);
         assert_non_null(strstr(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\""));
         assert_non_null(strstr(svg, "<title>"));
         assert_non_null(strstr(svg, "<text")); /* titles, ticks, labels */
         for (k = 0; figs[i].ids[k]; k++) {
             char key[64];
             snprintf(key, sizeof key, "id=\"%s\"", figs[i].ids[k]);
-            if (!strstr(svg, key))
-                fail_msg("%s: no element %s", figs[i].file, key);
+            if (!strstr(svg, key)) fail_msg("%s: no element %s", figs[i].file, key);
             /* a time series has a point per half pixel column at least;
              * a path is decimated to 0.7 px steps and may be short */
             if (k < figs[i].series &&

@@ -316,7 +316,8 @@ static void test_random_steps_keep_limits_bounds_and_finiteness(void **state)
         sbik_real qddmax = (sbik_real)pow(10, test_rng_range(&rng, -3, 6));
         sbik_real dt = (sbik_real)pow(10, test_rng_range(&rng, -6, 0));
         /* within the input range of sbik_solver.h (1e8 in float) */
-        sbik_real dist = (sbik_real)pow(10, test_rng_range(&rng, -9, sizeof(sbik_real) == 4 ? 7 : 9));
+        sbik_real dist =
+            (sbik_real)pow(10, test_rng_range(&rng, -9, sizeof(sbik_real) == 4 ? 7 : 9));
         sbik_real prev = (sbik_real)test_rng_range(&rng, -1e3, 1e3);
         sbik_real pull = (sbik_real)test_rng_range(&rng, -1e3, 1e3);
         sbik_set_spec lim = {-INFINITY, 0, -INFINITY, 0, 1, 0};
@@ -335,8 +336,7 @@ static void test_random_steps_keep_limits_bounds_and_finiteness(void **state)
             double change = fabs((double)qdot - (double)prev);
             if (!(change <= (double)qddmax * (double)dt * (1 + 1e3 * TEST_EPS) +
                                 1e3 * TEST_EPS * fabs((double)prev)))
-                fail_msg("trial %d: change %g over %g", trial, change,
-                         (double)qddmax * (double)dt);
+                fail_msg("trial %d: change %g over %g", trial, change, (double)qddmax * (double)dt);
         }
         /* past the bound by no more than a rate within vtol for dt */
         double next = (double)q + (double)dt * (double)qdot;

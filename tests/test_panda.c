@@ -70,8 +70,7 @@ static void check_run(gym_mode mode)
             assert_true(r->q[i] >= w->qmin[i] && r->q[i] <= w->qmax[i]);
             assert_true(fabs((double)r->qd[i]) <= (double)w->qdmax[i] * (1 + 1e-6));
             /* each row's q is the previous row's plus dt times its qdot */
-            if (k > 0)
-                assert_near(r->q[i], tr.row[k - 1].q[i] + PANDA_DT * tr.row[k - 1].qd[i], 0);
+            if (k > 0) assert_near(r->q[i], tr.row[k - 1].q[i] + PANDA_DT * tr.row[k - 1].qd[i], 0);
         }
         independent_geometry(w, r->q, &clear, &table);
         assert_true(clear >= (double)w->clear_min);
@@ -125,8 +124,7 @@ static void test_path_is_smooth_and_its_feed_forward_is_its_derivative(void **st
         panda_path(&w, (sbik_real)(t - h), &a);
         panda_path(&w, (sbik_real)(t + h), &b);
         panda_path(&w, (sbik_real)t, &m);
-        for (int k = 0; k < 3; k++)
-            assert_near(m.v[k], (double)(b.p[k] - a.p[k]) / (2 * h), 2e-3);
+        for (int k = 0; k < 3; k++) assert_near(m.v[k], (double)(b.p[k] - a.p[k]) / (2 * h), 2e-3);
         assert_near(m.yaw_rate, (double)(b.yaw - a.yaw) / (2 * h), 2e-3);
         assert_near(m.tilt_rate, (double)(b.tilt - a.tilt) / (2 * h), 2e-3);
     }
@@ -155,7 +153,10 @@ static void test_bench_worst_period_has_every_set_task_active(void **state)
 static void test_figures_are_well_formed(void **state)
 {
     (void)state;
-    static const struct { const char *file; const char *ids[8]; } figs[] = {
+    static const struct {
+        const char *file;
+        const char *ids[8];
+    } figs[] = {
         {"arm.svg", {"desired", "flange", "table", NULL}},
         {"joints.svg", {"q1", "q4", "q7", NULL}},
         {"bounds.svg", {NULL}},

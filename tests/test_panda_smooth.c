@@ -52,13 +52,12 @@ static void test_panda_smooth_keeps_every_bound(void **state)
         }
         for (int t = 0; t < PANDA_TASKS; t++) {
             sbik_real lo, hi, alo, ahi, sg;
-            if (!(PANDA_SET_MASK & (1u << t)))
-                continue;
+            if (!(PANDA_SET_MASK & (1u << t))) continue;
             panda_task_bounds(w, t, &lo, &hi, &alo, &ahi);
             sg = panda_sigma(&r->st, r->q, t);
             if (!(sg >= lo && sg <= hi))
-                fail_msg("row %ld: task %d at %g outside [%g, %g]", k, t, (double)sg,
-                         (double)lo, (double)hi);
+                fail_msg("row %ld: task %d at %g outside [%g, %g]", k, t, (double)sg, (double)lo,
+                         (double)hi);
         }
     }
     assert_true(smooth_sum.all_ok);
@@ -75,7 +74,8 @@ static void test_panda_smooth_accelerations_and_jerk_within_the_published_limits
         for (int i = 0; i < PANDA_DOF; i++) {
             double a = (double)r->qd[i], b = (double)p->qd[i];
             /* slack: the rounding of the two speeds */
-            if (!(fabs(a - b) <= (double)tr->world.qddmax[i] * dt + 4 * TEST_EPS * (fabs(a) + fabs(b))))
+            if (!(fabs(a - b) <=
+                  (double)tr->world.qddmax[i] * dt + 4 * TEST_EPS * (fabs(a) + fabs(b))))
                 fail_msg("row %ld: joint %d accelerates at %g rad/s^2 (limit %g)", k, i + 1,
                          fabs(a - b) / dt, (double)tr->world.qddmax[i]);
             if (k > 1) {
@@ -99,7 +99,8 @@ static void test_panda_smooth_tracks_close_to_safe(void **state)
 {
     (void)state;
     /* within 1.5 times the safe run's error, rms and max */
-    if (!(smooth_sum.err_rms <= 1.5 * safe_sum.err_rms && smooth_sum.err_max <= 1.5 * safe_sum.err_max))
+    if (!(smooth_sum.err_rms <= 1.5 * safe_sum.err_rms &&
+          smooth_sum.err_max <= 1.5 * safe_sum.err_max))
         fail_msg("smooth %.3f / %.3f mm, safe %.3f / %.3f mm (rms / max)", smooth_sum.err_rms * 1e3,
                  smooth_sum.err_max * 1e3, safe_sum.err_rms * 1e3, safe_sum.err_max * 1e3);
     assert_true(smooth_sum.chosen_changes_total <= safe_sum.chosen_changes_total);

@@ -15,7 +15,10 @@
 #define MAXR SBIK_SVD_MAX_ROWS
 #define MAXC SBIK_SVD_MAX_COLS
 
-static int rmin(int a, int b) { return a < b ? a : b; }
+static int rmin(int a, int b)
+{
+    return a < b ? a : b;
+}
 
 /* Rounding allowance of the factorisation, as in test_svd.c. */
 static double size_factor(int m, int n)
@@ -51,17 +54,17 @@ static void test_damping_check_accepts_valid_refuses_invalid(void **state)
     (void)state;
     /* reference §2's domain 0 <= tol <= eps, lambda_max >= 0: tol = eps (pure
      * truncation) and eps = tol = 0 (Moore-Penrose) included */
-    const double ok[][3] = { { 1e-3, 0.1, 1e-6 }, { 1, 0, 0 }, { 1e-30, 0, 0 }, { 0.5, 2, 0.25 },
-                             { 1e20, 1e20, 1 }, { 1e-3, 0.1, 1e-3 }, { 0, 0, 0 }, { 0, 0.1, 0 } };
+    const double ok[][3] = {{1e-3, 0.1, 1e-6}, {1, 0, 0},         {1e-30, 0, 0}, {0.5, 2, 0.25},
+                            {1e20, 1e20, 1},   {1e-3, 0.1, 1e-3}, {0, 0, 0},     {0, 0.1, 0}};
     for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
         sbik_damping d = damping(ok[i][0], ok[i][1], ok[i][2]);
         assert_int_equal(sbik_damping_check(&d), SBIK_OK);
     }
     const double nan = (double)NAN, inf = (double)INFINITY;
-    const double bad[][3] = { { 1e-3, 0.1, 2e-3 }, { 0, 0.1, 1e-9 }, { -1e-3, 0.1, 0 }, { nan, 0.1, 0 }, { inf, 0.1, 0 },
-                              { -inf, 0.1, 0 }, { 1e-3, -1e-9, 0 }, { 1e-3, nan, 0 },
-                              { 1e-3, inf, 0 }, { 1e-3, 0.1, -1e-9 }, { 1e-3, 0.1, nan },
-                              { 1e-3, 0.1, -inf }, { 1e-3, 0.1, inf } };
+    const double bad[][3] = {
+        {1e-3, 0.1, 2e-3}, {0, 0.1, 1e-9},    {-1e-3, 0.1, 0}, {nan, 0.1, 0},  {inf, 0.1, 0},
+        {-inf, 0.1, 0},    {1e-3, -1e-9, 0},  {1e-3, nan, 0},  {1e-3, inf, 0}, {1e-3, 0.1, -1e-9},
+        {1e-3, 0.1, nan},  {1e-3, 0.1, -inf}, {1e-3, 0.1, inf}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         sbik_damping d = damping(bad[i][0], bad[i][1], bad[i][2]);
         if (sbik_damping_check(&d) != SBIK_ERR_PARAM)
@@ -81,9 +84,12 @@ static double gain_tol(const sbik_damping *d, double s, double g)
     return 16.0 * TEST_EPS * (1.0 + lam * lam / (s * s)) * fabs(g);
 }
 
-static const double params[][3] = { /* eps, lambda_max, tol */
-                                    { 1e-2, 1e-2, 1e-5 }, { 0.1, 0.05, 0 }, { 1, 3, 0.1 },
-                                    { 1e-3, 0, 1e-6 }, { 0.2, 0.01, 0.05 } };
+static const double params[][3] = {/* eps, lambda_max, tol */
+                                   {1e-2, 1e-2, 1e-5},
+                                   {0.1, 0.05, 0},
+                                   {1, 3, 0.1},
+                                   {1e-3, 0, 1e-6},
+                                   {0.2, 0.01, 0.05}};
 
 static void test_damping_gain_follows_spec(void **state)
 {
@@ -92,15 +98,23 @@ static void test_damping_gain_follows_spec(void **state)
         sbik_damping d = damping(params[p][0], params[p][1], params[p][2]);
         double eps = (double)d.eps, tol = (double)d.tol;
         /* the three zones, their edges, and points between */
-        const double s_list[] = { 0, tol, tol * (1 + 1e-3) + 1e-30, tol + 0.25 * (eps - tol),
-                                  0.5 * (tol + eps), tol + 0.9 * (eps - tol), eps, 1.5 * eps,
-                                  10 * eps, 1e6 * eps };
+        const double s_list[] = {0,
+                                 tol,
+                                 tol * (1 + 1e-3) + 1e-30,
+                                 tol + 0.25 * (eps - tol),
+                                 0.5 * (tol + eps),
+                                 tol + 0.9 * (eps - tol),
+                                 eps,
+                                 1.5 * eps,
+                                 10 * eps,
+                                 1e6 * eps};
         for (size_t i = 0; i < sizeof s_list / sizeof s_list[0]; i++) {
             sbik_real s = (sbik_real)s_list[i];
             double expect = gain_of(&d, (double)s);
             double got = (double)sbik_damping_gain(&d, s);
             if ((double)s <= tol) {
-                if (!(got == 0.0)) fail_msg("param %zu: g(%g) = %g, s <= tol gives 0", p, (double)s, got);
+                if (!(got == 0.0))
+                    fail_msg("param %zu: g(%g) = %g, s <= tol gives 0", p, (double)s, got);
             } else {
                 assert_near(got, expect, gain_tol(&d, (double)s, expect));
             }
@@ -120,13 +134,14 @@ static void test_damping_gain_continuous_at_eps(void **state)
     for (size_t p = 0; p < sizeof params / sizeof params[0]; p++) {
         sbik_damping d = damping(params[p][0], params[p][1], params[p][2]);
         double eps = (double)d.eps, lam = (double)d.lambda_max;
-        const double hs[] = { 1e-2, 1e-3, 1e-4 };
+        const double hs[] = {1e-2, 1e-3, 1e-4};
         for (size_t i = 0; i < 3; i++) {
             sbik_real s = (sbik_real)(eps * (1 - hs[i]));
             double h = 1 - (double)s / eps;
             if (!((double)s > (double)d.tol)) continue;
             double g = (double)sbik_damping_gain(&d, s);
-            assert_near(g, 1.0 / eps, (2 * h * (1 + 2 * lam * lam / (eps * eps)) + 8 * TEST_EPS) / eps);
+            assert_near(g, 1.0 / eps,
+                        (2 * h * (1 + 2 * lam * lam / (eps * eps)) + 8 * TEST_EPS) / eps);
         }
     }
 }
@@ -201,14 +216,21 @@ static void test_pinv_diagonal_follows_damping_law(void **state)
     static double expect[MAXR * MAXR];
     test_rng rng;
     test_rng_seed(&rng, 11);
-    const int shapes[][2] = { { 1, 1 }, { 4, 4 }, { 6, 3 }, { 3, 6 }, { MAXC, MAXC },
-                              { MAXR, MAXC }, { MAXC, MAXR } };
+    const int shapes[][2] = {{1, 1},       {4, 4},       {6, 3},      {3, 6},
+                             {MAXC, MAXC}, {MAXR, MAXC}, {MAXC, MAXR}};
     for (size_t p = 0; p < sizeof params / sizeof params[0]; p++) {
         sbik_damping d = damping(params[p][0], params[p][1], params[p][2]);
         double eps = (double)d.eps, tol = (double)d.tol;
         /* values in every zone, largest first */
-        const double zone[] = { 100 * eps, 3 * eps, eps, tol + 0.7 * (eps - tol),
-                                tol + 0.3 * (eps - tol), tol + 0.01 * (eps - tol), tol, 0.5 * tol, 0 };
+        const double zone[] = {100 * eps,
+                               3 * eps,
+                               eps,
+                               tol + 0.7 * (eps - tol),
+                               tol + 0.3 * (eps - tol),
+                               tol + 0.01 * (eps - tol),
+                               tol,
+                               0.5 * tol,
+                               0};
         const int nz = (int)(sizeof zone / sizeof zone[0]);
         for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
             int m = shapes[sh][0], n = shapes[sh][1], r = rmin(m, n);
@@ -251,7 +273,8 @@ static void test_pinv_diagonal_follows_damping_law(void **state)
                 assert_int_equal(st, damped ? SBIK_WARN_DAMPED : SBIK_OK);
                 check_info(&info, min_s, 4 * TEST_EPS * min_s, damped);
                 for (int i = 0; i < n * n; i++) expect[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
-                for (int i = 0; i < r; i++) expect[pc[i] * n + pc[i]] = 1.0 - sig[i] * gain_of(&d, sig[i]);
+                for (int i = 0; i < r; i++)
+                    expect[pc[i] * n + pc[i]] = 1.0 - sig[i] * gain_of(&d, sig[i]);
                 for (int i = 0; i < n * n; i++)
                     if (!(fabs((double)N[i] - expect[i]) <= 16 * TEST_EPS * (1 + gmax * eps)))
                         fail_msg("param %zu %dx%d: N[%d] = %.17g, law gives %.17g", p, m, n, i,
@@ -316,10 +339,10 @@ static void check_le(double x, double bound, const char *fmt, ...)
 }
 #define CHECK_LE(x, bound, ...) check_le((x), (bound), __VA_ARGS__)
 
-static const int mp_shapes[][2] = { { 1, 1 }, { 1, 5 }, { 5, 1 }, { 2, 2 }, { 3, 5 }, { 5, 3 },
-                                    { 6, 6 }, { 7, 12 }, { 12, 7 }, { MAXC, MAXC },
-                                    { 30, MAXC }, { MAXC, 30 }, { MAXR, MAXC }, { MAXC, MAXR },
-                                    { MAXR, 1 }, { 1, MAXR }, { MAXR, 4 }, { 4, MAXR } };
+static const int mp_shapes[][2] = {{1, 1},     {1, 5},     {5, 1},       {2, 2},       {3, 5},
+                                   {5, 3},     {6, 6},     {7, 12},      {12, 7},      {MAXC, MAXC},
+                                   {30, MAXC}, {MAXC, 30}, {MAXR, MAXC}, {MAXC, MAXR}, {MAXR, 1},
+                                   {1, MAXR},  {MAXR, 4},  {4, MAXR}};
 
 /*
  * The four Moore-Penrose conditions, A^+ against Q2 diag(1/t) Q1^T, and the
@@ -353,15 +376,17 @@ static void check_moore_penrose(test_rng *rng, int m, int n, int rank, const cha
     if (st != (rank < r ? SBIK_WARN_DAMPED : SBIK_OK))
         fail_msg("%s %dx%d rank %d: status %s", what, m, n, rank, sbik_status_str(st));
     assert_int_equal(info.damped, rank < r);
-    if (rank < r) assert_true((double)info.min_singular <= tolv);
-    else assert_near(info.min_singular, tmin, size_factor(m, n) * TEST_EPS * tmax);
+    if (rank < r)
+        assert_true((double)info.min_singular <= tolv);
+    else
+        assert_near(info.min_singular, tmin, size_factor(m, n) * TEST_EPS * tmax);
 
     double nA = la_frob(m * n, Ad), nP = la_frob(n * m, Pd);
     double P[MAXR * MAXC];
     la_widen(n * m, P_buf, P);
     CHECK_LE(frob_diff_real(n * m, P_buf, Pd), c * nP, "%s %dx%d: A+ vs construction", what, m, n);
-    la_mul(m, n, m, Ad, P, T1); /* A A+ (m x m) */
-    la_mul(n, m, n, P, Ad, T2); /* A+ A (n x n) */
+    la_mul(m, n, m, Ad, P, T1);  /* A A+ (m x m) */
+    la_mul(n, m, n, P, Ad, T2);  /* A+ A (n x n) */
     la_mul(m, m, n, T1, Ad, T3); /* A A+ A */
     CHECK_LE(la_frob_diff(m * n, T3, Ad), c * nA, "%s %dx%d: A A+ A = A", what, m, n);
     la_mul(n, n, m, T2, P, T3); /* A+ A A+ */
@@ -375,7 +400,8 @@ static void check_moore_penrose(test_rng *rng, int m, int n, int rank, const cha
     double N[MAXR * MAXR];
     la_widen(n * n, N_buf, N);
     double scale = sqrt((double)n);
-    CHECK_LE(frob_diff_real(n * n, N_buf, Nd), c * scale, "%s %dx%d: N vs construction", what, m, n);
+    CHECK_LE(frob_diff_real(n * n, N_buf, Nd), c * scale, "%s %dx%d: N vs construction", what, m,
+             n);
     CHECK_LE(la_asym(n, N), c * scale, "%s %dx%d: N symmetric", what, m, n);
     la_mul(n, n, n, N, N, T1);
     CHECK_LE(la_frob_diff(n * n, T1, N), c * scale, "%s %dx%d: N N = N", what, m, n);
@@ -383,7 +409,8 @@ static void check_moore_penrose(test_rng *rng, int m, int n, int rank, const cha
     CHECK_LE(la_frob(m * n, T1), c * nA, "%s %dx%d: A N = 0", what, m, n);
     double trace = 0.0;
     for (int i = 0; i < n; i++) trace += N[i * n + i];
-    CHECK_LE(fabs(trace - (double)(n - rank)), c * (double)n, "%s %dx%d: trace N = n - rank", what, m, n);
+    CHECK_LE(fabs(trace - (double)(n - rank)), c * (double)n, "%s %dx%d: trace N = n - rank", what,
+             m, n);
 }
 
 static void test_pinv_moore_penrose_full_rank(void **state)
@@ -421,8 +448,8 @@ static void test_pinv_damped_rotated_matches_construction(void **state)
     test_rng rng;
     test_rng_seed(&rng, 14);
     sbik_damping d = damping(0.1, 0.05, 1e-3);
-    const double pool[] = { 1.0, 0.6, 0.3, 0.15, 0.08, 0.04, 0.02, 0.01, 0.0 };
-    const int shapes[][2] = { { 3, 3 }, { 6, 4 }, { 4, 6 }, { MAXC, MAXC }, { MAXR, MAXC }, { MAXC, MAXR } };
+    const double pool[] = {1.0, 0.6, 0.3, 0.15, 0.08, 0.04, 0.02, 0.01, 0.0};
+    const int shapes[][2] = {{3, 3}, {6, 4}, {4, 6}, {MAXC, MAXC}, {MAXR, MAXC}, {MAXC, MAXR}};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1], r = rmin(m, n);
         double t[MAXC], g[MAXC];
@@ -447,11 +474,13 @@ static void test_pinv_damped_rotated_matches_construction(void **state)
         if (!(gap < HUGE_VAL)) gap = 1.0;
         double c = 4 * size_factor(m, n) * TEST_EPS * (gmax / gap + dgmax) * sqrt((double)r);
         sbik_pinv_info info;
-        assert_int_equal(guarded_pinv(m, n, A_buf, &d, P_buf, &info), damped ? SBIK_WARN_DAMPED : SBIK_OK);
+        assert_int_equal(guarded_pinv(m, n, A_buf, &d, P_buf, &info),
+                         damped ? SBIK_WARN_DAMPED : SBIK_OK);
         assert_int_equal(info.damped, damped);
         assert_near(info.min_singular, t[r - 1], size_factor(m, n) * TEST_EPS);
         CHECK_LE(frob_diff_real(n * m, P_buf, Pd), c, "damped %dx%d: A+ vs construction", m, n);
-        assert_int_equal(guarded_nullspace(m, n, A_buf, &d, N_buf, &info), damped ? SBIK_WARN_DAMPED : SBIK_OK);
+        assert_int_equal(guarded_nullspace(m, n, A_buf, &d, N_buf, &info),
+                         damped ? SBIK_WARN_DAMPED : SBIK_OK);
         CHECK_LE(frob_diff_real(n * n, N_buf, Nd), c, "damped %dx%d: N vs construction", m, n);
     }
 }
@@ -460,16 +489,18 @@ static void test_nullspace_of_empty_matrix_is_identity(void **state)
 {
     (void)state;
     sbik_damping d = damping(1e-3, 1e-2, 1e-6);
-    sbik_real junk[4] = { (sbik_real)NAN, 1, 2, 3 };
-    const int ns[] = { 1, 2, 7, MAXC, MAXR };
+    sbik_real junk[4] = {(sbik_real)NAN, 1, 2, 3};
+    const int ns[] = {1, 2, 7, MAXC, MAXR};
     for (size_t k = 0; k < sizeof ns / sizeof ns[0]; k++) {
         int n = ns[k];
         for (int use_null = 0; use_null < 2; use_null++) {
             sbik_pinv_info info;
-            assert_int_equal(guarded_nullspace(0, n, use_null ? NULL : junk, &d, N_buf, &info), SBIK_OK);
+            assert_int_equal(guarded_nullspace(0, n, use_null ? NULL : junk, &d, N_buf, &info),
+                             SBIK_OK);
             for (int i = 0; i < n; i++)
                 for (int j = 0; j < n; j++)
-                    if (!(N_buf[i * n + j] == (i == j ? 1 : 0))) fail_msg("n %d: N[%d][%d] = %g", n, i, j, (double)N_buf[i * n + j]);
+                    if (!(N_buf[i * n + j] == (i == j ? 1 : 0)))
+                        fail_msg("n %d: N[%d][%d] = %g", n, i, j, (double)N_buf[i * n + j]);
             assert_int_equal(info.damped, 0);
         }
     }
@@ -494,8 +525,8 @@ static void test_pinv_nullspace_refuse_nonfinite_anywhere(void **state)
     test_rng rng;
     test_rng_seed(&rng, 15);
     sbik_damping d = damping(1e-3, 1e-2, 1e-6);
-    const int shapes[][2] = { { 1, 1 }, { 3, 4 }, { 4, 3 }, { MAXC, MAXC }, { MAXR, MAXC }, { MAXC, MAXR } };
-    const sbik_real bad[] = { (sbik_real)NAN, (sbik_real)INFINITY, -(sbik_real)INFINITY };
+    const int shapes[][2] = {{1, 1}, {3, 4}, {4, 3}, {MAXC, MAXC}, {MAXR, MAXC}, {MAXC, MAXR}};
+    const sbik_real bad[] = {(sbik_real)NAN, (sbik_real)INFINITY, -(sbik_real)INFINITY};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1];
         la_gaussian(&rng, m, n, T1);
@@ -507,9 +538,11 @@ static void test_pinv_nullspace_refuse_nonfinite_anywhere(void **state)
             for (int b = 0; b < 3; b++) {
                 A_buf[pos] = bad[b];
                 sbik_status st = sbik_pinv(m, n, A_buf, &d, out.P, &out.info, &work);
-                if (st != SBIK_ERR_NONFINITE) fail_msg("pinv %dx%d bad at %d: %s", m, n, pos, sbik_status_str(st));
+                if (st != SBIK_ERR_NONFINITE)
+                    fail_msg("pinv %dx%d bad at %d: %s", m, n, pos, sbik_status_str(st));
                 st = sbik_nullspace(m, n, A_buf, &d, out.N, &out.info, &work);
-                if (st != SBIK_ERR_NONFINITE) fail_msg("nullspace %dx%d bad at %d: %s", m, n, pos, sbik_status_str(st));
+                if (st != SBIK_ERR_NONFINITE)
+                    fail_msg("nullspace %dx%d bad at %d: %s", m, n, pos, sbik_status_str(st));
                 if (!test_untouched(out.P, sizeof(sbik_real) * (size_t)(n * m)) ||
                     !test_untouched(out.N, sizeof(sbik_real) * (size_t)(n * n)) ||
                     !test_untouched(&out.info, sizeof out.info))
@@ -527,8 +560,9 @@ static void test_pinv_nullspace_refuse_bad_sizes(void **state)
     static sbik_real big[(MAXR + 1) * (MAXR + 1)];
     for (int i = 0; i < (MAXR + 1) * (MAXR + 1); i++) big[i] = 1;
     sbik_damping d = damping(1e-3, 1e-2, 1e-6);
-    const int shapes[][2] = { { 0, 3 }, { 3, 0 }, { 0, 0 }, { -1, 3 }, { 3, -1 }, { MAXR + 1, 1 },
-                              { 1, MAXR + 1 }, { MAXC + 1, MAXC + 1 }, { MAXR, MAXC + 1 } };
+    const int shapes[][2] = {{0, 3},          {3, 0},        {0, 0},        {-1, 3},
+                             {3, -1},         {MAXR + 1, 1}, {1, MAXR + 1}, {MAXC + 1, MAXC + 1},
+                             {MAXR, MAXC + 1}};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1];
         test_poison(&out, sizeof out);
@@ -550,7 +584,7 @@ static void test_pinv_nullspace_refuse_bad_sizes(void **state)
 static void test_pinv_nullspace_refuse_null_and_bad_damping(void **state)
 {
     (void)state;
-    sbik_real A[6] = { 1, 2, 3, 4, 5, 7 };
+    sbik_real A[6] = {1, 2, 3, 4, 5, 7};
     sbik_damping d = damping(1e-3, 1e-2, 1e-6);
     test_poison(&out, sizeof out);
     assert_int_equal(sbik_pinv(2, 3, NULL, &d, out.P, &out.info, &work), SBIK_ERR_NULL);
@@ -563,8 +597,8 @@ static void test_pinv_nullspace_refuse_null_and_bad_damping(void **state)
     assert_int_equal(sbik_nullspace(2, 3, A, &d, NULL, &out.info, &work), SBIK_ERR_NULL);
     assert_untouched();
     const double nan = (double)NAN;
-    const double bad[][3] = { { 1e-3, 0.1, 2e-3 }, { -1, 0.1, 0 }, { nan, 0.1, 0 }, { 1e-3, -1, 0 },
-                              { 1e-3, nan, 0 }, { 1e-3, 0.1, -1 }, { 1e-3, 0.1, nan } };
+    const double bad[][3] = {{1e-3, 0.1, 2e-3}, {-1, 0.1, 0},    {nan, 0.1, 0},   {1e-3, -1, 0},
+                             {1e-3, nan, 0},    {1e-3, 0.1, -1}, {1e-3, 0.1, nan}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         sbik_damping b = damping(bad[i][0], bad[i][1], bad[i][2]);
         assert_int_equal(sbik_pinv(2, 3, A, &b, out.P, &out.info, &work), SBIK_ERR_PARAM);

@@ -14,14 +14,17 @@
 /* ---- the fake port ---- */
 
 static uint64_t fake_now;
-static uint64_t fake_latency;     /* added to a wait that actually sleeps */
-static uint64_t fake_read_cost;   /* each clock read advances the clock by this */
+static uint64_t fake_latency;   /* added to a wait that actually sleeps */
+static uint64_t fake_read_cost; /* each clock read advances the clock by this */
 static int fake_has_cycles;
-static uint32_t fake_cycles;      /* advances by compute / 4 */
-static int fake_depth;            /* critical-section nesting */
+static uint32_t fake_cycles; /* advances by compute / 4 */
+static int fake_depth;       /* critical-section nesting */
 static int fake_depth_bad;
 
-int sbik_port_init(void) { return 0; }
+int sbik_port_init(void)
+{
+    return 0;
+}
 uint64_t sbik_port_now_ns(void)
 {
     fake_now += fake_read_cost;
@@ -81,18 +84,18 @@ static void fake_reset(uint64_t start)
 #define MAX_LOG 256
 
 typedef struct {
-    uint64_t compute;             /* default compute time of a cycle */
-    uint64_t vary;                /* plus a seeded random 0..vary-1 when > 0 */
+    uint64_t compute; /* default compute time of a cycle */
+    uint64_t vary;    /* plus a seeded random 0..vary-1 when > 0 */
     test_rng rng;
     int inject_n;
-    uint64_t inject_at[MAX_INJECT];   /* execution index (0 = first call) */
-    uint64_t inject_ns[MAX_INJECT];   /* its compute time */
-    uint64_t stop_at;             /* return nonzero at this execution (UINT64_MAX: never) */
+    uint64_t inject_at[MAX_INJECT]; /* execution index (0 = first call) */
+    uint64_t inject_ns[MAX_INJECT]; /* its compute time */
+    uint64_t stop_at;               /* return nonzero at this execution (UINT64_MAX: never) */
     uint64_t calls;
     uint64_t stop_calls;
     uint64_t calls_at_stop;
     uint64_t missed_sum;
-    uint64_t off_grid;            /* ticks whose release is not origin + cycle * period */
+    uint64_t off_grid; /* ticks whose release is not origin + cycle * period */
     uint64_t origin;
     uint64_t period;
     int logged;
@@ -343,12 +346,12 @@ static void watchdog_case(sbik_overrun_policy policy)
      * (overrun), and after two stalls in a row a cycle of c = 100 starting
      * 0.4 P late ends in time. Executions 22, 23 are the 3rd, 4th in a row. */
     script_inject(&s, 5, stall);
-    script_inject(&s, 6, stall);     /* 2 in a row */
+    script_inject(&s, 6, stall); /* 2 in a row */
     script_inject(&s, 8, stall);
-    script_inject(&s, 9, stall);     /* 2 in a row again */
+    script_inject(&s, 9, stall); /* 2 in a row again */
     script_inject(&s, 20, stall);
     script_inject(&s, 21, stall);
-    script_inject(&s, 22, stall);    /* the third in a row: trips here */
+    script_inject(&s, 22, stall); /* the third in a row: trips here */
     script_inject(&s, 23, stall);
     start_rate(&rate, P, policy, 3);
     assert_int_equal(sbik_rate_run(&rate, 100, script_cycle, script_stop, &s), SBIK_OK);
@@ -422,7 +425,7 @@ static void test_rate_statistics_are_exact(void **state)
     fake_has_cycles = 1;
     fake_cycles = 0xFFFFFF00u; /* wraps during the run */
     script_init(&s, 2000, 0, P);
-    script_inject(&s, 4, 8000);  /* 2000 cycles of the fake counter */
+    script_inject(&s, 4, 8000); /* 2000 cycles of the fake counter */
     fake_latency = 300;
     start_rate(&rate, P, SBIK_OVERRUN_SKIP, 0);
     assert_int_equal(sbik_rate_run(&rate, 3, script_cycle, NULL, &s), SBIK_OK);
@@ -537,8 +540,8 @@ static void test_rate_callback_can_stop_the_run(void **state)
 typedef struct {
     int id;
     sbik_real target[2];
-    int fail_update_at;     /* cycle whose update fails (-1: none) */
-    uint64_t stall_from;    /* cycles from here on overrun by a stall */
+    int fail_update_at;  /* cycle whose update fails (-1: none) */
+    uint64_t stall_from; /* cycles from here on overrun by a stall */
     uint64_t stall_ns;
     int actuations;
     sbik_real last_q[2];
@@ -598,8 +601,9 @@ static void test_controller_integrates_and_actuates(void **state)
     plant_setup(&p, &solver);
     assert_int_equal(sbik_controller_init(&ctl, NULL, q0, dt, plant_update, plant_actuate, &p),
                      SBIK_ERR_NULL);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.0), plant_update,
-                                          plant_actuate, &p), SBIK_ERR_DT);
+    assert_int_equal(
+        sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.0), plant_update, plant_actuate, &p),
+        SBIK_ERR_DT);
     assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, plant_update, plant_actuate, &p),
                      SBIK_OK);
 
@@ -639,7 +643,10 @@ static void test_controller_integrates_and_actuates(void **state)
 static sbik_status feed_nothing(void *user, sbik_solver *solver, const sbik_real *q,
                                 const sbik_rate_tick *tick)
 {
-    (void)user; (void)solver; (void)q; (void)tick;
+    (void)user;
+    (void)solver;
+    (void)q;
+    (void)tick;
     return SBIK_OK;
 }
 
@@ -653,8 +660,9 @@ static void test_controller_step_failure_actuates_zero(void **state)
     (void)state;
 
     plant_setup(&p, &solver);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), feed_nothing,
-                                          plant_actuate, &p), SBIK_OK);
+    assert_int_equal(
+        sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.01), feed_nothing, plant_actuate, &p),
+        SBIK_OK);
     p.last_qdot[0] = SBIK_R(9.0);
     assert_true(SBIK_FAILED(sbik_controller_cycle(&ctl, &tick)));
     assert_int_equal(p.actuations, 1);
@@ -682,8 +690,9 @@ static void test_controller_watchdog_commands_zero_velocity(void **state)
     p.stall_from = 10;
     p.stall_ns = 1500000;
     start_rate(&rate, 1000000, SBIK_OVERRUN_SKIP, 4);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.001), plant_update,
-                                          plant_actuate, &p), SBIK_OK);
+    assert_int_equal(
+        sbik_controller_init(&ctl, &solver, q0, SBIK_R(0.001), plant_update, plant_actuate, &p),
+        SBIK_OK);
     assert_int_equal(sbik_controller_run(&ctl, &rate, 1000), SBIK_OK);
     sbik_rate_get_stats(&rate, &st);
 
@@ -761,8 +770,8 @@ static void test_controller_refused_step_ramps_within_the_limits(void **state)
     memset(&r, 0, sizeof r);
     plant_setup(&r.p, &solver);
     assert_int_equal(sbik_solver_set_accel_limits(&solver, qddmax), SBIK_OK);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, record_update, record_actuate,
-                                          &r), SBIK_OK);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, record_update, record_actuate, &r),
+                     SBIK_OK);
     /* Start from a measured motion. */
     assert_int_equal(sbik_controller_resync(&ctl, NULL, measured), SBIK_OK);
     const sbik_real bad[2] = {SBIK_R(0.0), NAN};
@@ -807,8 +816,8 @@ static void test_controller_watchdog_ramps_to_rest(void **state)
     r.p.stall_from = 10;
     r.p.stall_ns = 1500000;
     start_rate(&rate, 1000000, SBIK_OVERRUN_SKIP, 4);
-    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, record_update, record_actuate,
-                                          &r), SBIK_OK);
+    assert_int_equal(sbik_controller_init(&ctl, &solver, q0, dt, record_update, record_actuate, &r),
+                     SBIK_OK);
     assert_int_equal(sbik_controller_run(&ctl, &rate, 1000), SBIK_OK);
     sbik_rate_get_stats(&rate, &st);
     assert_int_equal(st.outcome, SBIK_RATE_WATCHDOG);

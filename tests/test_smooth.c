@@ -36,7 +36,7 @@ typedef struct {
 
 static run_data safe_run, smooth_run;
 
-#define V(r, k, c) ((r)->v[(k) * NCOL + (c)])
+#define V(r, k, c) ((r)->v[(k)*NCOL + (c)])
 
 /* The CSV through a temporary file, parsed back: exactly the numbers a
  * user of the tool sees. */
@@ -44,19 +44,16 @@ static int read_csv(run_data *r)
 {
     char line[2048];
     FILE *f = tmpfile();
-    if (!f || gym_write_csv(f, &r->tr) != 0)
-        return -1;
+    if (!f || gym_write_csv(f, &r->tr) != 0) return -1;
     rewind(f);
     r->v = malloc((size_t)r->tr.rows * NCOL * sizeof *r->v);
-    if (!r->v || !fgets(line, sizeof line, f) || strncmp(line, GYM_CSV_HEADER, 10) != 0)
-        return -1;
+    if (!r->v || !fgets(line, sizeof line, f) || strncmp(line, GYM_CSV_HEADER, 10) != 0) return -1;
     r->rows = 0;
     while (r->rows < r->tr.rows && fgets(line, sizeof line, f)) {
         char *p = line, *end;
         for (int c = 0; c < NCOL; c++, p = end + 1) {
             V(r, r->rows, c) = strtod(p, &end);
-            if (end == p)
-                return -1;
+            if (end == p) return -1;
         }
         r->rows++;
     }
@@ -67,8 +64,7 @@ static int read_csv(run_data *r)
 static int do_run(run_data *r, gym_mode mode)
 {
     memset(r, 0, sizeof *r);
-    if (gym_run(GYM_SCENARIO_PAPER, mode, &r->tr) != SBIK_OK)
-        return -1;
+    if (gym_run(GYM_SCENARIO_PAPER, mode, &r->tr) != SBIK_OK) return -1;
     gym_summarize(&r->tr, &r->sum);
     return read_csv(r);
 }
@@ -76,9 +72,8 @@ static int do_run(run_data *r, gym_mode mode)
 static int runs_setup(void **state)
 {
     (void)state;
-    return do_run(&safe_run, GYM_MODE_SAFE) != 0 || do_run(&smooth_run, GYM_MODE_SMOOTH) != 0
-               ? -1
-               : 0;
+    return do_run(&safe_run, GYM_MODE_SAFE) != 0 || do_run(&smooth_run, GYM_MODE_SMOOTH) != 0 ? -1
+                                                                                              : 0;
 }
 
 static int runs_teardown(void **state)
@@ -115,8 +110,7 @@ static void test_smooth_accelerations_within_limit_but_listed_overrides(void **s
     double step = (double)GYM_QDDMAX * (double)GYM_DT;
     (void)state;
     for (long k = 1; k < r->rows; k++) {
-        if (r->tr.row[k].motion & SBIK_MOTION_OVERRIDE)
-            continue; /* listed: allowed to exceed */
+        if (r->tr.row[k].motion & SBIK_MOTION_OVERRIDE) continue; /* listed: allowed to exceed */
         for (int j = 0; j < GYM_DOF; j++) {
             double a = V(r, k, C_QD + j), b = V(r, k - 1, C_QD + j);
             /* slack: the rounding of the two speeds in the build's scalar */
@@ -159,10 +153,8 @@ static void test_smooth_tracks_within_twice_safe(void **state)
 static int row_side(const run_data *r, long k, int t)
 {
     unsigned long active = (unsigned long)V(r, k, C_ACTIVE);
-    if (!((active >> t) & 1u))
-        return 0;
-    if (t == GYM_TASK_OBSTACLE)
-        return -1;
+    if (!((active >> t) & 1u)) return 0;
+    if (t == GYM_TASK_OBSTACLE) return -1;
     double sigma = t == GYM_TASK_ORIENTATION ? V(r, k, C_PHI) : V(r, k, C_Q + t);
     return sigma > 0 ? 1 : -1;
 }
@@ -172,12 +164,12 @@ static void print_set(FILE *f, const gym_world *w, int t, sbik_real gain, sbik_r
 {
     sbik_real lo, hi, alo, ahi;
     gym_task_bounds(w, t, &lo, &hi, &alo, &ahi);
-    fprintf(f, "set gain " NUM " sigma " NUM " min " NUM " max " NUM " amin " NUM " amax " NUM
-               " hyst " NUM " prev %d J",
+    fprintf(f,
+            "set gain " NUM " sigma " NUM " min " NUM " max " NUM " amin " NUM " amax " NUM
+            " hyst " NUM " prev %d J",
             (double)gain, (double)sigma, (double)lo, (double)hi, (double)alo, (double)ahi,
             (double)hyst, prev);
-    for (int i = 0; i < GYM_DOF; i++)
-        fprintf(f, " " NUM, (double)J[i]);
+    for (int i = 0; i < GYM_DOF; i++) fprintf(f, " " NUM, (double)J[i]);
     fputc('\n', f);
 }
 
@@ -190,25 +182,19 @@ static void write_problem(FILE *f, const run_data *r, long k)
     sbik_real t = (sbik_real)V(r, k, C_T);
     sbik_params par;
     int i;
-    for (i = 0; i < GYM_DOF; i++)
-        q[i] = (sbik_real)V(r, k, C_Q + i);
+    for (i = 0; i < GYM_DOF; i++) q[i] = (sbik_real)V(r, k, C_Q + i);
     sbik_params_default(&par); /* what gym_setup gives the solver */
     fprintf(f, "dof 4\nparam eps " NUM " lambda " NUM " tol " NUM " vtol " NUM "\n",
             (double)SBIK_R(1e-2), (double)SBIK_R(5e-2), (double)par.tol, (double)par.vtol);
     fprintf(f, "step dt " NUM " qdmax", (double)GYM_DT);
-    for (i = 0; i < GYM_DOF; i++)
-        fprintf(f, " " NUM, (double)w->qdmax);
+    for (i = 0; i < GYM_DOF; i++) fprintf(f, " " NUM, (double)w->qdmax);
     fprintf(f, "\nmotion continuity " NUM " qddmax", (double)w->continuity);
-    for (i = 0; i < GYM_DOF; i++)
-        fprintf(f, " " NUM, (double)w->qddmax);
+    for (i = 0; i < GYM_DOF; i++) fprintf(f, " " NUM, (double)w->qddmax);
     fprintf(f, "\nprevious qdot");
-    for (i = 0; i < GYM_DOF; i++)
-        fprintf(f, " " NUM, k >= 1 ? V(r, k - 1, C_QD + i) : 0.0);
+    for (i = 0; i < GYM_DOF; i++) fprintf(f, " " NUM, k >= 1 ? V(r, k - 1, C_QD + i) : 0.0);
     fprintf(f, " before");
-    for (i = 0; i < GYM_DOF; i++)
-        fprintf(f, " " NUM, k >= 2 ? V(r, k - 2, C_QD + i) : 0.0);
-    if (k >= 1)
-        fprintf(f, " included %lu", (unsigned long)V(r, k - 1, C_CHOSEN));
+    for (i = 0; i < GYM_DOF; i++) fprintf(f, " " NUM, k >= 2 ? V(r, k - 2, C_QD + i) : 0.0);
+    if (k >= 1) fprintf(f, " included %lu", (unsigned long)V(r, k - 1, C_CHOSEN));
     fputc('\n', f);
     for (i = 0; i < GYM_DOF; i++) {
         sbik_real unit[GYM_DOF] = {0, 0, 0, 0};
@@ -224,8 +210,7 @@ static void write_problem(FILE *f, const run_data *r, long k)
     gym_path(w, t, p_des, pd_des);
     fprintf(f, "eq gain 500 error " NUM " " NUM " ff " NUM " " NUM " J", (double)(p_des[0] - p[0]),
             (double)(p_des[1] - p[1]), (double)pd_des[0], (double)pd_des[1]);
-    for (i = 0; i < 2 * GYM_DOF; i++)
-        fprintf(f, " " NUM, (double)J[i]);
+    for (i = 0; i < 2 * GYM_DOF; i++) fprintf(f, " " NUM, (double)J[i]);
     fputc('\n', f);
     const sbik_real ones[GYM_DOF] = {1, 1, 1, 1};
     print_set(f, w, GYM_TASK_ORIENTATION, SBIK_R(0.1), phi, 0,
@@ -255,8 +240,7 @@ static int replay_row(const run_data *r, long k)
             for (int i = 0; i < GYM_DOF; i++) {
                 sbik_real solved = (sbik_real)strtod(p, &p);
                 sbik_real logged = (sbik_real)V(r, k, C_QD + i);
-                if (memcmp(&solved, &logged, sizeof solved) != 0)
-                    rc = -1;
+                if (memcmp(&solved, &logged, sizeof solved) != 0) rc = -1;
             }
         }
     }
@@ -276,10 +260,8 @@ static void test_smooth_rows_replay_exactly_through_sbik_solve(void **state)
      * short under valgrind. */
     for (long k = 0; k < r->rows && replayed < 700; k++) {
         unsigned m = r->tr.row[k].motion;
-        if (!(k < 3 || k % 50 == 0 || (m && acted < 400)))
-            continue;
-        if (m)
-            acted++;
+        if (!(k < 3 || k % 50 == 0 || (m && acted < 400))) continue;
+        if (m) acted++;
         if (replay_row(r, k) != 0)
             fail_msg("row %ld (t = %.3f s, rules %u) does not replay", k, V(r, k, C_T), m);
         replayed++;

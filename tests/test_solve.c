@@ -144,16 +144,16 @@ typedef struct {
 /* Everything reference §8 says about the case, checked on the tool's output. */
 static void check_paper_output(const char *text)
 {
-    const double chosen[3] = {-0.02, -0.05, 0.03};   /* b excluded */
-    const double with_b[3] = {-0.02, -0.005, 0.03};  /* b included */
+    const double chosen[3] = {-0.02, -0.05, 0.03};  /* b excluded */
+    const double with_b[3] = {-0.02, -0.005, 0.03}; /* b included */
     paper_candidate c[2];
     int found = 0;
     const char *p = text;
 
     assert_status(text, "ok");
     assert_qdot(text, 3, chosen, TOL);
-    assert_int_equal(line_long(text, "active"), 2);    /* task line 1: b */
-    assert_int_equal(line_long(text, "included"), 0);  /* b left out */
+    assert_int_equal(line_long(text, "active"), 2);   /* task line 1: b */
+    assert_int_equal(line_long(text, "included"), 0); /* b left out */
     assert_int_equal(line_long(text, "candidates"), 2);
     assert_int_equal(line_long(text, "saturated"), 0);
     assert_near(line_double(text, "scale"), 1.0, 0.0); /* no step line: no scaling */
@@ -165,8 +165,8 @@ static void check_paper_output(const char *text)
             fail_msg("more than two candidate lines:\n%s", text);
         }
         k = &c[found++];
-        got = sscanf(p, "%lu qdot %lf %lf %lf norm %lf violations %d %15s", &k->mask,
-                     &k->qdot[0], &k->qdot[1], &k->qdot[2], &k->norm, &k->violation, k->tag);
+        got = sscanf(p, "%lu qdot %lf %lf %lf norm %lf violations %d %15s", &k->mask, &k->qdot[0],
+                     &k->qdot[1], &k->qdot[2], &k->norm, &k->violation, k->tag);
         assert_int_equal(got, 7);
     }
     assert_int_equal(found, 2);
@@ -256,8 +256,7 @@ static void test_binary_malformed_stdin_exits_2_naming_the_line(void **state)
     if (build == NULL) {
         skip();
     }
-    snprintf(cmd, sizeof cmd, "printf 'dof 1\\n# c\\nbogus 1\\n' | '%s/sbik-solve' - 2>&1",
-             build);
+    snprintf(cmd, sizeof cmd, "printf 'dof 1\\n# c\\nbogus 1\\n' | '%s/sbik-solve' - 2>&1", build);
     assert_int_equal(run_command(cmd, buf, sizeof buf), 2);
     assert_non_null(strstr(buf, "<stdin>:3:"));
     assert_non_null(strstr(buf, "unknown keyword 'bogus'"));
@@ -277,7 +276,8 @@ static void expect_malformed(const char *text, int line, const char *what)
         strstr(r.err, what) == NULL || r.outlen != 0 ||
         strchr(r.err, '\n') != r.err + r.errlen - 1) {
         fail_msg("input:\n%s\nexpected exit 2, '%s' and '%s'; got exit %d, stderr '%s', "
-                 "stdout '%s'", text, where, what, r.rc, r.err, r.out);
+                 "stdout '%s'",
+                 text, where, what, r.rc, r.err, r.out);
     }
     result_free(&r);
 }
@@ -292,15 +292,16 @@ static void expect_malformed(const char *text, int line, const char *what)
  * only reach a dt = 0.1 rad/s. */
 static void test_motion_and_previous_lines_replay_a_braking_step(void **state)
 {
-    static const char *const body =
-        "set gain 1 sigma 0.9945 max 1 amax 1 J 1\n"
-        "eq gain 1 error 10 J 1\n";
+    static const char *const body = "set gain 1 sigma 0.9945 max 1 amax 1 J 1\n"
+                                    "eq gain 1 error 10 J 1\n";
     char text[512];
     result r = {0};
     const double one = 1.0, tenth = 0.1;
     (void)state;
-    snprintf(text, sizeof text, "dof 1\nstep dt 0.001\nmotion qddmax 100\n"
-                                "previous qdot 1\n%s", body);
+    snprintf(text, sizeof text,
+             "dof 1\nstep dt 0.001\nmotion qddmax 100\n"
+             "previous qdot 1\n%s",
+             body);
     run_text(text, 0, &r);
     assert_int_equal(r.rc, SBIK_SOLVE_EXIT_OK);
     assert_status(r.out, "ok");
@@ -874,8 +875,8 @@ static void test_step_line_scales_to_the_bound(void **state)
     result r = {0};
     (void)state;
     /* reference §6: 0 + alpha * dt * 10 <= 1 with dt = 1: alpha = 0.1 */
-    solve_ok("dof 1\nstep dt 1\neq gain 1 error 10 J 1\nset gain 1 sigma 0 amax 1 max 1 J 1\n",
-             0, &r);
+    solve_ok("dof 1\nstep dt 1\neq gain 1 error 10 J 1\nset gain 1 sigma 0 amax 1 max 1 J 1\n", 0,
+             &r);
     assert_qdot(r.out, 1, want, TOL);
     assert_near(line_double(r.out, "scale"), 0.1, TOL);
     result_free(&r);
@@ -948,7 +949,7 @@ static void test_saturated_masks_are_task_bits(void **state)
         unsigned long mask = strtoul(p, &end, 10);
         double q[1];
         const char *s;
-        assert_int_equal(mask & forced, forced);     /* the extra is always in */
+        assert_int_equal(mask & forced, forced); /* the extra is always in */
         assert_int_equal(mask & ~active, 0);
         s = strstr(end, "qdot");
         assert_non_null(s);
@@ -992,8 +993,8 @@ static void test_explain_names_the_task_bound_that_scaled(void **state)
     result r = {0};
     (void)state;
     /* task 1 (sigma 0, max 1) would be jumped by qdot = 10 over dt = 1 */
-    solve_ok("dof 1\nstep dt 1\neq gain 1 error 10 J 1\nset gain 1 sigma 0 amax 1 max 1 J 1\n",
-             1, &r);
+    solve_ok("dof 1\nstep dt 1\neq gain 1 error 10 J 1\nset gain 1 sigma 0 amax 1 max 1 J 1\n", 1,
+             &r);
     assert_non_null(strstr(r.out, "# limiter task bound 1 "));
     result_free(&r);
 }

@@ -21,8 +21,8 @@ typedef struct {
     uint32_t violated[64];
 } capture;
 
-static void capture_trace(void *user, uint32_t mask, int n, const sbik_real *qdot,
-                          sbik_real norm, uint32_t violated)
+static void capture_trace(void *user, uint32_t mask, int n, const sbik_real *qdot, sbik_real norm,
+                          uint32_t violated)
 {
     capture *c = user;
     (void)norm;
@@ -106,8 +106,7 @@ static void test_paper_case_study(void **state)
 
 /* Two joints, a joint-limit task on joint 0 in its upper bearing area
  * (q0 = 0.95, threshold 0.9), below it an equality task on joint 0. */
-static void limit_then_equality(sbik_real gain, sbik_real error, sbik_real *qdot,
-                                sbik_report *rep)
+static void limit_then_equality(sbik_real gain, sbik_real error, sbik_real *qdot, sbik_report *rep)
 {
     assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
     assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
@@ -157,8 +156,8 @@ static void block(sbik_real gain, const sbik_real q[3], sbik_real *qdot, sbik_re
     assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
     const sbik_real qmin[3] = {-1, -1, -1}, qmax[3] = {1, 1, 1};
     int first = -1;
-    assert_int_equal(sbik_solver_add_joint_limits(&solver, qmin, qmax, SBIK_R(0.1), gain, 0, &first),
-                     SBIK_OK);
+    assert_int_equal(
+        sbik_solver_add_joint_limits(&solver, qmin, qmax, SBIK_R(0.1), gain, 0, &first), SBIK_OK);
     assert_int_equal(first, 0);
     assert_int_equal(sbik_solver_add_equality(&solver, 1, 1, NULL), SBIK_OK);
     const sbik_real J[3] = {1, 1, 1}, e = 1;
@@ -214,8 +213,8 @@ static void test_set_task_below_equality_task(void **state)
     const sbik_real expect[3] = {SBIK_R(-0.175), SBIK_R(0.125), SBIK_R(0.2)};
     assert_int_equal(rep.included, 2u);
     assert_vec_near(3, qdot, expect, TOL);
-    assert_near(qdot[2], 0.2, TOL);                  /* the equality task is exact */
-    assert_near(qdot[0] + qdot[1], -0.05, TOL);      /* the set task at its push-back */
+    assert_near(qdot[2], 0.2, TOL);             /* the equality task is exact */
+    assert_near(qdot[0] + qdot[1], -0.05, TOL); /* the set task at its push-back */
     const sbik_real excluded[3] = {0, SBIK_R(0.3), SBIK_R(0.2)};
     assert_vec_near(3, captured(&cap, 0), excluded, TOL);
     assert_int_equal(rep.violated, 0u);
@@ -556,19 +555,20 @@ static void test_configuration_errors_change_nothing(void **state)
     assert_int_equal(sbik_solver_set_params(&solver, &bad), SBIK_ERR_PARAM);
     int id = -1;
     assert_int_equal(sbik_solver_add_equality(&solver, 0, 1, &id), SBIK_ERR_SIZE);
-    assert_int_equal(sbik_solver_add_equality(&solver, SBIK_MAX_TASK_ROWS + 1, 1, &id), SBIK_ERR_SIZE);
+    assert_int_equal(sbik_solver_add_equality(&solver, SBIK_MAX_TASK_ROWS + 1, 1, &id),
+                     SBIK_ERR_SIZE);
     assert_int_equal(sbik_solver_add_equality(&solver, 1, 0, &id), SBIK_ERR_GAIN);
     assert_int_equal(sbik_solver_add_equality(&solver, 1, -1, &id), SBIK_ERR_GAIN);
     assert_int_equal(sbik_solver_add_equality(&solver, 1, NAN, &id), SBIK_ERR_GAIN);
     assert_int_equal(sbik_solver_add_equality(&solver, 1, INFINITY, &id), SBIK_ERR_GAIN);
 
     const sbik_set_spec bad_sets[] = {
-        {1, 0, SBIK_R(0.1), SBIK_R(0.9), 1, 0},        /* min > max */
-        {0, 1, SBIK_R(0.9), SBIK_R(0.1), 1, 0},        /* amin > amax */
-        {0, 1, SBIK_R(0.5), SBIK_R(0.5), 1, 0},        /* amin = amax */
-        {0, 1, SBIK_R(-0.1), SBIK_R(0.9), 1, 0},       /* amin < min */
-        {0, 1, SBIK_R(0.1), SBIK_R(1.1), 1, 0},        /* amax > max */
-        {0, 1, NAN, SBIK_R(0.9), 1, 0},                /* NaN threshold */
+        {1, 0, SBIK_R(0.1), SBIK_R(0.9), 1, 0},  /* min > max */
+        {0, 1, SBIK_R(0.9), SBIK_R(0.1), 1, 0},  /* amin > amax */
+        {0, 1, SBIK_R(0.5), SBIK_R(0.5), 1, 0},  /* amin = amax */
+        {0, 1, SBIK_R(-0.1), SBIK_R(0.9), 1, 0}, /* amin < min */
+        {0, 1, SBIK_R(0.1), SBIK_R(1.1), 1, 0},  /* amax > max */
+        {0, 1, NAN, SBIK_R(0.9), 1, 0},          /* NaN threshold */
     };
     for (size_t i = 0; i < sizeof bad_sets / sizeof bad_sets[0]; i++) {
         assert_int_equal(sbik_solver_add_set(&solver, &bad_sets[i], &id), SBIK_ERR_BOUNDS);
@@ -657,7 +657,8 @@ static void test_step_errors_stop_safely_and_recover(void **state)
             setup_paper(&solver, 0, NULL);
             sbik_real Jbad[3] = {Ja[0], Ja[1], Ja[2]};
             Jbad[pos] = x;
-            assert_int_equal(sbik_solver_feed_equality(&solver, 0, Jbad, &ea, NULL), SBIK_ERR_NONFINITE);
+            assert_int_equal(sbik_solver_feed_equality(&solver, 0, Jbad, &ea, NULL),
+                             SBIK_ERR_NONFINITE);
             assert_int_equal(sbik_solver_feed_set(&solver, 1, Jb, SBIK_R(1.005)), SBIK_OK);
             assert_int_equal(sbik_solver_feed_equality(&solver, 2, Jc, &ec, NULL), SBIK_OK);
             for (int i = 0; i < 3; i++) qdot[i] = 7;
@@ -671,7 +672,8 @@ static void test_step_errors_stop_safely_and_recover(void **state)
             Jbad[2] = Jb[2];
             Jbad[pos] = x;
             feed_paper(&solver);
-            assert_int_equal(sbik_solver_feed_set(&solver, 1, Jbad, SBIK_R(1.005)), SBIK_ERR_NONFINITE);
+            assert_int_equal(sbik_solver_feed_set(&solver, 1, Jbad, SBIK_R(1.005)),
+                             SBIK_ERR_NONFINITE);
             for (int i = 0; i < 3; i++) qdot[i] = 7;
             expect_refused_then_recovers(sbik_solver_step(&solver, SBIK_R(0.001), qdot, &rep),
                                          SBIK_ERR_NONFINITE, qdot);
@@ -697,8 +699,8 @@ static void test_step_errors_stop_safely_and_recover(void **state)
         /* dt NaN or Inf. */
         setup_paper(&solver, 0, NULL);
         feed_paper(&solver);
-        expect_refused_then_recovers(sbik_solver_step(&solver, x, qdot, &rep),
-                                     SBIK_ERR_NONFINITE, qdot);
+        expect_refused_then_recovers(sbik_solver_step(&solver, x, qdot, &rep), SBIK_ERR_NONFINITE,
+                                     qdot);
     }
 
     /* dt zero or negative. */
@@ -706,8 +708,8 @@ static void test_step_errors_stop_safely_and_recover(void **state)
     for (int i = 0; i < 2; i++) {
         setup_paper(&solver, 0, NULL);
         feed_paper(&solver);
-        expect_refused_then_recovers(sbik_solver_step(&solver, bad_dt[i], qdot, &rep),
-                                     SBIK_ERR_DT, qdot);
+        expect_refused_then_recovers(sbik_solver_step(&solver, bad_dt[i], qdot, &rep), SBIK_ERR_DT,
+                                     qdot);
     }
 
     /* A task not given its data this step (here: after a good step, task 1
@@ -723,7 +725,8 @@ static void test_step_errors_stop_safely_and_recover(void **state)
     /* NaN joint position through the joint-limit helper. */
     assert_int_equal(sbik_solver_init(&solver, 2, NULL), SBIK_OK);
     const sbik_real qmin[2] = {-1, -1}, qmax[2] = {1, 1};
-    assert_int_equal(sbik_solver_add_joint_limits(&solver, qmin, qmax, SBIK_R(0.1), 1, 0, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_joint_limits(&solver, qmin, qmax, SBIK_R(0.1), 1, 0, NULL),
+                     SBIK_OK);
     const sbik_real qbad[2] = {0, NAN};
     assert_int_equal(sbik_solver_feed_joint_limits(&solver, 0, qbad), SBIK_ERR_NONFINITE);
     assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.001), qdot, NULL), SBIK_ERR_NONFINITE);
@@ -798,15 +801,21 @@ static void test_params_why_names_the_offending_field(void **state)
         double value;
         const char *why;
     } cases[] = {
-        {0, -1, "eps must be finite and > 0"}, {0, INFINITY, "eps must be finite and > 0"},
-        {1, -1, "lambda_max must be finite and >= 0"}, {1, NAN, "lambda_max must be finite and >= 0"},
-        {2, -1e-3, "tol must be >= 0"}, {2, 0.5, "tol must be <= eps"},
-        {3, -1, "vtol must be finite and >= 0"}, {3, INFINITY, "vtol must be finite and >= 0"},
+        {0, -1, "eps must be finite and > 0"},
+        {0, INFINITY, "eps must be finite and > 0"},
+        {1, -1, "lambda_max must be finite and >= 0"},
+        {1, NAN, "lambda_max must be finite and >= 0"},
+        {2, -1e-3, "tol must be >= 0"},
+        {2, 0.5, "tol must be <= eps"},
+        {3, -1, "vtol must be finite and >= 0"},
+        {3, INFINITY, "vtol must be finite and >= 0"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         sbik_params p = ok;
-        sbik_real *f = cases[i].field == 0 ? &p.eps : cases[i].field == 1 ? &p.lambda_max
-                     : cases[i].field == 2 ? &p.tol : &p.vtol;
+        sbik_real *f = cases[i].field == 0   ? &p.eps
+                       : cases[i].field == 1 ? &p.lambda_max
+                       : cases[i].field == 2 ? &p.tol
+                                             : &p.vtol;
         *f = (sbik_real)cases[i].value;
         assert_string_equal(sbik_params_why(&p), cases[i].why);
         memset(&solver, 0, sizeof solver);

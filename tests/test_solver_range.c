@@ -21,9 +21,12 @@ static sbik_solver solver;
 static sbik_solver snapshot;
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
-#define BIG (SBIK_INPUT_MAX * 2)       /* just outside the range */
+#define BIG (SBIK_INPUT_MAX * 2) /* just outside the range */
 
-static void save(void) { memcpy(&snapshot, &solver, sizeof solver); }
+static void save(void)
+{
+    memcpy(&snapshot, &solver, sizeof solver);
+}
 static void assert_unchanged(const char *what)
 {
     if (memcmp(&snapshot, &solver, sizeof solver) != 0) fail_msg("%s changed the solver", what);
@@ -72,12 +75,13 @@ static void test_configuration_out_of_range_changes_nothing(void **state)
     save();
     assert_int_equal(sbik_solver_add_equality(&solver, 2, BIG, NULL), SBIK_ERR_RANGE);
     const sbik_set_spec bad[] = {
-        {-BIG, 1, 0, SBIK_R(0.5), 1, 0}, {-1, BIG, 0, SBIK_R(0.5), 1, 0},
+        {-BIG, 1, 0, SBIK_R(0.5), 1, 0},          {-1, BIG, 0, SBIK_R(0.5), 1, 0},
         {-1, 1, -BIG / 4 * 3, SBIK_R(0.5), 1, 0}, {-1, INFINITY, 0, BIG, 1, 0},
-        {-1, 1, 0, SBIK_R(0.5), BIG, 0}, {-1, 1, 0, SBIK_R(0.5), 1, BIG}};
+        {-1, 1, 0, SBIK_R(0.5), BIG, 0},          {-1, 1, 0, SBIK_R(0.5), 1, BIG}};
     for (size_t i = 0; i < COUNT(bad); i++) {
         sbik_status st = sbik_solver_add_set(&solver, &bad[i], NULL);
-        if (st != SBIK_ERR_RANGE && st != SBIK_ERR_BOUNDS) fail_msg("set %zu: %s", i, sbik_status_str(st));
+        if (st != SBIK_ERR_RANGE && st != SBIK_ERR_BOUNDS)
+            fail_msg("set %zu: %s", i, sbik_status_str(st));
         assert_unchanged("a refused set");
     }
     assert_int_equal(sbik_solver_add_set(&solver, &bad[4], NULL), SBIK_ERR_RANGE);
@@ -118,8 +122,10 @@ static void test_data_out_of_range_refuses_the_step(void **state)
             default: fed = sbik_solver_feed_set(&solver, set, row, -BIG); break;
             }
             assert_int_equal(fed, SBIK_ERR_RANGE);
-            if (k < 4) assert_int_equal(sbik_solver_feed_set(&solver, set, row, 0), SBIK_OK);
-            else assert_int_equal(sbik_solver_feed_equality(&solver, eq, good, &e, NULL), SBIK_OK);
+            if (k < 4)
+                assert_int_equal(sbik_solver_feed_set(&solver, set, row, 0), SBIK_OK);
+            else
+                assert_int_equal(sbik_solver_feed_equality(&solver, eq, good, &e, NULL), SBIK_OK);
             sbik_real qdot[3] = {7, 7, 7};
             sbik_report rep;
             memset(&rep, 0x5A, sizeof rep);
@@ -135,7 +141,8 @@ static void test_data_out_of_range_refuses_the_step(void **state)
         }
         /* NaN wins over the range */
         const sbik_real nan_J[3] = {NAN, BIG, 0};
-        assert_int_equal(sbik_solver_feed_equality(&solver, eq, nan_J, &e, NULL), SBIK_ERR_NONFINITE);
+        assert_int_equal(sbik_solver_feed_equality(&solver, eq, nan_J, &e, NULL),
+                         SBIK_ERR_NONFINITE);
         /* dt */
         sbik_real qdot[3] = {7, 7, 7};
         assert_int_equal(sbik_solver_feed_equality(&solver, eq, good, &e, NULL), SBIK_OK);
@@ -196,7 +203,8 @@ static void random_problem(test_rng *rng, int method, int *n_out)
     const sbik_real eps[] = {0, p.eps, (sbik_real)SBIK_INPUT_MAX};
     p.eps = eps[test_rng_next(rng) % 3];
     p.tol = test_rng_uniform(rng) < 0.5 ? 0 : p.eps * SBIK_R(0.5);
-    p.lambda_max = test_rng_uniform(rng) < 0.3 ? 0 : (sbik_real)fabs((double)magnitude(rng, -3, top));
+    p.lambda_max =
+        test_rng_uniform(rng) < 0.3 ? 0 : (sbik_real)fabs((double)magnitude(rng, -3, top));
     assert_int_equal(sbik_solver_init(&solver, n, &p), SBIK_OK);
     assert_int_equal(sbik_solver_set_method(&solver, (sbik_method)method), SBIK_OK);
     assert_int_equal(sbik_solver_set_safety(&solver, (int)(test_rng_next(rng) % 2)), SBIK_OK);
@@ -223,11 +231,14 @@ static void random_problem(test_rng *rng, int method, int *n_out)
             if (!(lo < hi)) hi = lo + 1;
             /* bounds at the thresholds or infinite, hysteresis up to the range */
             sbik_set_spec sp = {test_rng_uniform(rng) < 0.5 ? lo : -(sbik_real)INFINITY,
-                                test_rng_uniform(rng) < 0.5 ? hi : (sbik_real)INFINITY, lo, hi,
+                                test_rng_uniform(rng) < 0.5 ? hi : (sbik_real)INFINITY,
+                                lo,
+                                hi,
                                 (sbik_real)fabs((double)magnitude(rng, -5, top)),
                                 (sbik_real)fabs((double)magnitude(rng, -5, top))};
             assert_int_equal(sbik_solver_add_set(&solver, &sp, &id), SBIK_OK);
-            assert_int_equal(sbik_solver_feed_set(&solver, id, J, magnitude(rng, -5, top)), SBIK_OK);
+            assert_int_equal(sbik_solver_feed_set(&solver, id, J, magnitude(rng, -5, top)),
+                             SBIK_OK);
         }
     }
     *n_out = n;
@@ -247,7 +258,8 @@ static void test_inside_range_every_step_is_finite(void **state)
             sbik_real qdot[SBIK_MAX_JOINTS];
             sbik_real dt = (sbik_real)fabs((double)magnitude(&rng, -6, 1));
             sbik_status st = sbik_solver_step(&solver, dt, qdot, NULL);
-            if (SBIK_FAILED(st)) fail_msg("problem %d method %d: %s", k, method, sbik_status_str(st));
+            if (SBIK_FAILED(st))
+                fail_msg("problem %d method %d: %s", k, method, sbik_status_str(st));
             if (!sbik_all_finite(n, qdot)) fail_msg("problem %d: qdot not finite", k);
         }
     }
@@ -361,9 +373,9 @@ static void test_step_null_and_state_zero_the_report(void **state)
 /* ---- the trace cannot re-enter ---- */
 
 typedef struct {
-    int action;   /* 0: init the solver, 1: try every changing call */
+    int action; /* 0: init the solver, 1: try every changing call */
     int calls;
-    int refused;  /* changing calls refused with SBIK_ERR_STATE */
+    int refused; /* changing calls refused with SBIK_ERR_STATE */
     int tried;
 } reentry;
 
@@ -386,13 +398,18 @@ static void reenter(void *user, uint32_t mask, int n, const sbik_real *qdot, sbi
     sbik_params_default(&p);
     const sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), 1, 0};
     sbik_real inner[3] = {7, 7, 7};
-    sbik_status st[] = {
-        sbik_solver_feed_equality(&solver, 0, J, &e, NULL), sbik_solver_feed_set(&solver, 1, J, 0),
-        sbik_solver_feed_joint_limits(&solver, 0, q), sbik_solver_add_equality(&solver, 1, 1, NULL),
-        sbik_solver_add_set(&solver, &sp, NULL), sbik_solver_set_params(&solver, &p),
-        sbik_solver_set_method(&solver, SBIK_METHOD_REFERENCE), sbik_solver_set_safety(&solver, 0),
-        sbik_solver_set_trace(&solver, NULL, NULL), sbik_solver_reset_sides(&solver),
-        sbik_solver_set_side(&solver, 1, 1), sbik_solver_step(&solver, 1, inner, NULL)};
+    sbik_status st[] = {sbik_solver_feed_equality(&solver, 0, J, &e, NULL),
+                        sbik_solver_feed_set(&solver, 1, J, 0),
+                        sbik_solver_feed_joint_limits(&solver, 0, q),
+                        sbik_solver_add_equality(&solver, 1, 1, NULL),
+                        sbik_solver_add_set(&solver, &sp, NULL),
+                        sbik_solver_set_params(&solver, &p),
+                        sbik_solver_set_method(&solver, SBIK_METHOD_REFERENCE),
+                        sbik_solver_set_safety(&solver, 0),
+                        sbik_solver_set_trace(&solver, NULL, NULL),
+                        sbik_solver_reset_sides(&solver),
+                        sbik_solver_set_side(&solver, 1, 1),
+                        sbik_solver_step(&solver, 1, inner, NULL)};
     for (size_t i = 0; i < COUNT(st); i++) {
         r->tried++;
         if (st[i] == SBIK_ERR_STATE) r->refused++;

@@ -7,13 +7,22 @@
 #include "support/sbik_test.h"
 
 /* Every value declared in sbik_types.h (kept in step with the header by hand). */
-static const sbik_status all[] = {
-    SBIK_OK,           SBIK_ERR_NULL,  SBIK_ERR_SIZE,          SBIK_ERR_NONFINITE,
-    SBIK_ERR_BOUNDS,   SBIK_ERR_GAIN,  SBIK_ERR_PARAM,         SBIK_ERR_TOO_MANY_TASKS,
-    SBIK_ERR_TASK_ID,  SBIK_ERR_MISSING_DATA, SBIK_ERR_DT,     SBIK_ERR_STATE,
-    SBIK_ERR_CONFIG,   SBIK_ERR_RANGE,
-    SBIK_WARN_NOT_CONVERGED, SBIK_WARN_DAMPED
-};
+static const sbik_status all[] = {SBIK_OK,
+                                  SBIK_ERR_NULL,
+                                  SBIK_ERR_SIZE,
+                                  SBIK_ERR_NONFINITE,
+                                  SBIK_ERR_BOUNDS,
+                                  SBIK_ERR_GAIN,
+                                  SBIK_ERR_PARAM,
+                                  SBIK_ERR_TOO_MANY_TASKS,
+                                  SBIK_ERR_TASK_ID,
+                                  SBIK_ERR_MISSING_DATA,
+                                  SBIK_ERR_DT,
+                                  SBIK_ERR_STATE,
+                                  SBIK_ERR_CONFIG,
+                                  SBIK_ERR_RANGE,
+                                  SBIK_WARN_NOT_CONVERGED,
+                                  SBIK_WARN_DAMPED};
 #define COUNT (sizeof all / sizeof all[0])
 #define ERRORS 13 /* SBIK_ERR_NULL .. SBIK_ERR_RANGE, listed after SBIK_OK */
 
@@ -34,7 +43,7 @@ static void test_status_every_value_has_its_own_name(void **state)
 static void test_status_unknown_values(void **state)
 {
     (void)state;
-    const int odd[] = { -12, -1000, 3, 42, 1 << 30, -(1 << 30) };
+    const int odd[] = {-12, -1000, 3, 42, 1 << 30, -(1 << 30)};
     for (size_t i = 0; i < sizeof odd / sizeof odd[0]; i++) {
         int known = 0;
         for (size_t j = 0; j < COUNT; j++) known |= (int)all[j] == odd[i];

@@ -26,18 +26,21 @@ static double size_factor(int m, int n)
 
 /* The worst figures seen, printed at the end so that the note can quote them. */
 static struct {
-    double recon;      /* max ||U S V^T - A||_F / (eps ||A||_F) */
+    double recon; /* max ||U S V^T - A||_F / (eps ||A||_F) */
     int recon_m, recon_n;
     const char *recon_what;
-    double orth;       /* max |Q^T Q - I| / eps over U and V */
-    int sweeps;        /* largest sweep count on random matrices */
+    double orth; /* max |Q^T Q - I| / eps over U and V */
+    int sweeps;  /* largest sweep count on random matrices */
     int matrices;
 } seen;
 
 static sbik_real A_buf[MAXR * MAXC];
 static double D_buf[MAXR * MAXC];
 
-static int rmin(int a, int b) { return a < b ? a : b; }
+static int rmin(int a, int b)
+{
+    return a < b ? a : b;
+}
 
 /* Runs the SVD of the m x n A with guard bytes around every output and checks
  * everything the header promises for a converged call. */
@@ -55,8 +58,7 @@ static void check_svd(int m, int n, const sbik_real *A, const char *what)
 
     *sweeps = -1;
     sbik_status st = sbik_svd(m, n, A, 0, U, s, V, sweeps, work);
-    if (st != SBIK_OK)
-        fail_msg("%s %dx%d: status %s", what, m, n, sbik_status_str(st));
+    if (st != SBIK_OK) fail_msg("%s %dx%d: status %s", what, m, n, sbik_status_str(st));
     if (!(*sweeps >= 0 && *sweeps <= SBIK_SVD_MAX_SWEEPS))
         fail_msg("%s %dx%d: sweeps %d", what, m, n, *sweeps);
     if (memcmp(copy, A, sizeof(sbik_real) * (size_t)(m * n)) != 0)
@@ -76,7 +78,8 @@ static void check_svd(int m, int n, const sbik_real *A, const char *what)
     if (norm == 0.0) {
         if (!(err == 0.0)) fail_msg("%s %dx%d: zero matrix, reconstruction %g", what, m, n, err);
         for (int i = 0; i < r; i++)
-            if (!(s[i] == 0)) fail_msg("%s %dx%d: zero matrix, s[%d] = %g", what, m, n, i, (double)s[i]);
+            if (!(s[i] == 0))
+                fail_msg("%s %dx%d: zero matrix, s[%d] = %g", what, m, n, i, (double)s[i]);
     } else {
         double ratio = err / (TEST_EPS * norm);
         if (!(ratio <= c))
@@ -91,7 +94,8 @@ static void check_svd(int m, int n, const sbik_real *A, const char *what)
         double ss = 0.0;
         for (int i = 0; i < r; i++) ss += (double)s[i] * (double)s[i];
         if (!(fabs(sqrt(ss) - norm) <= c * TEST_EPS * norm))
-            fail_msg("%s %dx%d: sqrt(sum s^2) = %.17g vs ||A||_F = %.17g", what, m, n, sqrt(ss), norm);
+            fail_msg("%s %dx%d: sqrt(sum s^2) = %.17g vs ||A||_F = %.17g", what, m, n, sqrt(ss),
+                     norm);
     }
     double ou = la_orth_err(m, r, U) / TEST_EPS;
     double ov = la_orth_err(n, r, V) / TEST_EPS;
@@ -117,8 +121,7 @@ static void check_svd(int m, int n, const sbik_real *A, const char *what)
 /* The kinds of matrices every shape is tried with. */
 enum { K_GAUSS, K_LOWRANK, K_SCALED, K_MIXED, K_LOWRANK_SCALED, K_ZERO, K_DUPLICATE, K_COUNT };
 static const char *const kind_name[K_COUNT] = {
-    "gaussian", "low-rank", "scaled", "mixed-scale", "low-rank scaled", "zero", "duplicate"
-};
+    "gaussian", "low-rank", "scaled", "mixed-scale", "low-rank scaled", "zero", "duplicate"};
 
 /* A product of thin factors m x k and k x n: rank k < min(m, n) (or 1). */
 static void low_rank(test_rng *rng, int m, int n, double *A)
@@ -134,12 +137,8 @@ static void low_rank(test_rng *rng, int m, int n, double *A)
 static void make_matrix(test_rng *rng, int kind, int m, int n, sbik_real *A)
 {
     switch (kind) {
-    case K_GAUSS:
-        la_gaussian(rng, m, n, D_buf);
-        break;
-    case K_LOWRANK:
-        low_rank(rng, m, n, D_buf);
-        break;
+    case K_GAUSS: la_gaussian(rng, m, n, D_buf); break;
+    case K_LOWRANK: low_rank(rng, m, n, D_buf); break;
     case K_SCALED: {
         double scale = pow(10.0, test_rng_range(rng, -8.0, 8.0));
         la_gaussian(rng, m, n, D_buf);
@@ -211,11 +210,11 @@ static void test_svd_zero_rows_converge(void **state)
     test_rng rng;
     test_rng_seed(&rng, 8);
     /* 3x3 with its last row zero: three columns in a plane */
-    const sbik_real A33[9] = { 1, 2, 3, 4, 5, -6, 0, 0, 0 };
+    const sbik_real A33[9] = {1, 2, 3, 4, 5, -6, 0, 0, 0};
     check_svd(3, 3, A33, "3x3 zero last row");
-    const int shapes[][3] = { /* m, n, nonzero rows (m >= n) or columns (m < n) */
-                              { 6, 4, 2 }, { 6, 6, 3 }, { MAXC, MAXC, 1 }, { MAXR, MAXC, 5 },
-                              { 3, 7, 2 }, { 6, MAXC, 4 }, { MAXC, MAXR, 3 } };
+    const int shapes[][3] = {/* m, n, nonzero rows (m >= n) or columns (m < n) */
+                             {6, 4, 2}, {6, 6, 3},    {MAXC, MAXC, 1}, {MAXR, MAXC, 5},
+                             {3, 7, 2}, {6, MAXC, 4}, {MAXC, MAXR, 3}};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1], k = shapes[sh][2];
         la_gaussian(&rng, m, n, D_buf);
@@ -230,7 +229,7 @@ static void test_svd_zero_rows_converge(void **state)
 static void test_svd_one_by_one(void **state)
 {
     (void)state;
-    const sbik_real values[] = { SBIK_R(3.5), SBIK_R(-2.25), SBIK_R(1e-8), SBIK_R(-1e8), 0 };
+    const sbik_real values[] = {SBIK_R(3.5), SBIK_R(-2.25), SBIK_R(1e-8), SBIK_R(-1e8), 0};
     for (size_t i = 0; i < sizeof values / sizeof values[0]; i++) {
         sbik_real U, s, V;
         static sbik_svd_work work;
@@ -238,7 +237,8 @@ static void test_svd_one_by_one(void **state)
         assert_near(s, fabs((double)values[i]), 2 * TEST_EPS * fabs((double)values[i]));
         assert_near(fabs((double)U), 1.0, 2 * TEST_EPS);
         assert_near(fabs((double)V), 1.0, 2 * TEST_EPS);
-        assert_near((double)U * (double)s * (double)V, values[i], 4 * TEST_EPS * fabs((double)values[i]));
+        assert_near((double)U * (double)s * (double)V, values[i],
+                    4 * TEST_EPS * fabs((double)values[i]));
     }
 }
 
@@ -257,20 +257,20 @@ static void test_svd_known_singular_values(void **state)
     double t[MAXC];
     test_rng rng;
     test_rng_seed(&rng, 4);
-    int shapes[][2] = { { 1, 1 }, { 2, 2 }, { 3, 1 }, { 1, 3 }, { 6, 6 }, { 7, 12 }, { 12, 7 },
-                        { 12, 12 }, { 30, 12 }, { 12, 30 }, { MAXR, MAXC }, { MAXC, MAXR },
-                        { MAXR, 1 }, { 1, MAXR }, { 40, 5 }, { 5, 40 } };
+    int shapes[][2] = {{1, 1},    {2, 2},    {3, 1},   {1, 3},   {6, 6},       {7, 12},
+                       {12, 7},   {12, 12},  {30, 12}, {12, 30}, {MAXR, MAXC}, {MAXC, MAXR},
+                       {MAXR, 1}, {1, MAXR}, {40, 5},  {5, 40}};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1], r = rmin(m, n);
         for (int pattern = 0; pattern < 6; pattern++) {
             for (int i = 0; i < r; i++) {
                 switch (pattern) {
-                case 0: t[i] = pow(10.0, -3.0 * i / (r > 1 ? r - 1 : 1)); break; /* 1 .. 1e-3 */
+                case 0: t[i] = pow(10.0, -3.0 * i / (r > 1 ? r - 1 : 1)); break;   /* 1 .. 1e-3 */
                 case 1: t[i] = i < (r + 1) / 2 ? 1.0 + 0.5 * (r - i) : 0.0; break; /* half zero */
-                case 2: t[i] = 1.0; break;                                        /* all equal */
-                case 3: t[i] = i == 0 ? 1e4 : 1e-2 * (r - i); break;              /* one large */
-                case 4: t[i] = 1e7 * test_rng_range(&rng, 0.5, 1.0); break;       /* large scale */
-                default: t[i] = 1e-7 * test_rng_range(&rng, 0.5, 1.0); break;     /* small scale */
+                case 2: t[i] = 1.0; break;                                         /* all equal */
+                case 3: t[i] = i == 0 ? 1e4 : 1e-2 * (r - i); break;               /* one large */
+                case 4: t[i] = 1e7 * test_rng_range(&rng, 0.5, 1.0); break;        /* large scale */
+                default: t[i] = 1e-7 * test_rng_range(&rng, 0.5, 1.0); break;      /* small scale */
                 }
             }
             /* sort descending (insertion; r <= 12) */
@@ -359,7 +359,10 @@ typedef struct {
     int sweeps;
 } svd_out;
 
-static void poison_out(svd_out *o) { test_poison(o, sizeof *o); }
+static void poison_out(svd_out *o)
+{
+    test_poison(o, sizeof *o);
+}
 static void assert_out_untouched(const svd_out *o)
 {
     assert_true(test_untouched(o, sizeof *o));
@@ -372,9 +375,9 @@ static void test_svd_rejects_nonfinite_anywhere(void **state)
     static sbik_svd_work work;
     test_rng rng;
     test_rng_seed(&rng, 6);
-    const int shapes[][2] = { { 1, 1 }, { 2, 3 }, { 3, 2 }, { 7, 7 }, { MAXC, MAXC },
-                              { MAXR, MAXC }, { MAXC, MAXR }, { MAXR, 1 } };
-    const sbik_real bad[] = { (sbik_real)NAN, (sbik_real)INFINITY, -(sbik_real)INFINITY };
+    const int shapes[][2] = {{1, 1},       {2, 3},       {3, 2},       {7, 7},
+                             {MAXC, MAXC}, {MAXR, MAXC}, {MAXC, MAXR}, {MAXR, 1}};
+    const sbik_real bad[] = {(sbik_real)NAN, (sbik_real)INFINITY, -(sbik_real)INFINITY};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1];
         la_gaussian(&rng, m, n, D_buf);
@@ -386,7 +389,8 @@ static void test_svd_rejects_nonfinite_anywhere(void **state)
                 A_buf[pos] = bad[b];
                 sbik_status st = sbik_svd(m, n, A_buf, 0, out.U, out.s, out.V, &out.sweeps, &work);
                 if (st != SBIK_ERR_NONFINITE)
-                    fail_msg("%dx%d, %g at %d: status %s", m, n, (double)bad[b], pos, sbik_status_str(st));
+                    fail_msg("%dx%d, %g at %d: status %s", m, n, (double)bad[b], pos,
+                             sbik_status_str(st));
                 int r = rmin(m, n);
                 if (!test_untouched(out.U, sizeof(sbik_real) * (size_t)(m * r)) ||
                     !test_untouched(out.s, sizeof(sbik_real) * (size_t)r) ||
@@ -406,9 +410,10 @@ static void test_svd_rejects_bad_sizes(void **state)
     static svd_out out;
     static sbik_svd_work work;
     static sbik_real big[(MAXR + 1) * (MAXR + 1)];
-    const int shapes[][2] = { { 0, 0 }, { 0, 1 }, { 1, 0 }, { -1, 3 }, { 3, -1 }, { -5, -5 },
-                              { MAXR + 1, 1 }, { 1, MAXR + 1 }, { MAXC + 1, MAXC + 1 },
-                              { MAXR, MAXC + 1 }, { MAXC + 1, MAXR }, { MAXR + 1, MAXR + 1 } };
+    const int shapes[][2] = {{0, 0},           {0, 1},           {1, 0},
+                             {-1, 3},          {3, -1},          {-5, -5},
+                             {MAXR + 1, 1},    {1, MAXR + 1},    {MAXC + 1, MAXC + 1},
+                             {MAXR, MAXC + 1}, {MAXC + 1, MAXR}, {MAXR + 1, MAXR + 1}};
     for (int i = 0; i < (MAXR + 1) * (MAXR + 1); i++) big[i] = 1;
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1];
@@ -425,20 +430,22 @@ static void test_svd_rejects_null_and_bad_cap(void **state)
     (void)state;
     static svd_out out;
     static sbik_svd_work work;
-    sbik_real A[6] = { 1, 2, 3, 4, 5, 6 };
+    sbik_real A[6] = {1, 2, 3, 4, 5, 6};
     poison_out(&out);
-    assert_int_equal(sbik_svd(2, 3, NULL, 0, out.U, out.s, out.V, &out.sweeps, &work), SBIK_ERR_NULL);
+    assert_int_equal(sbik_svd(2, 3, NULL, 0, out.U, out.s, out.V, &out.sweeps, &work),
+                     SBIK_ERR_NULL);
     assert_int_equal(sbik_svd(2, 3, A, 0, out.U, NULL, out.V, &out.sweeps, &work), SBIK_ERR_NULL);
     assert_int_equal(sbik_svd(2, 3, A, 0, out.U, out.s, out.V, &out.sweeps, NULL), SBIK_ERR_NULL);
     assert_out_untouched(&out);
-    const int caps[] = { -1, -100, SBIK_SVD_MAX_SWEEPS + 1, 1000000 };
+    const int caps[] = {-1, -100, SBIK_SVD_MAX_SWEEPS + 1, 1000000};
     for (size_t i = 0; i < sizeof caps / sizeof caps[0]; i++) {
         assert_int_equal(sbik_svd(2, 3, A, caps[i], out.U, out.s, out.V, &out.sweeps, &work),
                          SBIK_ERR_PARAM);
         assert_out_untouched(&out);
     }
     /* the cap itself is accepted */
-    assert_false(SBIK_FAILED(sbik_svd(2, 3, A, SBIK_SVD_MAX_SWEEPS, out.U, out.s, out.V, NULL, &work)));
+    assert_false(
+        SBIK_FAILED(sbik_svd(2, 3, A, SBIK_SVD_MAX_SWEEPS, out.U, out.s, out.V, NULL, &work)));
 }
 
 /* U, V and sweeps are optional; s does not depend on whether they are wanted. */
@@ -450,7 +457,7 @@ static void test_svd_optional_outputs(void **state)
     sbik_real s_full[MAXC], s_part[MAXC];
     test_rng rng;
     test_rng_seed(&rng, 7);
-    const int shapes[][2] = { { 5, 3 }, { 3, 5 }, { MAXR, MAXC }, { MAXC, MAXR } };
+    const int shapes[][2] = {{5, 3}, {3, 5}, {MAXR, MAXC}, {MAXC, MAXR}};
     for (size_t sh = 0; sh < sizeof shapes / sizeof shapes[0]; sh++) {
         int m = shapes[sh][0], n = shapes[sh][1], r = rmin(m, n);
         la_gaussian(&rng, m, n, D_buf);

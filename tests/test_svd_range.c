@@ -18,26 +18,32 @@
 #include "la_check.h"
 
 #ifdef SBIK_USE_FLOAT
-#define DENORM_MIN 1.40129846e-45    /* smallest positive float */
-#define REAL_BIG 3.40282347e+38      /* FLT_MAX */
-static const int binary_scales[] = { -140, -135, -126, -120, -100, -80, -63, -60, -40, -20, 0,
-                                     20, 40, 60, 63, 64, 80, 100, 120 };
-static const double decimal_scales[] = { 1e-35, 1e-30, 1e-20, 1e20, 1e30, 1e35 };
+#define DENORM_MIN 1.40129846e-45 /* smallest positive float */
+#define REAL_BIG 3.40282347e+38   /* FLT_MAX */
+static const int binary_scales[] = {-140, -135, -126, -120, -100, -80, -63, -60, -40, -20,
+                                    0,    20,   40,   60,   63,   64,  80,  100, 120};
+static const double decimal_scales[] = {1e-35, 1e-30, 1e-20, 1e20, 1e30, 1e35};
 #else
 #define DENORM_MIN 4.9406564584124654e-324
 #define REAL_BIG 1.7976931348623157e+308
-static const int binary_scales[] = { -1060, -1045, -1022, -1000, -900, -700, -530, -512, -500,
-                                     -300, -100, 0, 100, 300, 500, 512, 530, 700, 900, 1000 };
-static const double decimal_scales[] = { 1e-300, 1e-250, 1e-200, 1e-160, 1e-154, 1e154,
-                                         1e160, 1e200, 1e250, 1e300 };
+static const int binary_scales[] = {-1060, -1045, -1022, -1000, -900, -700, -530, -512, -500, -300,
+                                    -100,  0,     100,   300,   500,  512,  530,  700,  900,  1000};
+static const double decimal_scales[] = {1e-300, 1e-250, 1e-200, 1e-160, 1e-154,
+                                        1e154,  1e160,  1e200,  1e250,  1e300};
 #endif
 
 #define MAXR SBIK_SVD_MAX_ROWS
 #define MAXC SBIK_SVD_MAX_COLS
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
-static int rmin(int a, int b) { return a < b ? a : b; }
-static int rmax(int a, int b) { return a > b ? a : b; }
+static int rmin(int a, int b)
+{
+    return a < b ? a : b;
+}
+static int rmax(int a, int b)
+{
+    return a > b ? a : b;
+}
 
 /* A problem built once per shape: the orthogonal factors and the base
  * singular values (spread over three decades, one of them repeated). */
@@ -51,12 +57,13 @@ typedef struct {
 static void construct(construction *c, test_rng *rng, int m, int n)
 {
     int r = rmin(m, n);
-    static const double base[] = { 3.0, 1.0, 1.0, 0.25, 0.1, 0.03, 0.01, 0.005 };
+    static const double base[] = {3.0, 1.0, 1.0, 0.25, 0.1, 0.03, 0.01, 0.005};
     c->m = m;
     c->n = n;
     la_orthogonal(rng, m, c->Q1);
     la_orthogonal(rng, n, c->Q2);
-    for (int i = 0; i < r; i++) c->s[i] = base[i % (int)COUNT(base)] / (double)(1 + i / (int)COUNT(base));
+    for (int i = 0; i < r; i++)
+        c->s[i] = base[i % (int)COUNT(base)] / (double)(1 + i / (int)COUNT(base));
     la_compose(m, n, r, c->Q1, c->s, c->Q2, c->A);
 }
 
@@ -92,7 +99,8 @@ static void check_scale(const construction *c, double scale, const char *what)
     double a_norm = scaled(c, scale, A);
     int sweeps = -1;
     sbik_status st = sbik_svd(m, n, A, 0, U, s, V, &sweeps, &work);
-    if (st != SBIK_OK) fail_msg("%s %dx%d scale %g: status %s", what, m, n, scale, sbik_status_str(st));
+    if (st != SBIK_OK)
+        fail_msg("%s %dx%d scale %g: status %s", what, m, n, scale, sbik_status_str(st));
     double tol = allowance(c, frob_of(c) * scale);
     for (int i = 0; i < r; i++) {
         double expect = c->s[i] * scale;
@@ -113,8 +121,7 @@ static void check_scale(const construction *c, double scale, const char *what)
                  la_recon_err(m, n, A, U, s, V));
 }
 
-static const int shapes[][2] = { { 1, 1 }, { 2, 2 }, { 1, 5 }, { 5, 1 }, { 3, 5 }, { 6, 4 },
-                                 { 7, 7 }, { 2, 7 } };
+static const int shapes[][2] = {{1, 1}, {2, 2}, {1, 5}, {5, 1}, {3, 5}, {6, 4}, {7, 7}, {2, 7}};
 
 /* Singular values correct at every binary scale, denormals included, with
  * SBIK_OK (no sweep cap hit: the issue saw 30 sweeps below 1.5e-154). */
@@ -154,12 +161,12 @@ static void test_svd_issue_example_scaled(void **state)
 {
     (void)state;
 #ifdef SBIK_USE_FLOAT
-    const double scales[] = { 1e30, 1e-30, 1e-40 };
+    const double scales[] = {1e30, 1e-30, 1e-40};
 #else
-    const double scales[] = { 1e200, 1e-200, 1e-310 };
+    const double scales[] = {1e200, 1e-200, 1e-310};
 #endif
     for (size_t k = 0; k < COUNT(scales); k++) {
-        double base[4] = { 1, 2, 3, 4 };
+        double base[4] = {1, 2, 3, 4};
         sbik_real A[4], s[2];
         for (int i = 0; i < 4; i++) base[i] *= scales[k];
         la_round(4, base, A);
@@ -179,12 +186,12 @@ static void test_svd_beyond_largest_is_range_error(void **state)
     (void)state;
     /* [[a a] [a a]] has the singular values 2a and 0: 1.5 times the largest */
     const sbik_real a = (sbik_real)(0.75 * REAL_BIG);
-    sbik_real A[4] = { a, a, a, a };
-    sbik_real s[2] = { 7, 7 };
+    sbik_real A[4] = {a, a, a, a};
+    sbik_real s[2] = {7, 7};
     sbik_svd_work work;
     assert_int_equal(sbik_svd(2, 2, A, 0, NULL, s, NULL, NULL, &work), SBIK_ERR_RANGE);
     assert_true(s[0] == 7 && s[1] == 7);
-    sbik_real D[4] = { (sbik_real)(REAL_BIG / 2), 0, 0, (sbik_real)(REAL_BIG / 4) };
+    sbik_real D[4] = {(sbik_real)(REAL_BIG / 2), 0, 0, (sbik_real)(REAL_BIG / 4)};
     assert_int_equal(sbik_svd(2, 2, D, 0, NULL, s, NULL, NULL, &work), SBIK_OK);
     assert_true(s[0] == (sbik_real)(REAL_BIG / 2) && s[1] == (sbik_real)(REAL_BIG / 4));
 }
@@ -259,7 +266,8 @@ static void test_svd_two_short_columns(void **state)
 #endif
     double t = ldexp(1.0, -shift);
     /* x = e1, y = 0.6 e1 + 0.8 e2, long column e3 */
-    const sbik_real A[9] = {0, (sbik_real)t, (sbik_real)(0.6 * t), 0, 0, (sbik_real)(0.8 * t), 1, 0, 0};
+    const sbik_real A[9] = {0, (sbik_real)t, (sbik_real)(0.6 * t), 0, 0, (sbik_real)(0.8 * t), 1, 0,
+                            0};
     sbik_real s[3], U[9], V[9];
     sbik_svd_work work;
     assert_int_equal(sbik_svd(3, 3, A, 0, U, s, V, NULL, &work), SBIK_OK);
@@ -281,9 +289,18 @@ static void test_svd_tiny_dependent_column(void **state)
 #else
     const sbik_real tiny = 2.1730702215561505e-304;
 #endif
-    const sbik_real A[6 * 4] = {-180, 196608, SBIK_R(2.86102294921875e-06), 0,
-                                SBIK_R(0.025390625), -786432, SBIK_R(0.00079345703125), tiny,
-                                0, 491520, 0, 0};
+    const sbik_real A[6 * 4] = {-180,
+                                196608,
+                                SBIK_R(2.86102294921875e-06),
+                                0,
+                                SBIK_R(0.025390625),
+                                -786432,
+                                SBIK_R(0.00079345703125),
+                                tiny,
+                                0,
+                                491520,
+                                0,
+                                0};
     sbik_real s[4], U[24], V[16];
     sbik_svd_work work;
     assert_int_equal(sbik_svd(6, 4, A, 0, U, s, V, NULL, &work), SBIK_OK);
@@ -307,7 +324,8 @@ static void test_svd_completion_without_a_good_coordinate(void **state)
     assert_int_equal(sbik_svd(8, 8, A, 0, U, s, V, NULL, &work), SBIK_OK);
     assert_true((double)s[7] <= 8 * TEST_EPS);
     assert_true(la_orth_err(8, 8, U) <= 64 * TEST_EPS);
-    for (int i = 0; i < 8; i++) assert_near(fabs((double)U[i * 8 + 7]), sqrt(1.0 / 8), 64 * TEST_EPS);
+    for (int i = 0; i < 8; i++)
+        assert_near(fabs((double)U[i * 8 + 7]), sqrt(1.0 / 8), 64 * TEST_EPS);
 }
 
 /* The damping law as reference §2 writes it, evaluated in double after taking
@@ -328,21 +346,23 @@ static void test_damping_gain_tiny_and_huge(void **state)
 {
     (void)state;
 #ifdef SBIK_USE_FLOAT
-    const double cases[][4] = { /* eps, lambda_max, tol, s */
-        { 1e-20, 1e-22, 0, 3e-21 }, { 1e-20, 1e-15, 0, 1e-25 }, { 0, 0, 0, 1e-37 },
-        { 1e-3, 0, 0, 1e-30 }, { 1e35, 1e35, 0, 1e34 }, { 1e30, 1e-30, 1e-35, 2e-35 },
-        { 1e-36, 1e-37, 0, 5e-37 } };
+    const double cases[][4] = {/* eps, lambda_max, tol, s */
+                               {1e-20, 1e-22, 0, 3e-21}, {1e-20, 1e-15, 0, 1e-25},
+                               {0, 0, 0, 1e-37},         {1e-3, 0, 0, 1e-30},
+                               {1e35, 1e35, 0, 1e34},    {1e30, 1e-30, 1e-35, 2e-35},
+                               {1e-36, 1e-37, 0, 5e-37}};
 #else
-    const double cases[][4] = {
-        { 1e-150, 1e-152, 0, 3e-151 }, { 1e-150, 1e-140, 0, 1e-155 }, { 0, 0, 0, 1e-300 },
-        { 1e-2, 0, 0, 1e-200 }, { 1e300, 1e300, 0, 1e299 }, { 1e200, 1e-200, 1e-300, 2e-300 },
-        { 1e-300, 1e-301, 0, 5e-301 }, { 1e-2, 5e-2, 0, 1e-170 } };
+    const double cases[][4] = {{1e-150, 1e-152, 0, 3e-151}, {1e-150, 1e-140, 0, 1e-155},
+                               {0, 0, 0, 1e-300},           {1e-2, 0, 0, 1e-200},
+                               {1e300, 1e300, 0, 1e299},    {1e200, 1e-200, 1e-300, 2e-300},
+                               {1e-300, 1e-301, 0, 5e-301}, {1e-2, 5e-2, 0, 1e-170}};
 #endif
     for (size_t k = 0; k < COUNT(cases); k++) {
-        sbik_damping d = { (sbik_real)cases[k][0], (sbik_real)cases[k][1], (sbik_real)cases[k][2] };
+        sbik_damping d = {(sbik_real)cases[k][0], (sbik_real)cases[k][1], (sbik_real)cases[k][2]};
         assert_int_equal(sbik_damping_check(&d), SBIK_OK);
         sbik_real s = (sbik_real)cases[k][3];
-        double expect = gain_reference((double)d.eps, (double)d.lambda_max, (double)d.tol, (double)s);
+        double expect =
+            gain_reference((double)d.eps, (double)d.lambda_max, (double)d.tol, (double)s);
         double got = (double)sbik_damping_gain(&d, s);
         if (!isfinite(got) || !(fabs(got - expect) <= 8 * TEST_EPS * expect))
             fail_msg("case %zu: g(%g) = %.17g, reference %.17g", k, (double)s, got, expect);
@@ -359,10 +379,10 @@ static void test_pinv_moore_penrose_across_scales(void **state)
     test_rng_seed(&rng, 13);
     static construction c;
     construct(&c, &rng, 3, 3);
-    double inv[3] = { 1 / c.s[0], 1 / c.s[1], 1 / c.s[2] };
+    double inv[3] = {1 / c.s[0], 1 / c.s[1], 1 / c.s[2]};
     double P[9]; /* Q2 diag(1/s) Q1^T */
     la_compose(3, 3, 3, c.Q2, inv, c.Q1, P);
-    sbik_damping d = { 0, 0, 0 };
+    sbik_damping d = {0, 0, 0};
     for (size_t e = 0; e < COUNT(binary_scales); e++) {
         double scale = ldexp(1.0, binary_scales[e]);
         sbik_real A[9], Aplus[9];
@@ -379,7 +399,8 @@ static void test_pinv_moore_penrose_across_scales(void **state)
             assert_true(test_untouched(Aplus, sizeof Aplus));
             continue;
         }
-        if (SBIK_FAILED(st)) fail_msg("scale 2^%d: status %s", binary_scales[e], sbik_status_str(st));
+        if (SBIK_FAILED(st))
+            fail_msg("scale 2^%d: status %s", binary_scales[e], sbik_status_str(st));
         /* relative: the condition number (300) times the usual allowance,
          * plus the denormal rounding of A relative to its smallest s */
         double rel = 300 * 64 * TEST_EPS + 64 * DENORM_MIN / (c.s[2] * scale);
@@ -415,11 +436,12 @@ static void test_nullspace_scale_invariant_damping(void **state)
         if (eps * scale > REAL_BIG || lambda * scale < 1e4 * DENORM_MIN / TEST_EPS) continue;
         sbik_real A[6], N[9];
         scaled(&c, scale, A);
-        sbik_damping d = { (sbik_real)(eps * scale), (sbik_real)(lambda * scale), 0 };
+        sbik_damping d = {(sbik_real)(eps * scale), (sbik_real)(lambda * scale), 0};
         static sbik_svd_work work;
         sbik_pinv_info info;
         sbik_status st = sbik_nullspace(2, 3, A, &d, N, &info, &work);
-        if (st != SBIK_WARN_DAMPED) fail_msg("scale 2^%d: status %s", binary_scales[e], sbik_status_str(st));
+        if (st != SBIK_WARN_DAMPED)
+            fail_msg("scale 2^%d: status %s", binary_scales[e], sbik_status_str(st));
         double tol = 64 * TEST_EPS + 16 * DENORM_MIN / (c.s[1] * scale);
         for (int i = 0; i < 9; i++) {
             if (!(fabs((double)N[i] - N_ref[i]) <= tol))
@@ -434,16 +456,16 @@ static void test_nullspace_scale_invariant_damping(void **state)
 static void test_damping_domain_edges(void **state)
 {
     (void)state;
-    sbik_damping trunc = { SBIK_R(0.5), SBIK_R(3.0), SBIK_R(0.5) };
+    sbik_damping trunc = {SBIK_R(0.5), SBIK_R(3.0), SBIK_R(0.5)};
     assert_int_equal(sbik_damping_check(&trunc), SBIK_OK);
     assert_true(sbik_damping_gain(&trunc, SBIK_R(0.5)) == 0);
     assert_true(sbik_damping_gain(&trunc, SBIK_R(0.75)) == 1 / SBIK_R(0.75));
     assert_int_equal(sbik_damping_acts(&trunc, SBIK_R(0.75)), 0);
-    sbik_damping mp = { 0, 0, 0 };
+    sbik_damping mp = {0, 0, 0};
     assert_int_equal(sbik_damping_check(&mp), SBIK_OK);
     assert_true(sbik_damping_gain(&mp, 0) == 0);
     assert_true(sbik_damping_gain(&mp, SBIK_R(4.0)) == SBIK_R(0.25));
-    sbik_damping over = { SBIK_R(0.5), 0, SBIK_R(0.75) };
+    sbik_damping over = {SBIK_R(0.5), 0, SBIK_R(0.75)};
     assert_int_equal(sbik_damping_check(&over), SBIK_ERR_PARAM);
 }
 

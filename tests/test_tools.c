@@ -45,19 +45,25 @@ static void test_every_tool_help_exits_0_listing_its_options(void **state)
 {
     (void)state;
     need_build();
-    static const char *const gym[] = {"--mode", "--scenario", "--csv", "--no-csv", "--summary",
-                                      "--svg", "paper", "safe", "hyst", "block", NULL};
-    static const char *const rt[] = {"--policy", "skip", "catch-up", "--mode", "paper", "safe",
-                                     "hyst", "--watchdog", "--load-us", "--no-rt", NULL};
-    static const char *const bench[] = {"--only", "--budget-ms", "--once", "gym-worst", "gym-run",
-                                        "arm7", "wide", "pinv-2x4", "pinv-6x7", "pinv-6x30", NULL};
+    static const char *const gym[] = {"--mode",    "--scenario", "--csv", "--no-csv",
+                                      "--summary", "--svg",      "paper", "safe",
+                                      "hyst",      "block",      NULL};
+    static const char *const rt[] = {"--policy",  "skip",    "catch-up", "--mode",
+                                     "paper",     "safe",    "hyst",     "--watchdog",
+                                     "--load-us", "--no-rt", NULL};
+    static const char *const bench[] = {"--only",   "--budget-ms", "--once", "gym-worst",
+                                        "gym-run",  "arm7",        "wide",   "pinv-2x4",
+                                        "pinv-6x7", "pinv-6x30",   NULL};
     static const char *const solve[] = {"--explain", "dof", "param", "step", "eq", "set", NULL};
     static const char *const sizes[] = {"usage: sbik-sizes", NULL};
     const struct {
         const char *tool;
         const char *const *words;
-    } tools[] = {{"sbik-gym", gym}, {"sbik-rt", rt}, {"sbik-bench", bench},
-                 {"sbik-solve", solve}, {"sbik-sizes", sizes}};
+    } tools[] = {{"sbik-gym", gym},
+                 {"sbik-rt", rt},
+                 {"sbik-bench", bench},
+                 {"sbik-solve", solve},
+                 {"sbik-sizes", sizes}};
     for (size_t i = 0; i < sizeof tools / sizeof tools[0]; i++) {
         assert_int_equal(run_tool(tools[i].tool, "--help"), 0);
         expect_words(tools[i].tool, tools[i].words);

@@ -38,20 +38,27 @@ static void expect_untouched(const char *what, const void *obj, const void *copy
         failures++;
     }
 #else
-    (void)what; (void)obj; (void)copy; (void)size;
+    (void)what;
+    (void)obj;
+    (void)copy;
+    (void)size;
 #endif
 }
 
 static sbik_status update(void *user, sbik_solver *solver, const sbik_real *q,
                           const sbik_rate_tick *tick)
 {
-    (void)user; (void)tick;
+    (void)user;
+    (void)tick;
     return sbik_solver_feed_joint_limits(solver, 0, q);
 }
 
 static void actuate(void *user, int n, const sbik_real *q, const sbik_real *qdot)
 {
-    (void)user; (void)n; (void)q; (void)qdot;
+    (void)user;
+    (void)n;
+    (void)q;
+    (void)qdot;
 }
 
 static sbik_solver solver;
@@ -111,8 +118,9 @@ int main(void)
 {
     sbik_abi mine = SBIK_ABI_OF(sbik_solver);
     char why[96];
-    printf("consumer (%s, %d joints): %s\n", sizeof(sbik_real) == sizeof(float) ? "float" : "double",
-           SBIK_MAX_JOINTS, sbik_abi_explain(&mine, 0, why, sizeof why));
+    printf("consumer (%s, %d joints): %s\n",
+           sizeof(sbik_real) == sizeof(float) ? "float" : "double", SBIK_MAX_JOINTS,
+           sbik_abi_explain(&mine, 0, why, sizeof why));
     if (sbik_port_init() != 0) return 1;
     solver_calls();
     linalg_calls();

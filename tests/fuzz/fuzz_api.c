@@ -17,7 +17,7 @@
 
 static sbik_solver solver, before;
 static fuzz_input *g_in;
-static int trace_mode;     /* 0 none, 1 counts, 2 calls back, 3 re-inits */
+static int trace_mode; /* 0 none, 1 counts, 2 calls back, 3 re-inits */
 static int reinitialised;
 
 /* The solver's state: everything but the step scratch; fed flags optional. */
@@ -39,7 +39,8 @@ static int same_state(const sbik_solver *ha, const sbik_solver *hb, int with_fed
         if (memcmp(&x->gain, &y->gain, sizeof x->gain) != 0 ||
             memcmp(&x->set, &y->set, sizeof x->set) != 0 ||
             memcmp(&x->sigma, &y->sigma, sizeof x->sigma) != 0 ||
-            memcmp(x->J, y->J, sizeof x->J) != 0 || memcmp(x->error, y->error, sizeof x->error) != 0 ||
+            memcmp(x->J, y->J, sizeof x->J) != 0 ||
+            memcmp(x->error, y->error, sizeof x->error) != 0 ||
             memcmp(x->ff, y->ff, sizeof x->ff) != 0)
             return 0;
     }
@@ -107,8 +108,10 @@ static void check_step(fuzz_input *in)
     for (int i = n; i < SBIK_MAX_JOINTS + 4; i++) FUZZ_CHECK(qdot[i] == 1234);
     if (SBIK_FAILED(st)) {
         FUZZ_CHECK(fuzz_all_zero(n, qdot));
-        if (reinitialised) FUZZ_CHECK(st == SBIK_ERR_STATE);
-        else FUZZ_CHECK(same_state(&before, &solver, 0));
+        if (reinitialised)
+            FUZZ_CHECK(st == SBIK_ERR_STATE);
+        else
+            FUZZ_CHECK(same_state(&before, &solver, 0));
     } else {
         FUZZ_CHECK(!reinitialised);
         FUZZ_CHECK(fuzz_all_finite(n, qdot));
@@ -125,8 +128,10 @@ static void feed_all(fuzz_input *in)
         int rows = task->rows;
         fuzz_vec(in, rows * n, J);
         fuzz_vec(in, rows, e);
-        if (task->kind == 0) (void)sbik_solver_feed_equality(&solver, t, J, e, NULL);
-        else (void)sbik_solver_feed_set(&solver, t, J, e[0]);
+        if (task->kind == 0)
+            (void)sbik_solver_feed_equality(&solver, t, J, e, NULL);
+        else
+            (void)sbik_solver_feed_set(&solver, t, J, e[0]);
     }
 }
 
@@ -170,22 +175,16 @@ static void one_call(fuzz_input *in)
     case 4:
         fuzz_vec(in, SBIK_MAX_JOINTS, a);
         fuzz_vec(in, SBIK_MAX_JOINTS, b);
-        st = sbik_solver_add_joint_limits(&solver, a, b, fuzz_real(in), fuzz_real(in), fuzz_real(in),
-                                          NULL);
+        st = sbik_solver_add_joint_limits(&solver, a, b, fuzz_real(in), fuzz_real(in),
+                                          fuzz_real(in), NULL);
         break;
-    case 5:
-        st = sbik_solver_set_safety(&solver, (int)(fuzz_byte(in) % 3));
-        break;
+    case 5: st = sbik_solver_set_safety(&solver, (int)(fuzz_byte(in) % 3)); break;
     case 6:
         fuzz_vec(in, SBIK_MAX_JOINTS, b);
         st = sbik_solver_set_speed_limits(&solver, fuzz_byte(in) & 1 ? b : NULL);
         break;
-    case 7:
-        st = sbik_solver_set_method(&solver, (sbik_method)(fuzz_byte(in) % 3));
-        break;
-    case 8:
-        st = sbik_solver_set_side(&solver, fuzz_id(in), (int)(fuzz_byte(in) % 5) - 2);
-        break;
+    case 7: st = sbik_solver_set_method(&solver, (sbik_method)(fuzz_byte(in) % 3)); break;
+    case 8: st = sbik_solver_set_side(&solver, fuzz_id(in), (int)(fuzz_byte(in) % 5) - 2); break;
     case 9:
         trace_mode = fuzz_byte(in) % 4;
         st = sbik_solver_set_trace(&solver, trace_mode ? on_candidate : NULL, NULL);
@@ -206,17 +205,13 @@ static void one_call(fuzz_input *in)
         st = sbik_solver_feed_joint_limits(&solver, fuzz_id(in), b);
         keeps_data_on_refusal = 1;
         break;
-    case 13:
-        st = sbik_solver_reset_sides(&solver);
-        break;
+    case 13: st = sbik_solver_reset_sides(&solver); break;
     case 14:
         feed_all(in);
         memcpy(&before, &solver, sizeof solver);
         check_step(in);
         return;
-    default:
-        check_step(in);
-        return;
+    default: check_step(in); return;
     }
     if (!SBIK_FAILED(st)) return;
     if (keeps_data_on_refusal && (st == SBIK_ERR_NONFINITE || st == SBIK_ERR_RANGE)) return;

@@ -18,12 +18,12 @@
 #include <string.h>
 #include "sbik/sbik.h"
 
-#define FUZZ_CHECK(cond)                                                         \
-    do {                                                                         \
-        if (!(cond)) {                                                           \
+#define FUZZ_CHECK(cond)                                                               \
+    do {                                                                               \
+        if (!(cond)) {                                                                 \
             fprintf(stderr, "%s:%d: broken promise: %s\n", __FILE__, __LINE__, #cond); \
-            abort();                                                             \
-        }                                                                        \
+            abort();                                                                   \
+        }                                                                              \
     } while (0)
 
 /* The fuzzer's bytes, consumed from the front; zeros once used up. */
@@ -49,9 +49,9 @@ static inline uint32_t fuzz_u32(fuzz_input *in)
  * patterns cover the rest. */
 static inline sbik_real fuzz_real(fuzz_input *in)
 {
-    static const double special[] = {0.0, 1.0, -1.0, 0.5, 1e-300, -1e300, 1e300, 4.9e-324,
-                                     -1.0e-310, 1e38, 1.2e-38, 1e-45, 3.4e38, 1e19, 1e154,
-                                     1e-154, 1e50, 1e-50, 1e8, 1e-10, 2e8, 2e50};
+    static const double special[] = {
+        0.0,   1.0,    -1.0, 0.5,   1e-300, -1e300, 1e300, 4.9e-324, -1.0e-310, 1e38, 1.2e-38,
+        1e-45, 3.4e38, 1e19, 1e154, 1e-154, 1e50,   1e-50, 1e8,      1e-10,     2e8,  2e50};
     uint8_t kind = fuzz_byte(in);
     if (kind < 96) {
         /* a moderate value: sign, 8 bits of mantissa, an exponent near 0 */

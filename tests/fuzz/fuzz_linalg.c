@@ -120,7 +120,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             sbik_real g = sbik_damping_gain(&d, x);
             FUZZ_CHECK(g >= 0);
             /* g <= 1/s, finite wherever 1/s is */
-            if (isfinite(1 / x)) FUZZ_CHECK(isfinite(g) && g <= 1 / x * (1 + 4 * SBIK_REAL_EPSILON));
+            if (isfinite(1 / x))
+                FUZZ_CHECK(isfinite(g) && g <= 1 / x * (1 + 4 * SBIK_REAL_EPSILON));
         }
     }
     return 0;

@@ -49,8 +49,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         int n = qdot_values(out, v, SBIK_MAX_JOINTS + 1);
         FUZZ_CHECK(n >= 1 && n <= SBIK_MAX_JOINTS);
         for (int i = 0; i < n; i++) {
-            if (rc == SBIK_SOLVE_EXIT_OK) FUZZ_CHECK(isfinite(v[i]));
-            else FUZZ_CHECK(v[i] == 0);
+            if (rc == SBIK_SOLVE_EXIT_OK)
+                FUZZ_CHECK(isfinite(v[i]));
+            else
+                FUZZ_CHECK(v[i] == 0);
         }
     }
     free(out);

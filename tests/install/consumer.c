@@ -20,20 +20,25 @@ static sbik_rate rate;
 static sbik_status update(void *user, sbik_solver *s, const sbik_real *q,
                           const sbik_rate_tick *tick)
 {
-    (void)user; (void)tick;
+    (void)user;
+    (void)tick;
     return sbik_solver_feed_joint_limits(s, 0, q);
 }
 
 static void actuate(void *user, int n, const sbik_real *q, const sbik_real *qdot)
 {
-    (void)user; (void)n; (void)q; (void)qdot;
+    (void)user;
+    (void)n;
+    (void)q;
+    (void)qdot;
 }
 
 static int fail(const char *what, sbik_status st)
 {
     sbik_abi mine = SBIK_ABI_OF(sbik_solver);
     char why[96];
-    printf("FAIL %s: %s (%s)\n", what, sbik_status_str(st), sbik_abi_explain(&mine, 0, why, sizeof why));
+    printf("FAIL %s: %s (%s)\n", what, sbik_status_str(st),
+           sbik_abi_explain(&mine, 0, why, sizeof why));
     return 1;
 }
 

@@ -8,8 +8,8 @@ void sbik_test_assert_near(double a, double b, double tol, const char *sa, const
 {
     double d = fabs(a - b);
     if (!(d <= tol)) {
-        fail_msg("%s:%d: |%s - %s| = |%.17g - %.17g| = %.3g > %.3g", file, line, sa, sb, a, b,
-                 d, tol);
+        fail_msg("%s:%d: |%s - %s| = |%.17g - %.17g| = %.3g > %.3g", file, line, sa, sb, a, b, d,
+                 tol);
     }
 }
 
@@ -19,8 +19,8 @@ void sbik_test_assert_vec_near(int n, const sbik_real *a, const sbik_real *b, do
     for (int i = 0; i < n; i++) {
         double d = fabs((double)a[i] - (double)b[i]);
         if (!(d <= tol)) {
-            fail_msg("%s:%d: %s[%d] = %.17g vs %s[%d] = %.17g: diff %.3g > %.3g", file, line,
-                     sa, i, (double)a[i], sb, i, (double)b[i], d, tol);
+            fail_msg("%s:%d: %s[%d] = %.17g vs %s[%d] = %.17g: diff %.3g > %.3g", file, line, sa, i,
+                     (double)a[i], sb, i, (double)b[i], d, tol);
         }
     }
 }
@@ -34,7 +34,10 @@ void *guard_init(unsigned char *raw, size_t size)
 void guard_check_at(const unsigned char *raw, size_t size, const char *file, int line)
 {
     for (size_t i = 0; i < GUARD_BYTES; i++) {
-        if (raw[i] != GUARD_PATTERN) fail_msg("%s:%d: guard byte %zu before the buffer overwritten", file, line, GUARD_BYTES - i);
-        if (raw[GUARD_BYTES + size + i] != GUARD_PATTERN) fail_msg("%s:%d: guard byte %zu after the buffer overwritten", file, line, i);
+        if (raw[i] != GUARD_PATTERN)
+            fail_msg("%s:%d: guard byte %zu before the buffer overwritten", file, line,
+                     GUARD_BYTES - i);
+        if (raw[GUARD_BYTES + size + i] != GUARD_PATTERN)
+            fail_msg("%s:%d: guard byte %zu after the buffer overwritten", file, line, i);
     }
 }

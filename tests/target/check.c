@@ -21,13 +21,13 @@ int check_true(int ok, const char *what, const char *file, int line)
     return ok;
 }
 
-int check_near(double a, double b, double tol, const char *sa, const char *sb,
-               const char *file, int line)
+int check_near(double a, double b, double tol, const char *sa, const char *sb, const char *file,
+               int line)
 {
     const double d = fabs(a - b);
     if (!(d <= tol)) {
-        printf("    %s:%d: |%s - %s| = |%.9g - %.9g| = %.3g > %.3g\n", file, line, sa, sb,
-               a, b, d, tol);
+        printf("    %s:%d: |%s - %s| = |%.9g - %.9g| = %.3g > %.3g\n", file, line, sa, sb, a, b, d,
+               tol);
         failed();
         return 0;
     }
@@ -44,15 +44,15 @@ int check_eq(long a, long b, const char *sa, const char *sb, const char *file, i
     return 1;
 }
 
-int check_vec_near(int n, const sbik_real *a, const sbik_real *b, double tol,
-                   const char *sa, const char *sb, const char *file, int line)
+int check_vec_near(int n, const sbik_real *a, const sbik_real *b, double tol, const char *sa,
+                   const char *sb, const char *file, int line)
 {
     int i;
     for (i = 0; i < n; ++i) {
         const double d = fabs((double)a[i] - (double)b[i]);
         if (!(d <= tol)) {
-            printf("    %s:%d: %s[%d] = %.9g, %s[%d] = %.9g: diff %.3g > %.3g\n", file, line,
-                   sa, i, (double)a[i], sb, i, (double)b[i], d, tol);
+            printf("    %s:%d: %s[%d] = %.9g, %s[%d] = %.9g: diff %.3g > %.3g\n", file, line, sa, i,
+                   (double)a[i], sb, i, (double)b[i], d, tol);
             failed();
             return 0;
         }

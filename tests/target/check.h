@@ -22,11 +22,11 @@
     check_vec_near((n), (a), (b), (double)(tol), #a, #b, __FILE__, __LINE__)
 
 int check_true(int ok, const char *what, const char *file, int line);
-int check_near(double a, double b, double tol, const char *sa, const char *sb,
-               const char *file, int line);
+int check_near(double a, double b, double tol, const char *sa, const char *sb, const char *file,
+               int line);
 int check_eq(long a, long b, const char *sa, const char *sb, const char *file, int line);
-int check_vec_near(int n, const sbik_real *a, const sbik_real *b, double tol,
-                   const char *sa, const char *sb, const char *file, int line);
+int check_vec_near(int n, const sbik_real *a, const sbik_real *b, double tol, const char *sa,
+                   const char *sb, const char *file, int line);
 
 typedef void (*check_fn)(void);
 

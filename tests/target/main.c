@@ -21,8 +21,8 @@ int main(void)
     printf("measure: calibration loop of 100000 instructions: %lu ns on the port clock%s\n",
            (unsigned long)calib,
            (calib >= 99900 && calib <= 100100) ? " (1 ns = 1 instruction: -icount shift=0)"
-                                                : " (NOT under -icount shift=0: counts below are"
-                                                  " nanoseconds, not instructions)");
+                                               : " (NOT under -icount shift=0: counts below are"
+                                                 " nanoseconds, not instructions)");
 
     suite_linalg();
     suite_solver();

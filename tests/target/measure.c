@@ -18,7 +18,9 @@ static void loop_100k(void)
     __asm__ volatile("ldr r0, =50000\n"
                      "1: subs r0, r0, #1\n"
                      "bne 1b\n"
-                     : : : "r0", "cc");
+                     :
+                     :
+                     : "r0", "cc");
 }
 
 uint64_t measure_init(void)

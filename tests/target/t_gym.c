@@ -67,8 +67,7 @@ static void gym_short_run(void)
     CHECK_EQ(fast, 0);
     CHECK(min_dist >= (double)world.dmin);
     printf("    %d steps: min obstacle distance %.4f m, final q = (%.4f, %.4f, %.4f, %.4f)\n",
-           TARGET_GYM_STEPS + 1, min_dist, (double)q[0], (double)q[1], (double)q[2],
-           (double)q[3]);
+           TARGET_GYM_STEPS + 1, min_dist, (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
 }
 
 /* ---- the controller on the runner, on the Cortex-M port ---- */
@@ -96,7 +95,9 @@ static sbik_status rt_update(void *user, sbik_solver *s, const sbik_real *q,
 
 static void rt_actuate(void *user, int n, const sbik_real *q_des, const sbik_real *qdot)
 {
-    (void)n; (void)q_des; (void)qdot;
+    (void)n;
+    (void)q_des;
+    (void)qdot;
     ((rt_log *)user)->actuations += 1;
 }
 
@@ -118,8 +119,7 @@ static void controller_on_the_port(void)
     cfg.watchdog_overruns = 0;
     CHECK_EQ(gym_setup(&world, &solver, GYM_SCENARIO_PAPER, GYM_MODE_SAFE), SBIK_OK);
     gym_initial_q(&world, q0);
-    CHECK_EQ(sbik_controller_init(&ctl, &solver, q0, GYM_DT, rt_update, rt_actuate, &log),
-             SBIK_OK);
+    CHECK_EQ(sbik_controller_init(&ctl, &solver, q0, GYM_DT, rt_update, rt_actuate, &log), SBIK_OK);
     CHECK_EQ(sbik_rate_init(&rate, &cfg), SBIK_OK);
     CHECK_EQ(sbik_controller_run(&ctl, &rate, RT_CYCLES), SBIK_OK);
     sbik_rate_get_stats(&rate, &st);

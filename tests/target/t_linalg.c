@@ -117,7 +117,8 @@ static void check_svd_of(const built *b)
     for (i = 0; i < m; ++i) {
         for (j = 0; j < n; ++j) {
             double acc = 0;
-            for (k = 0; k < r; ++k) acc += (double)U[i * r + k] * (double)s[k] * (double)V[j * r + k];
+            for (k = 0; k < r; ++k)
+                acc += (double)U[i * r + k] * (double)s[k] * (double)V[j * r + k];
             CHECK_NEAR(acc, b->Ad[i * n + j], 50 * CHECK_EPS * scale);
         }
     }

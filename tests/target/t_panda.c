@@ -31,8 +31,10 @@ static uint32_t median_of(const uint32_t *v, long n)
         for (long i = 0; i < n; ++i) {
             below += v[i] <= mid;
         }
-        if (2 * below >= n) hi = mid;
-        else lo = mid + 1;
+        if (2 * below >= n)
+            hi = mid;
+        else
+            lo = mid + 1;
     }
     return lo;
 }
@@ -113,7 +115,8 @@ static void panda_worst_measured(void)
     CHECK_EQ(rep.candidates, 256);
     CHECK(sbik_all_finite(PANDA_DOF, qd));
     printf("measure: panda-worst period (11 active set tasks, 256 candidates): %lu "
-           "instructions\n", (unsigned long)(t1 - t0 - overhead));
+           "instructions\n",
+           (unsigned long)(t1 - t0 - overhead));
     printf("measure: panda period stack (worst): %lu bytes\n",
            (unsigned long)measure_stack(worst_thunk, NULL));
     printf("measure: sizeof(sbik_chain) = %lu bytes\n", (unsigned long)sizeof(sbik_chain));

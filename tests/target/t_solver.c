@@ -185,7 +185,8 @@ void suite_solver(void)
     check_run("solver: paper case study (reference §8)", paper_case_study);
     check_run("solver: J = I gives gain * error", identity_task);
     check_run("solver: orthogonal tasks add", orthogonal_tasks_add);
-    check_run("solver: the invalid candidate is erased (reference §5)", invalid_candidate_is_erased);
+    check_run("solver: the invalid candidate is erased (reference §5)",
+              invalid_candidate_is_erased);
     check_run("solver: NaN refused, then recovers (reference §7)", nonfinite_refused_then_recovers);
     check_run("solver: paper step measured", paper_step_measured);
 }

@@ -70,8 +70,8 @@ static void summarise(long count, int candidates, stats *out)
     out->reps = count;
     out->min = samples[0];
     out->max = samples[count - 1];
-    out->median = count % 2 ? samples[count / 2]
-                            : 0.5 * (samples[count / 2 - 1] + samples[count / 2]);
+    out->median =
+        count % 2 ? samples[count / 2] : 0.5 * (samples[count / 2 - 1] + samples[count / 2]);
     out->mean = sum / (double)count;
     out->candidates = candidates;
 }
@@ -204,13 +204,28 @@ typedef struct {
     stats st;
 } result;
 
-enum { R_GYM, R_GYM_NAIVE, R_RUN, R_RUN_NAIVE, R_RUN_SMOOTH, R_ARM7, R_ARM7_NAIVE, R_WIDE,
-       R_WIDE_NAIVE, R_PINV24, R_PINV67, R_PINV630, R_PANDA, R_PANDA_WORST, R_COUNT };
+enum {
+    R_GYM,
+    R_GYM_NAIVE,
+    R_RUN,
+    R_RUN_NAIVE,
+    R_RUN_SMOOTH,
+    R_ARM7,
+    R_ARM7_NAIVE,
+    R_WIDE,
+    R_WIDE_NAIVE,
+    R_PINV24,
+    R_PINV67,
+    R_PINV630,
+    R_PANDA,
+    R_PANDA_WORST,
+    R_COUNT
+};
 
 static const char *const result_names[R_COUNT] = {
-    "gym-worst", "gym-worst-naive", "gym-run", "gym-run-naive", "gym-run-smooth", "arm7",
-    "arm7-naive", "wide", "wide-naive", "pinv-2x4", "pinv-6x7", "pinv-6x30", "panda-typical",
-    "panda-worst"};
+    "gym-worst", "gym-worst-naive", "gym-run",       "gym-run-naive", "gym-run-smooth",
+    "arm7",      "arm7-naive",      "wide",          "wide-naive",    "pinv-2x4",
+    "pinv-6x7",  "pinv-6x30",       "panda-typical", "panda-worst"};
 static result results[R_COUNT];
 
 static void print_row(const result *r)
@@ -268,8 +283,9 @@ static int run_pair(bench_id id, int fast, int naive, double budget_ns, const ch
     if (time_scene(id, SBIK_METHOD_REFERENCE, budget_ns, &results[naive].st, qn, &rn)) return 1;
     results[naive].done = 1;
     printf("# %s: %d candidates, chosen mask 0x%x (naive 0x%x), max |qdot_fast - qdot_naive| "
-           "= %.3g, qdot =", results[fast].name, rf.candidates, (unsigned)rf.mask,
-           (unsigned)rn.mask, max_diff(scene.n, qf, qn));
+           "= %.3g, qdot =",
+           results[fast].name, rf.candidates, (unsigned)rf.mask, (unsigned)rn.mask,
+           max_diff(scene.n, qf, qn));
     for (int i = 0; i < scene.n && i < 8; i++) printf(" %.6g", (double)qf[i]);
     printf("%s\n", scene.n > 8 ? " ..." : "");
     return 0;
@@ -296,13 +312,16 @@ static int run_panda(double budget_ns, const char *only)
 
 static int run_once(const char *name)
 {
-    static const struct { const char *name; bench_id id; sbik_method method; } once[] = {
-        {"gym-worst", BENCH_GYM_WORST, SBIK_METHOD_SHARED_PREFIX},
-        {"gym-worst-naive", BENCH_GYM_WORST, SBIK_METHOD_REFERENCE},
-        {"arm7", BENCH_ARM7, SBIK_METHOD_SHARED_PREFIX},
-        {"arm7-naive", BENCH_ARM7, SBIK_METHOD_REFERENCE},
-        {"wide", BENCH_WIDE, SBIK_METHOD_SHARED_PREFIX},
-        {"wide-naive", BENCH_WIDE, SBIK_METHOD_REFERENCE}};
+    static const struct {
+        const char *name;
+        bench_id id;
+        sbik_method method;
+    } once[] = {{"gym-worst", BENCH_GYM_WORST, SBIK_METHOD_SHARED_PREFIX},
+                {"gym-worst-naive", BENCH_GYM_WORST, SBIK_METHOD_REFERENCE},
+                {"arm7", BENCH_ARM7, SBIK_METHOD_SHARED_PREFIX},
+                {"arm7-naive", BENCH_ARM7, SBIK_METHOD_REFERENCE},
+                {"wide", BENCH_WIDE, SBIK_METHOD_SHARED_PREFIX},
+                {"wide-naive", BENCH_WIDE, SBIK_METHOD_REFERENCE}};
     for (size_t i = 0; i < sizeof once / sizeof once[0]; i++) {
         if (strcmp(name, once[i].name) != 0) continue;
         sbik_status st = bench_setup(&scene, &solver, once[i].id);
@@ -418,16 +437,15 @@ int main(int argc, char **argv)
     }
     if (selected(only, "gym-run-smooth")) {
         sbik_work_bound b2, m2;
-        if (time_gym_run(GYM_MODE_SMOOTH, SBIK_METHOD_SHARED_PREFIX, &results[R_RUN_SMOOTH].st,
-                         &b2, &m2)) {
+        if (time_gym_run(GYM_MODE_SMOOTH, SBIK_METHOD_SHARED_PREFIX, &results[R_RUN_SMOOTH].st, &b2,
+                         &m2)) {
             return 1;
         }
         results[R_RUN_SMOOTH].done = 1;
     }
     if (run_pair(BENCH_ARM7, R_ARM7, R_ARM7_NAIVE, budget, only)) return 1;
     if (run_pair(BENCH_WIDE, R_WIDE, R_WIDE_NAIVE, budget, only)) return 1;
-    static const int pm[3] = {2, 6, 6}, pn[3] = {4, 7, 30}, pr[3] = {R_PINV24, R_PINV67,
-                                                                   R_PINV630};
+    static const int pm[3] = {2, 6, 6}, pn[3] = {4, 7, 30}, pr[3] = {R_PINV24, R_PINV67, R_PINV630};
     for (int i = 0; i < 3; i++) {
         if (!selected(only, results[pr[i]].name) || pn[i] > SBIK_MAX_JOINTS) continue;
         if (time_pinv(pm[i], pn[i], budget / 4, &results[pr[i]].st)) return 1;
@@ -445,21 +463,23 @@ int main(int argc, char **argv)
     print_ratio("gym-run", R_RUN, R_RUN_NAIVE);
     if (results[R_RUN].done && results[R_RUN_SMOOTH].done) {
         printf("  gym-run-smooth: the motion rules cost %+.0f ns per step (mean, over safe"
-               " mode's run)\n", results[R_RUN_SMOOTH].st.mean - results[R_RUN].st.mean);
+               " mode's run)\n",
+               results[R_RUN_SMOOTH].st.mean - results[R_RUN].st.mean);
     }
     print_ratio("arm7", R_ARM7, R_ARM7_NAIVE);
     print_ratio("wide", R_WIDE, R_WIDE_NAIVE);
     if (have_run) {
         printf("  gym work bound (every set-based task active): %ld candidates, %ld pinvs, "
-               "%ld projector rows\n", bound.candidates, bound.pinvs, bound.projector_rows);
+               "%ld projector rows\n",
+               bound.candidates, bound.pinvs, bound.projector_rows);
         printf("  gym-run met at most:                          %ld candidates, %ld pinvs, "
-               "%ld projector rows (per step)\n", met.candidates, met.pinvs,
-               met.projector_rows);
+               "%ld projector rows (per step)\n",
+               met.candidates, met.pinvs, met.projector_rows);
     }
     for (int i = 0; i < R_COUNT; i++) {
         if (!results[i].done || i == R_RUN_NAIVE) continue;
-        printf("bench %s median_ns=%.0f min_ns=%.0f max_ns=%.0f candidates=%d\n",
-               results[i].name, results[i].st.median, results[i].st.min, results[i].st.max,
+        printf("bench %s median_ns=%.0f min_ns=%.0f max_ns=%.0f candidates=%d\n", results[i].name,
+               results[i].st.median, results[i].st.min, results[i].st.max,
                results[i].st.candidates);
     }
     return 0;

@@ -43,8 +43,7 @@ int panda_bench_typical(double *samples, long cap, long *count, int *candidates)
     return 0;
 }
 
-int panda_bench_worst(double budget_ns, double *samples, long cap, long *count,
-                      int *candidates)
+int panda_bench_worst(double budget_ns, double *samples, long cap, long *count, int *candidates)
 {
     sbik_real qd[PANDA_DOF];
     sbik_report rep;

@@ -9,7 +9,6 @@ int panda_bench_typical(double *samples, long cap, long *count, int *candidates)
 
 /* panda-worst: the fixed all-active period repeated until budget_ns of it
  * or cap repetitions (at least 5). Prints one '#' line on what is active. */
-int panda_bench_worst(double budget_ns, double *samples, long cap, long *count,
-                      int *candidates);
+int panda_bench_worst(double budget_ns, double *samples, long cap, long *count, int *candidates);
 
 #endif /* SBIK_BENCH_PANDA_BENCH_H */

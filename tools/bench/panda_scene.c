@@ -72,8 +72,10 @@ static sbik_status tilt_table(panda_scene *sc)
         w->table_normal[2] = S_COS(mid);
         st = sbik_chain_eval_height(&sc->chain, &w->capsule[1], w->table_normal, &h, J);
         if (st != SBIK_OK) return st;
-        if (h > SBIK_R(0.035)) lo = mid;
-        else hi = mid;
+        if (h > SBIK_R(0.035))
+            lo = mid;
+        else
+            hi = mid;
     }
     return SBIK_OK;
 }

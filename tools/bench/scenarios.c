@@ -43,10 +43,8 @@ static void dh_link(sbik_real a, sbik_real d, sbik_real alpha, sbik_real theta, 
 {
     sbik_real ct = BENCH_COS(theta), st = BENCH_SIN(theta);
     sbik_real ca = BENCH_COS(alpha), sa = BENCH_SIN(alpha);
-    sbik_real t[16] = {ct, -st * ca, st * sa,  a * ct,
-                       st, ct * ca,  -ct * sa, a * st,
-                       0,  sa,       ca,       d,
-                       0,  0,        0,        1};
+    sbik_real t[16] = {ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st,
+                       0,  sa,       ca,      d,      0,  0,       0,        1};
     memcpy(T, t, sizeof t);
 }
 

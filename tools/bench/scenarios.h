@@ -30,22 +30,18 @@
 #define BENCH_WIDE_LIMITS 16
 #define BENCH_ARM7_DOF 7
 
-typedef enum {
-    BENCH_GYM_WORST = 0,
-    BENCH_ARM7 = 1,
-    BENCH_WIDE = 2
-} bench_id;
+typedef enum { BENCH_GYM_WORST = 0, BENCH_ARM7 = 1, BENCH_WIDE = 2 } bench_id;
 
 typedef struct {
     bench_id id;
-    gym_world world;                 /* gym-worst */
-    sbik_real q[BENCH_ARM_MAX_DOF];  /* joint positions, rad */
-    sbik_real p_des[2];              /* gym-worst: desired e.e. position */
-    int n;                           /* joints */
-    int nlimits;                     /* arm scenes: joint-limit tasks 0..nlimits-1 */
-    int pose_id;                     /* arm scenes: the pose task's index */
+    gym_world world;                    /* gym-worst */
+    sbik_real q[BENCH_ARM_MAX_DOF];     /* joint positions, rad */
+    sbik_real p_des[2];                 /* gym-worst: desired e.e. position */
+    int n;                              /* joints */
+    int nlimits;                        /* arm scenes: joint-limit tasks 0..nlimits-1 */
+    int pose_id;                        /* arm scenes: the pose task's index */
     sbik_real J[6 * BENCH_ARM_MAX_DOF]; /* arm scenes: pose Jacobian, 6 x n */
-    sbik_real err[6];                /* arm scenes: pose error */
+    sbik_real err[6];                   /* arm scenes: pose error */
 } bench_scene;
 
 /* Configure s for scene id (safety off in every scene: reference §6 is not part

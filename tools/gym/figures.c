@@ -20,14 +20,14 @@
 #define C_LINK "#333333"
 #define C_ACTIVE_LINK "#d62728"
 
-static const char *const joint_color[GYM_DOF] = { "#1f77b4", "#2ca02c", "#9467bd", "#8c564b" };
-static const char *const task_color[GYM_TASKS] = { "#1f77b4", "#2ca02c", "#9467bd", "#8c564b",
-                                                   "#d62728", "#555555", "#ff7f0e" };
+static const char *const joint_color[GYM_DOF] = {"#1f77b4", "#2ca02c", "#9467bd", "#8c564b"};
+static const char *const task_color[GYM_TASKS] = {"#1f77b4", "#2ca02c", "#9467bd", "#8c564b",
+                                                  "#d62728", "#555555", "#ff7f0e"};
 
 typedef struct {
     const gym_trace *tr;
-    double *t;       /* rows */
-    double *a, *b;   /* rows, scratch */
+    double *t;     /* rows */
+    double *a, *b; /* rows, scratch */
 } figdata;
 
 static int path_join(char *buf, size_t size, const char *dir, const char *name)
@@ -70,8 +70,8 @@ static void draw_base(svg_plot *p)
 {
     double X = svg_plot_x(p, 0), Y = svg_plot_y(p, 0);
     svg_raw(p->doc,
-            "<path d=\"M %.2f %.2f l -8 12 l 16 0 z\" fill=\"#bbbbbb\" stroke=\"#333333\"/>\n",
-            X, Y);
+            "<path d=\"M %.2f %.2f l -8 12 l 16 0 z\" fill=\"#bbbbbb\" stroke=\"#333333\"/>\n", X,
+            Y);
 }
 
 static void draw_arm(svg_plot *p, const gym_row *r, double opacity, int label)
@@ -84,12 +84,10 @@ static void draw_arm(svg_plot *p, const gym_row *r, double opacity, int label)
     svg_group_begin(p->doc, attrs);
     for (i = 0; i < GYM_DOF; i++) {
         int active = (r->active >> (GYM_TASK_JOINT1 + i)) & 1u;
-        snprintf(attrs, sizeof attrs,
-                 "stroke=\"%s\" stroke-width=\"%s\" stroke-linecap=\"round\"",
+        snprintf(attrs, sizeof attrs, "stroke=\"%s\" stroke-width=\"%s\" stroke-linecap=\"round\"",
                  active ? C_ACTIVE_LINK : C_LINK, active ? "3.5" : "2.5");
         svg_line(p->doc, svg_plot_x(p, (double)pts[i][0]), svg_plot_y(p, (double)pts[i][1]),
-                 svg_plot_x(p, (double)pts[i + 1][0]), svg_plot_y(p, (double)pts[i + 1][1]),
-                 attrs);
+                 svg_plot_x(p, (double)pts[i + 1][0]), svg_plot_y(p, (double)pts[i + 1][1]), attrs);
     }
     for (i = 0; i <= GYM_DOF; i++)
         svg_circle(p->doc, svg_plot_x(p, (double)pts[i][0]), svg_plot_y(p, (double)pts[i][1]),
@@ -159,16 +157,17 @@ static int fig_arm(figdata *fd, const char *path)
     int panel;
     char title[128];
 
-    snprintf(title, sizeof title, "Arm snapshots over the desired and actual paths (%s scenario, %s mode)",
+    snprintf(title, sizeof title,
+             "Arm snapshots over the desired and actual paths (%s scenario, %s mode)",
              gym_scenario_name(tr->world.scenario), gym_mode_name(tr->world.mode));
-    if (svg_open(&d, path, W, H, title) != 0)
-        return -1;
+    if (svg_open(&d, path, W, H, title) != 0) return -1;
     svg_text(&d, W / 2, 24, "text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\"", title);
     arm_bounds(fd, box);
     for (panel = 0; panel < PANELS; panel++) {
         svg_plot p;
         double ta = tend * panel / PANELS, tb = tend * (panel + 1) / PANELS, ts;
-        long k0 = (long)floor(ta / (double)GYM_DT + 0.5), k1 = (long)floor(tb / (double)GYM_DT + 0.5);
+        long k0 = (long)floor(ta / (double)GYM_DT + 0.5),
+             k1 = (long)floor(tb / (double)GYM_DT + 0.5);
         char ptitle[64], id[32];
         double px = 75 + (panel % 2) * (pw + 75), py = 70 + (panel / 2) * (ph + 80);
 
@@ -184,8 +183,7 @@ static int fig_arm(figdata *fd, const char *path)
         snprintf(id, sizeof id, "desired-path-%d", panel + 1);
         svg_plot_path(&p, fd->a, fd->b, tr->rows, id,
                       "stroke=\"" C_DESIRED "\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"");
-        if (k1 >= tr->rows)
-            k1 = tr->rows - 1;
+        if (k1 >= tr->rows) k1 = tr->rows - 1;
         fill_xy(fd, 0, k0, k1 + 1);
         snprintf(id, sizeof id, "actual-path-%d", panel + 1);
         svg_plot_path(&p, fd->a, fd->b, k1 - k0 + 1, id,
@@ -200,8 +198,7 @@ static int fig_arm(figdata *fd, const char *path)
                 long k = (long)floor(ts / (double)GYM_DT + 0.5);
                 double frac = (tb > ta) ? (ts - ta) / (tb - ta) : 1.0, X, Y;
                 int label;
-                if (k >= tr->rows)
-                    k = tr->rows - 1;
+                if (k >= tr->rows) k = tr->rows - 1;
                 X = svg_plot_x(&p, (double)tr->row[k].st.p[0]);
                 Y = svg_plot_y(&p, (double)tr->row[k].st.p[1]);
                 label = hypot(X - lx, Y - ly) > 14;
@@ -215,11 +212,13 @@ static int fig_arm(figdata *fd, const char *path)
         svg_plot_clip_end(&p);
     }
     {
-        static const char *const labels[] = {
-            "desired path", "actual path (this time window)", "link, its joint's limit task inactive",
-            "link, its joint's limit task active", "obstacle: bound (0.30 m)",
-            "obstacle: activation threshold (0.35 m)", "desired point at the snapshot"
-        };
+        static const char *const labels[] = {"desired path",
+                                             "actual path (this time window)",
+                                             "link, its joint's limit task inactive",
+                                             "link, its joint's limit task active",
+                                             "obstacle: bound (0.30 m)",
+                                             "obstacle: activation threshold (0.35 m)",
+                                             "desired point at the snapshot"};
         static const char *const samples[] = {
             "stroke=\"" C_DESIRED "\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"",
             "stroke=\"" C_ACTUAL "\" stroke-width=\"2\"",
@@ -227,8 +226,7 @@ static int fig_arm(figdata *fd, const char *path)
             "stroke=\"" C_ACTIVE_LINK "\" stroke-width=\"3.5\"",
             "fill=\"" C_LIMIT "\" fill-opacity=\"0.12\" stroke=\"" C_LIMIT "\"",
             "stroke=\"" C_THRESH "\" stroke-width=\"1.2\" stroke-dasharray=\"5 3\"",
-            "stroke=\"#000000\" stroke-width=\"1\" stroke-dasharray=\"1 2\""
-        };
+            "stroke=\"#000000\" stroke-width=\"1\" stroke-dasharray=\"1 2\""};
         svg_plot strip;
         svg_plot_init(&strip, &d, 80, H - 140, W - 160, 130, 0, 1, 0, 1, 0);
         svg_plot_legend(&strip, 1, 7, labels, samples);
@@ -247,10 +245,8 @@ static void draw_runs(svg_plot *p, const gym_trace *tr, int included, uint32_t b
     long k, start = -1;
     for (k = 0; k <= tr->rows; k++) {
         int on = 0;
-        if (k < tr->rows)
-            on = ((included ? tr->row[k].included : tr->row[k].active) & bit) != 0;
-        if (on && start < 0)
-            start = k;
+        if (k < tr->rows) on = ((included ? tr->row[k].included : tr->row[k].active) & bit) != 0;
+        if (on && start < 0) start = k;
         if (!on && start >= 0) {
             /* row k-1 holds for [t_{k-1}, t_k) */
             double x0 = svg_plot_x(p, (double)tr->row[start].t);
@@ -273,8 +269,7 @@ static int fig_activation(figdata *fd, const char *path)
     long k;
     int i;
 
-    if (svg_open(&d, path, W, H, "Task activation over time") != 0)
-        return -1;
+    if (svg_open(&d, path, W, H, "Task activation over time") != 0) return -1;
     svg_plot_init(&p, &d, 150, 50, W - 190, 330, 0, tend, 0, GYM_TASKS, 0);
     p.yticks = 0;
     svg_plot_axes(&p, "Task activation: active (light) and included in the chosen candidate (dark)",
@@ -314,11 +309,11 @@ static int fig_activation(figdata *fd, const char *path)
                      svg_plot_y(&p, GYM_TASKS - i), "stroke=\"#dddddd\"");
     }
     {
-        static const char *const labels[] = { "active", "included in the chosen candidate",
-                                              "equality task (always in)" };
-        static const char *const samples[] = { "fill=\"#1f77b4\" fill-opacity=\"0.28\"",
-                                               "fill=\"#1f77b4\"",
-                                               "fill=\"#555555\" fill-opacity=\"0.6\"" };
+        static const char *const labels[] = {"active", "included in the chosen candidate",
+                                             "equality task (always in)"};
+        static const char *const samples[] = {"fill=\"#1f77b4\" fill-opacity=\"0.28\"",
+                                              "fill=\"#1f77b4\"",
+                                              "fill=\"#555555\" fill-opacity=\"0.6\""};
         svg_plot leg;
         svg_plot_init(&leg, &d, 150, 395, W - 190, 60, 0, 1, 0, 1, 0);
         svg_plot_legend(&leg, 1, 3, labels, samples);
@@ -334,8 +329,7 @@ static int fig_activation(figdata *fd, const char *path)
     svg_plot_series(&p, fd->t, fd->a, tr->rows, "alpha", "stroke=\"#d62728\" stroke-width=\"1.2\"");
     {
         double cmax = 1;
-        for (k = 0; k < tr->rows; k++)
-            cmax = fmax(cmax, fd->b[k]);
+        for (k = 0; k < tr->rows; k++) cmax = fmax(cmax, fd->b[k]);
         svg_plot_init(&p, &d, 150, 650, W - 190, 90, 0, tend, 0, cmax * 1.1, 0);
     }
     svg_plot_axes(&p, "Candidates evaluated per step", "t (s)", "candidates");
@@ -356,15 +350,13 @@ static int fig_joints(figdata *fd, const char *path)
     long k;
     int j;
 
-    if (svg_open(&d, path, W, H, "Joint angles with their limits and thresholds") != 0)
-        return -1;
+    if (svg_open(&d, path, W, H, "Joint angles with their limits and thresholds") != 0) return -1;
     for (j = 0; j < GYM_DOF; j++) {
         svg_plot p;
         double lo = (double)w->qmin[j] * RAD2DEG, hi = (double)w->qmax[j] * RAD2DEG;
         double m = (double)w->qmargin * RAD2DEG;
         char title[96], id[32], attrs[96];
-        for (k = 0; k < tr->rows; k++)
-            fd->a[k] = (double)tr->row[k].q[j] * RAD2DEG;
+        for (k = 0; k < tr->rows; k++) fd->a[k] = (double)tr->row[k].q[j] * RAD2DEG;
         svg_plot_init(&p, &d, 90, 40 + j * (ph + 60), W - 130, ph, 0, tend, lo - 15, hi + 15, 0);
         snprintf(title, sizeof title, "Joint %d: limits %+.0f/%+.0f deg, bearing areas %.0f deg",
                  j + 1, lo, hi, m);
@@ -372,7 +364,8 @@ static int fig_joints(figdata *fd, const char *path)
         svg_plot_clip_begin(&p);
         svg_rect(&d, p.px, svg_plot_y(&p, hi), p.pw, svg_plot_y(&p, hi - m) - svg_plot_y(&p, hi),
                  "fill=\"" C_THRESH "\" fill-opacity=\"0.1\"");
-        svg_rect(&d, p.px, svg_plot_y(&p, lo + m), p.pw, svg_plot_y(&p, lo) - svg_plot_y(&p, lo + m),
+        svg_rect(&d, p.px, svg_plot_y(&p, lo + m), p.pw,
+                 svg_plot_y(&p, lo) - svg_plot_y(&p, lo + m),
                  "fill=\"" C_THRESH "\" fill-opacity=\"0.1\"");
         svg_plot_clip_end(&p);
         snprintf(id, sizeof id, "q%d-limit-max", j + 1);
@@ -453,8 +446,7 @@ static double *trace_qd(const gym_trace *tr)
 {
     double *qd = malloc((size_t)tr->rows * GYM_DOF * sizeof *qd);
     for (long k = 0; qd && k < tr->rows; k++)
-        for (int j = 0; j < GYM_DOF; j++)
-            qd[k * GYM_DOF + j] = (double)tr->row[k].qd[j];
+        for (int j = 0; j < GYM_DOF; j++) qd[k * GYM_DOF + j] = (double)tr->row[k].qd[j];
     return qd;
 }
 
@@ -464,10 +456,9 @@ static int fig_rates(figdata *fd, const char *path, int derivative)
     double limit[GYM_DOF];
     double *qd = trace_qd(fd->tr);
     int rc;
-    for (int j = 0; j < GYM_DOF; j++)
-        limit[j] = derivative ? (double)w->qddmax : (double)w->qdmax;
-    rc = qd ? gym_write_rate_figure(path, GYM_DOF, fd->tr->rows, fd->t, qd, limit,
-                                    (double)GYM_DT, derivative, fd->a)
+    for (int j = 0; j < GYM_DOF; j++) limit[j] = derivative ? (double)w->qddmax : (double)w->qdmax;
+    rc = qd ? gym_write_rate_figure(path, GYM_DOF, fd->tr->rows, fd->t, qd, limit, (double)GYM_DT,
+                                    derivative, fd->a)
             : -1;
     free(qd);
     return rc;
@@ -494,25 +485,25 @@ static int fig_distance(figdata *fd, const char *path)
     svg_doc d;
     svg_plot p;
     long k;
-    static const char *const labels[] = { "distance", "bound 0.30 m", "activation threshold 0.35 m" };
-    static const char *const samples[] = {
-        "stroke=\"" C_ACTUAL "\" stroke-width=\"1.8\"", "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"",
-        "stroke=\"" C_THRESH "\" stroke-width=\"1.2\" stroke-dasharray=\"6 4\""
-    };
+    static const char *const labels[] = {"distance", "bound 0.30 m", "activation threshold 0.35 m"};
+    static const char *const samples[] = {"stroke=\"" C_ACTUAL "\" stroke-width=\"1.8\"",
+                                          "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"",
+                                          "stroke=\"" C_THRESH
+                                          "\" stroke-width=\"1.2\" stroke-dasharray=\"6 4\""};
 
     for (k = 0; k < tr->rows; k++) {
         fd->a[k] = (double)tr->row[k].st.dist;
         dmax = fmax(dmax, fd->a[k]);
         dmin = fmin(dmin, fd->a[k]);
     }
-    if (svg_open(&d, path, W, H, "Obstacle distance") != 0)
-        return -1;
+    if (svg_open(&d, path, W, H, "Obstacle distance") != 0) return -1;
     svg_plot_init(&p, &d, 90, 50, W - 130, H - 110, 0, tend,
                   fmin((double)w->dmin - 0.05, dmin - 0.02), dmax + 0.05, 0);
     svg_plot_axes(&p, "End-effector distance to the obstacle", "t (s)", "distance (m)");
     svg_plot_clip_begin(&p);
     svg_rect(&d, p.px, svg_plot_y(&p, (double)w->dmin), p.pw,
-             p.py + p.ph - svg_plot_y(&p, (double)w->dmin), "fill=\"" C_LIMIT "\" fill-opacity=\"0.08\"");
+             p.py + p.ph - svg_plot_y(&p, (double)w->dmin),
+             "fill=\"" C_LIMIT "\" fill-opacity=\"0.08\"");
     svg_plot_clip_end(&p);
     svg_plot_hline(&p, (double)w->dmin, "dist-bound", samples[1]);
     svg_plot_hline(&p, (double)w->dact, "dist-threshold", samples[2]);
@@ -531,7 +522,7 @@ static int fig_position(figdata *fd, const char *path)
     svg_doc d;
     long k;
     int c;
-    static const char *const names[2] = { "x", "y" };
+    static const char *const names[2] = {"x", "y"};
 
     if (svg_open(&d, path, W, H, "Desired and actual end-effector position, tracking error") != 0)
         return -1;
@@ -540,8 +531,9 @@ static int fig_position(figdata *fd, const char *path)
         double lo = INFINITY, hi = -INFINITY;
         char title[64], id[8];
         const char *labels[2];
-        const char *samples[2] = { "stroke=\"" C_DESIRED "\" stroke-width=\"1.8\" stroke-dasharray=\"6 4\"",
-                                   "stroke=\"" C_ACTUAL "\" stroke-width=\"1.8\"" };
+        const char *samples[2] = {"stroke=\"" C_DESIRED
+                                  "\" stroke-width=\"1.8\" stroke-dasharray=\"6 4\"",
+                                  "stroke=\"" C_ACTUAL "\" stroke-width=\"1.8\""};
         char l0[32], l1[32];
         for (k = 0; k < tr->rows; k++) {
             fd->a[k] = (double)tr->row[k].st.p_des[c];
@@ -564,30 +556,30 @@ static int fig_position(figdata *fd, const char *path)
     {
         svg_plot p;
         double emax = 0, emin = INFINITY, y0, y1;
-        static const char *const labels[] = { "tracking error |p_des - p|",
-                                              "held back: joint-limit/obstacle task included or alpha < 1" };
-        static const char *const samples[] = { "stroke=\"#d62728\" stroke-width=\"1.5\"",
-                                               "fill=\"#999999\" fill-opacity=\"0.25\"" };
+        static const char *const labels[] = {
+            "tracking error |p_des - p|",
+            "held back: joint-limit/obstacle task included or alpha < 1"};
+        static const char *const samples[] = {"stroke=\"#d62728\" stroke-width=\"1.5\"",
+                                              "fill=\"#999999\" fill-opacity=\"0.25\""};
         long start = -1;
         for (k = 0; k < tr->rows; k++) {
             fd->a[k] = row_err(&tr->row[k]) * 1e3;
             emax = fmax(emax, fd->a[k]);
-            if (fd->a[k] > 0)
-                emin = fmin(emin, fd->a[k]);
+            if (fd->a[k] > 0) emin = fmin(emin, fd->a[k]);
         }
         y1 = pow(10.0, ceil(log10(emax > 0 ? emax : 1.0)));
         y0 = isfinite(emin) ? pow(10.0, floor(log10(emin))) : y1 / 1e6;
-        if (y0 < y1 / 1e8)
-            y0 = y1 / 1e8;
+        if (y0 < y1 / 1e8) y0 = y1 / 1e8;
         svg_plot_init(&p, &d, 90, 40 + 2 * (ph + 70), W - 130, ph, 0, tend, y0, y1, 1);
-        svg_plot_axes(&p, "Tracking error (log scale); shaded: a higher-priority set-based task holds the arm back",
-                      "t (s)", "error (mm)");
+        svg_plot_axes(
+            &p,
+            "Tracking error (log scale); shaded: a higher-priority set-based task holds the arm back",
+            "t (s)", "error (mm)");
         svg_plot_clip_begin(&p);
         svg_raw(&d, "<g id=\"held-back\">\n");
         for (k = 0; k <= tr->rows; k++) {
             int on = k < tr->rows && gym_row_held_back(&tr->row[k]);
-            if (on && start < 0)
-                start = k;
+            if (on && start < 0) start = k;
             if (!on && start >= 0) {
                 double x0 = svg_plot_x(&p, (double)tr->row[start].t);
                 double x1 = svg_plot_x(&p, (double)tr->row[k - 1].t + (double)GYM_DT);
@@ -643,8 +635,7 @@ static int fig_anim(figdata *fd, const char *path)
     svg_plot p;
     int i, s;
 
-    if (svg_open(&d, path, W, H, "Animation of the run (SVG SMIL, loops)") != 0)
-        return -1;
+    if (svg_open(&d, path, W, H, "Animation of the run (SVG SMIL, loops)") != 0) return -1;
     arm_bounds(fd, box);
     svg_plot_init(&p, &d, 80, 50, W - 120, H - 170, box[0], box[1], box[2], box[3], 0);
     svg_plot_equal_aspect(&p);
@@ -672,8 +663,10 @@ static int fig_anim(figdata *fd, const char *path)
         anim_values(&d, &p, tr, step, ANIM_JOINT, i, 1, "y1");
         anim_values(&d, &p, tr, step, ANIM_JOINT, i + 1, 0, "x2");
         anim_values(&d, &p, tr, step, ANIM_JOINT, i + 1, 1, "y2");
-        svg_raw(&d, "<animate attributeName=\"stroke\" dur=\"%.3fs\" repeatCount=\"indefinite\" "
-                    "calcMode=\"discrete\" values=\"", tend);
+        svg_raw(&d,
+                "<animate attributeName=\"stroke\" dur=\"%.3fs\" repeatCount=\"indefinite\" "
+                "calcMode=\"discrete\" values=\"",
+                tend);
         for (k = 0; k < tr->rows; k += step)
             svg_raw(&d, "%s%s", k ? ";" : "",
                     (tr->row[k].active >> i) & 1u ? C_ACTIVE_LINK : C_LINK);
@@ -684,8 +677,9 @@ static int fig_anim(figdata *fd, const char *path)
     anim_values(&d, &p, tr, step, ANIM_JOINT, GYM_DOF, 0, "cx");
     anim_values(&d, &p, tr, step, ANIM_JOINT, GYM_DOF, 1, "cy");
     svg_raw(&d, "</circle>\n</g>\n");
-    svg_raw(&d, "<circle id=\"target\" cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"none\" "
-                "stroke=\"#000000\" stroke-width=\"1.5\">\n",
+    svg_raw(&d,
+            "<circle id=\"target\" cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"none\" "
+            "stroke=\"#000000\" stroke-width=\"1.5\">\n",
             svg_plot_x(&p, (double)tr->row[0].st.p_des[0]),
             svg_plot_y(&p, (double)tr->row[0].st.p_des[1]));
     anim_values(&d, &p, tr, step, ANIM_DESIRED, 0, 0, "cx");
@@ -697,18 +691,19 @@ static int fig_anim(figdata *fd, const char *path)
     {
         double bx = 80, by = H - 60, bw = W - 120;
         svg_rect(&d, bx, by, bw, 10, "fill=\"#eeeeee\" stroke=\"#999999\"");
-        svg_raw(&d, "<rect id=\"progress\" x=\"%.1f\" y=\"%.1f\" width=\"0\" height=\"10\" "
-                    "fill=\"" C_ACTUAL "\"><animate attributeName=\"width\" from=\"0\" "
-                    "to=\"%.1f\" dur=\"%.3fs\" repeatCount=\"indefinite\"/></rect>\n",
+        svg_raw(&d,
+                "<rect id=\"progress\" x=\"%.1f\" y=\"%.1f\" width=\"0\" height=\"10\" "
+                "fill=\"" C_ACTUAL "\"><animate attributeName=\"width\" from=\"0\" "
+                "to=\"%.1f\" dur=\"%.3fs\" repeatCount=\"indefinite\"/></rect>\n",
                 bx, by, bw, tend);
         for (s = 0; s < (int)ceil(tend); s++) {
             double k0 = s / tend, k1 = (s + 1) / tend;
-            if (k1 > 1)
-                k1 = 1;
-            svg_raw(&d, "<text x=\"%.1f\" y=\"%.1f\" visibility=\"%s\">t = %d s"
-                        "<animate attributeName=\"visibility\" dur=\"%.3fs\" "
-                        "repeatCount=\"indefinite\" calcMode=\"discrete\" "
-                        "values=\"hidden;visible;hidden\" keyTimes=\"0;%.5f;%.5f\"/></text>\n",
+            if (k1 > 1) k1 = 1;
+            svg_raw(&d,
+                    "<text x=\"%.1f\" y=\"%.1f\" visibility=\"%s\">t = %d s"
+                    "<animate attributeName=\"visibility\" dur=\"%.3fs\" "
+                    "repeatCount=\"indefinite\" calcMode=\"discrete\" "
+                    "values=\"hidden;visible;hidden\" keyTimes=\"0;%.5f;%.5f\"/></text>\n",
                     bx, by - 8, s == 0 ? "visible" : "hidden", s, tend, k0, k1);
         }
         svg_text(&d, bx + bw, by + 26, "text-anchor=\"end\" font-size=\"11\" fill=\"#555555\"",
@@ -719,29 +714,26 @@ static int fig_anim(figdata *fd, const char *path)
 
 int gym_write_figures(const gym_trace *tr, const char *dir)
 {
-    static const char *const names[] = { "arm.svg", "activation.svg", "joints.svg",
-                                         "distance.svg", "position.svg", "anim.svg",
-                                         "speed.svg", "accel.svg" };
-    int (*const fns[])(figdata *, const char *) = { fig_arm, fig_activation, fig_joints,
-                                                    fig_distance, fig_position, fig_anim,
-                                                    fig_speed, fig_accel };
+    static const char *const names[] = {"arm.svg",      "activation.svg", "joints.svg",
+                                        "distance.svg", "position.svg",   "anim.svg",
+                                        "speed.svg",    "accel.svg"};
+    int (*const fns[])(figdata *, const char *) = {fig_arm,      fig_activation, fig_joints,
+                                                   fig_distance, fig_position,   fig_anim,
+                                                   fig_speed,    fig_accel};
     figdata fd;
     char path[4096];
     long k;
     int i, rc = 0;
 
-    if (!tr->row || tr->rows < 2)
-        return -1;
+    if (!tr->row || tr->rows < 2) return -1;
     fd.tr = tr;
     fd.t = malloc((size_t)tr->rows * sizeof *fd.t);
     fd.a = malloc((size_t)tr->rows * sizeof *fd.a);
     fd.b = malloc((size_t)tr->rows * sizeof *fd.b);
     if (fd.t && fd.a && fd.b) {
-        for (k = 0; k < tr->rows; k++)
-            fd.t[k] = (double)tr->row[k].t;
+        for (k = 0; k < tr->rows; k++) fd.t[k] = (double)tr->row[k].t;
         for (i = 0; i < (int)(sizeof names / sizeof names[0]); i++)
-            if (path_join(path, sizeof path, dir, names[i]) != 0 || fns[i](&fd, path) != 0)
-                rc = -1;
+            if (path_join(path, sizeof path, dir, names[i]) != 0 || fns[i](&fd, path) != 0) rc = -1;
     } else {
         rc = -1;
     }

@@ -35,15 +35,13 @@ static void usage(FILE *f)
 
 static FILE *open_out(const char *path)
 {
-    if (strcmp(path, "-") == 0)
-        return stdout;
+    if (strcmp(path, "-") == 0) return stdout;
     return fopen(path, "w");
 }
 
 static int close_out(FILE *f)
 {
-    if (f == stdout)
-        return fflush(f) == 0 && !ferror(f) ? 0 : -1;
+    if (f == stdout) return fflush(f) == 0 && !ferror(f) ? 0 : -1;
     return fclose(f) == 0 ? 0 : -1;
 }
 
@@ -110,8 +108,7 @@ int main(int argc, char **argv)
         i++;
     }
 
-    if (panda)
-        return panda_main(mode, csv, summary, svg);
+    if (panda) return panda_main(mode, csv, summary, svg);
     st = gym_run(sc, mode, &tr);
     if (SBIK_FAILED(st)) {
         fprintf(stderr, "sbik-gym: setup failed: %s\n", sbik_status_str(st));
@@ -136,10 +133,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "sbik-gym: cannot write %s: %s\n", summary, strerror(errno));
             rc = 1;
         } else {
-            if (gym_print_summary(f, &tr, &sum) != 0)
-                rc = 1;
-            if (f != stderr && close_out(f) != 0)
-                rc = 1;
+            if (gym_print_summary(f, &tr, &sum) != 0) rc = 1;
+            if (f != stderr && close_out(f) != 0) rc = 1;
         }
     }
 

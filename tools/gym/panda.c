@@ -24,10 +24,10 @@ SBIK_STATIC_ASSERT(panda_fits_rows, SBIK_MAX_TASK_ROWS >= 6);
 /* Franka's modified DH table, limits (rad) and speed limits (rad/s). */
 static const double dh_a[PANDA_DOF] = {0, 0, 0, 0.0825, -0.0825, 0, 0.088};
 static const double dh_d[PANDA_DOF] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
-static const double dh_alpha[PANDA_DOF] = {0, -P_PI / 2, P_PI / 2, P_PI / 2, -P_PI / 2, P_PI / 2,
-                                           P_PI / 2};
-static const double lim_min[PANDA_DOF] = {-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175,
-                                          -2.8973};
+static const double dh_alpha[PANDA_DOF] = {0,         -P_PI / 2, P_PI / 2, P_PI / 2,
+                                           -P_PI / 2, P_PI / 2,  P_PI / 2};
+static const double lim_min[PANDA_DOF] = {-2.8973, -1.7628, -2.8973, -3.0718,
+                                          -2.8973, -0.0175, -2.8973};
 static const double lim_max[PANDA_DOF] = {2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973};
 static const double speed[PANDA_DOF] = {2.1750, 2.1750, 2.1750, 2.1750, 2.6100, 2.6100, 2.6100};
 
@@ -35,12 +35,9 @@ static const double speed[PANDA_DOF] = {2.1750, 2.1750, 2.1750, 2.1750, 2.6100, 
 #define PANDA_PATH_POINTS 6
 static const double path_t[PANDA_PATH_POINTS] = {0, 1.0, 3.0, 5.5, 8.0, 10.0};
 static const double path_p[PANDA_PATH_POINTS][3] = {
-    {0.30689, 0.0, 0.59027},   /* the start (overwritten by the pose at q0) */
-    {0.30689, 0.0, 0.59027},
-    {0.45, -0.05, 0.50},
-    {0.45, 0.30, 0.17},
-    {0.35, -0.25, 0.45},
-    {0.30689, 0.0, 0.59027},
+    {0.30689, 0.0, 0.59027}, /* the start (overwritten by the pose at q0) */
+    {0.30689, 0.0, 0.59027}, {0.45, -0.05, 0.50},     {0.45, 0.30, 0.17},
+    {0.35, -0.25, 0.45},     {0.30689, 0.0, 0.59027},
 };
 static const double path_yaw_deg[PANDA_PATH_POINTS] = {0, 0, -125, 0, 0, 0};
 static const double path_tilt_deg[PANDA_PATH_POINTS] = {0, 0, 0, 0, 40, 0};
@@ -205,8 +202,8 @@ static sbik_status panda_tasks(const panda_world *w, const sbik_chain *c, sbik_s
     if (st == SBIK_OK) {
         /* The angle is never negative: no lower bound, so that pointing
          * straight down (angle 0) does not count as active. */
-        sbik_set_spec cone = {-(sbik_real)INFINITY, w->cone_max, -(sbik_real)INFINITY,
-                              w->cone_act, SBIK_R(10.0), h_angle};
+        sbik_set_spec cone = {-(sbik_real)INFINITY, w->cone_max,  -(sbik_real)INFINITY,
+                              w->cone_act,          SBIK_R(10.0), h_angle};
         st = sbik_solver_add_set(s, &cone, NULL);
     }
     if (st == SBIK_OK) st = sbik_solver_add_equality(s, 3, SBIK_R(20.0), NULL);
@@ -233,7 +230,8 @@ sbik_status panda_setup(panda_world *w, sbik_chain *c, sbik_solver *s, gym_mode 
     st = sbik_solver_init(s, PANDA_DOF, &params);
     if (st == SBIK_OK) st = panda_tasks(w, c, s, mode);
     if (st == SBIK_OK) st = sbik_solver_set_safety(s, mode != GYM_MODE_PAPER);
-    if (st == SBIK_OK) st = sbik_solver_set_speed_limits(s, mode == GYM_MODE_PAPER ? NULL : w->qdmax);
+    if (st == SBIK_OK)
+        st = sbik_solver_set_speed_limits(s, mode == GYM_MODE_PAPER ? NULL : w->qdmax);
     if (st != SBIK_OK || mode != GYM_MODE_SMOOTH) return st;
     /* Smooth (issue 13): safe plus continuity and the published
      * acceleration and jerk limits. */
@@ -283,7 +281,8 @@ sbik_status panda_feed(const panda_world *w, sbik_chain *c, sbik_solver *s,
                                       w->cone_dir);
     panda_path(w, t, &des);
     if (st == SBIK_OK)
-        st = sbik_chain_feed_position(s, PANDA_TASK_POSITION, c, PANDA_DOF + 1, flange, 7u, des.p, des.v);
+        st = sbik_chain_feed_position(s, PANDA_TASK_POSITION, c, PANDA_DOF + 1, flange, 7u, des.p,
+                                      des.v);
     panda_desired_rotation(w, &des, Rd, wd);
     if (st == SBIK_OK)
         st = sbik_chain_feed_orientation(s, PANDA_TASK_ORIENTATION, c, PANDA_DOF + 1, Rd, wd);
@@ -341,7 +340,7 @@ void panda_task_bounds(const panda_world *w, int task, sbik_real *min, sbik_real
 const char *panda_task_name(int task)
 {
     static const char *const names[PANDA_TASKS] = {
-        "joint 1", "joint 2", "joint 3", "joint 4", "joint 5", "joint 6", "joint 7",
-        "forearm", "hand", "table", "cone", "position", "orientation", "posture"};
+        "joint 1", "joint 2", "joint 3", "joint 4", "joint 5",  "joint 6",     "joint 7",
+        "forearm", "hand",    "table",   "cone",    "position", "orientation", "posture"};
     return task >= 0 && task < PANDA_TASKS ? names[task] : "?";
 }

@@ -31,10 +31,10 @@ extern "C" {
 
 #define PANDA_DOF 7
 #define PANDA_TASKS 14
-#define PANDA_STEPS 10000            /* rows 0..PANDA_STEPS */
+#define PANDA_STEPS 10000 /* rows 0..PANDA_STEPS */
 #define PANDA_DT SBIK_R(0.001)
 #define PANDA_MAX_WAYPOINTS 8
-#define PANDA_CAPSULES 2             /* forearm, hand */
+#define PANDA_CAPSULES 2 /* forearm, hand */
 
 #define PANDA_TASK_JOINT1 0
 #define PANDA_TASK_FOREARM 7
@@ -44,9 +44,9 @@ extern "C" {
 #define PANDA_TASK_POSITION 11
 #define PANDA_TASK_ORIENTATION 12
 #define PANDA_TASK_POSTURE 13
-#define PANDA_SET_MASK 0x7FFu        /* the eleven set-based tasks */
-#define PANDA_POSTURE_JOINTS 0x3Fu   /* joints 1..6 (6 rows: SBIK_MAX_TASK_ROWS) */
-#define PANDA_CONTINUITY SBIK_R(0.3) /* smooth mode's selection continuity */
+#define PANDA_SET_MASK 0x7FFu           /* the eleven set-based tasks */
+#define PANDA_POSTURE_JOINTS 0x3Fu      /* joints 1..6 (6 rows: SBIK_MAX_TASK_ROWS) */
+#define PANDA_CONTINUITY SBIK_R(0.3)    /* smooth mode's selection continuity */
 #define PANDA_SMOOTH_HYST SBIK_R(0.001) /* smooth mode's band on the distances, m */
 
 /* The scenario, filled by panda_setup and read-only afterwards. */
@@ -56,23 +56,23 @@ typedef struct {
     sbik_chain_desc desc;
     sbik_real q0[PANDA_DOF];
     sbik_real qmin[PANDA_DOF], qmax[PANDA_DOF], qdmax[PANDA_DOF];
-    sbik_real qddmax[PANDA_DOF];     /* published acceleration limits, rad/s^2 (smooth mode) */
-    sbik_real qdddmax[PANDA_DOF];    /* published jerk limits, rad/s^3 (smooth mode) */
-    sbik_real qmargin;               /* joint bearing areas, rad */
+    sbik_real qddmax[PANDA_DOF];          /* published acceleration limits, rad/s^2 (smooth mode) */
+    sbik_real qdddmax[PANDA_DOF];         /* published jerk limits, rad/s^3 (smooth mode) */
+    sbik_real qmargin;                    /* joint bearing areas, rad */
     sbik_capsule capsule[PANDA_CAPSULES]; /* forearm (frame 5), hand (frame 8) */
     sbik_sphere obstacle;
-    sbik_real clear_min, clear_act;  /* clearance bound and threshold, m */
-    sbik_real table_normal[3];       /* the table n . p >= table_min, world */
-    sbik_real table_min, table_act;  /* bound and threshold of the hand's lowest point, m */
-    sbik_real tool_axis[3];          /* flange z */
-    sbik_real cone_dir[3];           /* world down */
-    sbik_real cone_max, cone_act;    /* rad */
-    sbik_real R0[9];                 /* flange orientation at q0 */
+    sbik_real clear_min, clear_act; /* clearance bound and threshold, m */
+    sbik_real table_normal[3];      /* the table n . p >= table_min, world */
+    sbik_real table_min, table_act; /* bound and threshold of the hand's lowest point, m */
+    sbik_real tool_axis[3];         /* flange z */
+    sbik_real cone_dir[3];          /* world down */
+    sbik_real cone_max, cone_act;   /* rad */
+    sbik_real R0[9];                /* flange orientation at q0 */
     int waypoints;
     sbik_real wp_t[PANDA_MAX_WAYPOINTS];
-    sbik_real wp_p[PANDA_MAX_WAYPOINTS][3];  /* flange positions, m */
-    sbik_real wp_yaw[PANDA_MAX_WAYPOINTS];   /* turn of R_des about world z, rad */
-    sbik_real wp_tilt[PANDA_MAX_WAYPOINTS];  /* then its tilt about world x, rad */
+    sbik_real wp_p[PANDA_MAX_WAYPOINTS][3]; /* flange positions, m */
+    sbik_real wp_yaw[PANDA_MAX_WAYPOINTS];  /* turn of R_des about world z, rad */
+    sbik_real wp_tilt[PANDA_MAX_WAYPOINTS]; /* then its tilt about world x, rad */
 } panda_world;
 
 /* The desired flange motion at a time: position, velocity, yaw, tilt and
@@ -84,13 +84,13 @@ typedef struct {
 
 /* What an observer logs at (q, t) after the chain's update at q. */
 typedef struct {
-    sbik_real p[3];                  /* flange position */
+    sbik_real p[3]; /* flange position */
     panda_target des;
     sbik_real clearance[PANDA_CAPSULES]; /* capsule-sphere clearances, m */
-    sbik_real dist;                  /* their minimum */
-    sbik_real table;                 /* the hand's lowest point above the table, m */
-    sbik_real cone;                  /* flange z to down, rad */
-    sbik_real rot_err;               /* |orientation error|, rad */
+    sbik_real dist;                      /* their minimum */
+    sbik_real table;                     /* the hand's lowest point above the table, m */
+    sbik_real cone;                      /* flange z to down, rad */
+    sbik_real rot_err;                   /* |orientation error|, rad */
 } panda_state;
 
 /* Fill w, set c up from w->desc and configure s (gym_mode as in docs/gym.md:

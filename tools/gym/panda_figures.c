@@ -96,8 +96,7 @@ static void arm_view(figdata *fd, svg_doc *d, double px, double py, double pw, d
         double shade = 0.25 + 0.75 * (double)k / (double)(tr->rows - 1);
         char attrs[120];
         snprintf(attrs, sizeof attrs,
-                 "stroke=\"#333333\" stroke-opacity=\"%.2f\" stroke-width=\"2\"",
-                 shade);
+                 "stroke=\"#333333\" stroke-opacity=\"%.2f\" stroke-width=\"2\"", shade);
         svg_polyline(d, xy, PANDA_DOF + 2, attrs);
         char label[16];
         snprintf(label, sizeof label, "%.0f s", (double)tr->row[k].t);
@@ -156,7 +155,8 @@ static void bound_panel(figdata *fd, svg_doc *d, double py, const char *title, c
                         double bound, double thresh)
 {
     const panda_trace *tr = fd->tr;
-    double tend = (double)tr->row[tr->rows - 1].t, lo = fmin(bound, thresh), hi = fmax(bound, thresh);
+    double tend = (double)tr->row[tr->rows - 1].t, lo = fmin(bound, thresh),
+           hi = fmax(bound, thresh);
     for (long k = 0; k < tr->rows; k++) {
         lo = fmin(lo, fd->a[k]);
         hi = fmax(hi, fd->a[k]);
@@ -167,7 +167,8 @@ static void bound_panel(figdata *fd, svg_doc *d, double py, const char *title, c
     svg_plot_axes(&p, title, "t (s)", unit);
     svg_plot_hline(&p, bound, NULL, "stroke=\"" C_LIMIT "\" stroke-width=\"1.5\"");
     svg_plot_hline(&p, thresh, NULL, "stroke=\"" C_THRESH "\" stroke-dasharray=\"6 4\"");
-    svg_plot_series(&p, fd->t, fd->a, tr->rows, NULL, "stroke=\"" C_ACTUAL "\" stroke-width=\"1.6\"");
+    svg_plot_series(&p, fd->t, fd->a, tr->rows, NULL,
+                    "stroke=\"" C_ACTUAL "\" stroke-width=\"1.6\"");
 }
 
 static int fig_bounds(figdata *fd, const char *path)
@@ -177,8 +178,8 @@ static int fig_bounds(figdata *fd, const char *path)
     svg_doc d;
     if (svg_open(&d, path, 1000, 760, "Clearance, table height and cone angle") != 0) return -1;
     for (long k = 0; k < tr->rows; k++) fd->a[k] = (double)tr->row[k].st.dist;
-    bound_panel(fd, &d, 40, "Smallest capsule-sphere clearance (bound red, threshold dashed)",
-                "m", (double)w->clear_min, (double)w->clear_act);
+    bound_panel(fd, &d, 40, "Smallest capsule-sphere clearance (bound red, threshold dashed)", "m",
+                (double)w->clear_min, (double)w->clear_act);
     for (long k = 0; k < tr->rows; k++) fd->a[k] = (double)tr->row[k].st.table;
     bound_panel(fd, &d, 280, "Hand's lowest point above the table", "m", (double)w->table_min,
                 (double)w->table_act);
@@ -246,8 +247,8 @@ static int fig_rates(figdata *fd, const char *path, int derivative)
             for (int j = 0; j < PANDA_DOF; j++) qd[k * PANDA_DOF + j] = (double)tr->row[k].qd[j];
         for (int j = 0; j < PANDA_DOF; j++)
             limit[j] = derivative ? (double)tr->world.qddmax[j] : (double)tr->world.qdmax[j];
-        rc = gym_write_rate_figure(path, PANDA_DOF, tr->rows, fd->t, qd, limit,
-                                   (double)PANDA_DT, derivative, fd->a);
+        rc = gym_write_rate_figure(path, PANDA_DOF, tr->rows, fd->t, qd, limit, (double)PANDA_DT,
+                                   derivative, fd->a);
     }
     free(qd);
     return rc;

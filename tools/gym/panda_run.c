@@ -180,8 +180,10 @@ void panda_summarize(const panda_trace *tr, panda_summary *sum)
         if (r->alpha < 1) sum->scaled_rows++;
         cand += r->candidates;
         if (r->candidates > sum->candidates_max) sum->candidates_max = r->candidates;
-        if (SBIK_FAILED(r->status)) sum->bad_steps++;
-        else if (r->status != SBIK_OK) sum->warn_steps++;
+        if (SBIK_FAILED(r->status))
+            sum->bad_steps++;
+        else if (r->status != SBIK_OK)
+            sum->warn_steps++;
     }
     sum->all_ok = sum->bad_steps == 0 && sum->speed_ratio_max <= 1 + 1e-6;
     for (int i = 0; i < PANDA_TASKS; i++)
@@ -196,8 +198,8 @@ int panda_print_summary(FILE *f, const panda_trace *tr, const panda_summary *sum
 {
     const panda_world *w = &tr->world;
     fprintf(f, "sbik-gym: scenario panda, mode %s, %ld rows (%.3f s, dt %g s)\n",
-            gym_mode_name(w->mode), tr->rows,
-            tr->rows > 0 ? (double)tr->row[tr->rows - 1].t : 0.0, (double)PANDA_DT);
+            gym_mode_name(w->mode), tr->rows, tr->rows > 0 ? (double)tr->row[tr->rows - 1].t : 0.0,
+            (double)PANDA_DT);
     fprintf(f, "  clearance           min %.4f m at t = %.3f s (bound %.2f, threshold %.2f)\n",
             sum->dist_min, sum->dist_min_t, (double)w->clear_min, (double)w->clear_act);
     fprintf(f, "  above the table     min %.4f m at t = %.3f s (bound %.2f, threshold %.2f)\n",
@@ -217,12 +219,14 @@ int panda_print_summary(FILE *f, const panda_trace *tr, const panda_summary *sum
             sum->acc_over_rows, sum->override_rows);
     fprintf(f, "  joint jerk          max %.0f rad/s^3, joint %d at t = %.3f s (limit 7500)\n",
             sum->jerk_max, sum->jerk_max_joint + 1, sum->jerk_max_t);
-    fprintf(f, "  selection           %ld changes of the chosen set, %ld rows kept the"
-               " previous choice\n", sum->chosen_changes_total, sum->kept_rows);
-    fprintf(f, "  tracking error      rms %.3f mm, max %.3f mm at t = %.3f s\n",
-            sum->err_rms * 1e3, sum->err_max * 1e3, sum->err_max_t);
-    fprintf(f, "  orientation error   max %.3f deg at t = %.3f s\n",
-            sum->rot_err_max * RAD2DEG, sum->rot_err_max_t);
+    fprintf(f,
+            "  selection           %ld changes of the chosen set, %ld rows kept the"
+            " previous choice\n",
+            sum->chosen_changes_total, sum->kept_rows);
+    fprintf(f, "  tracking error      rms %.3f mm, max %.3f mm at t = %.3f s\n", sum->err_rms * 1e3,
+            sum->err_max * 1e3, sum->err_max_t);
+    fprintf(f, "  orientation error   max %.3f deg at t = %.3f s\n", sum->rot_err_max * RAD2DEG,
+            sum->rot_err_max_t);
     fprintf(f, "  step safety         alpha min %.4f, %ld rows scaled\n", sum->alpha_min,
             sum->scaled_rows);
     fprintf(f, "  candidates/step     mean %.3f, max %d\n", sum->candidates_mean,

@@ -9,26 +9,26 @@
 #include <stdint.h>
 #include "panda.h"
 
-#define PANDA_CSV_HEADER                                                                   \
-    "t,q1,q2,q3,q4,q5,q6,q7,qd1,qd2,qd3,qd4,qd5,qd6,qd7,x,y,z,xd,yd,zd,dist,table,cone,"  \
+#define PANDA_CSV_HEADER                                                                 \
+    "t,q1,q2,q3,q4,q5,q6,q7,qd1,qd2,qd3,qd4,qd5,qd6,qd7,x,y,z,xd,yd,zd,dist,table,cone," \
     "active,chosen"
 
 typedef struct {
     sbik_real t;
     sbik_real q[PANDA_DOF];
     sbik_real qd[PANDA_DOF];
-    panda_state st;             /* at (q_k, t_k) */
+    panda_state st; /* at (q_k, t_k) */
     uint32_t active, included;
     int candidates;
     sbik_real alpha;
     sbik_status status;
-    unsigned motion;            /* report.motion.acted */
+    unsigned motion; /* report.motion.acted */
 } panda_row;
 
 typedef struct {
     panda_world world;
     long rows;
-    panda_row *row;             /* owned: panda_trace_free */
+    panda_row *row; /* owned: panda_trace_free */
 } panda_trace;
 
 /* Run the scenario for rows 0..steps (PANDA_STEPS: the whole 10 s).
@@ -40,34 +40,34 @@ void panda_trace_free(panda_trace *tr);
 int panda_write_csv(FILE *f, const panda_trace *tr);
 
 typedef struct {
-    double dist_min, dist_min_t;           /* smallest clearance (either capsule), m */
-    double table_min, table_min_t;         /* lowest hand point above the table, m */
-    double margin_min, margin_min_t;       /* smallest joint margin to a limit, rad */
+    double dist_min, dist_min_t;     /* smallest clearance (either capsule), m */
+    double table_min, table_min_t;   /* lowest hand point above the table, m */
+    double margin_min, margin_min_t; /* smallest joint margin to a limit, rad */
     int margin_min_joint;
     double speed_ratio_max, speed_ratio_t; /* max |qd_i| / qdmax_i */
     int speed_ratio_joint;
-    double acc_ratio_max, acc_ratio_t;     /* max |qd_i(k) - qd_i(k-1)| / dt / acc limit */
+    double acc_ratio_max, acc_ratio_t; /* max |qd_i(k) - qd_i(k-1)| / dt / acc limit */
     int acc_ratio_joint;
-    double acc_steady_max;                 /* the same over rows whose chosen set did not change */
-    double cone_max, cone_max_t;           /* rad */
-    double err_rms, err_max, err_max_t;    /* flange position error, m */
-    double rot_err_max, rot_err_max_t;     /* |orientation error|, rad */
+    double acc_steady_max;              /* the same over rows whose chosen set did not change */
+    double cone_max, cone_max_t;        /* rad */
+    double err_rms, err_max, err_max_t; /* flange position error, m */
+    double rot_err_max, rot_err_max_t;  /* |orientation error|, rad */
     double alpha_min;
     long scaled_rows;
-    long active_rows[PANDA_TASKS];         /* rows with the task active */
+    long active_rows[PANDA_TASKS]; /* rows with the task active */
     long active_changes[PANDA_TASKS];
     long chosen_changes[PANDA_TASKS];
-    long set_violations[PANDA_TASKS];      /* rows with sigma outside its bounds */
-    double first_active_t[PANDA_TASKS];    /* -1: never */
+    long set_violations[PANDA_TASKS];   /* rows with sigma outside its bounds */
+    double first_active_t[PANDA_TASKS]; /* -1: never */
     double candidates_mean;
     int candidates_max;
     long bad_steps, warn_steps;
-    int all_ok;                            /* no violation, no failed step, speeds within */
-    double jerk_max, jerk_max_t;           /* largest |qddd_i| from the CSV's q-dot, rad/s^3 */
+    int all_ok;                  /* no violation, no failed step, speeds within */
+    double jerk_max, jerk_max_t; /* largest |qddd_i| from the CSV's q-dot, rad/s^3 */
     int jerk_max_joint;
-    long acc_over_rows;                    /* rows with some joint over its acceleration limit */
-    long override_rows;                    /* rows whose report says SBIK_MOTION_OVERRIDE */
-    long kept_rows;                        /* rows where continuity kept the previous choice */
+    long acc_over_rows; /* rows with some joint over its acceleration limit */
+    long override_rows; /* rows whose report says SBIK_MOTION_OVERRIDE */
+    long kept_rows;     /* rows where continuity kept the previous choice */
     long chosen_changes_total;
 } panda_summary;
 

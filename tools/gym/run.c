@@ -45,8 +45,7 @@ sbik_status gym_run(gym_scenario sc, gym_mode mode, gym_trace *tr)
         sbik_report rep;
         memset(&rep, 0, sizeof rep);
         r->t = gym_time(k);
-        for (i = 0; i < GYM_DOF; i++)
-            r->q[i] = q[i];
+        for (i = 0; i < GYM_DOF; i++) r->q[i] = q[i];
         gym_observe(&tr->world, q, r->t, &r->st);
         r->status = gym_step(&tr->world, s, q, r->t, r->qd, &rep);
         r->active = rep.active;
@@ -76,15 +75,12 @@ int gym_write_csv(FILE *f, const gym_trace *tr)
 {
     long k;
     int i;
-    if (fprintf(f, "%s\n", GYM_CSV_HEADER) < 0)
-        return -1;
+    if (fprintf(f, "%s\n", GYM_CSV_HEADER) < 0) return -1;
     for (k = 0; k < tr->rows; k++) {
         const gym_row *r = &tr->row[k];
         fprintf(f, GYM_FMT, (double)r->t);
-        for (i = 0; i < GYM_DOF; i++)
-            fprintf(f, "," GYM_FMT, (double)r->q[i]);
-        for (i = 0; i < GYM_DOF; i++)
-            fprintf(f, "," GYM_FMT, (double)r->qd[i]);
+        for (i = 0; i < GYM_DOF; i++) fprintf(f, "," GYM_FMT, (double)r->q[i]);
+        for (i = 0; i < GYM_DOF; i++) fprintf(f, "," GYM_FMT, (double)r->qd[i]);
         fprintf(f, "," GYM_FMT "," GYM_FMT "," GYM_FMT "," GYM_FMT "," GYM_FMT "," GYM_FMT,
                 (double)r->st.p[0], (double)r->st.p[1], (double)r->st.p_des[0],
                 (double)r->st.p_des[1], (double)r->st.dist, (double)r->st.phi);
@@ -98,15 +94,13 @@ sbik_real gym_row_sigma(const gym_row *r, int task)
 {
     if (task >= GYM_TASK_JOINT1 && task < GYM_TASK_JOINT1 + GYM_DOF)
         return r->q[task - GYM_TASK_JOINT1];
-    if (task == GYM_TASK_OBSTACLE)
-        return r->st.dist;
-    if (task == GYM_TASK_ORIENTATION)
-        return r->st.phi;
+    if (task == GYM_TASK_OBSTACLE) return r->st.dist;
+    if (task == GYM_TASK_ORIENTATION) return r->st.phi;
     return SBIK_R(0.0);
 }
 
-void gym_task_bounds(const gym_world *w, int task, sbik_real *min, sbik_real *max,
-                     sbik_real *amin, sbik_real *amax)
+void gym_task_bounds(const gym_world *w, int task, sbik_real *min, sbik_real *max, sbik_real *amin,
+                     sbik_real *amax)
 {
     if (task >= GYM_TASK_JOINT1 && task < GYM_TASK_JOINT1 + GYM_DOF) {
         int j = task - GYM_TASK_JOINT1;
@@ -151,12 +145,9 @@ static void summarize_motion(const gym_trace *tr, gym_summary *sum)
     for (k = 0; k < tr->rows; k++) {
         const gym_row *r = &tr->row[k];
         int over = 0;
-        if (r->motion & SBIK_MOTION_OVERRIDE)
-            sum->override_rows++;
-        if (r->motion & SBIK_MOTION_KEPT)
-            sum->kept_rows++;
-        if (r->motion & SBIK_MOTION_ACCEL)
-            sum->accel_rows++;
+        if (r->motion & SBIK_MOTION_OVERRIDE) sum->override_rows++;
+        if (r->motion & SBIK_MOTION_KEPT) sum->kept_rows++;
+        if (r->motion & SBIK_MOTION_ACCEL) sum->accel_rows++;
         for (i = 0; k > 0 && i < GYM_DOF; i++) {
             double v = (double)r->qd[i], v0 = (double)tr->row[k - 1].qd[i];
             double a = (v - v0) / dt;
@@ -192,8 +183,7 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
     sum->dist_min = INFINITY;
     sum->margin_min = INFINITY;
     sum->alpha_min = 1.0;
-    for (i = 0; i < GYM_TASKS; i++)
-        sum->let_go_t[i] = -1.0;
+    for (i = 0; i < GYM_TASKS; i++) sum->let_go_t[i] = -1.0;
     for (k = 0; k < tr->rows; k++) {
         const gym_row *r = &tr->row[k];
         double t = (double)r->t;
@@ -231,17 +221,12 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
                 sum->err_free_max_t = t;
             }
         }
-        if (t <= 4.0 && e > sum->err_max_0_4)
-            sum->err_max_0_4 = e;
-        if (t >= 9.0 && t <= 12.0 && e > sum->err_max_9_12)
-            sum->err_max_9_12 = e;
-        if ((double)r->alpha < sum->alpha_min)
-            sum->alpha_min = (double)r->alpha;
-        if (r->alpha < SBIK_R(1.0))
-            sum->scaled_rows++;
+        if (t <= 4.0 && e > sum->err_max_0_4) sum->err_max_0_4 = e;
+        if (t >= 9.0 && t <= 12.0 && e > sum->err_max_9_12) sum->err_max_9_12 = e;
+        if ((double)r->alpha < sum->alpha_min) sum->alpha_min = (double)r->alpha;
+        if (r->alpha < SBIK_R(1.0)) sum->scaled_rows++;
         cand += r->candidates;
-        if (r->candidates > sum->candidates_max)
-            sum->candidates_max = r->candidates;
+        if (r->candidates > sum->candidates_max) sum->candidates_max = r->candidates;
         if (SBIK_FAILED(r->status))
             sum->bad_steps++;
         else if (r->status != SBIK_OK)
@@ -249,14 +234,10 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
         for (i = 0; i < GYM_TASKS; i++) {
             uint32_t bit = 1u << i;
             sbik_real lo, hi, alo, ahi, sg;
-            if (k > 0 && ((r->active ^ tr->row[k - 1].active) & bit))
-                sum->active_changes[i]++;
-            if (k > 0 && ((r->included ^ tr->row[k - 1].included) & bit))
-                sum->chosen_changes[i]++;
-            if (!is_set_task(i))
-                continue;
-            if (r->violated & bit && sum->set_violations[i] == 0)
-                sum->let_go_t[i] = t;
+            if (k > 0 && ((r->active ^ tr->row[k - 1].active) & bit)) sum->active_changes[i]++;
+            if (k > 0 && ((r->included ^ tr->row[k - 1].included) & bit)) sum->chosen_changes[i]++;
+            if (!is_set_task(i)) continue;
+            if (r->violated & bit && sum->set_violations[i] == 0) sum->let_go_t[i] = t;
             gym_task_bounds(w, i, &lo, &hi, &alo, &ahi);
             sg = gym_row_sigma(r, i);
             if (!(sg >= lo && sg <= hi) && sum->set_violations[i]++ == 0)
@@ -268,8 +249,7 @@ void gym_summarize(const gym_trace *tr, gym_summary *sum)
     for (i = 0; i < GYM_TASKS; i++) {
         sum->active_changes_total += sum->active_changes[i];
         sum->chosen_changes_total += sum->chosen_changes[i];
-        if (sum->set_violations[i])
-            sum->all_sets_ok = 0;
+        if (sum->set_violations[i]) sum->all_sets_ok = 0;
     }
     if (tr->rows > 0) {
         sum->err_rms = sqrt(err2 / (double)tr->rows);
@@ -284,19 +264,19 @@ static void print_why_not_satisfied(FILE *f, const gym_summary *sum)
 {
     int i;
     for (i = 0; i < GYM_TASKS; i++) {
-        if (!is_set_task(i) || sum->set_violations[i] == 0)
-            continue;
-        fprintf(f, "    because %s left its set at t = %.3f s (%ld rows outside): ",
-                gym_task_name(i), sum->first_violation_t[i], sum->set_violations[i]);
+        if (!is_set_task(i) || sum->set_violations[i] == 0) continue;
+        fprintf(f,
+                "    because %s left its set at t = %.3f s (%ld rows outside): ", gym_task_name(i),
+                sum->first_violation_t[i], sum->set_violations[i]);
         if (sum->let_go_t[i] >= 0.0)
-            fprintf(f, "let go by the priorities at t = %.3f s (no candidate kept it valid"
-                       " with the tasks above it)\n",
+            fprintf(f,
+                    "let go by the priorities at t = %.3f s (no candidate kept it valid"
+                    " with the tasks above it)\n",
                     sum->let_go_t[i]);
         else
             fprintf(f, "no step had let it go (the discrete step carried it out)\n");
     }
-    if (sum->bad_steps > 0)
-        fprintf(f, "    because %ld steps failed\n", sum->bad_steps);
+    if (sum->bad_steps > 0) fprintf(f, "    because %ld steps failed\n", sum->bad_steps);
 }
 
 int gym_print_summary(FILE *f, const gym_trace *tr, const gym_summary *sum)
@@ -310,33 +290,34 @@ int gym_print_summary(FILE *f, const gym_trace *tr, const gym_summary *sum)
     fprintf(f, "  joint margin        min %.3f deg, joint %d at t = %.3f s\n",
             sum->margin_min * RAD2DEG, sum->margin_min_joint + 1, sum->margin_min_t);
     fprintf(f, "  joint speed         max %.4f rad/s, joint %d at t = %.3f s (limit %g)\n",
-            sum->speed_max, sum->speed_max_joint + 1, sum->speed_max_t,
-            (double)tr->world.qdmax);
-    fprintf(f, "  tracking error      rms %.3f mm, max %.3f mm at t = %.3f s\n",
-            sum->err_rms * 1e3, sum->err_max * 1e3, sum->err_max_t);
-    fprintf(f, "                      max %.4f mm while no set-based task holds the arm back"
-               " (%ld rows, at t = %.3f s)\n",
+            sum->speed_max, sum->speed_max_joint + 1, sum->speed_max_t, (double)tr->world.qdmax);
+    fprintf(f, "  tracking error      rms %.3f mm, max %.3f mm at t = %.3f s\n", sum->err_rms * 1e3,
+            sum->err_max * 1e3, sum->err_max_t);
+    fprintf(f,
+            "                      max %.4f mm while no set-based task holds the arm back"
+            " (%ld rows, at t = %.3f s)\n",
             sum->err_free_max * 1e3, sum->free_rows, sum->err_free_max_t);
     fprintf(f, "                      max %.4f mm during 0-4 s, %.4f mm during 9-12 s\n",
             sum->err_max_0_4 * 1e3, sum->err_max_9_12 * 1e3);
     fprintf(f, "  step safety         alpha min %.4f, %ld rows scaled\n", sum->alpha_min,
             sum->scaled_rows);
-    fprintf(f, "  joint acceleration  max %.1f rad/s^2, joint %d at t = %.3f s (limit %g),"
-               " %ld rows over it\n",
-            sum->accel_max, sum->accel_max_joint + 1, sum->accel_max_t,
-            (double)tr->world.qddmax, sum->accel_over_rows);
+    fprintf(f,
+            "  joint acceleration  max %.1f rad/s^2, joint %d at t = %.3f s (limit %g),"
+            " %ld rows over it\n",
+            sum->accel_max, sum->accel_max_joint + 1, sum->accel_max_t, (double)tr->world.qddmax,
+            sum->accel_over_rows);
     fprintf(f, "  joint jerk          max %.4g rad/s^3 at t = %.3f s\n", sum->jerk_max,
             sum->jerk_max_t);
-    fprintf(f, "  motion rules        %ld rows acceleration-limited, %ld safety overrides,"
-               " %ld rows kept the previous choice\n",
+    fprintf(f,
+            "  motion rules        %ld rows acceleration-limited, %ld safety overrides,"
+            " %ld rows kept the previous choice\n",
             sum->accel_rows, sum->override_rows, sum->kept_rows);
     fprintf(f, "  candidates/step     mean %.3f, max %d\n", sum->candidates_mean,
             sum->candidates_max);
     fprintf(f, "  changes             %-12s %8s %8s %10s\n", "task", "active", "chosen",
             "violated");
     for (i = 0; i < GYM_TASKS; i++) {
-        if (!is_set_task(i))
-            continue;
+        if (!is_set_task(i)) continue;
         fprintf(f, "                      %-12s %8ld %8ld %10ld\n", gym_task_name(i),
                 sum->active_changes[i], sum->chosen_changes[i], sum->set_violations[i]);
     }

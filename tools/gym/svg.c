@@ -11,8 +11,7 @@ int svg_open(svg_doc *d, const char *path, double width, double height, const ch
     d->f = fopen(path, "w");
     d->failed = 0;
     d->next_id = 0;
-    if (!d->f)
-        return -1;
+    if (!d->f) return -1;
     svg_raw(d, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     svg_raw(d,
             "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
@@ -31,8 +30,7 @@ int svg_close(svg_doc *d)
     int rc;
     svg_raw(d, "</svg>\n");
     rc = d->failed || ferror(d->f) ? -1 : 0;
-    if (fclose(d->f) != 0)
-        rc = -1;
+    if (fclose(d->f) != 0) rc = -1;
     d->f = NULL;
     return rc;
 }
@@ -41,8 +39,7 @@ void svg_raw(svg_doc *d, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    if (vfprintf(d->f, fmt, ap) < 0)
-        d->failed = 1;
+    if (vfprintf(d->f, fmt, ap) < 0) d->failed = 1;
     va_end(ap);
 }
 
@@ -56,8 +53,7 @@ void svg_escaped(svg_doc *d, const char *text)
         case '>': svg_raw(d, "&gt;"); break;
         case '"': svg_raw(d, "&quot;"); break;
         default:
-            if (fputc(*c, d->f) == EOF)
-                d->failed = 1;
+            if (fputc(*c, d->f) == EOF) d->failed = 1;
         }
     }
 }
@@ -87,11 +83,9 @@ void svg_circle(svg_doc *d, double cx, double cy, double r, const char *attrs)
 void svg_polyline(svg_doc *d, const double *xy, long n, const char *attrs)
 {
     long i;
-    if (n < 1)
-        return;
+    if (n < 1) return;
     svg_raw(d, "<polyline fill=\"none\" %s points=\"", or_empty(attrs));
-    for (i = 0; i < n; i++)
-        svg_raw(d, "%s%.2f,%.2f", i ? " " : "", xy[2 * i], xy[2 * i + 1]);
+    for (i = 0; i < n; i++) svg_raw(d, "%s%.2f,%.2f", i ? " " : "", xy[2 * i], xy[2 * i + 1]);
     svg_raw(d, "\"/>\n");
 }
 
@@ -114,8 +108,8 @@ void svg_group_end(svg_doc *d)
 
 /* ---- plots ---- */
 
-void svg_plot_init(svg_plot *p, svg_doc *d, double px, double py, double pw, double ph,
-                   double x0, double x1, double y0, double y1, int ylog)
+void svg_plot_init(svg_plot *p, svg_doc *d, double px, double py, double pw, double ph, double x0,
+                   double x1, double y0, double y1, int ylog)
 {
     p->doc = d;
     p->px = px;
@@ -125,10 +119,8 @@ void svg_plot_init(svg_plot *p, svg_doc *d, double px, double py, double pw, dou
     p->ylog = ylog;
     p->yticks = 1;
     if (ylog) {
-        if (!(y0 > 0))
-            y0 = 1e-12;
-        if (!(y1 > y0))
-            y1 = y0 * 10;
+        if (!(y0 > 0)) y0 = 1e-12;
+        if (!(y1 > y0)) y1 = y0 * 10;
     } else if (!(y1 > y0)) {
         y0 -= 0.5;
         y1 += 0.5;
@@ -180,32 +172,26 @@ double svg_plot_y(const svg_plot *p, double y)
 double svg_nice_step(double span, int target)
 {
     double raw, mag, f;
-    if (!(span > 0) || target < 1)
-        return 1.0;
+    if (!(span > 0) || target < 1) return 1.0;
     raw = span / target;
     mag = pow(10.0, floor(log10(raw)));
     f = raw / mag;
-    if (f < 1.5)
-        return mag;
-    if (f < 3.5)
-        return 2 * mag;
-    if (f < 7.5)
-        return 5 * mag;
+    if (f < 1.5) return mag;
+    if (f < 3.5) return 2 * mag;
+    if (f < 7.5) return 5 * mag;
     return 10 * mag;
 }
 
 static int decimals_for(double step)
 {
     int dec = 0;
-    while (dec < 9 && step * pow(10.0, dec) < 0.999)
-        dec++;
+    while (dec < 9 && step * pow(10.0, dec) < 0.999) dec++;
     return dec;
 }
 
 static void tick_label(char *buf, size_t size, double v, int dec)
 {
-    if (fabs(v) < 1e-12)
-        v = 0.0; /* no "-0" */
+    if (fabs(v) < 1e-12) v = 0.0; /* no "-0" */
     snprintf(buf, size, "%.*f", dec, v);
 }
 
@@ -264,8 +250,10 @@ void svg_plot_axes(svg_plot *p, const char *title, const char *xlabel, const cha
         svg_text(d, p->px + p->pw / 2, p->py + p->ph + 34, "text-anchor=\"middle\"", xlabel);
     if (ylabel) {
         double X = p->px - 48, Y = p->py + p->ph / 2;
-        svg_raw(d, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" "
-                   "transform=\"rotate(-90 %.2f %.2f)\">", X, Y, X, Y);
+        svg_raw(d,
+                "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" "
+                "transform=\"rotate(-90 %.2f %.2f)\">",
+                X, Y, X, Y);
         svg_escaped(d, ylabel);
         svg_raw(d, "</text>\n");
     }
@@ -299,16 +287,14 @@ typedef struct {
 
 static void poly_point(poly_out *o, double X, double Y)
 {
-    if (o->count == 0)
-        svg_raw(o->d, "<polyline fill=\"none\" %s points=\"", or_empty(o->attrs));
+    if (o->count == 0) svg_raw(o->d, "<polyline fill=\"none\" %s points=\"", or_empty(o->attrs));
     svg_raw(o->d, "%s%.2f,%.2f", o->count ? " " : "", X, Y);
     o->count++;
 }
 
 static void poly_end(poly_out *o)
 {
-    if (o->count > 0)
-        svg_raw(o->d, "\"/>\n");
+    if (o->count > 0) svg_raw(o->d, "\"/>\n");
     o->count = 0;
 }
 
@@ -323,8 +309,7 @@ void svg_plot_series(svg_plot *p, const double *x, const double *y, long n, cons
     o.attrs = attrs;
     o.count = 0;
     svg_plot_clip_begin(p);
-    if (id)
-        svg_raw(p->doc, "<g id=\"%s\">\n", id);
+    if (id) svg_raw(p->doc, "<g id=\"%s\">\n", id);
     for (i = 0; i <= n; i++) {
         int valid = i < n && isfinite(x[i]) && isfinite(y[i]);
         double X = valid ? svg_plot_x(p, x[i]) : 0, Y = valid ? svg_plot_y(p, y[i]) : 0;
@@ -340,10 +325,8 @@ void svg_plot_series(svg_plot *p, const double *x, const double *y, long n, cons
             for (k = 0; k < 4; k++) {
                 int dup = 0;
                 for (m = 0; m < k; m++)
-                    if (pick[m] == pick[k])
-                        dup = 1;
-                if (!dup)
-                    poly_point(&o, svg_plot_x(p, x[pick[k]]), svg_plot_y(p, y[pick[k]]));
+                    if (pick[m] == pick[k]) dup = 1;
+                if (!dup) poly_point(&o, svg_plot_x(p, x[pick[k]]), svg_plot_y(p, y[pick[k]]));
             }
             first = -1;
         }
@@ -355,16 +338,13 @@ void svg_plot_series(svg_plot *p, const double *x, const double *y, long n, cons
             first = lo = hi = last = i;
             bucket = b;
         } else {
-            if (Y > svg_plot_y(p, y[lo]))
-                lo = i;
-            if (Y < svg_plot_y(p, y[hi]))
-                hi = i;
+            if (Y > svg_plot_y(p, y[lo])) lo = i;
+            if (Y < svg_plot_y(p, y[hi])) hi = i;
             last = i;
         }
     }
     poly_end(&o);
-    if (id)
-        svg_raw(p->doc, "</g>\n");
+    if (id) svg_raw(p->doc, "</g>\n");
     svg_plot_clip_end(p);
 }
 
@@ -379,8 +359,7 @@ void svg_plot_path(svg_plot *p, const double *x, const double *y, long n, const 
     o.attrs = attrs;
     o.count = 0;
     svg_plot_clip_begin(p);
-    if (id)
-        svg_raw(p->doc, "<g id=\"%s\">\n", id);
+    if (id) svg_raw(p->doc, "<g id=\"%s\">\n", id);
     for (i = 0; i < n; i++) {
         double X, Y;
         if (!(isfinite(x[i]) && isfinite(y[i]))) {
@@ -396,21 +375,17 @@ void svg_plot_path(svg_plot *p, const double *x, const double *y, long n, const 
         }
     }
     poly_end(&o);
-    if (id)
-        svg_raw(p->doc, "</g>\n");
+    if (id) svg_raw(p->doc, "</g>\n");
     svg_plot_clip_end(p);
 }
 
 void svg_plot_hline(svg_plot *p, double y, const char *id, const char *attrs)
 {
     double Y = svg_plot_y(p, y);
-    if (!(Y >= p->py - 0.01 && Y <= p->py + p->ph + 0.01))
-        return;
-    if (id)
-        svg_raw(p->doc, "<g id=\"%s\">\n", id);
+    if (!(Y >= p->py - 0.01 && Y <= p->py + p->ph + 0.01)) return;
+    if (id) svg_raw(p->doc, "<g id=\"%s\">\n", id);
     svg_line(p->doc, p->px, Y, p->px + p->pw, Y, attrs);
-    if (id)
-        svg_raw(p->doc, "</g>\n");
+    if (id) svg_raw(p->doc, "</g>\n");
 }
 
 void svg_plot_legend(svg_plot *p, int corner, int n, const char *const *labels,
@@ -421,8 +396,7 @@ void svg_plot_legend(svg_plot *p, int corner, int n, const char *const *labels,
     int i;
     for (i = 0; i < n; i++) {
         double lw = 6.3 * (double)strlen(labels[i]);
-        if (lw > w)
-            w = lw;
+        if (lw > w) w = lw;
     }
     w += 44;
     x = (corner == 1 || corner == 3) ? p->px + 8 : p->px + p->pw - w - 8;

@@ -15,8 +15,8 @@
 
 typedef struct {
     FILE *f;
-    int failed;      /* a write failed */
-    int next_id;     /* for clip paths */
+    int failed;  /* a write failed */
+    int next_id; /* for clip paths */
 } svg_doc;
 
 /* Create path with a width x height page, a <title> and a white background.
@@ -48,12 +48,12 @@ typedef struct {
     double px, py, pw, ph;
     double x0, x1, y0, y1;
     int ylog;
-    int yticks;      /* 1 (the default): numbered y ticks; 0: none (custom labels) */
+    int yticks; /* 1 (the default): numbered y ticks; 0: none (custom labels) */
     int clip_id;
 } svg_plot;
 
-void svg_plot_init(svg_plot *p, svg_doc *d, double px, double py, double pw, double ph,
-                   double x0, double x1, double y0, double y1, int ylog);
+void svg_plot_init(svg_plot *p, svg_doc *d, double px, double py, double pw, double ph, double x0,
+                   double x1, double y0, double y1, int ylog);
 /* Shrink one data range so that a data unit is as long on both axes
  * (for drawing the arm), keeping the given ranges visible and centred. */
 void svg_plot_equal_aspect(svg_plot *p);

@@ -15,13 +15,14 @@ typedef struct {
     char *message;
     int nwords;
     char *word[KIN_MAX_WORDS];
-    int at;           /* next word to read */
+    int at; /* next word to read */
 } line_reader;
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-static int fail(line_reader *r, const char *fmt, ...)
+static int
+fail(line_reader *r, const char *fmt, ...)
 {
     va_list ap;
     int used = snprintf(r->message, KIN_MAX_MESSAGE, "%s:%d: ", r->name, r->line);
@@ -107,9 +108,12 @@ static int read_joint(line_reader *r, sbik_joint_spec *j)
     const char *type = next_word(r), *form = next_word(r);
     sbik_joint_spec_default(j);
     if (!type || !form) return fail(r, "joint needs a type and a form");
-    if (strcmp(type, "revolute") == 0) j->type = SBIK_JOINT_REVOLUTE;
-    else if (strcmp(type, "prismatic") == 0) j->type = SBIK_JOINT_PRISMATIC;
-    else return fail(r, "unknown joint type '%s' (revolute, prismatic)", type);
+    if (strcmp(type, "revolute") == 0)
+        j->type = SBIK_JOINT_REVOLUTE;
+    else if (strcmp(type, "prismatic") == 0)
+        j->type = SBIK_JOINT_PRISMATIC;
+    else
+        return fail(r, "unknown joint type '%s' (revolute, prismatic)", type);
     int rc;
     if (strcmp(form, "dh") == 0 || strcmp(form, "mdh") == 0) {
         const char *what[4] = {"A", "ALPHA", j->type == SBIK_JOINT_REVOLUTE ? "D" : "THETA",
@@ -128,8 +132,7 @@ static int read_joint(line_reader *r, sbik_joint_spec *j)
         if ((rc = read_frame(r, &j->origin)) != 0) return rc;
         if (!(w = next_word(r)) || strcmp(w, "axis") != 0) return fail(r, "expected 'axis'");
         if ((rc = read_numbers(r, what, 3, j->axis)) != 0) return rc;
-        if (j->axis[0] == 0 && j->axis[1] == 0 && j->axis[2] == 0)
-            return fail(r, "zero axis");
+        if (j->axis[0] == 0 && j->axis[1] == 0 && j->axis[2] == 0) return fail(r, "zero axis");
     } else {
         return fail(r, "unknown joint form '%s' (dh, mdh, origin)", form);
     }

@@ -19,12 +19,12 @@
 #include <stddef.h>
 #include "sbik/sbik_chain.h"
 
-#define KIN_MAX_LINE 1024   /* bytes of a line, without its newline */
+#define KIN_MAX_LINE 1024 /* bytes of a line, without its newline */
 #define KIN_MAX_MESSAGE 256
 
 typedef struct {
     sbik_joint_spec joint[SBIK_MAX_JOINTS];
-    sbik_chain_desc desc;   /* desc.joint points into joint[] */
+    sbik_chain_desc desc; /* desc.joint points into joint[] */
 } kin_description;
 
 /*

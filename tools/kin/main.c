@@ -50,8 +50,7 @@ static int parse_q(char **words, int count, sbik_real *q, int n)
     for (int i = 0; i < count; i++) {
         char *end = NULL;
         double v = strtod(words[i], &end);
-        if (end == words[i] || *end != '\0' || !isfinite(v) || !isfinite((sbik_real)v))
-            return -1;
+        if (end == words[i] || *end != '\0' || !isfinite(v) || !isfinite((sbik_real)v)) return -1;
         q[i] = (sbik_real)v;
     }
     return n;
@@ -101,9 +100,12 @@ static int run_stdin(int n)
         }
         int got = parse_q(words, count, q, n);
         if (got != n) {
-            if (got < 0) fprintf(stderr, "sbik-kin: %s: a joint value is not a finite number\n", where);
-            else fprintf(stderr, "sbik-kin: %s: expected %d joint values, got %s%d\n", where, n,
-                         count > SBIK_MAX_JOINTS ? "more than " : "", count > SBIK_MAX_JOINTS ? SBIK_MAX_JOINTS : count);
+            if (got < 0)
+                fprintf(stderr, "sbik-kin: %s: a joint value is not a finite number\n", where);
+            else
+                fprintf(stderr, "sbik-kin: %s: expected %d joint values, got %s%d\n", where, n,
+                        count > SBIK_MAX_JOINTS ? "more than " : "",
+                        count > SBIK_MAX_JOINTS ? SBIK_MAX_JOINTS : count);
             return 2;
         }
         int rc = print_block(q, where);
@@ -145,8 +147,11 @@ int main(int argc, char **argv)
     sbik_real q[SBIK_MAX_JOINTS];
     int got = parse_q(argv + 2, argc - 2, q, n);
     if (got != n) {
-        if (got < 0) fprintf(stderr, "sbik-kin: %s: a joint value is not a finite number\n", argv[1]);
-        else fprintf(stderr, "sbik-kin: %s: expected %d joint values, got %d\n", argv[1], n, argc - 2);
+        if (got < 0)
+            fprintf(stderr, "sbik-kin: %s: a joint value is not a finite number\n", argv[1]);
+        else
+            fprintf(stderr, "sbik-kin: %s: expected %d joint values, got %d\n", argv[1], n,
+                    argc - 2);
         return 2;
     }
     return print_block(q, argv[1]);

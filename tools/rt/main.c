@@ -26,19 +26,19 @@
 
 typedef struct {
     gym_world world;
-    uint64_t cycle_start;     /* start of the cycle being run */
+    uint64_t cycle_start; /* start of the cycle being run */
     uint64_t prev_start;
     uint64_t prev_release;
     int have_prev;
-    double period_err_sum;    /* |gap - nominal gap|, ns */
+    double period_err_sum; /* |gap - nominal gap|, ns */
     double period_err_worst;
     uint64_t gaps;
-    double compute_sum;       /* update + step + integrate, ns */
+    double compute_sum; /* update + step + integrate, ns */
     uint64_t computes;
     double min_dist;
     double worst_joint_margin; /* smallest distance to a joint limit, rad */
     int failures;
-    uint64_t load_ns;         /* --load-us: busy time added to every cycle */
+    uint64_t load_ns; /* --load-us: busy time added to every cycle */
 } rt_state;
 
 static sbik_status rt_update(void *user, sbik_solver *solver, const sbik_real *q,
@@ -80,8 +80,8 @@ static void rt_actuate(void *user, int n, const sbik_real *q_des, const sbik_rea
         rt->min_dist = (double)d;
     }
     for (i = 0; i < n; ++i) {
-        const double m = fmin((double)(q_des[i] - rt->world.qmin[i]),
-                              (double)(rt->world.qmax[i] - q_des[i]));
+        const double m =
+            fmin((double)(q_des[i] - rt->world.qmin[i]), (double)(rt->world.qmax[i] - q_des[i]));
         if (m < rt->worst_joint_margin) {
             rt->worst_joint_margin = m;
         }
@@ -304,8 +304,7 @@ int main(int argc, char **argv)
 
     printf("sbik-rt: gym (%s mode) live at 1000 Hz for %llu cycles, policy %s, watchdog %u\n",
            gym_mode_name(mode), (unsigned long long)cycles,
-           cfg.policy == SBIK_OVERRUN_SKIP ? "skip" : "catch-up",
-           (unsigned)cfg.watchdog_overruns);
+           cfg.policy == SBIK_OVERRUN_SKIP ? "skip" : "catch-up", (unsigned)cfg.watchdog_overruns);
     if (want_rt) {
         (void)sbik_posix_realtime(80, msg, sizeof msg);
         printf("realtime: %s\n", msg);
@@ -326,8 +325,7 @@ int main(int argc, char **argv)
            (unsigned long long)st.missed, (unsigned)st.worst_consecutive_overruns,
            st.watchdog_tripped ? "TRIPPED (safe stop sent)" : "quiet");
     printf("period error (start-to-start vs. nominal): mean %.1f us, worst %.1f us\n",
-           rt.gaps ? rt.period_err_sum / (double)rt.gaps / 1e3 : 0.0,
-           rt.period_err_worst / 1e3);
+           rt.gaps ? rt.period_err_sum / (double)rt.gaps / 1e3 : 0.0, rt.period_err_worst / 1e3);
     printf("lateness (start - release): mean %.1f us, worst %.1f us\n",
            st.cycles ? (double)st.sum_lateness_ns / (double)st.cycles / 1e3 : 0.0,
            (double)st.worst_lateness_ns / 1e3);

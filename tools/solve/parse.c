@@ -29,7 +29,8 @@ typedef struct {
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-static int malformed(const parser *ps, const char *fmt, ...)
+static int
+malformed(const parser *ps, const char *fmt, ...)
 {
     va_list ap;
     fprintf(ps->err, "sbik-solve: %s:%d: ", ps->name, ps->line);
@@ -97,8 +98,7 @@ static int scan_groups(parser *ps, int start, group *groups, int ngroups, const 
             int r = parse_number(ps->field[i], &ps->value[i]);
             if (r == NUM_BAD) {
                 if (isalpha((unsigned char)ps->field[i][0])) {
-                    return malformed(ps, "unknown keyword '%s' in a '%s' line", ps->field[i],
-                                     kind);
+                    return malformed(ps, "unknown keyword '%s' in a '%s' line", ps->field[i], kind);
                 }
                 return malformed(ps, "bad number '%s' after '%s'", ps->field[i], g->word);
             }
@@ -352,8 +352,8 @@ static int parse_eq(parser *ps, sbik_solve_problem *pb)
         return malformed(ps, "missing number after 'error'");
     }
     if (rows > SBIK_MAX_TASK_ROWS) {
-        return malformed(ps, "'error' has %d numbers: more rows than SBIK_MAX_TASK_ROWS = %d",
-                         rows, SBIK_MAX_TASK_ROWS);
+        return malformed(ps, "'error' has %d numbers: more rows than SBIK_MAX_TASK_ROWS = %d", rows,
+                         SBIK_MAX_TASK_ROWS);
     }
     rc = need_count(ps, &g[FF], rows);
     if (rc == SBIK_SOLVE_EXIT_OK) {
@@ -445,8 +445,8 @@ static int split_fields(parser *ps, char *buf)
             return malformed(ps, "more than %d fields on one line", SBIK_SOLVE_MAX_FIELDS);
         }
         ps->field[ps->nfields++] = p;
-        while (*p != '\0' && *p != '#' && *p != ' ' && *p != '\t' && *p != '\r' &&
-               *p != '\n' && *p != '\v' && *p != '\f') {
+        while (*p != '\0' && *p != '#' && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n' &&
+               *p != '\v' && *p != '\f') {
             p++;
         }
         if (*p == '#') {
@@ -483,9 +483,8 @@ static int parse_line(parser *ps, sbik_solve_problem *pb, int *param_seen)
     if (strcmp(kw, "previous") == 0) {
         return parse_previous(ps, pb);
     }
-    return malformed(ps,
-                     "unknown keyword '%s' (expected dof, param, step, eq, set, motion or previous)",
-                     kw);
+    return malformed(
+        ps, "unknown keyword '%s' (expected dof, param, step, eq, set, motion or previous)", kw);
 }
 
 /* fgets that also says whether the line holds a NUL byte: reads up to a

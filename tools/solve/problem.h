@@ -41,31 +41,31 @@
 
 /* Exit statuses of the tool. */
 enum {
-    SBIK_SOLVE_EXIT_OK = 0,        /* solved (status ok or a warning) */
-    SBIK_SOLVE_EXIT_REFUSED = 1,   /* the solver refused the data */
-    SBIK_SOLVE_EXIT_MALFORMED = 2  /* malformed input or bad usage */
+    SBIK_SOLVE_EXIT_OK = 0,       /* solved (status ok or a warning) */
+    SBIK_SOLVE_EXIT_REFUSED = 1,  /* the solver refused the data */
+    SBIK_SOLVE_EXIT_MALFORMED = 2 /* malformed input or bad usage */
 };
 
 enum { SBIK_SOLVE_EQ = 0, SBIK_SOLVE_SET = 1 };
 
 /* One task line, as read. */
 typedef struct {
-    int line;                       /* line number in the input, from 1 */
-    int kind;                       /* SBIK_SOLVE_EQ or SBIK_SOLVE_SET */
-    int rows;                       /* m: error values (1 for set) */
+    int line; /* line number in the input, from 1 */
+    int kind; /* SBIK_SOLVE_EQ or SBIK_SOLVE_SET */
+    int rows; /* m: error values (1 for set) */
     sbik_real gain;
     sbik_real error[SBIK_MAX_TASK_ROWS];
     sbik_real ff[SBIK_MAX_TASK_ROWS];
     int has_ff;
     sbik_real J[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS]; /* rows x n, row-major */
-    sbik_set_spec set;              /* set: bounds, thresholds, gain, hyst */
-    sbik_real sigma;                /* set: its value */
-    int prev;                       /* set: previous side, -1, 0, +1 */
+    sbik_set_spec set;                                 /* set: bounds, thresholds, gain, hyst */
+    sbik_real sigma;                                   /* set: its value */
+    int prev;                                          /* set: previous side, -1, 0, +1 */
 } sbik_solve_task;
 
 /* A whole file, as read. */
 typedef struct {
-    int n;                          /* dof; 0 until the dof line */
+    int n; /* dof; 0 until the dof line */
     sbik_params params;
     int has_step;
     sbik_real dt;

@@ -115,13 +115,13 @@ static void explain_task(FILE *out, const sbik_solve_problem *pb, const sbik_rep
         return;
     }
     if (side > 0) {
-        fprintf(out, "active, side +1 (%s)", task->sigma >= task->set.amax
-                                                  ? "sigma >= amax"
-                                                  : "held by hysteresis: prev +1, sigma > amax - hyst");
+        fprintf(out, "active, side +1 (%s)",
+                task->sigma >= task->set.amax ? "sigma >= amax"
+                                              : "held by hysteresis: prev +1, sigma > amax - hyst");
     } else {
-        fprintf(out, "active, side -1 (%s)", task->sigma <= task->set.amin
-                                                  ? "sigma <= amin"
-                                                  : "held by hysteresis: prev -1, sigma < amin + hyst");
+        fprintf(out, "active, side -1 (%s)",
+                task->sigma <= task->set.amin ? "sigma <= amin"
+                                              : "held by hysteresis: prev -1, sigma < amin + hyst");
     }
     for (int i = 0; i < k; i++) {
         if (act[i] == t) {
@@ -139,15 +139,14 @@ static void explain_task(FILE *out, const sbik_solve_problem *pb, const sbik_rep
 static void explain_limiter(FILE *out, const sbik_report *rep)
 {
     switch (rep->limiter) {
-    case SBIK_LIMIT_NONE:
-        fprintf(out, "# limiter none\n");
-        break;
+    case SBIK_LIMIT_NONE: fprintf(out, "# limiter none\n"); break;
     case SBIK_LIMIT_JOINT_SPEED:
         fprintf(out, "# limiter joint speed %d (joint %d's speed limit set the scale)\n",
                 rep->limit_index, rep->limit_index);
         break;
     case SBIK_LIMIT_TASK_BOUND:
-        fprintf(out, "# limiter task bound %d (task %d, bit %d of the masks, would cross a bound)\n",
+        fprintf(out,
+                "# limiter task bound %d (task %d, bit %d of the masks, would cross a bound)\n",
                 rep->limit_index, rep->limit_index, rep->limit_index);
         break;
     default:
@@ -164,8 +163,10 @@ static void explain_motion(FILE *out, const sbik_solve_problem *pb, const sbik_r
         return;
     }
     if (acted & SBIK_MOTION_KEPT) {
-        fprintf(out, "# continuity kept the previous choice (candidate %lu of the enumerated"
-                     " tasks) over reference §5's best\n", (unsigned long)rep->mask);
+        fprintf(out,
+                "# continuity kept the previous choice (candidate %lu of the enumerated"
+                " tasks) over reference §5's best\n",
+                (unsigned long)rep->mask);
     }
     fprintf(out, "# acceleration scale beta %g%s, jerk scale gamma %g%s\n",
             (double)rep->motion.accel_scale, (acted & SBIK_MOTION_ACCEL) ? " (limited)" : "",
@@ -303,9 +304,11 @@ static void explain_choice(FILE *out, const account *ac)
         fprintf(out, "valid for every active task, as %d of the %d candidates are;\n", kept,
                 rep->candidates);
     } else {
-        fprintf(out, "no candidate is valid for every active task; its violations are the\n"
-                     "#   lexicographically smallest (higher-priority tasks kept valid first),"
-                     " shared by %d candidate%s;\n", kept, kept == 1 ? "" : "s");
+        fprintf(out,
+                "no candidate is valid for every active task; its violations are the\n"
+                "#   lexicographically smallest (higher-priority tasks kept valid first),"
+                " shared by %d candidate%s;\n",
+                kept, kept == 1 ? "" : "s");
     }
     if (kept == 1) {
         fprintf(out, "#   it is the only one, norm %.6g\n", (double)log->norm[chosen]);
@@ -340,8 +343,10 @@ static void explain_after_choice(FILE *out, const account *ac)
     const sbik_report *rep = ac->rep;
 
     if (rep->saturated) {
-        fprintf(out, "# saturated: %d active tasks, only K = %d enumerated; the rest were"
-                     " always included\n", ac->k, SBIK_MAX_ENUMERATED);
+        fprintf(out,
+                "# saturated: %d active tasks, only K = %d enumerated; the rest were"
+                " always included\n",
+                ac->k, SBIK_MAX_ENUMERATED);
     }
     if (!pb->has_step) {
         fprintf(out, "# reference §6 safety off (no step line): qdot is the chosen candidate\n");
@@ -355,9 +360,8 @@ static void explain_after_choice(FILE *out, const account *ac)
     explain_motion(out, pb, rep);
     if (rep->singular_met) {
         fprintf(out, "# smallest singular value met: %g (eps %g, lambda %g, tol %g)%s\n",
-                (double)rep->min_singular, (double)pb->params.eps,
-                (double)pb->params.lambda_max, (double)pb->params.tol,
-                rep->damped ? "; some pseudoinverse was damped" : "");
+                (double)rep->min_singular, (double)pb->params.eps, (double)pb->params.lambda_max,
+                (double)pb->params.tol, rep->damped ? "; some pseudoinverse was damped" : "");
     } else {
         fprintf(out, "# smallest singular value met: none (no task took part)\n");
     }

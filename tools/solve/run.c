@@ -17,8 +17,7 @@ typedef struct {
 } refusal;
 
 /* The dof and the parameters; on a refusal, why (into what). */
-static sbik_status init_solver(sbik_solver *s, const sbik_solve_problem *pb, char *what,
-                               size_t cap)
+static sbik_status init_solver(sbik_solver *s, const sbik_solve_problem *pb, char *what, size_t cap)
 {
     sbik_status st = sbik_solver_init(s, pb->n, &pb->params);
     if (SBIK_FAILED(st)) {
@@ -157,8 +156,7 @@ int sbik_solve_run(const sbik_solve_problem *pb, const char *name, int explain_f
     int rc;
 
     if (rs == NULL) {
-        return sbik_solve_refuse(pb, name, 0, "to start (out of memory)", SBIK_ERR_STATE, out,
-                                 err);
+        return sbik_solve_refuse(pb, name, 0, "to start (out of memory)", SBIK_ERR_STATE, out, err);
     }
     st = set_up(rs, pb, explain_flag, &why, what, sizeof what);
     if (!SBIK_FAILED(st)) {
