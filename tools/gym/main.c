@@ -11,13 +11,12 @@
  * 2 on a bad command line.
  */
 #define _POSIX_C_SOURCE 200809L
-#include <errno.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 #include "run.h"
 #include "figures.h"
 #include "panda_main.h"
+#include "outputs.h"
 
 static void usage(FILE *f)
 {
@@ -33,20 +32,24 @@ static void usage(FILE *f)
           f);
 }
 
-static FILE *open_out(const char *path)
+static int write_csv(FILE *f, const void *tr)
 {
-    if (strcmp(path, "-") == 0) return stdout;
-    return fopen(path, "w");
+    return gym_write_csv(f, tr);
 }
 
-static int close_out(FILE *f)
+static int print_summary(FILE *f, const void *tr, const void *sum)
 {
-    if (f == stdout) return fflush(f) == 0 && !ferror(f) ? 0 : -1;
-    return fclose(f) == 0 ? 0 : -1;
+    return gym_print_summary(f, tr, sum);
+}
+
+static int write_figures(const void *tr, const char *dir)
+{
+    return gym_write_figures(tr, dir);
 }
 
 int main(int argc, char **argv)
 {
+    static const gym_output_writers writers = {write_csv, print_summary, write_figures};
     gym_mode mode = GYM_MODE_SAFE;
     gym_scenario sc = GYM_SCENARIO_PAPER;
     const char *csv = "-", *summary = NULL, *svg = NULL;
@@ -115,38 +118,8 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    if (csv) {
-        FILE *f = open_out(csv);
-        if (!f) {
-            fprintf(stderr, "sbik-gym: cannot write %s: %s\n", csv, strerror(errno));
-            rc = 1;
-        } else if (gym_write_csv(f, &tr) != 0 || close_out(f) != 0) {
-            fprintf(stderr, "sbik-gym: write error on %s\n", csv);
-            rc = 1;
-        }
-    }
-
     gym_summarize(&tr, &sum);
-    {
-        FILE *f = summary ? open_out(summary) : stderr;
-        if (!f) {
-            fprintf(stderr, "sbik-gym: cannot write %s: %s\n", summary, strerror(errno));
-            rc = 1;
-        } else {
-            if (gym_print_summary(f, &tr, &sum) != 0) rc = 1;
-            if (f != stderr && close_out(f) != 0) rc = 1;
-        }
-    }
-
-    if (svg) {
-        if (mkdir(svg, 0777) != 0 && errno != EEXIST) {
-            fprintf(stderr, "sbik-gym: cannot create %s: %s\n", svg, strerror(errno));
-            rc = 1;
-        } else if (gym_write_figures(&tr, svg) != 0) {
-            fprintf(stderr, "sbik-gym: failed writing the figures into %s\n", svg);
-            rc = 1;
-        }
-    }
+    rc = gym_write_outputs(&writers, &tr, &sum, csv, summary, svg);
     gym_trace_free(&tr);
     return rc;
 }
