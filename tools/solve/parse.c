@@ -122,6 +122,17 @@ static int need(const parser *ps, const group *g, const char *kind)
     return SBIK_SOLVE_EXIT_OK;
 }
 
+/* Keywords that must be there: g[required[0]], g[required[1]], ... in
+ * this order (the first missing one is named). */
+static int need_all(const parser *ps, const group *g, const int *required, int count,
+                    const char *kind)
+{
+    int rc = SBIK_SOLVE_EXIT_OK;
+    for (int i = 0; i < count && rc == SBIK_SOLVE_EXIT_OK; i++)
+        rc = need(ps, &g[required[i]], kind);
+    return rc;
+}
+
 /* A present keyword followed by exactly `count` numbers (count >= 1). */
 static int need_count(const parser *ps, const group *g, int count)
 {
@@ -325,6 +336,7 @@ static int check_J(const parser *ps, const group *J, int rows, int n)
 static int parse_eq(parser *ps, sbik_solve_problem *pb)
 {
     enum { GAIN, ERROR, FF, JAC, NG };
+    static const int required[3] = {GAIN, ERROR, JAC};
     group g[NG] = {{"gain", 0, 0, 0}, {"error", 0, 0, 0}, {"ff", 0, 0, 0}, {"J", 0, 0, 0}};
     sbik_solve_task *t;
     int rows;
@@ -333,13 +345,7 @@ static int parse_eq(parser *ps, sbik_solve_problem *pb)
         rc = scan_groups(ps, 1, g, NG, "eq");
     }
     if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[GAIN], "eq");
-    }
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[ERROR], "eq");
-    }
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[JAC], "eq");
+        rc = need_all(ps, g, required, 3, "eq");
     }
     if (rc == SBIK_SOLVE_EXIT_OK) {
         rc = need_count(ps, &g[GAIN], 1);
@@ -380,6 +386,7 @@ static int parse_eq(parser *ps, sbik_solve_problem *pb)
 static int parse_set(parser *ps, sbik_solve_problem *pb)
 {
     enum { GAIN, SIGMA, MIN, MAX, AMIN, AMAX, HYST, PREV, JAC, NG };
+    static const int required[3] = {GAIN, SIGMA, JAC};
     group g[NG] = {{"gain", 0, 0, 0}, {"sigma", 0, 0, 0}, {"min", 0, 0, 0},
                    {"max", 0, 0, 0},  {"amin", 0, 0, 0},  {"amax", 0, 0, 0},
                    {"hyst", 0, 0, 0}, {"prev", 0, 0, 0},  {"J", 0, 0, 0}};
@@ -390,13 +397,7 @@ static int parse_set(parser *ps, sbik_solve_problem *pb)
         rc = scan_groups(ps, 1, g, NG, "set");
     }
     if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[GAIN], "set");
-    }
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[SIGMA], "set");
-    }
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[JAC], "set");
+        rc = need_all(ps, g, required, 3, "set");
     }
     for (int k = GAIN; k < JAC && rc == SBIK_SOLVE_EXIT_OK; k++) {
         rc = need_count(ps, &g[k], 1);
