@@ -148,42 +148,39 @@ static void test_damping_gain_continuous_at_eps(void **state)
 
 /* ---- guarded calls ---- */
 
-static sbik_status guarded_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
-                                sbik_real *Aplus, sbik_pinv_info *info)
+/* sbik_pinv (n x m out) or sbik_nullspace (n x n out) with guard bytes
+ * around every output; the outputs copied to out and info. */
+static sbik_status guarded_call(int nullspace, int m, int n, const sbik_real *A,
+                                const sbik_damping *d, sbik_real *out, sbik_pinv_info *info)
 {
-    la_guarded gp, gi, gw;
-    sbik_real *p = la_guard_alloc(&gp, sizeof(sbik_real) * (size_t)(n * m));
+    size_t bytes = sizeof(sbik_real) * (size_t)(nullspace ? n * n : n * m);
+    la_guarded go, gi, gw;
+    sbik_real *o = la_guard_alloc(&go, bytes);
     sbik_pinv_info *i = la_guard_alloc(&gi, sizeof *i);
     sbik_svd_work *w = la_guard_alloc(&gw, sizeof *w);
-    sbik_status st = sbik_pinv(m, n, A, d, p, i, w);
-    la_guard_check(&gp);
+    sbik_status st =
+        nullspace ? sbik_nullspace(m, n, A, d, o, i, w) : sbik_pinv(m, n, A, d, o, i, w);
+    la_guard_check(&go);
     la_guard_check(&gi);
     la_guard_check(&gw);
-    memcpy(Aplus, p, sizeof(sbik_real) * (size_t)(n * m));
+    memcpy(out, o, bytes);
     *info = *i;
-    la_guard_free(&gp);
+    la_guard_free(&go);
     la_guard_free(&gi);
     la_guard_free(&gw);
     return st;
 }
 
+static sbik_status guarded_pinv(int m, int n, const sbik_real *A, const sbik_damping *d,
+                                sbik_real *Aplus, sbik_pinv_info *info)
+{
+    return guarded_call(0, m, n, A, d, Aplus, info);
+}
+
 static sbik_status guarded_nullspace(int m, int n, const sbik_real *A, const sbik_damping *d,
                                      sbik_real *N, sbik_pinv_info *info)
 {
-    la_guarded gn, gi, gw;
-    sbik_real *p = la_guard_alloc(&gn, sizeof(sbik_real) * (size_t)(n * n));
-    sbik_pinv_info *i = la_guard_alloc(&gi, sizeof *i);
-    sbik_svd_work *w = la_guard_alloc(&gw, sizeof *w);
-    sbik_status st = sbik_nullspace(m, n, A, d, p, i, w);
-    la_guard_check(&gn);
-    la_guard_check(&gi);
-    la_guard_check(&gw);
-    memcpy(N, p, sizeof(sbik_real) * (size_t)(n * n));
-    *info = *i;
-    la_guard_free(&gn);
-    la_guard_free(&gi);
-    la_guard_free(&gw);
-    return st;
+    return guarded_call(1, m, n, A, d, N, info);
 }
 
 static void check_info(const sbik_pinv_info *info, double min_s, double min_tol, int damped)
