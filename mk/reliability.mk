@@ -43,16 +43,18 @@ FUZZ_FLAGS := -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-
 FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 # the library without the runner (its port functions are the platform's)
 FUZZ_LIB_SRC := $(filter-out src/rate.c src/controller.c,$(LIB_SRC))
+# the framework-free test helpers (tests/support/sbik_test_common.h)
+FUZZ_SUPPORT := tests/support/sbik_test_common.c
 FUZZ_EXTRA_solve = $(SOLVE_SRC)
 FUZZ_EXTRA_kin := tools/kin/desc.c
 
 define fuzz_build
-build/fuzz-$(1)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h $(FUZZ_LIB_SRC) $$$$(FUZZ_EXTRA_$$$$*) \
+build/fuzz-$(1)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h $(FUZZ_LIB_SRC) $(FUZZ_SUPPORT) $$$$(FUZZ_EXTRA_$$$$*) \
                        $(wildcard include/sbik/*.h src/*.h tools/*/*.h)
 	@mkdir -p $$(dir $$@)
 	$$(FUZZ_CC) $$(FUZZ_FLAGS) $(if $(filter float,$(1)),-DSBIK_USE_FLOAT) -Iinclude -Isrc \
 	  -Itests/fuzz $$(addprefix -I,$$(sort $$(dir $$(FUZZ_EXTRA_$$*)))) -o $$@ $$< \
-	  $(FUZZ_LIB_SRC) $$(FUZZ_EXTRA_$$*) -lm
+	  $(FUZZ_LIB_SRC) $(FUZZ_SUPPORT) $$(FUZZ_EXTRA_$$*) -lm
 endef
 $(foreach r,double float,$(eval $(call fuzz_build,$(r))))
 

@@ -114,7 +114,7 @@ static void check_step(fuzz_input *in)
             FUZZ_CHECK(same_state(&before, &solver, 0));
     } else {
         FUZZ_CHECK(!reinitialised);
-        FUZZ_CHECK(fuzz_all_finite(n, qdot));
+        FUZZ_CHECK(test_all_finite(n, qdot));
     }
 }
 

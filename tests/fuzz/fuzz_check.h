@@ -1,7 +1,8 @@
 /*
  * fuzz_check.h - what the libFuzzer harnesses share (tests/fuzz/, make
  * fuzz): a check that aborts, so that a broken promise is a finding, and a
- * reader of the fuzzer's bytes. A new harness is one file
+ * reader of the fuzzer's bytes; the tests' framework-free helpers
+ * (tests/support/sbik_test_common.h) come with it. A new harness is one file
  * tests/fuzz/fuzz_NAME.c defining LLVMFuzzerTestOneInput, with its seeds in
  * tests/fuzz/corpus/NAME/ and optionally tests/fuzz/NAME.dict; sources it
  * needs beyond the library go in one line FUZZ_EXTRA_NAME of
@@ -17,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sbik/sbik.h"
+#include "../support/sbik_test_common.h" /* test_all_finite, test_poison, test_untouched */
 
 #define FUZZ_CHECK(cond)                                                               \
     do {                                                                               \
@@ -66,14 +68,6 @@ static inline sbik_real fuzz_real(fuzz_input *in)
     for (size_t i = 0; i < sizeof x; i++) raw[i] = fuzz_byte(in);
     memcpy(&x, raw, sizeof x);
     return x;
-}
-
-static inline int fuzz_all_finite(int n, const sbik_real *x)
-{
-    for (int i = 0; i < n; i++) {
-        if (!isfinite(x[i])) return 0;
-    }
-    return 1;
 }
 
 static inline int fuzz_all_zero(int n, const sbik_real *x)

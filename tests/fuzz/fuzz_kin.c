@@ -47,7 +47,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             sbik_real J[6 * SBIK_MAX_JOINTS], R[9], p[3];
             FUZZ_CHECK(sbik_chain_jacobian(&chain, n + 1, J) == SBIK_OK);
             FUZZ_CHECK(sbik_chain_frame(&chain, n + 1, R, p) == SBIK_OK);
-            FUZZ_CHECK(fuzz_all_finite(6 * n, J) && fuzz_all_finite(9, R) && fuzz_all_finite(3, p));
+            FUZZ_CHECK(test_all_finite(6 * n, J) && test_all_finite(9, R) && test_all_finite(3, p));
         } else {
             FUZZ_CHECK(SBIK_FAILED(st));
         }

@@ -18,30 +18,21 @@ typedef long double wide;
 
 #define R SBIK_SVD_MAX_ROWS
 #define C SBIK_SVD_MAX_COLS
-#define SLACK 0x5A
 
 static sbik_real A[R * C], U[R * C + 8], V[C * C + 8], s[C + 8], P[R * C + 8], N[R * R + 8];
 static sbik_svd_work work;
-
-static int untouched(const void *p, size_t size)
-{
-    const unsigned char *b = p;
-    for (size_t i = 0; i < size; i++) {
-        if (b[i] != SLACK) return 0;
-    }
-    return 1;
-}
 
 static void check_svd(int m, int n, sbik_status st)
 {
     int r = m < n ? m : n;
     if (SBIK_FAILED(st)) {
-        FUZZ_CHECK(untouched(s, sizeof s) && untouched(U, sizeof U) && untouched(V, sizeof V));
+        FUZZ_CHECK(test_untouched(s, sizeof s) && test_untouched(U, sizeof U) &&
+                   test_untouched(V, sizeof V));
         return;
     }
-    FUZZ_CHECK(untouched(s + r, sizeof s - sizeof *s * (size_t)r));
-    FUZZ_CHECK(untouched(U + m * r, sizeof U - sizeof *U * (size_t)(m * r)));
-    FUZZ_CHECK(untouched(V + n * r, sizeof V - sizeof *V * (size_t)(n * r)));
+    FUZZ_CHECK(test_untouched(s + r, sizeof s - sizeof *s * (size_t)r));
+    FUZZ_CHECK(test_untouched(U + m * r, sizeof U - sizeof *U * (size_t)(m * r)));
+    FUZZ_CHECK(test_untouched(V + n * r, sizeof V - sizeof *V * (size_t)(n * r)));
     for (int i = 0; i < r; i++) {
         FUZZ_CHECK(isfinite(s[i]) && s[i] >= 0);
         if (i > 0) FUZZ_CHECK(s[i] <= s[i - 1]);
@@ -87,29 +78,29 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     sbik_damping d = {fuzz_real(&in), fuzz_real(&in), fuzz_real(&in)};
     if (fuzz_byte(&in) & 1) d.tol = d.eps * (fuzz_byte(&in) / (sbik_real)255);
 
-    memset(U, SLACK, sizeof U);
-    memset(V, SLACK, sizeof V);
-    memset(s, SLACK, sizeof s);
+    test_poison(U, sizeof U);
+    test_poison(V, sizeof V);
+    test_poison(s, sizeof s);
     int sweeps = -1;
     sbik_status st = sbik_svd(m, n, A, 0, U, s, V, &sweeps, &work);
     check_svd(m, n, st);
 
-    memset(P, SLACK, sizeof P);
+    test_poison(P, sizeof P);
     sbik_pinv_info info;
     st = sbik_pinv(m, n, A, &d, P, &info, &work);
     if (SBIK_FAILED(st)) {
-        FUZZ_CHECK(untouched(P, sizeof P));
+        FUZZ_CHECK(test_untouched(P, sizeof P));
     } else {
-        FUZZ_CHECK(fuzz_all_finite(m * n, P));
-        FUZZ_CHECK(untouched(P + m * n, sizeof P - sizeof *P * (size_t)(m * n)));
+        FUZZ_CHECK(test_all_finite(m * n, P));
+        FUZZ_CHECK(test_untouched(P + m * n, sizeof P - sizeof *P * (size_t)(m * n)));
         FUZZ_CHECK(isfinite(info.min_singular) && info.min_singular >= 0);
     }
-    memset(N, SLACK, sizeof N);
+    test_poison(N, sizeof N);
     st = sbik_nullspace(m, n, A, &d, N, &info, &work);
     if (SBIK_FAILED(st)) {
-        FUZZ_CHECK(untouched(N, sizeof N));
+        FUZZ_CHECK(test_untouched(N, sizeof N));
     } else {
-        FUZZ_CHECK(fuzz_all_finite(n * n, N));
+        FUZZ_CHECK(test_all_finite(n * n, N));
         for (int i = 0; i < n * n; i++) {
             FUZZ_CHECK(fabs((double)N[i]) <= 1 + 1e3 * (double)SBIK_REAL_EPSILON * (double)n);
         }
