@@ -33,6 +33,7 @@
 #include "svd_internal.h"
 #include "real_math.h"
 #include "vec.h"
+#include "select_internal.h"
 
 /* ---- 1. the candidate order ---- */
 
@@ -85,7 +86,7 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 }
 
 /* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
- * when it beats the best so far (sbik_candidate_better). */
+ * when it beats the best so far (sbik_rank_before: sbik_candidate_better). */
 static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
                                 const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
@@ -105,7 +106,7 @@ static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key
         out->keep_violated = violated;
         memcpy(s->motion.kept_qdot, qdot, (size_t)n * sizeof *qdot);
     }
-    if (out->have_best && !sbik_candidate_better(&rank, &out->best)) return;
+    if (out->have_best && !sbik_rank_before(&rank, &out->best)) return;
     out->have_best = 1;
     out->best = rank;
     out->best_violated = violated;

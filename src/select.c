@@ -1,8 +1,8 @@
 /*
- * select.c - reference §5's order of candidates (sbik_select.h).
+ * select.c - reference §5's order of candidates (sbik_select.h); the rule
+ * itself is sbik_rank_before (select_internal.h).
  */
-#include "sbik/sbik_select.h"
-#include "real_math.h"
+#include "select_internal.h"
 
 uint32_t sbik_violation_bit(int nactive, int i)
 {
@@ -12,11 +12,5 @@ uint32_t sbik_violation_bit(int nactive, int i)
 
 int sbik_candidate_better(const sbik_candidate_rank *a, const sbik_candidate_rank *b)
 {
-    if (a->key != b->key) return a->key < b->key;
-    if (a->norm2 > b->norm2) return 1;
-    if (a->norm2 < b->norm2) return 0;
-    /* equal, or unordered: a NaN ranks below every number */
-    int a_nan = isnan(a->norm2) != 0, b_nan = isnan(b->norm2) != 0;
-    if (a_nan != b_nan) return b_nan;
-    return a->mask < b->mask;
+    return sbik_rank_before(a, b);
 }
