@@ -575,43 +575,94 @@ static sbik_status refuse_call(const sbik_solver_impl *s, sbik_real *qdot, sbik_
     return st;
 }
 
-/* A caller whose sbik_report (or limits) differ is refused, and so is the
- * solver from then on; nothing is written. */
-sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *qdot,
-                                 sbik_report *report, sbik_abi abi)
+/* The guards of a step's call: NULL, the solver's state, the caller's
+ * configuration (a caller whose sbik_report or limits differ is refused,
+ * and so is the solver from then on; nothing is written), then the step's
+ * inputs. SBIK_OK when the step may run. */
+static sbik_status admit_step(sbik_solver_impl *s, sbik_real dt, sbik_real *qdot,
+                              sbik_report *report, const sbik_abi *abi)
 {
-    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
-    int abi_ok = sbik_abi_check(&abi, sizeof(sbik_report)) == SBIK_OK;
-    if (!solver || !qdot) return refuse_call(solver, qdot, report, abi_ok, SBIK_ERR_NULL);
-    sbik_status guard = check_solver(solver);
+    int abi_ok = sbik_abi_check(abi, sizeof(sbik_report)) == SBIK_OK;
+    if (!s || !qdot) return refuse_call(s, qdot, report, abi_ok, SBIK_ERR_NULL);
+    sbik_status guard = check_solver(s);
     if (guard == SBIK_OK && !abi_ok) {
-        solver->abi_state = SBIK_ABI_STATE_REFUSED;
+        s->abi_state = SBIK_ABI_STATE_REFUSED;
         guard = SBIK_ERR_CONFIG;
     }
-    if (guard != SBIK_OK) return refuse_call(solver, qdot, report, abi_ok, guard);
-    sbik_solver_impl *s = solver;
+    if (guard != SBIK_OK) return refuse_call(s, qdot, report, abi_ok, guard);
     sbik_status st = validate_step(s, dt);
     if (st != SBIK_OK) {
         fail_step(s, qdot, report);
         clear_fed(s);
-        return st;
     }
-    int n = s->n;
-    s->stepping = 1;
+    return st;
+}
 
-    sbik_tree tree;
-    build_tree(s, &tree);
-
-    sbik_outcome out;
-    memset(&out, 0, sizeof out);
-    out.min_singular = SBIK_REAL_MAX;
-    out.keep_wanted = sbik_motion_keep_mask(s, &tree, &out.keep_mask);
-    for (int l = 0; l < tree.nlevels; l++) {
-        int t = tree.level_task[l];
+/* reference §3-§5: the tree, every task's own velocity, the candidates and
+ * the choice, into s->best_qdot and out. */
+static void choose_candidate(sbik_solver_impl *s, sbik_tree *tree, sbik_outcome *out)
+{
+    build_tree(s, tree);
+    memset(out, 0, sizeof *out);
+    out->min_singular = SBIK_REAL_MAX;
+    out->keep_wanted = sbik_motion_keep_mask(s, tree, &out->keep_mask);
+    for (int l = 0; l < tree->nlevels; l++) {
+        int t = tree->level_task[l];
         reference_velocity(s, t);
-        task_velocity(s, t, &out);
+        task_velocity(s, t, out);
     }
-    sbik_enumerate(s, &tree, &out);
+    sbik_enumerate(s, tree, out);
+}
+
+/* reference §6 and §11: the command from the chosen velocity (continuity,
+ * alpha, the motion limits) into qdot; returns alpha. */
+static sbik_real shape_command(sbik_solver_impl *s, sbik_real dt, sbik_outcome *out,
+                               sbik_real *qdot, sbik_motion_report *motion, sbik_limit *limit)
+{
+    if (sbik_motion_select(s, out)) motion->acted |= SBIK_MOTION_KEPT;
+    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out->best_violated, limit)
+                                : 1;
+    for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
+    sbik_motion_limit(s, dt, out->best_violated, qdot, motion, limit);
+    return alpha;
+}
+
+/* What a successful step reports. */
+static void write_report(const sbik_solver_impl *s, const sbik_tree *tree, const sbik_outcome *out,
+                         uint32_t included, uint32_t violated, sbik_real alpha,
+                         const sbik_limit *limit, const sbik_motion_report *motion,
+                         sbik_report *report)
+{
+    memset(report, 0, sizeof *report);
+    for (int i = 0; i < tree->nactive; i++) report->active |= (uint32_t)1 << tree->active_task[i];
+    report->included = included;
+    for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
+    report->violated = violated;
+    report->mask = out->best.mask;
+    report->enumerated = tree->nenumerated;
+    report->candidates = out->candidates;
+    report->saturated = tree->nactive > tree->nenumerated;
+    report->alpha = alpha;
+    report->limiter = limit->kind;
+    report->limit_index = limit->index;
+    report->singular_met = out->min_singular < SBIK_REAL_MAX;
+    report->min_singular = report->singular_met ? out->min_singular : 0;
+    report->damped = out->damped;
+    report->motion = *motion;
+}
+
+sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *qdot,
+                                 sbik_report *report, sbik_abi abi)
+{
+    sbik_solver_impl *s = sbik_solver_impl_of(handle);
+    sbik_status st = admit_step(s, dt, qdot, report, &abi);
+    if (st != SBIK_OK) return st;
+
+    int n = s->n; /* the caller's length of qdot, whatever the trace does */
+    s->stepping = 1;
+    sbik_tree tree;
+    sbik_outcome out;
+    choose_candidate(s, &tree, &out);
     if (out.aborted) {
         /* The trace re-initialised the solver: it is not this step's any more. */
         for (int i = 0; i < n; i++) qdot[i] = 0;
@@ -622,14 +673,10 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
         return SBIK_ERR_STATE;
     }
     s->stepping = 0;
-    sbik_motion_report motion = {0, 1, 1};
-    if (sbik_motion_select(s, &out)) motion.acted |= SBIK_MOTION_KEPT;
 
+    sbik_motion_report motion = {0, 1, 1};
     sbik_limit limit = {SBIK_LIMIT_NONE, -1};
-    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated, &limit)
-                                : 1;
-    for (int i = 0; i < n; i++) qdot[i] = alpha * s->best_qdot[i];
-    sbik_motion_limit(s, dt, out.best_violated, qdot, &motion, &limit);
+    sbik_real alpha = shape_command(s, dt, &out, qdot, &motion, &limit);
     if (!sbik_all_finite(n, qdot)) {
         /* The backstop: inside the input range this cannot happen. */
         fail_step(s, qdot, report);
@@ -646,25 +693,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
     for (int t = 0; t < s->ntasks; t++) s->task[t].side = (int)s->step_side[t];
     sbik_motion_commit(s, qdot, included);
     clear_fed(s);
-
-    if (report) {
-        memset(report, 0, sizeof *report);
-        for (int i = 0; i < tree.nactive; i++) report->active |= (uint32_t)1 << tree.active_task[i];
-        report->included = included;
-        for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
-        report->violated = violated;
-        report->mask = out.best.mask;
-        report->enumerated = tree.nenumerated;
-        report->candidates = out.candidates;
-        report->saturated = tree.nactive > tree.nenumerated;
-        report->alpha = alpha;
-        report->limiter = limit.kind;
-        report->limit_index = limit.index;
-        report->singular_met = out.min_singular < SBIK_REAL_MAX;
-        report->min_singular = report->singular_met ? out.min_singular : 0;
-        report->damped = out.damped;
-        report->motion = motion;
-    }
+    if (report) write_report(s, &tree, &out, included, violated, alpha, &limit, &motion, report);
     return out.not_converged ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 
