@@ -194,8 +194,21 @@ static int is_above_last_live(const sbik_prefix_plan *plan, int l)
     return l + 2 == plan->live_end;
 }
 
-/* The shapes of the levels' rows and velocities, and the active rows
- * sorted by shape for the validity test. */
+/* Where the specialisations of a level's velocity are chosen: what the
+ * step's data decide (the walk checks the projector's state on top). */
+static sbik_velocity_form plan_form(const sbik_prefix_plan *plan, int l)
+{
+    if (plan->y_shape[l].kind == SBIK_SHAPE_ZERO) return SBIK_VELOCITY_NONE;
+    if (is_last_live(plan, l)) return SBIK_VELOCITY_FOLDED;
+    if (later_level_moves(plan, l) && plan->y_shape[l].kind == SBIK_SHAPE_DENSE &&
+        plan->row_shape[l].kind == SBIK_SHAPE_DENSE) {
+        return SBIK_VELOCITY_AND_ROWS;
+    }
+    return SBIK_VELOCITY_PLAIN;
+}
+
+/* The shapes of the levels' rows and velocities, their velocity forms,
+ * and the active rows sorted by shape for the validity test. */
 static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
@@ -209,6 +222,7 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         plan->y_shape[l] = shape_of(n, s->y[tree->level_task[l]]);
         if (plan->y_shape[l].kind != SBIK_SHAPE_ZERO) plan->live_end = l + 1;
     }
+    for (int l = 0; l < tree->nlevels; l++) plan->form[l] = plan_form(plan, l);
     plan->nunit = 0;
     plan->ndense = 0;
     for (int i = 0; i < tree->nactive; i++) {
@@ -669,30 +683,20 @@ typedef struct {
     sbik_outcome *out;
 } prefix_walk;
 
-/* How a level's velocity is computed: the specialisations, chosen here. */
-typedef enum {
-    VELOCITY_NONE,     /* y_t = 0: q passes unchanged */
-    VELOCITY_FOLDED,   /* the last live level under the pending fold */
-    VELOCITY_AND_ROWS, /* N y and the fold's rows J N in one pass over N */
-    VELOCITY_PLAIN     /* N y alone (add_velocity picks its loop by N and y) */
-} velocity_form;
-
-static velocity_form velocity_form_of(const prefix_walk *w, int l, int builds,
-                                      const sbik_level_state *st)
+/* The velocity form of level l for the state st: the plan's choice
+ * (plan_form) where the state allows it. */
+static sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
+                                           const sbik_level_state *st)
 {
-    const sbik_prefix_plan *plan = w->plan;
-    if (plan->y_shape[l].kind == SBIK_SHAPE_ZERO) return VELOCITY_NONE;
-    if (is_last_live(plan, l) && w->pending_live) return VELOCITY_FOLDED;
-    if (builds && st->N && st->exact && plan->y_shape[l].kind == SBIK_SHAPE_DENSE &&
-        plan->row_shape[l].kind == SBIK_SHAPE_DENSE) {
-        return VELOCITY_AND_ROWS;
-    }
-    return VELOCITY_PLAIN;
+    sbik_velocity_form form = w->plan->form[l];
+    if (form == SBIK_VELOCITY_FOLDED && !w->pending_live) return SBIK_VELOCITY_PLAIN;
+    if (form == SBIK_VELOCITY_AND_ROWS && !(st->N && st->exact)) return SBIK_VELOCITY_PLAIN;
+    return form;
 }
 
 /* Level l's velocity into st->q; returns whether the fold's rows J N are
  * in s->stack already. */
-static int level_velocity(prefix_walk *w, int l, int builds, sbik_level_state *st)
+static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     int n = s->n, t = w->tree->level_task[l];
@@ -700,17 +704,17 @@ static int level_velocity(prefix_walk *w, int l, int builds, sbik_level_state *s
     sbik_vec_shape ys = w->plan->y_shape[l];
     sbik_real *q_next = s->level_qdot[l + 1];
     int have_W = 0;
-    switch (velocity_form_of(w, l, builds, st)) {
-    case VELOCITY_NONE:
+    switch (velocity_form_of(w, l, st)) {
+    case SBIK_VELOCITY_NONE:
         return 0;
-    case VELOCITY_FOLDED:
+    case SBIK_VELOCITY_FOLDED:
         add_velocity_folded(n, st->N, w->pending, s->y[t], ys, st->q, q_next);
         break;
-    case VELOCITY_AND_ROWS:
+    case SBIK_VELOCITY_AND_ROWS:
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
         have_W = 1;
         break;
-    case VELOCITY_PLAIN:
+    case SBIK_VELOCITY_PLAIN:
         add_velocity(n, st->N, st->exact, s->y[t], ys, st->q, q_next);
         break;
     }
@@ -727,9 +731,9 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
-    if (st->exact && st->rank == 0) return;
+    if (st->rank == 0) return;
     int builds = later_level_moves(w->plan, l);
-    int have_W = level_velocity(w, l, builds, st);
+    int have_W = level_velocity(w, l, st);
     if (!builds) return; /* nothing below moves: no projector needed */
     analyse_fold(s, &w->lim, task->rows, task->J, w->plan->row_shape[l], st->N, have_W, w->fold,
                  &w->min_s2, w->out);
@@ -744,7 +748,8 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
     }
     st->exact = apply_fold(s->n, st->N, st->exact, w->fold, s->level_N[l + 1]);
     st->N = s->level_N[l + 1];
-    st->rank -= w->fold->nvec;
+    /* the rank is known while the projector is exact; 0 only then */
+    st->rank = st->exact ? st->rank - w->fold->nvec : s->n;
 }
 
 static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out,

@@ -46,6 +46,14 @@ typedef struct {
     int at; /* SBIK_SHAPE_UNIT: the nonzero entry */
 } sbik_vec_shape;
 
+/* How a level's velocity is computed (enumerate.c): the specialisations. */
+typedef enum {
+    SBIK_VELOCITY_NONE,     /* y_t = 0: q passes unchanged */
+    SBIK_VELOCITY_FOLDED,   /* the last live level under the pending fold */
+    SBIK_VELOCITY_AND_ROWS, /* N y and the fold's rows J N in one pass over N */
+    SBIK_VELOCITY_PLAIN     /* N y alone (add_velocity picks its loop by N and y) */
+} sbik_velocity_form;
+
 /* What the levels and active tasks of one step look like, found once per
  * step. */
 typedef struct {
@@ -54,6 +62,9 @@ typedef struct {
     sbik_vec_shape row_shape[SBIK_MAX_TASKS];
     sbik_vec_shape y_shape[SBIK_MAX_TASKS];
     int live_end;                     /* one past the last level whose y_t is not zero; 0: none */
+    /* per level: its velocity's form as far as the step decides it (the
+     * walk may still fall back to SBIK_VELOCITY_PLAIN) */
+    sbik_velocity_form form[SBIK_MAX_TASKS];
     /* The active tasks for the validity test, split by the shape of their
      * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
      * ndense others (rate = side * J . qdot); rows of zeros are always
@@ -69,7 +80,8 @@ typedef struct {
 
 /* What is in force before a level: the velocity sum q, the projector N
  * (NULL = identity), whether N is an orthogonal projector (exact), and
- * then its rank (n minus the directions folded so far). */
+ * its rank while it is one (n minus the directions folded; n again once a
+ * fold was not exact, so 0 means N is zero). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
