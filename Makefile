@@ -20,6 +20,17 @@ PREFIX ?= /usr/local
 SBIK_REAL ?= double
 VALGRIND ?= valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite --quiet
 
+# SBIK_FMA=1: fused multiply-add wherever the compiler finds a * b + c
+# (-ffp-contract=fast; -mfma on x86-64, whose baseline has none), built in
+# build/fma/TYPE. `make test-fma` runs the whole suite so, in both types.
+SBIK_FMA ?= 0
+ifeq ($(SBIK_FMA),1)
+BUILD ?= build/fma/$(SBIK_REAL)
+FMA_FLAGS := -ffp-contract=fast $(if $(findstring x86_64,$(shell $(CC) -dumpmachine)),-mfma)
+else ifneq ($(SBIK_FMA),0)
+$(error SBIK_FMA must be 0 or 1)
+endif
+
 ifeq ($(SBIK_REAL),float)
 BUILD ?= build/float
 REAL_FLAGS := -DSBIK_USE_FLOAT
@@ -35,7 +46,7 @@ WARN := -std=c99 -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promoti
 ifdef CI
 WARN += -Werror
 endif
-override CFLAGS := -O2 -g $(WARN) $(REAL_FLAGS) -Iinclude $(CFLAGS)
+override CFLAGS := -O2 -g $(WARN) $(REAL_FLAGS) $(FMA_FLAGS) -Iinclude $(CFLAGS)
 override LDLIBS := $(LDLIBS) -lm
 DEPFLAGS := -MMD -MP
 
@@ -68,7 +79,7 @@ TEST_SUPPORT := $(wildcard tests/support/*.c)
 # would otherwise delete and rebuild on every run.
 .SECONDARY:
 
-.PHONY: all lib tools test check clean install cortex-m4 help
+.PHONY: all lib tools test test-fma check clean install cortex-m4 help
 all: lib tools
 lib: $(LIB)
 tools: $(TOOLS)
@@ -105,6 +116,12 @@ test:
 	$(MAKE) --no-print-directory check SBIK_REAL=double
 	$(MAKE) --no-print-directory check SBIK_REAL=float
 	@echo "all tests passed in the double and float builds"
+
+# The suite with fused multiply-add (SBIK_FMA=1), both types.
+test-fma:
+	$(MAKE) --no-print-directory check SBIK_REAL=double SBIK_FMA=1
+	$(MAKE) --no-print-directory check SBIK_REAL=float SBIK_FMA=1
+	@echo "all tests passed in the fused multiply-add builds"
 
 # ---- Cortex-M4F cross build (float, hard FP) ----
 ARM_CC ?= arm-none-eabi-gcc
