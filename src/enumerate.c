@@ -35,6 +35,14 @@
 #include "vec.h"
 #include "select_internal.h"
 
+/* The hot helpers called from two places that the compiler must still
+ * inline (a call per candidate or per level costs more than their body). */
+#if defined(__GNUC__)
+#define SBIK_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define SBIK_ALWAYS_INLINE inline
+#endif
+
 /* ---- 1. the candidate order ---- */
 
 /* Index of the lowest set bit of x > 0 (bounded: x has at most 32 bits).
@@ -87,7 +95,7 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 
 /* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
  * when it beats the best so far (sbik_rank_before: sbik_candidate_better). */
-static inline void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
+static SBIK_ALWAYS_INLINE void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
                                 const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
 {
     int n = s->n;
@@ -352,12 +360,6 @@ static void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_
         }
     }
 }
-
-#if defined(__GNUC__)
-#define SBIK_ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define SBIK_ALWAYS_INLINE inline
-#endif
 
 /* The most rows velocity_and_rows fuses into its pass. */
 #define FUSED_ROWS 2
