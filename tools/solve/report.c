@@ -2,7 +2,6 @@
  * refusal, and for --explain the traced candidates and the account of the
  * choice (report.h). */
 #include <stdint.h>
-#include <string.h>
 #include "report.h"
 
 #ifdef SBIK_USE_FLOAT
