@@ -16,7 +16,17 @@ TOOL_EXTRA_bench = tools/gym/gym.c tools/gym/panda.c
 TEST_EXTRA_test_bench_scenarios = tools/bench/scenarios.c tools/gym/gym.c
 TEST_EXTRA_test_equivalence = tools/gym/gym.c
 
-.PHONY: bench
+# make bench-sweep: sbik-bench --sweep from a build whose limits hold every
+# cell (30 joints, 24 tasks, K = 10), in its own folder.
+BENCH_SWEEP_BUILD ?= $(BUILD)/bench-sweep
+BENCH_SWEEP_FLAGS := -DSBIK_MAX_JOINTS=30 -DSBIK_MAX_TASKS=24 -DSBIK_MAX_ENUMERATED=10
+
+.PHONY: bench bench-sweep
+bench-sweep:
+	$(MAKE) --no-print-directory BUILD=$(BENCH_SWEEP_BUILD) CFLAGS="$(BENCH_SWEEP_FLAGS)" \
+	  $(BENCH_SWEEP_BUILD)/sbik-bench
+	$(BENCH_SWEEP_BUILD)/sbik-bench $(BENCH_ARGS) --sweep
+
 bench: $(BUILD)/sbik-bench
 	$(BUILD)/sbik-bench $(BENCH_ARGS)
 	$(MAKE) --no-print-directory BUILD=$(BENCH_WIDE_BUILD) CFLAGS="$(BENCH_WIDE_FLAGS)" \

@@ -21,6 +21,11 @@
  * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
  * as skipped; mk/bench.mk builds a second binary with those limits.
  *
+ * --sweep prints a table over k = 1..10 active set-based tasks and n = 4..30
+ * joints (sweep.c; cells beyond the build's limits are skipped: `make
+ * bench-sweep` builds one whose limits hold them all), timed with the
+ * budget given before it (default 10 ms per cell and method).
+ *
  * --once NAME runs exactly one solve of NAME (gym-worst, arm7, wide, with
  * -naive for the reference path) and prints its result, for instruction
  * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step_abi
@@ -34,6 +39,7 @@
 #include <time.h>
 #include "scenarios.h"
 #include "panda_bench.h"
+#include "sweep.h"
 
 #define MAX_REPS 20000
 #define MIN_REPS 5
@@ -327,12 +333,15 @@ static int run_once(const char *name)
 static void usage(FILE *f)
 {
     fprintf(f, "usage: sbik-bench [--only NAME[,NAME...]] [--budget-ms MS] [--once NAME]\n"
+               "       sbik-bench [--budget-ms MS] --sweep\n"
                "       sbik-bench --help\n"
                "Times the solver (fast path and naive reference) and the damped pinv.\n"
                "  --only       run only these scenarios\n"
                "  --budget-ms  solving time per scenario, ms (default 600, > 0)\n"
                "  --once       one solve of NAME, printed (for callgrind); NAME of\n"
                "               gym-worst, arm7, wide, with -naive for the reference path\n"
+               "  --sweep      a table over k = 1..10 active set tasks, n = 4..30 joints\n"
+               "               (budget per cell and method; default 10 ms)\n"
                "Scenarios:");
     for (int i = 0; i < R_COUNT; i++) fprintf(f, " %s", result_names[i]);
     fprintf(f, "\n");
@@ -366,6 +375,7 @@ int main(int argc, char **argv)
 {
     const char *only = NULL;
     double budget_ms = 600;
+    int budget_set = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -380,12 +390,15 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--budget-ms") == 0) {
             char *end;
             budget_ms = strtod(v, &end);
+            budget_set = 1;
             if (*end != '\0' || !(budget_ms > 0) || budget_ms > 1e7) {
                 return bad_usage("--budget-ms takes milliseconds > 0, not", v);
             }
             i++;
         } else if (strcmp(a, "--once") == 0) {
             return run_once(argv[++i]);
+        } else if (strcmp(a, "--sweep") == 0) {
+            return bench_sweep(budget_set ? budget_ms * 1e6 : 1e7);
         } else {
             return bad_usage("unknown option", a);
         }
