@@ -271,6 +271,25 @@ sbik_status sbik_solver_set_safety(sbik_solver *handle, int enabled)
     return SBIK_OK;
 }
 
+sbik_status sbik_solver_set_warm_start(sbik_solver *handle, int enabled)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
+    solver->warm_start = enabled;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_reset_warm_start(sbik_solver *handle)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    for (int t = 0; t < SBIK_MAX_TASKS; t++) solver->warm_cols[t] = 0;
+    return SBIK_OK;
+}
+
 sbik_status sbik_solver_set_speed_limits(sbik_solver *handle, const sbik_real *qdmax)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
@@ -466,12 +485,13 @@ static void reference_velocity(sbik_solver_impl *s, int t)
     }
 }
 
-void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
-                     sbik_real *y, sbik_outcome *out)
+/* y = J^+ rhs from the factorisation of the rows x n J in s->svd, which
+ * sbik_svd_factor or _from returned st for. */
+static void pinv_of_factor(sbik_solver_impl *s, int rows, sbik_status st, const sbik_real *rhs,
+                           sbik_real *y, sbik_outcome *out)
 {
     int n = s->n;
     sbik_damping d = sbik_solver_damping(s);
-    sbik_status st = sbik_svd_factor(rows, n, J, 0, &s->svd, NULL);
     for (int i = 0; i < n; i++) y[i] = 0;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes and finiteness are checked */
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
@@ -487,6 +507,33 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
     }
 }
 
+void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
+                     sbik_real *y, sbik_outcome *out)
+{
+    sbik_status st = sbik_svd_factor(rows, s->n, J, 0, &s->svd, NULL);
+    pinv_of_factor(s, rows, st, rhs, y, out);
+}
+
+/* sbik_apply_pinv for task t, started from its kept factor when warm start
+ * is on; the new factor is kept, re-orthonormalised. */
+static void task_pinv(sbik_solver_impl *s, int t, sbik_outcome *out)
+{
+    const sbik_task_record *task = &s->task[t];
+    if (!s->warm_start) {
+        sbik_apply_pinv(s, task->rows, task->J, s->sigma_ref[t], s->y[t], out);
+        return;
+    }
+    int cols = task->rows < s->n ? task->rows : s->n;
+    const sbik_real *Q = s->warm_cols[t] == cols ? s->warm_q[t] : NULL;
+    sbik_status st = sbik_svd_factor_from(task->rows, s->n, task->J, Q, 0, &s->svd, NULL);
+    pinv_of_factor(s, task->rows, st, s->sigma_ref[t], s->y[t], out);
+    s->warm_cols[t] = 0;
+    if (SBIK_FAILED(st)) return;
+    memcpy(s->warm_q[t], s->svd.v, (size_t)(cols * cols) * sizeof *s->svd.v);
+    sbik_svd_reorthonormalise(cols, s->warm_q[t]);
+    s->warm_cols[t] = cols;
+}
+
 /* y_t = J_t^+ sigma_ref,t, once per step. A scalar task's 1 x n Jacobian
  * has the one singular value ||J|| with v = J^T / ||J||, so its
  * pseudoinverse is J^T g(||J||) / ||J||: the SVD of reference §2 in closed form. */
@@ -495,7 +542,7 @@ static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
     const sbik_task_record *task = &s->task[t];
     int n = s->n;
     if (task->rows > 1) {
-        sbik_apply_pinv(s, task->rows, task->J, s->sigma_ref[t], s->y[t], out);
+        task_pinv(s, t, out);
         return;
     }
     sbik_damping d = sbik_solver_damping(s);

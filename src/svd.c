@@ -208,34 +208,30 @@ static int collect_values(sbik_svd_work *work, int shift)
     return 1;
 }
 
-sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
-                            sbik_svd_work *work, int *sweeps)
+/* W <- W Q and v <- Q for the cols x cols orthonormal Q (column-major, as
+ * v): Jacobi then starts from A's factor in Q's basis. */
+static void start_from(sbik_svd_work *work, const sbik_real *Q)
 {
-    if (!A || !work) return SBIK_ERR_NULL;
-    if (!dims_ok(m, n)) return SBIK_ERR_SIZE;
-    if (max_sweeps == 0) max_sweeps = SBIK_SVD_MAX_SWEEPS;
-    if (max_sweeps < 1 || max_sweeps > SBIK_SVD_MAX_SWEEPS) return SBIK_ERR_PARAM;
-    if (!sbik_all_finite(m * n, A)) return SBIK_ERR_NONFINITE;
-
-    int transposed = m < n;
-    int rows = transposed ? n : m;
-    int cols = transposed ? m : n;
+    int rows = work->rows, cols = work->cols;
     sbik_real *w = work->w;
-    sbik_real *v = work->v;
-    work->m = m;
-    work->n = n;
-    work->rows = rows;
-    work->cols = cols;
-    work->transposed = transposed;
+    sbik_real row[SBIK_SVD_MAX_COLS];
+    for (int i = 0; i < rows; i++) {
+        for (int j = 0; j < cols; j++) {
+            sbik_real acc = 0;
+            for (int k = 0; k < cols; k++) acc += w[k * rows + i] * Q[j * cols + k];
+            row[j] = acc;
+        }
+        for (int j = 0; j < cols; j++) w[j * rows + i] = row[j];
+    }
+    for (int i = 0; i < cols * cols; i++) work->v[i] = Q[i];
+}
 
-    /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
-     * storage as it stands. */
-    int shift = load_scaled(m, n, A, transposed, w);
-    for (int i = 0; i < cols * cols; i++) v[i] = 0;
-    for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
-    sbik_real *noise = work->noise;
-    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * sbik_vnorm(rows, w + j * rows, NULL);
-
+/* Sweeps until no pair rotates or max_sweeps; returns whether the last
+ * sweep still rotated, the count into *sweeps. */
+static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
+{
+    int rows = work->rows, cols = work->cols;
+    sbik_real *w = work->w, *v = work->v, *noise = work->noise;
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
      * factor rows allows for the rounding of a dot product of that length. */
     sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)rows;
@@ -252,9 +248,79 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
             }
         }
     }
+    *sweeps = sweep;
+    return rotated;
+}
+
+sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_real *Q,
+                                 int max_sweeps, sbik_svd_work *work, int *sweeps)
+{
+    if (!A || !work) return SBIK_ERR_NULL;
+    if (!dims_ok(m, n)) return SBIK_ERR_SIZE;
+    if (max_sweeps == 0) max_sweeps = SBIK_SVD_MAX_SWEEPS;
+    if (max_sweeps < 1 || max_sweeps > SBIK_SVD_MAX_SWEEPS) return SBIK_ERR_PARAM;
+    if (!sbik_all_finite(m * n, A)) return SBIK_ERR_NONFINITE;
+
+    int transposed = m < n;
+    int rows = transposed ? n : m;
+    int cols = transposed ? m : n;
+    sbik_real *v = work->v;
+    work->m = m;
+    work->n = n;
+    work->rows = rows;
+    work->cols = cols;
+    work->transposed = transposed;
+
+    /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
+     * storage as it stands. */
+    int shift = load_scaled(m, n, A, transposed, work->w);
+    if (Q) {
+        start_from(work, Q);
+    } else {
+        for (int i = 0; i < cols * cols; i++) v[i] = 0;
+        for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
+    }
+    sbik_real *noise = work->noise;
+    for (int j = 0; j < cols; j++) {
+        noise[j] = SBIK_REAL_EPSILON * sbik_vnorm(rows, work->w + j * rows, NULL);
+    }
+    int sweep;
+    int rotated = run_sweeps(work, max_sweeps, &sweep);
     if (!collect_values(work, shift)) return SBIK_ERR_RANGE;
     if (sweeps) *sweeps = sweep;
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
+}
+
+sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
+                            sbik_svd_work *work, int *sweeps)
+{
+    return sbik_svd_factor_from(m, n, A, NULL, max_sweeps, work, sweeps);
+}
+
+/* Q (cols x cols, column-major) <- its columns made orthonormal again by
+ * modified Gram-Schmidt, twice (the rounding of a period's rotations would
+ * otherwise add up over a long run). A column that has lost its length
+ * (cannot happen for a product of rotations) makes the whole Q the
+ * identity. */
+void sbik_svd_reorthonormalise(int cols, sbik_real *Q)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        for (int j = 0; j < cols; j++) {
+            sbik_real *qj = Q + j * cols;
+            for (int k = 0; k < j; k++) {
+                const sbik_real *qk = Q + k * cols;
+                sbik_real d = sbik_vdot(cols, qk, qj);
+                for (int i = 0; i < cols; i++) qj[i] -= d * qk[i];
+            }
+            sbik_real len = sbik_vnorm(cols, qj, NULL);
+            if (!(len > SBIK_R(0.5))) {
+                for (int i = 0; i < cols * cols; i++) Q[i] = 0;
+                for (int i = 0; i < cols; i++) Q[i * cols + i] = 1;
+                return;
+            }
+            for (int i = 0; i < cols; i++) qj[i] /= len;
+        }
+    }
 }
 
 /* Column j of W <- the coordinate vector e with the columns before j

@@ -18,6 +18,16 @@
 sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
                             sbik_svd_work *work, int *sweeps);
 
+/* sbik_svd_factor started from Q instead of the identity: Q (cols x cols,
+ * cols = min(m, n), column-major like work->v, orthonormal) is a previous
+ * factorisation's work->v, so that a matrix that moved little since needs
+ * fewer sweeps; the same cap and statuses. Q NULL: the cold start. */
+sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_real *Q,
+                                 int max_sweeps, sbik_svd_work *work, int *sweeps);
+
+/* Q's columns made orthonormal again (to keep a warm start from drifting). */
+void sbik_svd_reorthonormalise(int cols, sbik_real *Q);
+
 /* s g(s) of reference §2 (in [0, 1]: the weight of a direction in A^+ A),
  * computed without forming g, which overflows for tiny s. */
 sbik_real sbik_damping_fraction(const sbik_damping *d, sbik_real s);

@@ -188,7 +188,9 @@ typedef struct {
      SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS) + \
      SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS * SBIK_MAX_JOINTS) + \
      SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS) + \
-     SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)) + SBIK_SZ_MOTION_)
+     SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)) + SBIK_SZ_MOTION_ + \
+     SBIK_SZ_I_(1 + SBIK_MAX_TASKS) + \
+     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS))
 
 /* The solver: SBIK_SOLVER_SIZE bytes of caller-owned storage, aligned for
  * anything (keep it in a static or in your own struct, as FreeRTOS's
@@ -243,6 +245,24 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *q
  * chosen candidate violates was let go by the priorities and does not stop
  * the tasks above it (src/safety.c says why). */
 sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled);
+
+/* Warm start of each multi-row task's own pseudoinverse J_t^+ (reference
+ * §2's Jacobi SVD, on J_t^T): on (1), a task's factorisation starts from
+ * the previous step's right factor of the transpose (one small matrix per
+ * task, kept in the solver and re-orthonormalised after every step) and
+ * so needs fewer sweeps while J_t moves little; the sweep cap and so the
+ * worst case are unchanged, the result equals the cold start's to the
+ * SVD's accuracy (not bit for bit; a choice at a near-tie may differ). Off
+ * (0) by default: then a step depends only on its inputs and the
+ * hysteresis and motion state. With it on a step depends on the history of
+ * factorisations since the last reset too: a logged run replays exactly
+ * when the replay starts from sbik_solver_reset_warm_start (or init) at the
+ * same period and steps through the same inputs. Candidates' projected
+ * SVDs and the reference method always start cold. */
+sbik_status sbik_solver_set_warm_start(sbik_solver *solver, int enabled);
+
+/* Forget the kept factors: the next step starts every task cold. */
+sbik_status sbik_solver_reset_warm_start(sbik_solver *solver);
 
 /* Joint speed limits for reference §6 (n values > 0, may be INFINITY), or NULL
  * for none. Act only while safety is on. */

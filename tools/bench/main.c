@@ -21,6 +21,9 @@
  * build's limits (wide and pinv-6x30 need SBIK_MAX_JOINTS >= 30) are listed
  * as skipped; mk/bench.mk builds a second binary with those limits.
  *
+ * --path67 PERIODS MODE runs the warm start of a task's pseudoinverse on a
+ * smooth 7-joint path (warm.c): cold, warm, or both with their difference.
+ *
  * --sweep prints a table over k = 1..10 active set-based tasks and n = 4..30
  * joints (sweep.c; cells beyond the build's limits are skipped: `make
  * bench-sweep` builds one whose limits hold them all), timed with the
@@ -40,6 +43,7 @@
 #include "scenarios.h"
 #include "panda_bench.h"
 #include "sweep.h"
+#include "warm.h"
 
 #define MAX_REPS 20000
 #define MIN_REPS 5
@@ -340,6 +344,8 @@ static void usage(FILE *f)
                "  --budget-ms  solving time per scenario, ms (default 600, > 0)\n"
                "  --once       one solve of NAME, printed (for callgrind); NAME of\n"
                "               gym-worst, arm7, wide, with -naive for the reference path\n"
+               "  --path67 P M P periods of a 6-row task on a smooth 7-joint path; M is\n"
+               "               cold, warm (the warm-started pinv) or both (their difference)\n"
                "  --sweep      a table over k = 1..10 active set tasks, n = 4..30 joints\n"
                "               (budget per cell and method; default 10 ms)\n"
                "Scenarios:");
@@ -397,6 +403,12 @@ int main(int argc, char **argv)
             i++;
         } else if (strcmp(a, "--once") == 0) {
             return run_once(argv[++i]);
+        } else if (strcmp(a, "--path67") == 0) {
+            if (i + 2 >= argc) return bad_usage("--path67 takes PERIODS and MODE after", a);
+            char *end;
+            long periods = strtol(argv[i + 1], &end, 10);
+            if (*end != '\0' || periods < 1) return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
+            return bench_path67(periods, argv[i + 2]);
         } else if (strcmp(a, "--sweep") == 0) {
             return bench_sweep(budget_set ? budget_ms * 1e6 : 1e7);
         } else {

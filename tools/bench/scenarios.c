@@ -13,9 +13,6 @@
 #define BENCH_COS cos
 #endif
 
-#define BENCH_PI 3.14159265358979323846
-#define BENCH_DEG(x) ((sbik_real)((x) * (BENCH_PI / 180.0)))
-
 const char *bench_name(bench_id id)
 {
     switch (id) {

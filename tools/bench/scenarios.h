@@ -25,6 +25,10 @@
 #include "sbik/sbik.h"
 #include "../gym/gym.h"
 
+/* Degrees to radians, for the scenarios' postures. */
+#define BENCH_PI 3.14159265358979323846
+#define BENCH_DEG(x) ((sbik_real)((x) * (BENCH_PI / 180.0)))
+
 #define BENCH_ARM_MAX_DOF 30
 #define BENCH_WIDE_DOF 30
 #define BENCH_WIDE_LIMITS 16

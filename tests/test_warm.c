@@ -1,0 +1,167 @@
+/*
+ * test_warm.c - the warm start of the tasks' own pseudoinverses
+ * (sbik_solver_set_warm_start): along a smooth path it gives the cold
+ * start's steps to the SVD's accuracy, it is deterministic, a reset makes
+ * the next step the cold one bit for bit, and bad arguments are refused.
+ * The long-run drift (10^6 periods) is `sbik-bench --warm-drift`, outside
+ * valgrind.
+ */
+#include <math.h>
+#include <string.h>
+#include "sbik_test.h"
+
+#define N 7
+static sbik_solver cold, warm, warm2;
+
+/* A smooth, well-conditioned 6 x N path and a 3-row task below it. */
+static void pose_at(int k, sbik_real *J6, sbik_real *J3, double scale)
+{
+    double t = 0.002 * k;
+    for (int r = 0; r < 6; r++) {
+        for (int j = 0; j < N; j++) {
+            J6[r * N + j] = (sbik_real)(scale * (sin(0.9 * (r + 1) + 1.7 * (j + 1) + t * (1 + 0.1 * r)) +
+                                                 (r == j ? 1.5 : 0)));
+        }
+    }
+    for (int r = 0; r < 3; r++) {
+        for (int j = 0; j < N; j++) J3[r * N + j] = (sbik_real)cos(0.4 * (r + 2) * (j + 1) + t);
+    }
+}
+
+static void setup(sbik_solver *s, int warm_on)
+{
+    assert_int_equal(sbik_solver_init(s, N, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(s, 6, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(s, 3, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_set_safety(s, 0), SBIK_OK);
+    assert_int_equal(sbik_solver_set_warm_start(s, warm_on), SBIK_OK);
+}
+
+static void step_at(sbik_solver *s, int k, double scale, sbik_real *qdot)
+{
+    sbik_real J6[6 * N], J3[3 * N];
+    static const sbik_real e6[6] = {SBIK_R(0.02), SBIK_R(-0.01), SBIK_R(0.03),
+                                    SBIK_R(0.05), SBIK_R(-0.02), SBIK_R(0.01)};
+    static const sbik_real e3[3] = {SBIK_R(0.1), SBIK_R(-0.2), SBIK_R(0.05)};
+    pose_at(k, J6, J3, scale);
+    assert_int_equal(sbik_solver_feed_equality(s, 0, J6, e6, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_feed_equality(s, 1, J3, e3, NULL), SBIK_OK);
+    sbik_status st = sbik_solver_step(s, SBIK_R(0.001), qdot, NULL);
+    assert_true(st == SBIK_OK);
+}
+
+static double inf_norm(const sbik_real *x)
+{
+    double m = 0;
+    for (int i = 0; i < N; i++) m = fmax(m, fabs((double)x[i]));
+    return m;
+}
+
+/* The same path cold and warm: equal to rounding of a few SVDs of matrices
+ * of condition ~10 (the SVD tests' bound is a small multiple of eps|A|). */
+static void test_warm_equals_cold_along_a_path(void **state)
+{
+    (void)state;
+    setup(&cold, 0);
+    setup(&warm, 1);
+    double worst = 0;
+    for (int k = 0; k < 3000; k++) {
+        sbik_real qc[N], qw[N];
+        step_at(&cold, k, 1.0, qc);
+        step_at(&warm, k, 1.0, qw);
+        for (int i = 0; i < N; i++) {
+            double d = fabs((double)qc[i] - (double)qw[i]) / (1e3 * TEST_EPS * (1 + inf_norm(qc)));
+            worst = fmax(worst, d);
+        }
+    }
+    assert_true(worst <= 1.0);
+}
+
+/* Through damping: the 6-row task scaled so that its smallest singular
+ * values cross eps (0.01 by default) and back. */
+static void test_warm_equals_cold_through_damping(void **state)
+{
+    (void)state;
+    setup(&cold, 0);
+    setup(&warm, 1);
+    for (int k = 0; k < 600; k++) {
+        double scale = 0.0005 + 0.02 * fabs(sin(0.01 * k));
+        sbik_real qc[N], qw[N];
+        step_at(&cold, k, scale, qc);
+        step_at(&warm, k, scale, qw);
+        assert_vec_near(N, qw, qc, 1e4 * TEST_EPS * (1 + inf_norm(qc)));
+    }
+}
+
+static void test_warm_is_deterministic(void **state)
+{
+    (void)state;
+    setup(&warm, 1);
+    setup(&warm2, 1);
+    for (int k = 0; k < 300; k++) {
+        sbik_real a[N], b[N];
+        step_at(&warm, k, 1.0, a);
+        step_at(&warm2, k, 1.0, b);
+        assert_memory_equal(a, b, sizeof a);
+    }
+}
+
+/* After a reset the next step starts cold: bit for bit a cold solver's. */
+static void test_reset_gives_the_cold_step(void **state)
+{
+    (void)state;
+    setup(&warm, 1);
+    setup(&cold, 0);
+    sbik_real a[N], b[N];
+    for (int k = 0; k < 50; k++) step_at(&warm, k, 1.0, a);
+    assert_int_equal(sbik_solver_reset_warm_start(&warm), SBIK_OK);
+    step_at(&warm, 50, 1.0, a);
+    step_at(&cold, 50, 1.0, b);
+    assert_memory_equal(a, b, sizeof a);
+}
+
+/* A task of more rows than joints keeps an n x n factor. */
+static void test_tall_task(void **state)
+{
+    (void)state;
+    sbik_solver *s[2] = {&cold, &warm};
+    sbik_real q[2][3];
+    for (int w = 0; w < 2; w++) {
+        assert_int_equal(sbik_solver_init(s[w], 3, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_add_equality(s[w], 5, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_warm_start(s[w], w), SBIK_OK);
+    }
+    for (int k = 0; k < 100; k++) {
+        sbik_real J[15], e[5];
+        for (int i = 0; i < 15; i++) J[i] = (sbik_real)sin(0.3 * i + 0.01 * k) + (i % 4 == 0);
+        for (int r = 0; r < 5; r++) e[r] = (sbik_real)(0.1 * r);
+        for (int w = 0; w < 2; w++) {
+            assert_int_equal(sbik_solver_feed_equality(s[w], 0, J, e, NULL), SBIK_OK);
+            assert_true(sbik_solver_step(s[w], SBIK_R(0.001), q[w], NULL) >= 0);
+        }
+        assert_vec_near(3, q[1], q[0], 1e3 * TEST_EPS * (1 + fabs((double)q[0][0])));
+    }
+}
+
+static void test_arguments_refused(void **state)
+{
+    (void)state;
+    setup(&warm, 0);
+    assert_int_equal(sbik_solver_set_warm_start(&warm, 2), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_warm_start(&warm, -1), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_solver_set_warm_start(NULL, 1), SBIK_ERR_NULL);
+    assert_int_equal(sbik_solver_reset_warm_start(NULL), SBIK_ERR_NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_warm_equals_cold_along_a_path),
+        cmocka_unit_test(test_warm_equals_cold_through_damping),
+        cmocka_unit_test(test_warm_is_deterministic),
+        cmocka_unit_test(test_reset_gives_the_cold_step),
+        cmocka_unit_test(test_tall_task),
+        cmocka_unit_test(test_arguments_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
