@@ -19,8 +19,9 @@ static void pose_at(int k, sbik_real *J6, sbik_real *J3, double scale)
     double t = 0.002 * k;
     for (int r = 0; r < 6; r++) {
         for (int j = 0; j < N; j++) {
-            J6[r * N + j] = (sbik_real)(scale * (sin(0.9 * (r + 1) + 1.7 * (j + 1) + t * (1 + 0.1 * r)) +
-                                                 (r == j ? 1.5 : 0)));
+            J6[r * N + j] =
+                (sbik_real)(scale * (sin(0.9 * (r + 1) + 1.7 * (j + 1) + t * (1 + 0.1 * r)) +
+                                     (r == j ? 1.5 : 0)));
         }
     }
     for (int r = 0; r < 3; r++) {

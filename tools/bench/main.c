@@ -426,7 +426,8 @@ int main(int argc, char **argv)
             if (i + 2 >= argc) return bad_usage("--path67 takes PERIODS and MODE after", a);
             char *end;
             long periods = strtol(argv[i + 1], &end, 10);
-            if (*end != '\0' || periods < 1) return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
+            if (*end != '\0' || periods < 1)
+                return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
             return bench_path67(periods, argv[i + 2]);
         } else if (strcmp(a, "--sweep") == 0) {
             return bench_sweep(budget_set ? budget_ms * 1e6 : 1e7);

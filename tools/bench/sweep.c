@@ -107,9 +107,10 @@ int bench_sweep(double budget_ns)
     static const int ns[] = {4, 7, 12, 20, 30};
     printf("# sweep: k active set-based tasks (1-row) above a %d-row equality, n joints;\n"
            "# medians of one step; bound: sbik_solver_work_bound (candidates, pinvs, "
-           "projector rows)\n", SWEEP_ROWS);
-    printf("%3s %3s %12s %12s %7s %6s %18s\n", "k", "n", "fast_ns", "naive_ns", "ratio",
-           "cand.", "bound");
+           "projector rows)\n",
+           SWEEP_ROWS);
+    printf("%3s %3s %12s %12s %7s %6s %18s\n", "k", "n", "fast_ns", "naive_ns", "ratio", "cand.",
+           "bound");
     for (int k = 1; k <= SWEEP_MAX_K; k++) {
         for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++) {
             int n = ns[i];

@@ -73,8 +73,8 @@ int bench_path67(long periods, const char *mode)
         }
         worst = fmax(worst, diff / (size > 0 ? size : 1));
         if ((p + 1) % 100000 == 0 || p + 1 == periods) {
-            printf("path67: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps)\n",
-                   p + 1, worst, worst / (double)SBIK_REAL_EPSILON);
+            printf("path67: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps)\n", p + 1,
+                   worst, worst / (double)SBIK_REAL_EPSILON);
         }
     }
     /* the SVD's accuracy on this path (condition ~10) is well inside 1e4 eps */
