@@ -22,6 +22,7 @@
 #include <string.h>
 #include "solver_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 /* The guard of every call (sbik_solver_status: initialised, not refused). */
 static sbik_status check_solver(const sbik_solver_impl *s)
@@ -130,28 +131,27 @@ sbik_status sbik_solver_brake(sbik_solver *handle, sbik_real dt, sbik_real *qdot
 
 /* ---- selection continuity ---- */
 
-uint32_t sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree)
+int sbik_motion_keep_mask(const sbik_solver_impl *s, const sbik_tree *tree, uint32_t *mask)
 {
     const sbik_motion *m = &s->motion;
-    if (!(m->continuity > 0) || !m->state.has_choice) return SBIK_NO_MASK;
+    *mask = 0;
+    if (!(m->continuity > 0) || !m->state.has_choice) return 0;
     /* An active task is included iff the previous choice included it: a task
      * that has just become active was not in the previous stack. */
-    uint32_t mask = 0;
     for (int b = 0; b < tree->nenumerated; b++) {
-        if ((m->state.included >> tree->active_task[b]) & 1u) mask |= (uint32_t)1 << b;
+        if ((m->state.included >> tree->active_task[b]) & 1u) *mask |= (uint32_t)1 << b;
     }
-    return mask;
+    return 1;
 }
 
 int sbik_motion_select(sbik_solver_impl *s, sbik_outcome *out)
 {
-    if (!out->have_keep || out->keep_mask == out->best_mask) return 0;
+    if (!out->have_keep || out->keep.mask == out->best.mask) return 0;
     /* No worse by reference §5 step 2, and close enough by step 3. */
-    if (out->keep_key != out->best_key) return 0;
+    if (out->keep.key != out->best.key) return 0;
     sbik_real share = 1 - s->motion.continuity;
-    if (!(out->keep_norm2 >= share * share * out->best_norm2)) return 0;
-    out->best_mask = out->keep_mask;
-    out->best_norm2 = out->keep_norm2;
+    if (!(out->keep.norm2 >= share * share * out->best.norm2)) return 0;
+    out->best = out->keep;
     out->best_violated = out->keep_violated;
     memcpy(s->best_qdot, s->motion.kept_qdot, (size_t)s->n * sizeof *s->best_qdot);
     return 1;
@@ -292,7 +292,7 @@ static sbik_real hard_floor(const sbik_solver_impl *s, sbik_real dt, uint32_t vi
         const sbik_set_spec *set = &task->set;
         sbik_real sigma = task->sigma, f = 0;
         if (!(sigma >= set->min && sigma <= set->max)) continue;
-        sbik_real r0 = sbik_dot(n, task->J, base), r1 = sbik_dot(n, task->J, target);
+        sbik_real r0 = sbik_vdot(n, task->J, base), r1 = sbik_vdot(n, task->J, target);
         if (isfinite(set->max)) {
             sbik_real room = set->max - sigma + (slack ? rounding(sigma, set->max) : 0);
             f = floor_for(r0, r1, approach_speed(s, task->J, room, dt) + vtol);
@@ -382,7 +382,7 @@ uint32_t sbik_motion_violated(const sbik_solver_impl *s, const sbik_tree *tree,
     uint32_t bits = 0;
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
-        sbik_real rate = (sbik_real)s->step_side[t] * sbik_dot(s->n, s->task[t].J, qdot);
+        sbik_real rate = (sbik_real)s->step_side[t] * sbik_vdot(s->n, s->task[t].J, qdot);
         if (!(rate <= s->params.vtol)) bits |= (uint32_t)1 << t;
     }
     return bits;

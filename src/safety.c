@@ -4,7 +4,7 @@
  * does not carry a set-based task across a bound (to first order), which
  * the continuous-time method alone cannot promise at a finite dt.
  *
- * Three readings of reference §6 that its text leaves open, chosen so that the
+ * Two readings of reference §6 that its text leaves open, chosen so that the
  * scale corrects the discretisation and never the priorities:
  * - A task that the chosen candidate already violates (reference §5: no
  *   candidate could keep it valid together with the tasks above it) has
@@ -19,6 +19,7 @@
  */
 #include "solver_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 /* The largest alpha keeping task's sigma + alpha * dt * rate inside its set;
  * with acceleration limits, within what they can still stop (motion.c). */
@@ -67,7 +68,7 @@ sbik_real sbik_safety_scale(const sbik_solver_impl *s, const sbik_real *qdot, sb
     for (int t = 0; t < s->ntasks; t++) {
         const sbik_task_record *task = &s->task[t];
         if (task->kind != SBIK_KIND_SET || ((violated >> t) & 1u)) continue;
-        sbik_real rate = sbik_dot(n, task->J, qdot);
+        sbik_real rate = sbik_vdot(n, task->J, qdot);
         sbik_real a = set_scale(s, task, rate, dt);
         if (a < alpha) {
             alpha = a;

@@ -7,19 +7,15 @@
 #include "solver_internal.h"
 #include "svd_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 void sbik_params_default(sbik_params *params)
 {
     if (!params) return;
     params->eps = SBIK_R(1e-2);
     params->lambda_max = SBIK_R(5e-2);
-#ifdef SBIK_USE_FLOAT
-    params->tol = SBIK_R(1e-5);
-    params->vtol = SBIK_R(1e-5);
-#else
-    params->tol = SBIK_R(1e-9);
-    params->vtol = SBIK_R(1e-9);
-#endif
+    params->tol = SBIK_DEFAULT_TOL;
+    params->vtol = SBIK_DEFAULT_TOL;
 }
 
 static sbik_status check_params(const sbik_params *p)
@@ -273,6 +269,25 @@ sbik_status sbik_solver_set_safety(sbik_solver *handle, int enabled)
     return SBIK_OK;
 }
 
+sbik_status sbik_solver_set_warm_start(sbik_solver *handle, int enabled)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
+    solver->warm_start = enabled;
+    return SBIK_OK;
+}
+
+sbik_status sbik_solver_reset_warm_start(sbik_solver *handle)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
+    sbik_status st = check_solver(solver);
+    if (st != SBIK_OK) return st;
+    for (int t = 0; t < SBIK_MAX_TASKS; t++) solver->warm_cols[t] = 0;
+    return SBIK_OK;
+}
+
 sbik_status sbik_solver_set_speed_limits(sbik_solver *handle, const sbik_real *qdmax)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
@@ -468,12 +483,13 @@ static void reference_velocity(sbik_solver_impl *s, int t)
     }
 }
 
-void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
-                     sbik_real *y, sbik_outcome *out)
+/* y = J^+ rhs from the factorisation of the rows x n J in s->svd, which
+ * sbik_svd_factor or _from returned st for. */
+static void pinv_of_factor(sbik_solver_impl *s, int rows, sbik_status st, const sbik_real *rhs,
+                           sbik_real *y, sbik_outcome *out)
 {
     int n = s->n;
     sbik_damping d = sbik_solver_damping(s);
-    sbik_status st = sbik_svd_factor(rows, n, J, 0, &s->svd, NULL);
     for (int i = 0; i < n; i++) y[i] = 0;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes and finiteness are checked */
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
@@ -483,10 +499,37 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
         if (sbik_damping_acts(&d, sv)) out->damped = 1;
         sbik_real g = sbik_damping_gain(&d, sv);
         if (g == 0) continue;
-        sbik_real c = g * sbik_dot(rows, sbik_svd_ucol(&s->svd, j), rhs);
+        sbik_real c = g * sbik_vdot(rows, sbik_svd_ucol(&s->svd, j), rhs);
         const sbik_real *v = sbik_svd_vcol(&s->svd, j);
         for (int i = 0; i < n; i++) y[i] += c * v[i];
     }
+}
+
+void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sbik_real *rhs,
+                     sbik_real *y, sbik_outcome *out)
+{
+    sbik_status st = sbik_svd_factor(rows, s->n, J, 0, &s->svd, NULL);
+    pinv_of_factor(s, rows, st, rhs, y, out);
+}
+
+/* sbik_apply_pinv for task t, started from its kept factor when warm start
+ * is on; the new factor is kept, re-orthonormalised. */
+static void task_pinv(sbik_solver_impl *s, int t, sbik_outcome *out)
+{
+    const sbik_task_record *task = &s->task[t];
+    if (!s->warm_start) {
+        sbik_apply_pinv(s, task->rows, task->J, s->sigma_ref[t], s->y[t], out);
+        return;
+    }
+    int cols = task->rows < s->n ? task->rows : s->n;
+    const sbik_real *Q = s->warm_cols[t] == cols ? s->warm_q[t] : NULL;
+    sbik_status st = sbik_svd_factor_from(task->rows, s->n, task->J, Q, 0, &s->svd, NULL);
+    pinv_of_factor(s, task->rows, st, s->sigma_ref[t], s->y[t], out);
+    s->warm_cols[t] = 0;
+    if (SBIK_FAILED(st)) return;
+    memcpy(s->warm_q[t], s->svd.v, (size_t)(cols * cols) * sizeof *s->svd.v);
+    sbik_svd_reorthonormalise(cols, s->warm_q[t]);
+    s->warm_cols[t] = cols;
 }
 
 /* y_t = J_t^+ sigma_ref,t, once per step. A scalar task's 1 x n Jacobian
@@ -497,16 +540,12 @@ static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
     const sbik_task_record *task = &s->task[t];
     int n = s->n;
     if (task->rows > 1) {
-        sbik_apply_pinv(s, task->rows, task->J, s->sigma_ref[t], s->y[t], out);
+        task_pinv(s, t, out);
         return;
     }
     sbik_damping d = sbik_solver_damping(s);
-    /* ||J|| as sqrt(J . J) while the square is a normal number (a Jacobian
-     * row, in any sane units); sbik_norm's scaling only where it could
-     * overflow or lose bits to underflow. */
-    sbik_real sv2 = sbik_dot(n, task->J, task->J);
-    int plain = sbik_square_is_safe(sv2);
-    sbik_real sv = plain ? sbik_sqrt(sv2) : sbik_norm(n, task->J);
+    int plain;
+    sbik_real sv = sbik_vnorm(n, task->J, &plain);
     if (sv < out->min_singular) out->min_singular = sv;
     if (sbik_damping_acts(&d, sv)) out->damped = 1;
     sbik_real g = sbik_damping_gain(&d, sv);
@@ -581,43 +620,94 @@ static sbik_status refuse_call(const sbik_solver_impl *s, sbik_real *qdot, sbik_
     return st;
 }
 
-/* A caller whose sbik_report (or limits) differ is refused, and so is the
- * solver from then on; nothing is written. */
-sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *qdot,
-                                 sbik_report *report, sbik_abi abi)
+/* The guards of a step's call: NULL, the solver's state, the caller's
+ * configuration (a caller whose sbik_report or limits differ is refused,
+ * and so is the solver from then on; nothing is written), then the step's
+ * inputs. SBIK_OK when the step may run. */
+static sbik_status admit_step(sbik_solver_impl *s, sbik_real dt, sbik_real *qdot,
+                              sbik_report *report, const sbik_abi *abi)
 {
-    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
-    int abi_ok = sbik_abi_check(&abi, sizeof(sbik_report)) == SBIK_OK;
-    if (!solver || !qdot) return refuse_call(solver, qdot, report, abi_ok, SBIK_ERR_NULL);
-    sbik_status guard = check_solver(solver);
+    int abi_ok = sbik_abi_check(abi, sizeof(sbik_report)) == SBIK_OK;
+    if (!s || !qdot) return refuse_call(s, qdot, report, abi_ok, SBIK_ERR_NULL);
+    sbik_status guard = check_solver(s);
     if (guard == SBIK_OK && !abi_ok) {
-        solver->abi_state = SBIK_ABI_STATE_REFUSED;
+        s->abi_state = SBIK_ABI_STATE_REFUSED;
         guard = SBIK_ERR_CONFIG;
     }
-    if (guard != SBIK_OK) return refuse_call(solver, qdot, report, abi_ok, guard);
-    sbik_solver_impl *s = solver;
+    if (guard != SBIK_OK) return refuse_call(s, qdot, report, abi_ok, guard);
     sbik_status st = validate_step(s, dt);
     if (st != SBIK_OK) {
         fail_step(s, qdot, report);
         clear_fed(s);
-        return st;
     }
-    int n = s->n;
-    s->stepping = 1;
+    return st;
+}
 
-    sbik_tree tree;
-    build_tree(s, &tree);
-
-    sbik_outcome out;
-    memset(&out, 0, sizeof out);
-    out.min_singular = SBIK_REAL_MAX;
-    out.keep_mask = sbik_motion_keep_mask(s, &tree);
-    for (int l = 0; l < tree.nlevels; l++) {
-        int t = tree.level_task[l];
+/* reference §3-§5: the tree, every task's own velocity, the candidates and
+ * the choice, into s->best_qdot and out. */
+static void choose_candidate(sbik_solver_impl *s, sbik_tree *tree, sbik_outcome *out)
+{
+    build_tree(s, tree);
+    memset(out, 0, sizeof *out);
+    out->min_singular = SBIK_REAL_MAX;
+    out->keep_wanted = sbik_motion_keep_mask(s, tree, &out->keep_mask);
+    for (int l = 0; l < tree->nlevels; l++) {
+        int t = tree->level_task[l];
         reference_velocity(s, t);
-        task_velocity(s, t, &out);
+        task_velocity(s, t, out);
     }
-    sbik_enumerate(s, &tree, &out);
+    sbik_enumerate(s, tree, out);
+}
+
+/* reference §6 and §11: the command from the chosen velocity (continuity,
+ * alpha, the motion limits) into qdot; returns alpha. */
+static sbik_real shape_command(sbik_solver_impl *s, sbik_real dt, sbik_outcome *out,
+                               sbik_real *qdot, sbik_motion_report *motion, sbik_limit *limit)
+{
+    if (sbik_motion_select(s, out)) motion->acted |= SBIK_MOTION_KEPT;
+    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out->best_violated, limit)
+                                : 1;
+    for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
+    sbik_motion_limit(s, dt, out->best_violated, qdot, motion, limit);
+    return alpha;
+}
+
+/* What a successful step reports. */
+static void write_report(const sbik_solver_impl *s, const sbik_tree *tree, const sbik_outcome *out,
+                         uint32_t included, uint32_t violated, sbik_real alpha,
+                         const sbik_limit *limit, const sbik_motion_report *motion,
+                         sbik_report *report)
+{
+    memset(report, 0, sizeof *report);
+    for (int i = 0; i < tree->nactive; i++) report->active |= (uint32_t)1 << tree->active_task[i];
+    report->included = included;
+    for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
+    report->violated = violated;
+    report->mask = out->best.mask;
+    report->enumerated = tree->nenumerated;
+    report->candidates = out->candidates;
+    report->saturated = tree->nactive > tree->nenumerated;
+    report->alpha = alpha;
+    report->limiter = limit->kind;
+    report->limit_index = limit->index;
+    report->singular_met = out->min_singular < SBIK_REAL_MAX;
+    report->min_singular = report->singular_met ? out->min_singular : 0;
+    report->damped = out->damped;
+    report->motion = *motion;
+}
+
+sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *qdot,
+                                 sbik_report *report, sbik_abi abi)
+{
+    sbik_solver_impl *s = sbik_solver_impl_of(handle);
+    sbik_status st = admit_step(s, dt, qdot, report, &abi);
+    if (st != SBIK_OK) return st;
+
+    int n = s->n; /* the caller's length of qdot, whatever the trace does */
+    s->stepping = 1;
+    sbik_tree tree;
+    sbik_outcome out;
+    choose_candidate(s, &tree, &out);
     if (out.aborted) {
         /* The trace re-initialised the solver: it is not this step's any more. */
         for (int i = 0; i < n; i++) qdot[i] = 0;
@@ -628,14 +718,10 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
         return SBIK_ERR_STATE;
     }
     s->stepping = 0;
-    sbik_motion_report motion = {0, 1, 1};
-    if (sbik_motion_select(s, &out)) motion.acted |= SBIK_MOTION_KEPT;
 
+    sbik_motion_report motion = {0, 1, 1};
     sbik_limit limit = {SBIK_LIMIT_NONE, -1};
-    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out.best_violated, &limit)
-                                : 1;
-    for (int i = 0; i < n; i++) qdot[i] = alpha * s->best_qdot[i];
-    sbik_motion_limit(s, dt, out.best_violated, qdot, &motion, &limit);
+    sbik_real alpha = shape_command(s, dt, &out, qdot, &motion, &limit);
     if (!sbik_all_finite(n, qdot)) {
         /* The backstop: inside the input range this cannot happen. */
         fail_step(s, qdot, report);
@@ -645,32 +731,14 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
     uint32_t violated = (motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)) != 0
                             ? sbik_motion_violated(s, &tree, qdot)
                             : out.best_violated;
-    uint32_t included = chosen_tasks(&tree, out.best_mask);
+    uint32_t included = chosen_tasks(&tree, out.best.mask);
 
     /* The step succeeded: keep its sides for the hysteresis of the next,
      * its command and choice for the motion rules. */
     for (int t = 0; t < s->ntasks; t++) s->task[t].side = (int)s->step_side[t];
     sbik_motion_commit(s, qdot, included);
     clear_fed(s);
-
-    if (report) {
-        memset(report, 0, sizeof *report);
-        for (int i = 0; i < tree.nactive; i++) report->active |= (uint32_t)1 << tree.active_task[i];
-        report->included = included;
-        for (int t = 0; t < s->ntasks; t++) report->side[t] = s->step_side[t];
-        report->violated = violated;
-        report->mask = out.best_mask;
-        report->enumerated = tree.nenumerated;
-        report->candidates = out.candidates;
-        report->saturated = tree.nactive > tree.nenumerated;
-        report->alpha = alpha;
-        report->limiter = limit.kind;
-        report->limit_index = limit.index;
-        report->singular_met = out.min_singular < SBIK_REAL_MAX;
-        report->min_singular = report->singular_met ? out.min_singular : 0;
-        report->damped = out.damped;
-        report->motion = motion;
-    }
+    if (report) write_report(s, &tree, &out, included, violated, alpha, &limit, &motion, report);
     return out.not_converged ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 

@@ -11,23 +11,13 @@
 #include "sbik/sbik_linalg.h"
 #include "svd_internal.h"
 #include "real_math.h"
+#include "vec.h"
 
 static int dims_ok(int m, int n)
 {
     int big = m > n ? m : n;
     int small = m > n ? n : m;
     return small >= 1 && big <= SBIK_SVD_MAX_ROWS && small <= SBIK_SVD_MAX_COLS;
-}
-
-/* ||x|| as sqrt(x . x) while the square is a normal number (the columns
- * of the small matrices met here); sbik_norm's scaling, with a division
- * per entry, only where the square could overflow or underflow. */
-static sbik_real column_norm(int n, const sbik_real *x)
-{
-    sbik_real x2 = 0;
-    for (int i = 0; i < n; i++) x2 += x[i] * x[i];
-    if (x2 >= SBIK_REAL_MIN && x2 <= 1 / SBIK_REAL_MIN) return sbik_sqrt(x2);
-    return sbik_norm(n, x);
 }
 
 static void swap_columns(sbik_real *a, sbik_real *b, int len)
@@ -124,14 +114,14 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
                               sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
                               sbik_real threshold)
 {
-    sbik_real alpha = sbik_dot(rows, wp, wp);
-    sbik_real beta = sbik_dot(rows, wq, wq);
+    sbik_real alpha = sbik_vdot(rows, wp, wp);
+    sbik_real beta = sbik_vdot(rows, wq, wq);
     if (!sbik_square_is_safe(alpha) || !sbik_square_is_safe(beta)) {
         return orthogonalise_pair_scaled(wp, wq, vp, vq, noise_p, noise_q, rows, cols, threshold);
     }
     sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
     if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
-    sbik_real gamma = sbik_dot(rows, wp, wq);
+    sbik_real gamma = sbik_vdot(rows, wp, wq);
     if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
     sbik_real zeta = (beta - alpha) / (2 * gamma);
     return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
@@ -139,19 +129,12 @@ static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_
 
 /*
  * W = A (m >= n) or A^T, column-major, scaled by 2^-e when A's largest
- * entry is outside [2^-SCALE_BITS, 2^SCALE_BITS]: then the largest entry
+ * entry is outside [SBIK_SCALE_LOW, SBIK_SCALE_HIGH] (real_math.h): then the largest entry
  * of W is in [1/2, 1), so no column's square overflows and a matrix of
  * denormals keeps all its bits. A power of two scales exactly (but for
  * entries that fall below the smallest normal, far under eps of the
  * largest). Returns e (0: not scaled, the common case, one pass).
  */
-#ifdef SBIK_USE_FLOAT
-#define SCALE_HIGH 0x1p40f /* 2^SCALE_BITS, SCALE_BITS = 40 */
-#define SCALE_LOW 0x1p-40f
-#else
-#define SCALE_HIGH 0x1p300 /* 2^SCALE_BITS, SCALE_BITS = 300 */
-#define SCALE_LOW 0x1p-300
-#endif
 static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_real *w)
 {
     int rows = transposed ? n : m;
@@ -172,7 +155,7 @@ static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_re
             }
         }
     }
-    if (largest == 0 || (largest >= SCALE_LOW && largest <= SCALE_HIGH)) return 0;
+    if (largest == 0 || (largest >= SBIK_SCALE_LOW && largest <= SBIK_SCALE_HIGH)) return 0;
     int e = 0;
     (void)sbik_frexp(largest, &e);
     for (int i = 0; i < m * n; i++) w[i] = sbik_ldexp(w[i], -e);
@@ -191,7 +174,7 @@ static int collect_values(sbik_svd_work *work, int shift)
     /* A column down to its rounding error is a zero singular value. */
     sbik_real *s = work->s;
     for (int j = 0; j < cols; j++) {
-        s[j] = column_norm(rows, w + j * rows);
+        s[j] = sbik_vnorm(rows, w + j * rows, NULL);
         if (!(s[j] > noise[j])) s[j] = 0;
     }
     for (int j = 0; j < cols - 1; j++) {
@@ -225,34 +208,30 @@ static int collect_values(sbik_svd_work *work, int shift)
     return 1;
 }
 
-sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
-                            sbik_svd_work *work, int *sweeps)
+/* W <- W Q and v <- Q for the cols x cols orthonormal Q (column-major, as
+ * v): Jacobi then starts from A's factor in Q's basis. */
+static void start_from(sbik_svd_work *work, const sbik_real *Q)
 {
-    if (!A || !work) return SBIK_ERR_NULL;
-    if (!dims_ok(m, n)) return SBIK_ERR_SIZE;
-    if (max_sweeps == 0) max_sweeps = SBIK_SVD_MAX_SWEEPS;
-    if (max_sweeps < 1 || max_sweeps > SBIK_SVD_MAX_SWEEPS) return SBIK_ERR_PARAM;
-    if (!sbik_all_finite(m * n, A)) return SBIK_ERR_NONFINITE;
-
-    int transposed = m < n;
-    int rows = transposed ? n : m;
-    int cols = transposed ? m : n;
+    int rows = work->rows, cols = work->cols;
     sbik_real *w = work->w;
-    sbik_real *v = work->v;
-    work->m = m;
-    work->n = n;
-    work->rows = rows;
-    work->cols = cols;
-    work->transposed = transposed;
+    sbik_real row[SBIK_SVD_MAX_COLS];
+    for (int i = 0; i < rows; i++) {
+        for (int j = 0; j < cols; j++) {
+            sbik_real acc = 0;
+            for (int k = 0; k < cols; k++) acc += w[k * rows + i] * Q[j * cols + k];
+            row[j] = acc;
+        }
+        for (int j = 0; j < cols; j++) w[j * rows + i] = row[j];
+    }
+    for (int i = 0; i < cols * cols; i++) work->v[i] = Q[i];
+}
 
-    /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
-     * storage as it stands. */
-    int shift = load_scaled(m, n, A, transposed, w);
-    for (int i = 0; i < cols * cols; i++) v[i] = 0;
-    for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
-    sbik_real *noise = work->noise;
-    for (int j = 0; j < cols; j++) noise[j] = SBIK_REAL_EPSILON * column_norm(rows, w + j * rows);
-
+/* Sweeps until no pair rotates or max_sweeps; returns whether the last
+ * sweep still rotated, the count into *sweeps. */
+static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
+{
+    int rows = work->rows, cols = work->cols;
+    sbik_real *w = work->w, *v = work->v, *noise = work->noise;
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
      * factor rows allows for the rounding of a dot product of that length. */
     sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)rows;
@@ -269,9 +248,79 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
             }
         }
     }
+    *sweeps = sweep;
+    return rotated;
+}
+
+sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_real *Q,
+                                 int max_sweeps, sbik_svd_work *work, int *sweeps)
+{
+    if (!A || !work) return SBIK_ERR_NULL;
+    if (!dims_ok(m, n)) return SBIK_ERR_SIZE;
+    if (max_sweeps == 0) max_sweeps = SBIK_SVD_MAX_SWEEPS;
+    if (max_sweeps < 1 || max_sweeps > SBIK_SVD_MAX_SWEEPS) return SBIK_ERR_PARAM;
+    if (!sbik_all_finite(m * n, A)) return SBIK_ERR_NONFINITE;
+
+    int transposed = m < n;
+    int rows = transposed ? n : m;
+    int cols = transposed ? m : n;
+    sbik_real *v = work->v;
+    work->m = m;
+    work->n = n;
+    work->rows = rows;
+    work->cols = cols;
+    work->transposed = transposed;
+
+    /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
+     * storage as it stands. */
+    int shift = load_scaled(m, n, A, transposed, work->w);
+    if (Q) {
+        start_from(work, Q);
+    } else {
+        for (int i = 0; i < cols * cols; i++) v[i] = 0;
+        for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
+    }
+    sbik_real *noise = work->noise;
+    for (int j = 0; j < cols; j++) {
+        noise[j] = SBIK_REAL_EPSILON * sbik_vnorm(rows, work->w + j * rows, NULL);
+    }
+    int sweep;
+    int rotated = run_sweeps(work, max_sweeps, &sweep);
     if (!collect_values(work, shift)) return SBIK_ERR_RANGE;
     if (sweeps) *sweeps = sweep;
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
+}
+
+sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
+                            sbik_svd_work *work, int *sweeps)
+{
+    return sbik_svd_factor_from(m, n, A, NULL, max_sweeps, work, sweeps);
+}
+
+/* Q (cols x cols, column-major) <- its columns made orthonormal again by
+ * modified Gram-Schmidt, twice (the rounding of a period's rotations would
+ * otherwise add up over a long run). A column that has lost its length
+ * (cannot happen for a product of rotations) makes the whole Q the
+ * identity. */
+void sbik_svd_reorthonormalise(int cols, sbik_real *Q)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        for (int j = 0; j < cols; j++) {
+            sbik_real *qj = Q + j * cols;
+            for (int k = 0; k < j; k++) {
+                const sbik_real *qk = Q + k * cols;
+                sbik_real d = sbik_vdot(cols, qk, qj);
+                for (int i = 0; i < cols; i++) qj[i] -= d * qk[i];
+            }
+            sbik_real len = sbik_vnorm(cols, qj, NULL);
+            if (!(len > SBIK_R(0.5))) {
+                for (int i = 0; i < cols * cols; i++) Q[i] = 0;
+                for (int i = 0; i < cols; i++) Q[i * cols + i] = 1;
+                return;
+            }
+            for (int i = 0; i < cols; i++) qj[i] /= len;
+        }
+    }
 }
 
 /* Column j of W <- the coordinate vector e with the columns before j
@@ -284,7 +333,7 @@ static sbik_real residual_of(sbik_svd_work *work, int j, int e)
     for (int pass = 0; pass < 2; pass++) {
         for (int k = 0; k < j; k++) {
             const sbik_real *b = work->w + k * rows;
-            sbik_real d = sbik_dot(rows, b, u);
+            sbik_real d = sbik_vdot(rows, b, u);
             for (int i = 0; i < rows; i++) u[i] -= d * b[i];
         }
     }

@@ -41,8 +41,7 @@ void la_orthogonal(test_rng *rng, int n, double *Q)
     }
 }
 
-void la_compose(int m, int n, int k, const double *Q1, const double *s, const double *Q2,
-                double *A)
+void la_compose(int m, int n, int k, const double *Q1, const double *s, const double *Q2, double *A)
 {
     for (int i = 0; i < m; i++) {
         for (int j = 0; j < n; j++) {
@@ -117,7 +116,8 @@ double la_recon_err(int m, int n, const sbik_real *A, const sbik_real *U, const 
     for (int i = 0; i < m; i++) {
         for (int j = 0; j < n; j++) {
             double x = 0.0;
-            for (int k = 0; k < r; k++) x += (double)U[i * r + k] * (double)s[k] * (double)V[j * r + k];
+            for (int k = 0; k < r; k++)
+                x += (double)U[i * r + k] * (double)s[k] * (double)V[j * r + k];
             double d = x - (double)A[i * n + j];
             acc += d * d;
         }
@@ -162,23 +162,4 @@ void la_guard_free(la_guarded *g)
 {
     free(g->raw);
     g->raw = NULL;
-}
-
-void la_poison(void *p, size_t size)
-{
-    memset(p, LA_UNTOUCHED, size);
-}
-
-int la_untouched(const void *p, size_t size)
-{
-    static unsigned char pattern[4096];
-    if (pattern[0] != LA_UNTOUCHED) memset(pattern, LA_UNTOUCHED, sizeof pattern);
-    const unsigned char *b = p;
-    while (size > 0) {
-        size_t len = size < sizeof pattern ? size : sizeof pattern;
-        if (memcmp(b, pattern, len) != 0) return 0;
-        b += len;
-        size -= len;
-    }
-    return 1;
 }

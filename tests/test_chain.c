@@ -16,9 +16,8 @@
 #include "sbik_test.h"
 #include "sbik/sbik_chain.h"
 #include "../tools/kin/desc.h"
-#include "../tools/gym/gym.h"
+#include "../tools/fixtures/gym_arm.h"
 
-#define PI 3.14159265358979323846
 
 #ifdef SBIK_USE_FLOAT
 #define FK_TOL 3e-5
@@ -34,7 +33,9 @@ static sbik_chain chain;
 
 /* ---- the reference: 4x4 homogeneous matrices, double ---- */
 
-typedef struct { double m[4][4]; } mat4;
+typedef struct {
+    double m[4][4];
+} mat4;
 
 static mat4 mat4_identity(void)
 {
@@ -105,7 +106,10 @@ static mat4 joint_mat(const sbik_joint_spec *j, double v)
          * written as a change of basis: R = B Rz(v) B^T, B's third column u. */
         double w[3] = {u[0] / len, u[1] / len, u[2] / len}, e1[3], e2[3];
         double pick[3] = {1, 0, 0};
-        if (fabs(w[0]) > 0.6) { pick[0] = 0; pick[1] = 1; }
+        if (fabs(w[0]) > 0.6) {
+            pick[0] = 0;
+            pick[1] = 1;
+        }
         e1[0] = pick[1] * w[2] - pick[2] * w[1];
         e1[1] = pick[2] * w[0] - pick[0] * w[2];
         e1[2] = pick[0] * w[1] - pick[1] * w[0];
@@ -278,7 +282,7 @@ static void random_frame(test_rng *rng, sbik_frame_spec *f)
 {
     for (int k = 0; k < 3; k++) {
         f->xyz[k] = (sbik_real)test_rng_range(rng, -0.5, 0.5);
-        f->rpy[k] = (sbik_real)test_rng_range(rng, -PI, PI);
+        f->rpy[k] = (sbik_real)test_rng_range(rng, -TEST_PI, TEST_PI);
     }
 }
 
@@ -294,7 +298,7 @@ static void random_chain(test_rng *rng, int n, sbik_joint_spec *joints, sbik_cha
         if (test_rng_uniform(rng) < 0.3) j->type = (sbik_joint_type)(1 - j->type);
         j->form = (sbik_joint_form)(i % 3);
         j->a = (sbik_real)test_rng_range(rng, -0.5, 0.5);
-        j->alpha = (sbik_real)test_rng_range(rng, -PI, PI);
+        j->alpha = (sbik_real)test_rng_range(rng, -TEST_PI, TEST_PI);
         j->fixed = (sbik_real)test_rng_range(rng, -0.5, 0.5);
         j->offset = (sbik_real)test_rng_range(rng, -1, 1);
         random_frame(rng, &j->origin);
@@ -395,7 +399,7 @@ static void test_zero_poses_match_the_published_geometry(void **state)
     /* The Panda's elbow at q4 = -pi/2 (others zero): the forearm horizontal,
      * so the wrist centre (frame 5) is 0.384 m out from the elbow (x =
      * 0.0825) and the -0.0825 offset lifts it: z = 0.333 + 0.316 + 0.0825. */
-    sbik_real q[7] = {0, 0, 0, (sbik_real)(-PI / 2), 0, 0, 0};
+    sbik_real q[7] = {0, 0, 0, (sbik_real)(-TEST_PI / 2), 0, 0, 0};
     assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
     assert_int_equal(sbik_chain_frame(&chain, 5, NULL, p), SBIK_OK);
     const sbik_real wrist[3] = {SBIK_R(0.4665), 0, SBIK_R(0.7315)};
@@ -452,8 +456,8 @@ static void test_init_refuses_a_caller_of_another_configuration(void **state)
         sbik_abi abi = SBIK_ABI_OF(sbik_chain);
         if (which == 0) abi.object_size += 8;
         if (which == 1) abi.max_joints += 1;
-        if (which == 2) abi.scalar = abi.scalar == SBIK_SCALAR_FLOAT ? SBIK_SCALAR_DOUBLE
-                                                                      : SBIK_SCALAR_FLOAT;
+        if (which == 2)
+            abi.scalar = abi.scalar == SBIK_SCALAR_FLOAT ? SBIK_SCALAR_DOUBLE : SBIK_SCALAR_FLOAT;
         if (which == 3) abi.max_tasks += 1;
         memset(&chain, 0, sizeof chain);
         assert_int_equal(sbik_chain_init_abi(&chain, &d, abi), SBIK_ERR_CONFIG);

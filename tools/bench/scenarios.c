@@ -13,9 +13,6 @@
 #define BENCH_COS cos
 #endif
 
-#define BENCH_PI 3.14159265358979323846
-#define BENCH_DEG(x) ((sbik_real)((x) * (BENCH_PI / 180.0)))
-
 const char *bench_name(bench_id id)
 {
     switch (id) {
@@ -43,10 +40,8 @@ static void dh_link(sbik_real a, sbik_real d, sbik_real alpha, sbik_real theta, 
 {
     sbik_real ct = BENCH_COS(theta), st = BENCH_SIN(theta);
     sbik_real ca = BENCH_COS(alpha), sa = BENCH_SIN(alpha);
-    sbik_real t[16] = {ct, -st * ca, st * sa,  a * ct,
-                       st, ct * ca,  -ct * sa, a * st,
-                       0,  sa,       ca,       d,
-                       0,  0,        0,        1};
+    sbik_real t[16] = {ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st,
+                       0,  sa,       ca,      d,      0,  0,       0,        1};
     memcpy(T, t, sizeof t);
 }
 
