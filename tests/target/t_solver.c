@@ -180,6 +180,50 @@ static void paper_step_measured(void)
     printf("measure: paper case step stack: %lu bytes\n", (unsigned long)stack);
 }
 
+/* A 6-row task on a smooth 7-joint path (1 kHz), its step cold and with
+ * the warm start of its pseudoinverse: the mean over 200 periods after
+ * 50 of settling. Printed, not asserted, but the two must agree. */
+static void path_jacobian(int k, sbik_real *J)
+{
+    float t = 0.001f * (float)k;
+    for (int r = 0; r < 6; r++) {
+        for (int j = 0; j < 7; j++) {
+            J[r * 7 + j] = sinf(0.9f * (float)(r + 1) + 1.7f * (float)(j + 1) + t * (1 + 0.1f * (float)r)) +
+                           (r == j ? 1.5f : 0.0f);
+        }
+    }
+}
+
+static uint64_t path_mean(int warm, sbik_real *last)
+{
+    static const sbik_real err[6] = {0.02f, -0.01f, 0.03f, 0.05f, -0.02f, 0.01f};
+    sbik_real J[42];
+    uint64_t total = 0;
+    const uint64_t overhead = measure_overhead();
+    CHECK_EQ(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_add_equality(&solver, 6, 1, NULL), SBIK_OK);
+    CHECK_EQ(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+    CHECK_EQ(sbik_solver_set_warm_start(&solver, warm), SBIK_OK);
+    for (int k = 0; k < 250; k++) {
+        path_jacobian(k, J);
+        CHECK_EQ(sbik_solver_feed_equality(&solver, 0, J, err, NULL), SBIK_OK);
+        uint64_t t0 = sbik_port_now_ns();
+        CHECK_EQ(sbik_solver_step(&solver, SBIK_R(0.001), last, NULL), SBIK_OK);
+        uint64_t t1 = sbik_port_now_ns();
+        if (k >= 50) total += t1 - t0 - overhead;
+    }
+    return total / 200;
+}
+
+static void warm_path_measured(void)
+{
+    sbik_real cold[7], warm[7];
+    uint64_t c = path_mean(0, cold), w = path_mean(1, warm);
+    for (int i = 0; i < 7; i++) CHECK(fabsf(cold[i] - warm[i]) <= 1e-3f * (1 + fabsf(cold[i])));
+    printf("measure: 6x7 task on a smooth path, step: cold %lu, warm %lu instructions (mean)\n",
+           (unsigned long)c, (unsigned long)w);
+}
+
 void suite_solver(void)
 {
     check_run("solver: paper case study (reference §8)", paper_case_study);
@@ -188,4 +232,5 @@ void suite_solver(void)
     check_run("solver: the invalid candidate is erased (reference §5)", invalid_candidate_is_erased);
     check_run("solver: NaN refused, then recovers (reference §7)", nonfinite_refused_then_recovers);
     check_run("solver: paper step measured", paper_step_measured);
+    check_run("solver: warm-started 6x7 pinv measured", warm_path_measured);
 }
