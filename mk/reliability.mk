@@ -151,7 +151,7 @@ coverage:
 # TARGET_ELF); the longest path from a step and from a controller cycle
 # (tools/stack/README.md).
 STACK_DIR := $(ARM_BUILD)/stack
-STACK_EXTERNALS := memcpy memset memmove sqrtf ldexpf frexpf sinf cosf atan2f __aeabi_uldivmod
+STACK_EXTERNALS := memcpy memset memmove sqrtf floorf ldexpf frexpf sinf cosf atan2f __aeabi_uldivmod
 stack: $(TARGET_ELF)
 	@rm -rf $(STACK_DIR) && mkdir -p $(STACK_DIR)
 	@set -e; for f in $(LIB_SRC); do \
