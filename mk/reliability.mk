@@ -150,7 +150,8 @@ coverage:
 # ---- static stack bound (Cortex-M4F) ----
 # The library compiled as `make cortex-m4` does, plus -fcallgraph-info=su;
 # the frames of what the archive needs from outside (newlib, libgcc) from the
-# disassembly of the linked test image (port.mk's TARGET_ELF); the longest path from a step and from a controller cycle
+# disassembly of the linked test image (port.mk's TARGET_ELF); the longest
+# path from a step and from a controller cycle
 # (tools/stack/README.md).
 STACK_DIR := $(ARM_BUILD)/stack
 stack: $(TARGET_ELF)
