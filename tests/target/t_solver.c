@@ -188,8 +188,9 @@ static void path_jacobian(int k, sbik_real *J)
     float t = 0.001f * (float)k;
     for (int r = 0; r < 6; r++) {
         for (int j = 0; j < 7; j++) {
-            J[r * 7 + j] = sinf(0.9f * (float)(r + 1) + 1.7f * (float)(j + 1) + t * (1 + 0.1f * (float)r)) +
-                           (r == j ? 1.5f : 0.0f);
+            J[r * 7 + j] =
+                sinf(0.9f * (float)(r + 1) + 1.7f * (float)(j + 1) + t * (1 + 0.1f * (float)r)) +
+                (r == j ? 1.5f : 0.0f);
         }
     }
 }
