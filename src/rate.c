@@ -97,11 +97,61 @@ static void set_outcome(sbik_rate *rate, sbik_rate_outcome outcome, int tripped)
     sbik_port_critical_exit(state);
 }
 
+/* The release of the next cycle. Under SKIP, when the previous cycle ended
+ * past it (or the caller paused between runs), resume on the first release
+ * not yet passed, as a timer counting expirations would, and count the
+ * releases dropped in *missed. The decision uses the cycle's end, not a
+ * fresh clock read, so a cycle that met its deadline never causes a drop. */
+static uint64_t next_release(sbik_rate *rate, uint64_t last_end, uint64_t *missed)
+{
+    const uint64_t period = rate->config.period_ns;
+    uint64_t release = rate->origin_ns + rate->next * period;
+
+    *missed = 0;
+    if (rate->config.policy == SBIK_OVERRUN_SKIP && last_end > release) {
+        const uint64_t k = (last_end - rate->origin_ns + period - 1) / period;
+        *missed = k - rate->next;
+        rate->next = k;
+        release = rate->origin_ns + k * period;
+    }
+    return release;
+}
+
+/* One cycle at release: wait for it, call fn, account for it. Returns
+ * whether fn asked to stop; *end is when it ended, *overrun whether it
+ * ended past its deadline. */
+static int run_cycle(sbik_rate *rate, uint64_t release, uint64_t missed, sbik_rate_cycle_fn fn,
+                     void *user, uint64_t *end, int *overrun)
+{
+    sbik_rate_tick tick;
+    uint32_t c0 = 0, c1 = 0;
+    int have_cycles;
+    int stop_asked;
+
+    sbik_port_wait_until_ns(release);
+    tick.missed = missed;
+    tick.cycle = rate->next;
+    tick.release_ns = release;
+    tick.elapsed_ns = release - rate->origin_ns;
+    tick.start_ns = sbik_port_now_ns();
+    have_cycles = sbik_port_cycles(&c0);
+
+    stop_asked = fn(user, &tick);
+
+    *end = sbik_port_now_ns();
+    if (have_cycles) {
+        have_cycles = sbik_port_cycles(&c1);
+    }
+    *overrun = *end > release + rate->config.period_ns;
+    account(rate, &tick, *end, have_cycles, c1 - c0, *overrun);
+    rate->next += 1;
+    return stop_asked;
+}
+
 sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn fn,
                           sbik_rate_stop_fn stop, void *user)
 {
     uint64_t done;
-    uint64_t period;
     uint64_t last_end;
 
     if (rate == NULL || fn == NULL) {
@@ -116,7 +166,6 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
     if (cycles == 0) {
         return SBIK_ERR_SIZE;
     }
-    period = rate->config.period_ns;
     if (!rate->started) {
         rate->origin_ns = sbik_port_now_ns();
         rate->next = 0;
@@ -129,44 +178,10 @@ sbik_status sbik_rate_run(sbik_rate *rate, uint64_t cycles, sbik_rate_cycle_fn f
     }
 
     for (done = 0; done < cycles; ++done) {
-        sbik_rate_tick tick;
-        uint64_t release = rate->origin_ns + rate->next * period;
-        uint64_t end;
-        uint32_t c0 = 0, c1 = 0;
-        int have_cycles;
-        int stop_asked;
+        uint64_t missed;
+        const uint64_t release = next_release(rate, last_end, &missed);
         int overrun;
-
-        tick.missed = 0;
-        if (rate->config.policy == SBIK_OVERRUN_SKIP && last_end > release) {
-            /* The previous cycle ended past its deadline (this release), or
-             * the caller paused between runs: resume on the first release
-             * not yet passed, as a timer counting expirations would. The
-             * decision uses the cycle's end, not a fresh clock read, so a
-             * cycle that met its deadline never causes a drop. */
-            const uint64_t k = (last_end - rate->origin_ns + period - 1) / period;
-            tick.missed = k - rate->next;
-            rate->next = k;
-            release = rate->origin_ns + k * period;
-        }
-        sbik_port_wait_until_ns(release);
-
-        tick.cycle = rate->next;
-        tick.release_ns = release;
-        tick.elapsed_ns = release - rate->origin_ns;
-        tick.start_ns = sbik_port_now_ns();
-        have_cycles = sbik_port_cycles(&c0);
-
-        stop_asked = fn(user, &tick);
-
-        end = sbik_port_now_ns();
-        if (have_cycles) {
-            have_cycles = sbik_port_cycles(&c1);
-        }
-        overrun = end > release + period;
-        last_end = end;
-        account(rate, &tick, end, have_cycles, c1 - c0, overrun);
-        rate->next += 1;
+        const int stop_asked = run_cycle(rate, release, missed, fn, user, &last_end, &overrun);
 
         if (overrun && rate->config.watchdog_overruns > 0 &&
             rate->stats.consecutive_overruns >= rate->config.watchdog_overruns) {
