@@ -14,7 +14,9 @@
  * Critical section: PRIMASK, saved and restored, so sections nest.
  *
  * Configuration (-D): SBIK_PORT_CPU_HZ, the processor clock (default
- * 25000000, mps2-an386's); SBIK_PORT_TICK_HZ (default 1000).
+ * 25000000, mps2-an386's); SBIK_PORT_TICK_HZ (default 1000);
+ * SBIK_PORT_WRAP_GUARD, the clocks either side of a SysTick wrap in which a
+ * clock reading is retried (default 16, see clocks_now).
  * The application calls sbik_port_init once, with interrupts enabled
  * afterwards (the default after reset).
  */
@@ -27,6 +29,10 @@
 #define SBIK_PORT_TICK_HZ 1000u
 #endif
 
+#ifndef SBIK_PORT_WRAP_GUARD
+#define SBIK_PORT_WRAP_GUARD 16u
+#endif
+
 #define SBIK_PORT_RELOAD (SBIK_PORT_CPU_HZ / SBIK_PORT_TICK_HZ - 1u)
 
 #if SBIK_PORT_CPU_HZ % SBIK_PORT_TICK_HZ != 0
@@ -34,6 +40,9 @@
 #endif
 #if SBIK_PORT_RELOAD < 1 || SBIK_PORT_RELOAD > 0xFFFFFFu
 #error "SysTick reload out of its 24-bit range: change SBIK_PORT_TICK_HZ"
+#endif
+#if SBIK_PORT_WRAP_GUARD < 1 || SBIK_PORT_RELOAD + 1u < 8u * SBIK_PORT_WRAP_GUARD
+#error "SBIK_PORT_WRAP_GUARD must be at least 1 and at most an eighth of a tick"
 #endif
 
 /* ---- the few core registers used (ARMv7-M ARM, B3.2 and C1.8) ---- */
@@ -111,24 +120,47 @@ int sbik_port_init(void)
     return 0;
 }
 
-/* Processor clocks since sbik_port_init. */
+/* Clocks into the current tick for a counter value. The counter counts
+ * RELOAD..1, 0, then reloads; its interrupt pends as it reaches 0 (ARMv7-M
+ * ARM B3.3, and QEMU's model), so 0 is the first clock of a tick, not the
+ * last one of the previous tick. */
+static uint32_t clocks_into_tick(uint32_t value)
+{
+    return value == 0 ? 0u : SBIK_PORT_RELOAD + 1u - value;
+}
+
+/* Processor clocks since sbik_port_init.
+ *
+ * The tick count and the counter are read with interrupts masked, and the
+ * pending bit says whether the counter has reached 0 since the handler last
+ * ran. That is exact only away from the wrap: on a model whose pending bit
+ * and counter move a few clocks apart (QEMU: the counter parks at 0 or
+ * reloads before or after the interrupt pends), or when a read of the
+ * counter and the pending bit straddle the wrap, the count is one tick off
+ * either way (a period measured 1 ms long, or a difference that wraps).
+ * So a reading within SBIK_PORT_WRAP_GUARD clocks of a wrap, on either side,
+ * is not used: interrupts are let in and the reading is taken again, which
+ * lands past the guard after at most 2 * SBIK_PORT_WRAP_GUARD clocks. On
+ * real hardware the pending bit is set on the clock the counter reaches 0
+ * and the three reads take a few clocks, less than the guard, so outside it
+ * the pending bit and the counter agree. Under QEMU the two are one counter
+ * clock apart (tests/target/t_port.c fails with a guard of 1 and passes
+ * from 2); the default of 16 leaves a margin of eight. The cost is a retry
+ * on 2 * GUARD / (RELOAD + 1) of the readings (0.13 % at the defaults).
+ * The handler must not be held off for a whole tick (a tick is then lost,
+ * as with any tick-extended counter). */
 static uint64_t clocks_now(void)
 {
-    const uint32_t primask = irq_save_disable();
-    uint64_t ticks = tick_count;
-    uint32_t value = SYST_CVR;
-
-    /* The counter reached zero but its interrupt has not run (we masked
-     * it, or it is about to be taken): count that tick here, unless the
-     * reread still shows the zero, the last clock of the old tick. */
-    if (SCB_ICSR & ICSR_PENDSTSET) {
-        value = SYST_CVR;
-        if (value != 0) {
-            ticks += 1u;
+    for (;;) {
+        const uint32_t primask = irq_save_disable();
+        const uint64_t ticks = tick_count;
+        const uint32_t into = clocks_into_tick(SYST_CVR);
+        const uint32_t pending = SCB_ICSR & ICSR_PENDSTSET;
+        irq_restore(primask);
+        if (into >= SBIK_PORT_WRAP_GUARD && into <= SBIK_PORT_RELOAD + 1u - SBIK_PORT_WRAP_GUARD) {
+            return (ticks + (pending != 0u)) * (uint64_t)(SBIK_PORT_RELOAD + 1u) + into;
         }
     }
-    irq_restore(primask);
-    return ticks * (uint64_t)(SBIK_PORT_RELOAD + 1u) + (uint64_t)(SBIK_PORT_RELOAD - value);
 }
 
 uint64_t sbik_port_now_ns(void)

@@ -24,6 +24,7 @@ int main(void)
                                                : " (NOT under -icount shift=0: counts below are"
                                                  " nanoseconds, not instructions)");
 
+    suite_port();
     suite_linalg();
     suite_solver();
     suite_gym();
