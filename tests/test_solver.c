@@ -786,6 +786,31 @@ static void test_work_bound_counts_the_tree(void **state)
     assert_int_equal(wb.candidates, 2);
     assert_int_equal(wb.pinvs, 5);
     assert_int_equal(wb.projector_rows, 2);
+    assert_int_equal(wb.pinv_rows, 5); /* 3 own + 2 projector rows, all 1-row */
+    assert_int_equal(wb.svd_pairs, 0);  /* 1-row pseudoinverses rotate nothing */
+}
+
+/* Multi-row levels: n = 7, two set tasks of one row above a 3-row and a
+ * 6-row equality task. By hand: the 3-row level's projector is built once
+ * per decision of the two set tasks (4 times), the 1-row ones' once and
+ * twice, the 6-row level (last) needs none. Pairs of a sweep: 3 for the
+ * 3-row SVD, 15 for the 6-row one. */
+static void test_work_bound_counts_rows_and_pairs(void **state)
+{
+    (void)state;
+    assert_int_equal(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
+    sbik_set_spec b = upper_set(SBIK_R(1.0), SBIK_R(1.1), 1);
+    assert_int_equal(sbik_solver_add_set(&solver, &b, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_set(&solver, &b, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 6, 1, NULL), SBIK_OK);
+    sbik_work_bound wb;
+    assert_int_equal(sbik_solver_work_bound(&solver, &wb), SBIK_OK);
+    assert_int_equal(wb.candidates, 4);
+    assert_int_equal(wb.pinvs, 4 + 1 + 2 + 4);
+    assert_int_equal(wb.projector_rows, 1 + 2 + 4 * 3);
+    assert_int_equal(wb.pinv_rows, (1 + 1 + 3 + 6) + (1 + 2 + 4 * 3));
+    assert_int_equal(wb.svd_pairs, 3 * (1 + 4) + 15);
 }
 
 /* sbik_params_why names the field a refused parameter set gets wrong, and
@@ -881,6 +906,7 @@ int main(void)
         cmocka_unit_test(test_failed_step_keeps_hysteresis_state),
         cmocka_unit_test(test_identical_inputs_give_identical_outputs),
         cmocka_unit_test(test_work_bound_counts_the_tree),
+        cmocka_unit_test(test_work_bound_counts_rows_and_pairs),
         cmocka_unit_test(test_params_why_names_the_offending_field),
         cmocka_unit_test(test_report_names_the_limiting_joint),
     };

@@ -147,11 +147,19 @@ typedef struct {
  * "unknown" for other values. */
 const char *sbik_limiter_str(sbik_limiter limiter);
 
-/* Worst-case work of a configuration: every set-based task active. */
+/* Worst-case work of a configuration: every set-based task active, every
+ * pseudoinverse on the general path (its Jacobi SVD, closed forms aside).
+ * Multiplied by the per-unit instruction costs of the README's table these
+ * bound a step's instructions (tools/bench/bound.h). */
 typedef struct {
     long candidates;       /* leaves of the candidate tree */
     long pinvs;            /* pseudoinverses (SVDs) of one step */
     long projector_rows;   /* task rows folded into projectors, summed over the tree */
+    long pinv_rows;        /* rows of every pseudoinverse (the tasks' own and the
+                            * projectors'), summed */
+    long svd_pairs;        /* column pairs one Jacobi sweep rotates, summed over the
+                            * pseudoinverses: r (r - 1) / 2 for r = min(rows, n); a
+                            * step's rotations are at most SBIK_SVD_MAX_SWEEPS times this */
 } sbik_work_bound;
 
 /* ---- the solver object ---- */
