@@ -16,7 +16,7 @@
  * Configuration (-D): SBIK_PORT_CPU_HZ, the processor clock (default
  * 25000000, mps2-an386's); SBIK_PORT_TICK_HZ (default 1000);
  * SBIK_PORT_WRAP_GUARD, the clocks either side of a SysTick wrap in which a
- * clock reading is retried (default 16, see clocks_now).
+ * clock reading is retried (default 4, see clocks_now).
  * The application calls sbik_port_init once, with interrupts enabled
  * afterwards (the default after reset).
  */
@@ -30,7 +30,7 @@
 #endif
 
 #ifndef SBIK_PORT_WRAP_GUARD
-#define SBIK_PORT_WRAP_GUARD 16u
+#define SBIK_PORT_WRAP_GUARD 4u
 #endif
 
 #define SBIK_PORT_RELOAD (SBIK_PORT_CPU_HZ / SBIK_PORT_TICK_HZ - 1u)
@@ -145,8 +145,12 @@ static uint32_t clocks_into_tick(uint32_t value)
  * and the three reads take a few clocks, less than the guard, so outside it
  * the pending bit and the counter agree. Under QEMU the two are one counter
  * clock apart (tests/target/t_port.c fails with a guard of 1 and passes
- * from 2); the default of 16 leaves a margin of eight. The cost is a retry
- * on 2 * GUARD / (RELOAD + 1) of the readings (0.13 % at the defaults).
+ * from 2); the default of 4 leaves a margin of two there and covers the
+ * two adjacent loads on hardware. A retry happens on 2 * GUARD / (RELOAD +
+ * 1) of the readings (0.03 % at the defaults) and then delays the reading
+ * by at most 2 * GUARD clocks (320 instructions under QEMU's -icount,
+ * where a 25 MHz clock is 40 instructions): a larger guard would show up
+ * in the target image's instruction counts.
  * The handler must not be held off for a whole tick (a tick is then lost,
  * as with any tick-extended counter). */
 static uint64_t clocks_now(void)

@@ -12,6 +12,7 @@
 #include "sbik/sbik_rate.h"
 #include "../../port/sbik_port.h"
 #include "../../tools/fixtures/gym_arm.h"
+#include "../../tools/bench/bound.h"
 
 #ifndef TARGET_GYM_STEPS
 #define TARGET_GYM_STEPS 15000 /* the whole 15 s run */
@@ -191,6 +192,12 @@ static void gym_worst_step_measured(void)
     CHECK(sbik_all_finite(GYM_DOF, qdot));
     printf("measure: gym-worst step (6 active set tasks, 64 candidates): %lu instructions\n",
            (unsigned long)(t1 - t0 - overhead));
+    {
+        const double bound = bound_of_solver(&bound_m4f, &solver);
+        printf("measure: bound: gym-worst %.0f instructions (bound/measured %.2f)\n", bound,
+               bound / (double)(t1 - t0 - overhead));
+        CHECK((double)(t1 - t0 - overhead) <= bound);
+    }
     worst_feed();
     stack = measure_stack(worst_step_thunk, NULL);
     CHECK_EQ(worst_report.candidates, 64);

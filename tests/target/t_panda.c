@@ -12,6 +12,7 @@
 #include "t_suites.h"
 #include "../../port/sbik_port.h"
 #include "../../tools/bench/panda_scene.h"
+#include "../../tools/bench/bound.h"
 
 static sbik_solver solver;
 static panda_scene scene;
@@ -90,6 +91,13 @@ static void panda_run_measured(void)
            "largest %lu (row %ld, active 0x%lx, %d candidates), over %d periods\n",
            (unsigned long)median_of(counts, PANDA_STEPS + 1), (unsigned long)largest, largest_k,
            (unsigned long)largest_active, largest_candidates, PANDA_STEPS + 1);
+    {
+        /* the bound is of the step; the period adds the chain update and feeds */
+        const double bound = bound_of_solver(&bound_m4f, &solver);
+        printf("measure: bound: panda step %.0f instructions (bound/largest period %.2f)\n",
+               bound, bound / (double)largest);
+        CHECK((double)largest <= bound);
+    }
 }
 
 static void worst_thunk(void *ctx)
@@ -117,6 +125,12 @@ static void panda_worst_measured(void)
     printf("measure: panda-worst period (11 active set tasks, 256 candidates): %lu "
            "instructions\n",
            (unsigned long)(t1 - t0 - overhead));
+    {
+        const double bound = bound_of_solver(&bound_m4f, &solver);
+        printf("measure: bound: panda-worst %.0f instructions (bound/measured period %.2f)\n",
+               bound, bound / (double)(t1 - t0 - overhead));
+        CHECK((double)(t1 - t0 - overhead) <= bound);
+    }
     printf("measure: panda period stack (worst): %lu bytes\n",
            (unsigned long)measure_stack(worst_thunk, NULL));
     printf("measure: sizeof(sbik_chain) = %lu bytes\n", (unsigned long)sizeof(sbik_chain));

@@ -15,9 +15,9 @@
 #include <time.h>
 #include "sbik/sbik.h"
 #include "sweep.h"
+#include "sweep_scene.h"
 
 #define SWEEP_MAX_K 10
-#define SWEEP_ROWS 6
 #define SWEEP_REPS 2000
 
 static sbik_solver sweep_solver;
@@ -36,59 +36,17 @@ static int cmp_samples(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static sbik_real set_row(int task, int joint)
-{
-    return (sbik_real)sin(1.3 * (task + 1) * (joint + 1) + 0.5);
-}
-
-static sbik_real pose_row(int row, int joint)
-{
-    return (sbik_real)cos(0.7 * (row + 1) * (joint + 1) + 0.2 * row);
-}
-
-/* The tasks of cell (k, n); ids 0..k-1 set-based, k the equality. */
-static sbik_status sweep_setup(int k, int n, sbik_method method)
-{
-    sbik_status st = sbik_solver_init(&sweep_solver, n, NULL);
-    if (SBIK_FAILED(st)) return st;
-    for (int t = 0; t < k; t++) {
-        sbik_set_spec sp = {SBIK_R(-1.0), SBIK_R(1.0), SBIK_R(-0.9), SBIK_R(0.9), SBIK_R(2.0), 0};
-        st = sbik_solver_add_set(&sweep_solver, &sp, NULL);
-        if (SBIK_FAILED(st)) return st;
-    }
-    st = sbik_solver_add_equality(&sweep_solver, SWEEP_ROWS, SBIK_R(1.0), NULL);
-    if (SBIK_FAILED(st)) return st;
-    st = sbik_solver_set_safety(&sweep_solver, 0);
-    if (SBIK_FAILED(st)) return st;
-    return sbik_solver_set_method(&sweep_solver, method);
-}
-
-static sbik_status sweep_feed(int k, int n)
-{
-    sbik_real row[SBIK_MAX_JOINTS], J[SWEEP_ROWS * SBIK_MAX_JOINTS], err[SWEEP_ROWS];
-    for (int t = 0; t < k; t++) {
-        for (int j = 0; j < n; j++) row[j] = set_row(t, j);
-        sbik_status st = sbik_solver_feed_set(&sweep_solver, t, row, SBIK_R(0.95));
-        if (SBIK_FAILED(st)) return st;
-    }
-    for (int r = 0; r < SWEEP_ROWS; r++) {
-        err[r] = (sbik_real)(0.01 * (r + 1));
-        for (int j = 0; j < n; j++) J[r * n + j] = pose_row(r, j);
-    }
-    return sbik_solver_feed_equality(&sweep_solver, k, J, err, NULL);
-}
-
 /* Median ns of one step of cell (k, n) by method; its candidates. */
 static int sweep_time(int k, int n, sbik_method method, double budget_ns, double *median,
                       int *candidates)
 {
     sbik_real qdot[SBIK_MAX_JOINTS];
     sbik_report rep;
-    if (SBIK_FAILED(sweep_setup(k, n, method))) return 1;
+    if (SBIK_FAILED(sweep_scene_setup(&sweep_solver, k, n, method))) return 1;
     double spent = 0;
     int reps = 0;
     while (reps < SWEEP_REPS && (reps < 3 || spent < budget_ns)) {
-        if (SBIK_FAILED(sweep_feed(k, n))) return 1;
+        if (SBIK_FAILED(sweep_scene_feed(&sweep_solver, k, n))) return 1;
         double t0 = sweep_now_ns();
         sbik_status st = sbik_solver_step(&sweep_solver, SBIK_R(0.001), qdot, &rep);
         double t1 = sweep_now_ns();
@@ -114,7 +72,7 @@ int bench_sweep(double budget_ns)
     for (int k = 1; k <= SWEEP_MAX_K; k++) {
         for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++) {
             int n = ns[i];
-            if (n > SBIK_MAX_JOINTS || k + 1 > SBIK_MAX_TASKS || SWEEP_ROWS > SBIK_MAX_TASK_ROWS) {
+            if (!sweep_scene_fits(k, n)) {
                 printf("%3d %3d %12s (beyond this build's limits)\n", k, n, "skipped");
                 continue;
             }
