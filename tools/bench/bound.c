@@ -1,27 +1,25 @@
 /*
  * bound.c - the per-unit M4F instruction costs (bound.h) and the bound.
  *
- * Each cost is the largest instructions-per-unit that tests/target/t_bound.c
- * measures for that unit over the sizes it tries (n = 2..12, rows 1..6),
- * rounded up; make target-test prints the measured maxima beside the table
- * and fails when a measurement exceeds it, so a kernel made slower needs a
- * new table, and a kernel made faster leaves the bound valid (and looser).
+ * Where each cost comes from (tests/target/t_bound.c measures them on the
+ * M4F, prints the measured figures beside the table and fails when a
+ * measurement exceeds it: a kernel made slower needs a new table, one made
+ * faster leaves the bound valid and looser):
  *   pair, pair_entry   sbik_svd at one and two sweeps on dense random
- *                      matrices (every pair rotates): the second sweep's
- *                      instructions per pair, split into a fixed part and a
- *                      part per column entry
- *   pinv, pinv_entry   the one-sweep SVD minus that sweep: the set-up, loads
- *                      and values, per matrix and per entry
- *   fold, fold_entry, fold_square, task_entry
- *                      steps of a chain of 1-row equality tasks of random
- *                      dense rows (closed-form folds, no SVD), one level
- *                      more each time: the increment per n^2, and the
- *                      general path's update (4 passes over N per vector
- *                      against the closed form's 2) counted twice
- *   step, candidate, candidate_entry
- *                      steps of k random 1-row set-based tasks, all active,
- *                      with no task below (2^k candidates): the increment
- *                      per candidate once the folds are counted out
+ *                      matrices, n = 2..12, rows 2..6 (the second sweep
+ *                      rotates every pair): instructions per pair rotation,
+ *                      pair_entry the largest slope per column entry,
+ *                      pair the largest remainder; rounded up
+ *   pinv, pinv_entry   the one-sweep SVD less that sweep (set-up, loads,
+ *                      values), the same way per matrix entry; rounded up
+ *   step, task_entry, fold, fold_entry, fold_square, candidate,
+ *   candidate_entry    steps that run no SVD, over n = 2..12: chains of 1 to
+ *                      6 one-row equality tasks of random dense rows (exact
+ *                      folds, and general ones below a damped second row),
+ *                      and 1 to 6 one-row set-based tasks all active (2^k
+ *                      candidates); set so that each such step stays within
+ *                      the table's bound less its SVD terms, with the
+ *                      largest ratio (printed) below 0.9
  */
 #include "bound.h"
 

@@ -16,6 +16,7 @@
 #include "sbik/sbik.h"
 #include "sweep.h"
 #include "sweep_scene.h"
+#include "bound.h"
 
 #define SWEEP_MAX_K 10
 #define SWEEP_REPS 2000
@@ -64,11 +65,12 @@ int bench_sweep(double budget_ns)
 {
     static const int ns[] = {4, 7, 12, 20, 30};
     printf("# sweep: k active set-based tasks (1-row) above a %d-row equality, n joints;\n"
-           "# medians of one step; bound: sbik_solver_work_bound (candidates, pinvs, "
-           "projector rows)\n",
+           "# medians of one step; work: sbik_solver_work_bound (candidates, pinvs, "
+           "projector rows);\n"
+           "# m4f_bound: worst-case Cortex-M4F instructions of a step (tools/bench/bound.h)\n",
            SWEEP_ROWS);
-    printf("%3s %3s %12s %12s %7s %6s %18s\n", "k", "n", "fast_ns", "naive_ns", "ratio", "cand.",
-           "bound");
+    printf("%3s %3s %12s %12s %7s %6s %18s %12s\n", "k", "n", "fast_ns", "naive_ns", "ratio",
+           "cand.", "work", "m4f_bound");
     for (int k = 1; k <= SWEEP_MAX_K; k++) {
         for (size_t i = 0; i < sizeof ns / sizeof ns[0]; i++) {
             int n = ns[i];
@@ -86,8 +88,9 @@ int bench_sweep(double budget_ns)
             char bound[40];
             snprintf(bound, sizeof bound, "%ld/%ld/%ld", wb.candidates, wb.pinvs,
                      wb.projector_rows);
-            printf("%3d %3d %12.0f %12.0f %6.1fx %6d %18s%s\n", k, n, fast, naive,
+            printf("%3d %3d %12.0f %12.0f %6.1fx %6d %18s %12.0f%s\n", k, n, fast, naive,
                    fast > 0 ? naive / fast : 0.0, cf, bound,
+                   bound_instructions(&bound_m4f, &wb, n, k + 1),
                    k > SBIK_MAX_ENUMERATED ? " saturated" : "");
         }
     }
