@@ -1,7 +1,8 @@
 /*
  * solver.c - configuration, per-step validation and the orchestration of one
- * step (reference §3, §7): sides, references, per-task pseudoinverses, then the
- * enumeration (enumerate.c) and the step safety (safety.c).
+ * step (reference §3, §7): the tree (tree.c), references, per-task
+ * pseudoinverses, then the enumeration (enumerate.c) and the step safety
+ * (safety.c).
  */
 #include <string.h>
 #include "solver_internal.h"
@@ -424,46 +425,6 @@ sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
 
 /* ---- the step ---- */
 
-/* reference §3.2: the side of a set-based task from its value and last side. */
-static int activation_side(const sbik_set_spec *sp, sbik_real sigma, int prev)
-{
-    if (sigma >= sp->amax) return 1;
-    if (sigma <= sp->amin) return -1;
-    if (prev == 1 && sigma > sp->amax - sp->hyst) return 1;
-    if (prev == -1 && sigma < sp->amin + sp->hyst) return -1;
-    return 0;
-}
-
-/* Append task t to the tree as a level; an active set-based task is
- * enumerated while fewer than K are. */
-static void tree_add(sbik_tree *tree, int t, int active)
-{
-    int branch = -1;
-    if (active) {
-        tree->active_task[tree->nactive++] = t;
-        if (tree->nenumerated < SBIK_MAX_ENUMERATED) {
-            branch = tree->nenumerated++;
-            tree->branch_level[branch] = tree->nlevels;
-        }
-    }
-    tree->level_task[tree->nlevels] = t;
-    tree->level_branch[tree->nlevels] = branch;
-    tree->nlevels++;
-}
-
-/* The tree of this step: sides into s->step_side, levels, active list. */
-static void build_tree(sbik_solver_impl *s, sbik_tree *tree)
-{
-    memset(tree, 0, sizeof *tree);
-    for (int t = 0; t < s->ntasks; t++) {
-        const sbik_task_record *task = &s->task[t];
-        int side = 0;
-        if (task->kind == SBIK_KIND_SET) side = activation_side(&task->set, task->sigma, task->side);
-        s->step_side[t] = (signed char)side;
-        if (task->kind == SBIK_KIND_EQUALITY || side != 0) tree_add(tree, t, side != 0);
-    }
-}
-
 /* sigma_dot_ref of a task that takes part (reference §3.1, §3.2). */
 static void reference_velocity(sbik_solver_impl *s, int t)
 {
@@ -561,19 +522,6 @@ static void task_velocity(sbik_solver_impl *s, int t, sbik_outcome *out)
     }
 }
 
-/* The tasks the candidate of mask includes (task bits): the enumerated
- * ones its bits name and every active one past K. */
-static uint32_t chosen_tasks(const sbik_tree *tree, uint32_t mask)
-{
-    uint32_t bits = 0;
-    for (int i = 0; i < tree->nactive; i++) {
-        if (i >= tree->nenumerated || ((mask >> i) & 1u)) {
-            bits |= (uint32_t)1 << tree->active_task[i];
-        }
-    }
-    return bits;
-}
-
 static void fail_step(sbik_solver_impl *s, sbik_real *qdot, sbik_report *report)
 {
     for (int i = 0; i < s->n; i++) qdot[i] = 0;
@@ -647,7 +595,7 @@ static sbik_status admit_step(sbik_solver_impl *s, sbik_real dt, sbik_real *qdot
  * the choice, into s->best_qdot and out. */
 static void choose_candidate(sbik_solver_impl *s, sbik_tree *tree, sbik_outcome *out)
 {
-    build_tree(s, tree);
+    sbik_tree_build(s, tree);
     memset(out, 0, sizeof *out);
     out->min_singular = SBIK_REAL_MAX;
     out->keep_wanted = sbik_motion_keep_mask(s, tree, &out->keep_mask);
@@ -731,7 +679,7 @@ sbik_status sbik_solver_step_abi(sbik_solver *handle, sbik_real dt, sbik_real *q
     uint32_t violated = (motion.acted & (SBIK_MOTION_ACCEL | SBIK_MOTION_JERK)) != 0
                             ? sbik_motion_violated(s, &tree, qdot)
                             : out.best_violated;
-    uint32_t included = chosen_tasks(&tree, out.best.mask);
+    uint32_t included = sbik_tree_chosen_tasks(&tree, out.best.mask);
 
     /* The step succeeded: keep its sides for the hysteresis of the next,
      * its command and choice for the motion rules. */
@@ -748,12 +696,8 @@ sbik_status sbik_solver_work_bound(const sbik_solver *handle, sbik_work_bound *b
     sbik_status st = check_usable(solver);
     if (st != SBIK_OK) return st;
     if (!bound) return SBIK_ERR_NULL;
-    /* The worst case: every set-based task active. */
     sbik_tree tree;
-    memset(&tree, 0, sizeof tree);
-    for (int t = 0; t < solver->ntasks; t++) {
-        tree_add(&tree, t, solver->task[t].kind == SBIK_KIND_SET);
-    }
+    sbik_tree_worst(solver, &tree);
     long svds = 0, rows = 0, candidates = 0;
     sbik_enumeration_work(solver, &tree, &candidates, &svds, &rows);
     bound->candidates = candidates;

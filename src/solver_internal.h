@@ -1,7 +1,7 @@
 /*
  * solver_internal.h - what solver.c (configuration, validation, the step's
- * orchestration), enumerate.c (candidates and selection) and safety.c
- * (reference §6) share.
+ * orchestration), tree.c (the candidate tree), enumerate.c (candidates and
+ * selection), safety.c (reference §6) and motion.c share.
  */
 #ifndef SBIK_SOLVER_INTERNAL_H
 #define SBIK_SOLVER_INTERNAL_H
@@ -166,6 +166,19 @@ typedef struct {
     int active_task[SBIK_MAX_TASKS];  /* A = (j_1 .. j_k), task indices */
     int nenumerated;                  /* min(k, K) */
 } sbik_tree;
+
+/* ---- tree.c: the candidate tree ---- */
+
+/* The tree of this step from the tasks' values: the activation sides into
+ * s->step_side (reference §3.2), then the levels and the active list. */
+void sbik_tree_build(sbik_solver_impl *s, sbik_tree *tree);
+
+/* The tree of the worst case: every set-based task active. */
+void sbik_tree_worst(const sbik_solver_impl *s, sbik_tree *tree);
+
+/* The tasks the candidate of mask includes (task bits): the enumerated
+ * ones its bits name and every active one past K. */
+uint32_t sbik_tree_chosen_tasks(const sbik_tree *tree, uint32_t mask);
 
 /* What the enumeration found, and what the step met on the way. */
 typedef struct {
