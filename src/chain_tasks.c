@@ -59,8 +59,11 @@ static sbik_status ready_state(const sbik_chain *chain, const sbik_chain_state *
  * pose. Zeroed, so that a task added with more rows than the feed names
  * gets rows of zeros, never unwritten memory. */
 /* (an enum: one place for clang-tidy's branch-clone, whose arms are equal
- * at the default limits by design) */
-enum { FEED_ROWS = SBIK_MAX_TASK_ROWS > 6 ? SBIK_MAX_TASK_ROWS : 6 }; /* NOLINT(bugprone-branch-clone) */
+ * at the default limits by design; a BEGIN/END block, which no reflowing of
+ * the line can move the enum out of) */
+/* NOLINTBEGIN(bugprone-branch-clone) */
+enum { FEED_ROWS = SBIK_MAX_TASK_ROWS > 6 ? SBIK_MAX_TASK_ROWS : 6 };
+/* NOLINTEND(bugprone-branch-clone) */
 
 /* Common guard of the feeds: a usable chain and a solver of as many joints
  * (the solver reads n entries per row; a narrower chain would leave some
@@ -216,12 +219,10 @@ sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
 sbik_status sbik_chain_feed_pointing(sbik_solver *solver, int id, const sbik_chain *chain,
                                      int frame, const sbik_real axis[3], const sbik_real dir[3])
 {
-    sbik_status guard = check_feed(solver, chain);
-    if (guard != SBIK_OK) return guard;
     sbik_real J[SBIK_MAX_JOINTS], sigma;
-    sbik_status st = sbik_chain_eval_pointing(chain, frame, axis, dir, &sigma, J);
-    if (st != SBIK_OK) return st;
-    return sbik_solver_feed_set(solver, id, J, sigma);
+    sbik_status st = check_feed(solver, chain);
+    if (st == SBIK_OK) st = sbik_chain_eval_pointing(chain, frame, axis, dir, &sigma, J);
+    return st == SBIK_OK ? sbik_solver_feed_set(solver, id, J, sigma) : st;
 }
 
 static sbik_status check_capsule(const sbik_capsule *cap)
@@ -281,12 +282,10 @@ sbik_status sbik_chain_eval_clearance(const sbik_chain *chain, const sbik_capsul
 sbik_status sbik_chain_feed_clearance(sbik_solver *solver, int id, const sbik_chain *chain,
                                       const sbik_capsule *capsule, const sbik_sphere *sphere)
 {
-    sbik_status guard = check_feed(solver, chain);
-    if (guard != SBIK_OK) return guard;
     sbik_real J[SBIK_MAX_JOINTS], sigma;
-    sbik_status st = sbik_chain_eval_clearance(chain, capsule, sphere, &sigma, J);
-    if (st != SBIK_OK) return st;
-    return sbik_solver_feed_set(solver, id, J, sigma);
+    sbik_status st = check_feed(solver, chain);
+    if (st == SBIK_OK) st = sbik_chain_eval_clearance(chain, capsule, sphere, &sigma, J);
+    return st == SBIK_OK ? sbik_solver_feed_set(solver, id, J, sigma) : st;
 }
 
 sbik_status sbik_chain_eval_height(const sbik_chain *chain, const sbik_capsule *capsule,
@@ -316,12 +315,10 @@ sbik_status sbik_chain_eval_height(const sbik_chain *chain, const sbik_capsule *
 sbik_status sbik_chain_feed_height(sbik_solver *solver, int id, const sbik_chain *chain,
                                    const sbik_capsule *capsule, const sbik_real normal[3])
 {
-    sbik_status guard = check_feed(solver, chain);
-    if (guard != SBIK_OK) return guard;
     sbik_real J[SBIK_MAX_JOINTS], sigma;
-    sbik_status st = sbik_chain_eval_height(chain, capsule, normal, &sigma, J);
-    if (st != SBIK_OK) return st;
-    return sbik_solver_feed_set(solver, id, J, sigma);
+    sbik_status st = check_feed(solver, chain);
+    if (st == SBIK_OK) st = sbik_chain_eval_height(chain, capsule, normal, &sigma, J);
+    return st == SBIK_OK ? sbik_solver_feed_set(solver, id, J, sigma) : st;
 }
 
 sbik_status sbik_chain_feed_posture(sbik_solver *solver, int id, const sbik_chain *chain,

@@ -8,15 +8,51 @@
 #include <math.h>
 #include "sbik/sbik_types.h"
 
+/* The libm function `name` for sbik_real: its float form (sqrtf) in the
+ * float build, name itself in the double build. The wrappers below are
+ * written once through it, so the two builds cannot drift apart; they are
+ * alike by design (one line each, one libm function each). */
 #ifdef SBIK_USE_FLOAT
-static inline sbik_real sbik_sqrt(sbik_real x) { return sqrtf(x); }
-static inline sbik_real sbik_fabs(sbik_real x) { return fabsf(x); }
-static inline sbik_real sbik_floor(sbik_real x) { return floorf(x); }
-static inline sbik_real sbik_ldexp(sbik_real x, int e) { return ldexpf(x, e); }
-static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexpf(x, e); }
-static inline sbik_real sbik_sin(sbik_real x) { return sinf(x); }
-static inline sbik_real sbik_cos(sbik_real x) { return cosf(x); }
-static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2f(y, x); }
+#define SBIK_LIBM(name) name##f
+#else
+#define SBIK_LIBM(name) name
+#endif
+
+static inline sbik_real sbik_sqrt(sbik_real x)
+{
+    return SBIK_LIBM(sqrt)(x);
+}
+static inline sbik_real sbik_fabs(sbik_real x)
+{
+    return SBIK_LIBM(fabs)(x);
+}
+static inline sbik_real sbik_floor(sbik_real x)
+{
+    return SBIK_LIBM(floor)(x);
+}
+static inline sbik_real sbik_ldexp(sbik_real x, int e)
+{
+    return SBIK_LIBM(ldexp)(x, e);
+}
+static inline sbik_real sbik_frexp(sbik_real x, int *e)
+{
+    return SBIK_LIBM(frexp)(x, e);
+}
+static inline sbik_real sbik_sin(sbik_real x)
+{
+    return SBIK_LIBM(sin)(x);
+}
+static inline sbik_real sbik_cos(sbik_real x)
+{
+    return SBIK_LIBM(cos)(x);
+}
+static inline sbik_real sbik_atan2(sbik_real y, sbik_real x)
+{
+    return SBIK_LIBM(atan2)(y, x);
+}
+
+/* The constants whose values depend on the scalar type. */
+#ifdef SBIK_USE_FLOAT
 #define SBIK_REAL_IS_FLOAT 1
 #define SBIK_REAL_MIN 1.17549435e-38f /* FLT_MIN */
 #define SBIK_REAL_MAX 3.40282347e+38f /* FLT_MAX */
@@ -26,14 +62,6 @@ static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2f(y, 
 /* sbik_params_default's singular value and validity tolerances */
 #define SBIK_DEFAULT_TOL 1e-5f
 #else
-static inline sbik_real sbik_sqrt(sbik_real x) { return sqrt(x); }
-static inline sbik_real sbik_fabs(sbik_real x) { return fabs(x); }
-static inline sbik_real sbik_floor(sbik_real x) { return floor(x); }
-static inline sbik_real sbik_ldexp(sbik_real x, int e) { return ldexp(x, e); }
-static inline sbik_real sbik_frexp(sbik_real x, int *e) { return frexp(x, e); }
-static inline sbik_real sbik_sin(sbik_real x) { return sin(x); }
-static inline sbik_real sbik_cos(sbik_real x) { return cos(x); }
-static inline sbik_real sbik_atan2(sbik_real y, sbik_real x) { return atan2(y, x); }
 #define SBIK_REAL_IS_FLOAT 0
 #define SBIK_REAL_MIN 2.2250738585072014e-308 /* DBL_MIN */
 #define SBIK_REAL_MAX 1.7976931348623157e+308 /* DBL_MAX */

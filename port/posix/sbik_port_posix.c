@@ -4,8 +4,12 @@
  * mutex for the critical section. No cycle counter: there is no portable
  * one, and the monotonic clock's nanoseconds already time a solve.
  */
-/* the feature-test macro POSIX defines for its 2008 interfaces */
-#define _POSIX_C_SOURCE 200809L /* NOLINT(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) */
+/* the feature-test macro POSIX defines for its 2008 interfaces (a reserved
+ * name by definition: the suppression is a BEGIN/END block so that no
+ * reflowing of the line can move the macro out of it) */
+/* NOLINTBEGIN(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) */
+#define _POSIX_C_SOURCE 200809L
+/* NOLINTEND(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp) */
 #include <errno.h>
 #include <pthread.h>
 #include <sched.h>
