@@ -42,7 +42,8 @@ void sbik_tree_build(sbik_solver_impl *s, sbik_tree *tree)
     for (int t = 0; t < s->ntasks; t++) {
         const sbik_task_record *task = &s->task[t];
         int side = 0;
-        if (task->kind == SBIK_KIND_SET) side = activation_side(&task->set, task->sigma, task->side);
+        if (task->kind == SBIK_KIND_SET)
+            side = activation_side(&task->set, task->sigma, task->side);
         s->step_side[t] = (signed char)side;
         if (task->kind == SBIK_KIND_EQUALITY || side != 0) tree_add(tree, t, side != 0);
     }

@@ -79,7 +79,8 @@ static void svd_costs_within_table(void)
     for (int n = 2; n <= CAL_MAX_N; n++) {
         for (int rows = 2; rows <= SBIK_MAX_TASK_ROWS; rows++) {
             int len = n + columns_of(rows, n);
-            double p = per_pair[n][rows] - pair_entry * len, q = set_up[n][rows] - pinv_entry * rows * n;
+            double p = per_pair[n][rows] - pair_entry * len,
+                   q = set_up[n][rows] - pinv_entry * rows * n;
             double pt = (double)c->pair + (double)c->pair_entry * len;
             double qt = (double)c->pinv + (double)c->pinv_entry * rows * n;
             if (p > pair) pair = p;
@@ -119,7 +120,8 @@ static void unit_scene(int n, int levels, int set_based, int damped)
     CHECK_EQ(sbik_solver_set_safety(&solver, 0), SBIK_OK);
     for (int t = 0; t < levels; t++) {
         if (set_based) {
-            sbik_set_spec sp = {SBIK_R(-1.0), SBIK_R(1.0), SBIK_R(-0.9), SBIK_R(0.9), SBIK_R(2.0), 0};
+            sbik_set_spec sp = {SBIK_R(-1.0), SBIK_R(1.0), SBIK_R(-0.9),
+                                SBIK_R(0.9),  SBIK_R(2.0), 0};
             CHECK_EQ(sbik_solver_add_set(&solver, &sp, NULL), SBIK_OK);
         } else {
             CHECK_EQ(sbik_solver_add_equality(&solver, 1, SBIK_R(1.0), NULL), SBIK_OK);

@@ -94,8 +94,8 @@ static void panda_run_measured(void)
     {
         /* the bound is of the step; the period adds the chain update and feeds */
         const double bound = bound_of_solver(&bound_m4f, &solver);
-        printf("measure: bound: panda step %.0f instructions (bound/largest period %.2f)\n",
-               bound, bound / (double)largest);
+        printf("measure: bound: panda step %.0f instructions (bound/largest period %.2f)\n", bound,
+               bound / (double)largest);
         CHECK((double)largest <= bound);
     }
 }
