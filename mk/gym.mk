@@ -5,7 +5,7 @@
 #               the summaries; then the Panda scenario (docs/panda.md) into
 #               $(BUILD)/gym/panda*. Needs only a C compiler and make.
 
-GYM_SRC := $(GYM_ARM) tools/gym/run.c tools/gym/svg.c tools/gym/figures.c
+GYM_SRC := $(GYM_ARM) tools/gym/run.c tools/gym/csv.c tools/gym/svg.c tools/gym/figures.c
 GYM_OUT := $(BUILD)/gym
 
 # sbik-gym links the planar arm fixture (mk/fixtures.mk) beside its own files.

@@ -3,12 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "panda_run.h"
-
-#ifdef SBIK_USE_FLOAT
-#define P_FMT "%.9g"
-#else
-#define P_FMT "%.17g"
-#endif
+#include "csv.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
@@ -63,15 +58,12 @@ int panda_write_csv(FILE *f, const panda_trace *tr)
     if (fprintf(f, "%s\n", PANDA_CSV_HEADER) < 0) return -1;
     for (long k = 0; k < tr->rows; k++) {
         const panda_row *r = &tr->row[k];
-        fprintf(f, P_FMT, (double)r->t);
-        for (int i = 0; i < PANDA_DOF; i++) fprintf(f, "," P_FMT, (double)r->q[i]);
-        for (int i = 0; i < PANDA_DOF; i++) fprintf(f, "," P_FMT, (double)r->qd[i]);
-        for (int i = 0; i < 3; i++) fprintf(f, "," P_FMT, (double)r->st.p[i]);
-        for (int i = 0; i < 3; i++) fprintf(f, "," P_FMT, (double)r->st.des.p[i]);
-        fprintf(f, "," P_FMT "," P_FMT "," P_FMT, (double)r->st.dist, (double)r->st.table,
-                (double)r->st.cone);
-        if (fprintf(f, ",%lu,%lu\n", (unsigned long)r->active, (unsigned long)r->included) < 0)
-            return -1;
+        const sbik_real clearances[3] = {r->st.dist, r->st.table, r->st.cone};
+        gym_csv_joints(f, r->t, PANDA_DOF, r->q, r->qd);
+        gym_csv_values(f, 3, r->st.p);
+        gym_csv_values(f, 3, r->st.des.p);
+        gym_csv_values(f, 3, clearances);
+        if (gym_csv_masks(f, r->active, r->included) < 0) return -1;
     }
     return ferror(f) ? -1 : 0;
 }

@@ -5,12 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "run.h"
-
-#ifdef SBIK_USE_FLOAT
-#define GYM_FMT "%.9g"
-#else
-#define GYM_FMT "%.17g"
-#endif
+#include "csv.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
@@ -74,18 +69,14 @@ void gym_trace_free(gym_trace *tr)
 int gym_write_csv(FILE *f, const gym_trace *tr)
 {
     long k;
-    int i;
     if (fprintf(f, "%s\n", GYM_CSV_HEADER) < 0) return -1;
     for (k = 0; k < tr->rows; k++) {
         const gym_row *r = &tr->row[k];
-        fprintf(f, GYM_FMT, (double)r->t);
-        for (i = 0; i < GYM_DOF; i++) fprintf(f, "," GYM_FMT, (double)r->q[i]);
-        for (i = 0; i < GYM_DOF; i++) fprintf(f, "," GYM_FMT, (double)r->qd[i]);
-        fprintf(f, "," GYM_FMT "," GYM_FMT "," GYM_FMT "," GYM_FMT "," GYM_FMT "," GYM_FMT,
-                (double)r->st.p[0], (double)r->st.p[1], (double)r->st.p_des[0],
-                (double)r->st.p_des[1], (double)r->st.dist, (double)r->st.phi);
-        if (fprintf(f, ",%lu,%lu\n", (unsigned long)r->active, (unsigned long)r->included) < 0)
-            return -1;
+        const sbik_real task[6] = {r->st.p[0],     r->st.p[1], r->st.p_des[0],
+                                   r->st.p_des[1], r->st.dist, r->st.phi};
+        gym_csv_joints(f, r->t, GYM_DOF, r->q, r->qd);
+        gym_csv_values(f, 6, task);
+        if (gym_csv_masks(f, r->active, r->included) < 0) return -1;
     }
     return ferror(f) ? -1 : 0;
 }

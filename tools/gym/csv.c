@@ -1,0 +1,19 @@
+/* csv.c - the pieces every sbik-gym CSV row shares (csv.h). */
+#include "csv.h"
+
+void gym_csv_values(FILE *f, int count, const sbik_real *v)
+{
+    for (int i = 0; i < count; i++) fprintf(f, "," GYM_CSV_FMT, (double)v[i]);
+}
+
+void gym_csv_joints(FILE *f, sbik_real t, int n, const sbik_real *q, const sbik_real *qd)
+{
+    fprintf(f, GYM_CSV_FMT, (double)t);
+    gym_csv_values(f, n, q);
+    gym_csv_values(f, n, qd);
+}
+
+int gym_csv_masks(FILE *f, uint32_t active, uint32_t included)
+{
+    return fprintf(f, ",%lu,%lu\n", (unsigned long)active, (unsigned long)included) < 0 ? -1 : 0;
+}
