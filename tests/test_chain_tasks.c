@@ -438,6 +438,81 @@ static void test_joint_limits_come_from_the_chain(void **state)
                      SBIK_ERR_SIZE);
 }
 
+/* Every feed refuses a missing or non-finite argument, a bad parameter, a
+ * chain without a good update and a solver of another size with the
+ * status sbik_chain.h names, and feeds nothing: the step that follows
+ * still misses every task's data. */
+static void test_feeds_refuse_bad_arguments_and_feed_nothing(void **state)
+{
+    (void)state;
+    static sbik_solver other;
+    const sbik_real q[7] = {SBIK_R(0.1), SBIK_R(-0.4), SBIK_R(0.3), SBIK_R(-2.0),
+                            SBIK_R(0.2), SBIK_R(1.9),  SBIK_R(0.5)};
+    const sbik_real point[3] = {0, 0, SBIK_R(0.1)}, p[3] = {SBIK_R(0.3), 0, SBIK_R(0.5)};
+    const sbik_real nan3[3] = {0, NAN, 0}, axis[3] = {0, 0, 1}, dir[3] = {0, 0, -1};
+    const sbik_real R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, nanR[9] = {1, 0, 0, 0, NAN, 0, 0, 0, 1};
+    sbik_capsule cap = {7, {0, 0, 0}, {0, 0, SBIK_R(0.1)}, SBIK_R(0.05)};
+    sbik_sphere sphere = {{SBIK_R(0.5), 0, SBIK_R(0.5)}, SBIK_R(0.1)};
+    sbik_set_spec sp = {0, 10, SBIK_R(0.1), SBIK_R(9.0), 1, 0};
+    sbik_real qd[7];
+    panda();
+    assert_int_equal(sbik_solver_init(&solver, 7, NULL), SBIK_OK);
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, NULL), SBIK_OK); /* 0 position */
+    assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, NULL), SBIK_OK); /* 1 orientation */
+    assert_int_equal(sbik_solver_add_equality(&solver, 6, 1, NULL), SBIK_OK); /* 2 pose */
+    for (int t = 0; t < 3; t++) {                                             /* 3, 4, 5 scalars */
+        assert_int_equal(sbik_solver_add_set(&solver, &sp, NULL), SBIK_OK);
+    }
+    assert_int_equal(sbik_solver_add_equality(&solver, 2, 1, NULL), SBIK_OK); /* 6 posture */
+
+    /* no good update yet */
+    assert_int_equal(sbik_chain_feed_position(&solver, 0, &chain, 7, point, 7u, p, NULL),
+                     SBIK_ERR_STATE);
+    assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+    assert_int_equal(sbik_solver_init(&other, 6, NULL), SBIK_OK);
+    assert_int_equal(sbik_chain_feed_position(&other, 0, &chain, 7, point, 7u, p, NULL),
+                     SBIK_ERR_SIZE);
+    assert_int_equal(sbik_chain_feed_position(NULL, 0, &chain, 7, point, 7u, p, NULL),
+                     SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_position(&solver, 0, &chain, 7, point, 7u, NULL, NULL),
+                     SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_position(&solver, 0, &chain, 7, point, 0u, p, NULL),
+                     SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_feed_position(&solver, 0, &chain, 7, point, 8u, p, NULL),
+                     SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_feed_orientation(&solver, 1, &chain, 7, NULL, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_orientation(&solver, 1, &chain, 7, nanR, NULL),
+                     SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_chain_feed_pose(&solver, 2, &chain, 7, NULL, R, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_pose(&solver, 2, &chain, 7, p, NULL, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_pointing(&solver, 3, &chain, 7, NULL, dir), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_pointing(&solver, 3, &chain, 7, axis, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_clearance(&solver, 4, &chain, NULL, &sphere), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_clearance(&solver, 4, &chain, &cap, NULL), SBIK_ERR_NULL);
+    cap.b[1] = INFINITY;
+    assert_int_equal(sbik_chain_feed_clearance(&solver, 4, &chain, &cap, &sphere),
+                     SBIK_ERR_NONFINITE);
+    cap.b[1] = 0;
+    cap.radius = NAN;
+    assert_int_equal(sbik_chain_feed_clearance(&solver, 4, &chain, &cap, &sphere),
+                     SBIK_ERR_NONFINITE);
+    cap.radius = SBIK_R(0.05);
+    sphere.radius = -1;
+    assert_int_equal(sbik_chain_feed_clearance(&solver, 4, &chain, &cap, &sphere), SBIK_ERR_PARAM);
+    sphere.radius = SBIK_R(0.1);
+    sphere.centre[0] = NAN;
+    assert_int_equal(sbik_chain_feed_clearance(&solver, 4, &chain, &cap, &sphere),
+                     SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_chain_feed_height(&solver, 5, &chain, NULL, axis), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_height(&solver, 5, &chain, &cap, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_height(&solver, 5, &chain, &cap, nan3), SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_chain_feed_posture(&solver, 6, &chain, 3u, NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_chain_feed_posture(&solver, 6, &chain, 0u, q), SBIK_ERR_PARAM);
+    assert_int_equal(sbik_chain_feed_posture(&solver, 6, &chain, 1u << 7, q), SBIK_ERR_PARAM);
+
+    assert_int_equal(sbik_solver_step(&solver, SBIK_R(0.001), qd, NULL), SBIK_ERR_MISSING_DATA);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -449,6 +524,7 @@ int main(void)
         cmocka_unit_test(test_height_jacobian_matches_finite_differences),
         cmocka_unit_test(test_equality_feeds_give_the_solver_the_chain_rows),
         cmocka_unit_test(test_joint_limits_come_from_the_chain),
+        cmocka_unit_test(test_feeds_refuse_bad_arguments_and_feed_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
