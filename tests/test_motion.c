@@ -544,6 +544,47 @@ static void test_bad_motion_configuration_is_refused_and_changes_nothing(void **
     assert_int_equal(step_tie(&solver, SBIK_R(0.505), &rep), 1u);
 }
 
+/* The motion calls on storage never initialised are SBIK_ERR_STATE and
+ * write nothing into it; brake zeroes qdot on every error (sbik_solver.h)
+ * and refuses a dt that is not a finite positive number; a non-finite
+ * qdot_before is refused like a non-finite qdot. */
+static void test_motion_calls_refused_on_unusable_solver_or_arguments(void **state)
+{
+    (void)state;
+    static sbik_solver blank;
+    const sbik_real lim[2] = {1, 2};
+    const sbik_real bad_dt[] = {0, -1, NAN, INFINITY};
+    sbik_real qdot[2];
+    sbik_motion_state st, now;
+    memset(&blank, 0, sizeof blank);
+    memset(&st, 0, sizeof st);
+    assert_int_equal(sbik_solver_set_continuity(&blank, SBIK_R(0.1)), SBIK_ERR_STATE);
+    assert_int_equal(sbik_solver_set_accel_limits(&blank, lim), SBIK_ERR_STATE);
+    assert_int_equal(sbik_solver_set_jerk_limits(&blank, lim), SBIK_ERR_STATE);
+    assert_int_equal(sbik_solver_get_motion_state(&blank, &st), SBIK_ERR_STATE);
+    assert_int_equal(sbik_solver_set_motion_state(&blank, &st), SBIK_ERR_STATE);
+    assert_int_equal(sbik_solver_brake(&blank, SBIK_R(0.001), qdot), SBIK_ERR_STATE);
+    static const sbik_solver zero;
+    assert_memory_equal(&blank, &zero, sizeof blank);
+    assert_int_equal(sbik_solver_brake(NULL, SBIK_R(0.001), qdot), SBIK_ERR_NULL);
+
+    setup_tie(&solver, 0, SBIK_R(0.2));
+    assert_int_equal(sbik_solver_set_accel_limits(&solver, lim), SBIK_OK);
+    assert_int_equal(sbik_solver_brake(&solver, SBIK_R(0.001), NULL), SBIK_ERR_NULL);
+    assert_int_equal(sbik_solver_get_motion_state(&solver, NULL), SBIK_ERR_NULL);
+    for (size_t i = 0; i < sizeof bad_dt / sizeof bad_dt[0]; i++) {
+        qdot[0] = qdot[1] = 7;
+        assert_int_equal(sbik_solver_brake(&solver, bad_dt[i], qdot), SBIK_ERR_DT);
+        assert_true(qdot[0] == 0 && qdot[1] == 0);
+    }
+    assert_int_equal(sbik_solver_get_motion_state(&solver, &st), SBIK_OK);
+    now = st;
+    now.qdot_before[1] = INFINITY;
+    assert_int_equal(sbik_solver_set_motion_state(&solver, &now), SBIK_ERR_NONFINITE);
+    assert_int_equal(sbik_solver_get_motion_state(&solver, &now), SBIK_OK);
+    assert_memory_equal(&st, &now, sizeof st);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -562,6 +603,7 @@ int main(void)
         cmocka_unit_test(test_brake_ramps_every_joint_to_rest_within_its_limit),
         cmocka_unit_test(test_rules_off_or_infinite_are_the_solver_without_them),
         cmocka_unit_test(test_bad_motion_configuration_is_refused_and_changes_nothing),
+        cmocka_unit_test(test_motion_calls_refused_on_unusable_solver_or_arguments),
     };
     return cmocka_run_group_tests_name("motion rules", tests, NULL, NULL);
 }
