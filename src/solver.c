@@ -260,24 +260,27 @@ sbik_status sbik_solver_add_joint_limits(sbik_solver *handle, const sbik_real *q
     return SBIK_OK;
 }
 
-sbik_status sbik_solver_set_safety(sbik_solver *handle, int enabled)
+/* An on/off setting of solver (checked first: the_switch is solver's
+ * member, NULL with it) to enabled, 0 or 1. */
+static sbik_status set_switch(sbik_solver_impl *solver, int *the_switch, int enabled)
 {
-    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
     if (st != SBIK_OK) return st;
     if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
-    solver->safety = enabled;
+    *the_switch = enabled;
     return SBIK_OK;
+}
+
+sbik_status sbik_solver_set_safety(sbik_solver *handle, int enabled)
+{
+    sbik_solver_impl *solver = sbik_solver_impl_of(handle);
+    return set_switch(solver, solver ? &solver->safety : NULL, enabled);
 }
 
 sbik_status sbik_solver_set_warm_start(sbik_solver *handle, int enabled)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
-    sbik_status st = check_solver(solver);
-    if (st != SBIK_OK) return st;
-    if (enabled != 0 && enabled != 1) return SBIK_ERR_PARAM;
-    solver->warm_start = enabled;
-    return SBIK_OK;
+    return set_switch(solver, solver ? &solver->warm_start : NULL, enabled);
 }
 
 sbik_status sbik_solver_reset_warm_start(sbik_solver *handle)
