@@ -254,44 +254,50 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         }
     }
 }
-/* consider() with the rows classified by the plan: the first two dense
- * rows' rates share the pass of the norm. */
-static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uint32_t mask,
-                          const sbik_real *restrict qdot, sbik_outcome *out)
+/* What reference §5 reads of one candidate's velocity. */
+typedef struct {
+    uint32_t key, violated; /* violation key, violated task bits */
+    sbik_real norm2;        /* |qdot|^2 */
+} candidate_eval;
+
+/* The violations and norm of qdot (consider() with the rows classified by
+ * the plan): the first two dense rows' rates share the pass of the norm. */
+static candidate_eval evaluate_fast(const sbik_solver_impl *s, const sbik_prefix_plan *plan,
+                                    const sbik_real *restrict qdot)
 {
     int n = s->n, nd = plan->ndense;
     sbik_real vtol = s->params.vtol;
     const sbik_real *J0 = nd > 0 ? plan->dense_J[0] : qdot;
     const sbik_real *J1 = nd > 1 ? plan->dense_J[1] : qdot;
-    sbik_real norm2 = 0, r0 = 0, r1 = 0;
+    sbik_real r0 = 0, r1 = 0;
+    candidate_eval ev = {0, 0, 0};
     for (int j = 0; j < n; j++) {
         sbik_real qj = qdot[j];
-        norm2 += qj * qj;
+        ev.norm2 += qj * qj;
         r0 += J0[j] * qj;
         r1 += J1[j] * qj;
     }
-    uint32_t key = 0, violated = 0;
     for (int u = 0; u < plan->nunit; u++) {
         if (!(plan->unit_coef[u] * qdot[plan->unit_at[u]] <= vtol)) {
-            key |= plan->unit_key[u];
-            violated |= plan->unit_task[u];
+            ev.key |= plan->unit_key[u];
+            ev.violated |= plan->unit_task[u];
         }
     }
     if (nd > 0 && !(plan->dense_side[0] * r0 <= vtol)) {
-        key |= plan->dense_key[0];
-        violated |= plan->dense_task[0];
+        ev.key |= plan->dense_key[0];
+        ev.violated |= plan->dense_task[0];
     }
     if (nd > 1 && !(plan->dense_side[1] * r1 <= vtol)) {
-        key |= plan->dense_key[1];
-        violated |= plan->dense_task[1];
+        ev.key |= plan->dense_key[1];
+        ev.violated |= plan->dense_task[1];
     }
     for (int d = 2; d < nd; d++) {
         if (!(plan->dense_side[d] * sbik_vdot(n, plan->dense_J[d], qdot) <= vtol)) {
-            key |= plan->dense_key[d];
-            violated |= plan->dense_task[d];
+            ev.key |= plan->dense_key[d];
+            ev.violated |= plan->dense_task[d];
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, norm2, out);
+    return ev;
 }
 
 /* q_out = q_in + N y; N NULL is the identity; ys the shape of y (not
@@ -745,6 +751,9 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
             sbik_fold *swap = w->pending;
             w->pending = w->fold;
             w->fold = swap;
+            /* the rank of N with the pending fold, which the last live
+             * level applies: 0 skips it as any rank-0 level */
+            st->rank -= w->pending->nvec;
             return;
         }
     }
@@ -776,17 +785,22 @@ static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome 
 
 /* Every candidate in order, each restarting from the state saved at the
  * level of its first changed decision: a candidate that restarts at l
- * agrees with the previous one above l. */
+ * agrees with the previous one above l. One that restarts under a
+ * projector of rank 0 adds nothing to the velocity there, so its velocity
+ * is the previous candidate's, and so is its evaluation (only its mask
+ * differs, which keep_if_best ranks). */
 static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     prefix_walk w;
     start_walk(s, tree, out, &w);
     sbik_level_state *saved = s->prefix.saved;
     uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
+    candidate_eval ev = {0, 0, 0};
     for (uint32_t c = 0; c < count; c++) {
         int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
         sbik_level_state st = saved[start];
-        for (int l = start; l < tree->nlevels; l++) {
+        int same_velocity = c > 0 && st.rank == 0;
+        for (int l = start; l < tree->nlevels && !same_velocity; l++) {
             int b = tree->level_branch[l];
             if (b >= 0) {
                 saved[l] = st;
@@ -797,7 +811,8 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
             }
             walk_level(&w, l, &st);
         }
-        consider_fast(s, w.plan, mask, st.q, out);
+        if (!same_velocity) ev = evaluate_fast(s, w.plan, st.q);
+        keep_if_best(s, mask, ev.key, ev.violated, st.q, ev.norm2, out);
     }
     sbik_real min_sv = sbik_sqrt(w.min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
