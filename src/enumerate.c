@@ -745,6 +745,10 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
     if (!builds) return; /* nothing below moves: no projector needed */
     analyse_fold(s, &w->lim, task->rows, task->J, w->plan->row_shape[l], st->N, have_W, w->fold,
                  &w->min_s2, w->out);
+    if (st->exact && w->fold->exact && w->fold->nvec == st->rank) {
+        st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
+        return;
+    }
     if (is_above_last_live(w->plan, l)) {
         w->pending_live = st->exact && w->fold->exact;
         if (w->pending_live) {
