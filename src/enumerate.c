@@ -300,19 +300,19 @@ static candidate_eval evaluate_fast(const sbik_solver_impl *s, const sbik_prefix
     return ev;
 }
 
-/* q_out = q_in + N y; N NULL is the identity; ys the shape of y (not
- * zero); sym: N is symmetric, so N y is a sum of N's rows (independent per
- * entry, no chain of additions per dot product). */
-static void add_velocity(int n, const sbik_real *restrict N, int sym,
+/* q_out = q_in + N y for N of kind nkind (sbik_projector_kind); ys the
+ * shape of y (not zero). A symmetric N (exact) makes N y a sum of N's rows
+ * (independent per entry, no chain of additions per dot product). */
+static void add_velocity(int n, const sbik_real *restrict N, int nkind,
                          const sbik_real *restrict y, sbik_vec_shape ys,
                          const sbik_real *restrict q_in, sbik_real *restrict q_out)
 {
-    if (!N) {
-        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + y[i];
+    if (nkind == SBIK_PROJ_COORDINATE) {
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i] * y[i];
     } else if (ys.kind == SBIK_SHAPE_UNIT) {
         sbik_real yk = y[ys.at];
         for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i * n + ys.at] * yk;
-    } else if (sym) {
+    } else if (nkind == SBIK_PROJ_EXACT) {
         /* q_out += sum_k y_k N_k (rows of N), four entries at a time */
         int i = 0;
         for (; i + 4 <= n; i += 4) {
@@ -340,13 +340,15 @@ static void add_velocity(int n, const sbik_real *restrict N, int sym,
     }
 }
 
-/* W (rows x n) = J N; N NULL is the identity; row: the shape of a 1-row J
+/* W (rows x n) = J N for N of kind nkind; row: the shape of a 1-row J
  * (dense for more rows). */
 static void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
-                         const sbik_real *restrict N, sbik_real *restrict W)
+                         const sbik_real *restrict N, int nkind, sbik_real *restrict W)
 {
-    if (!N) {
-        memcpy(W, J, (size_t)(rows * n) * sizeof *J);
+    if (nkind == SBIK_PROJ_COORDINATE) {
+        for (int r = 0; r < rows; r++) {
+            for (int i = 0; i < n; i++) W[r * n + i] = J[r * n + i] * N[i];
+        }
         return;
     }
     if (row.kind == SBIK_SHAPE_UNIT) {
@@ -437,8 +439,8 @@ static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
     } else if (rows == 2) {
         fused_pass(n, 2, N, y, J, q_in, q_out, W);
     } else {
-        add_velocity(n, N, 1, y, dense, q_in, q_out);
-        project_rows(n, rows, J, dense, N, W);
+        add_velocity(n, N, SBIK_PROJ_EXACT, y, dense, q_in, q_out);
+        project_rows(n, rows, J, dense, N, SBIK_PROJ_EXACT, W);
     }
 }
 
@@ -476,13 +478,13 @@ static gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real dro
     return GAIN_DAMPED;
 }
 
-/* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
- * identity). Entry (i, k) subtracts coef[j] * (u_j[i] * u_j[k]), the same
- * rounded number as entry (k, i), so each entry above the diagonal is
- * computed once and stored at both places: Nout is exactly symmetric too.
- * One vector (the common fold) has its own loop. */
-static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *f,
-                         sbik_real *restrict Nout)
+/* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin, given as its
+ * diagonal when coordinate. Entry (i, k) subtracts coef[j] * (u_j[i] *
+ * u_j[k]), the same rounded number as entry (k, i), so each entry above
+ * the diagonal is computed once and stored at both places: Nout is exactly
+ * symmetric too. One vector (the common fold) has its own loop. */
+static void update_exact(int n, const sbik_real *restrict Nin, int coordinate,
+                         const sbik_fold *f, sbik_real *restrict Nout)
 {
     if (f->nvec == 1) {
         const sbik_real *u = f->vec[0];
@@ -490,7 +492,7 @@ static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *
         for (int i = 0; i < n; i++) {
             sbik_real ui = u[i];
             sbik_real *Oi = Nout + i * n;
-            if (Nin) {
+            if (!coordinate) {
                 const sbik_real *Ni = Nin + i * n;
                 Oi[i] = Ni[i] - c * (ui * ui);
                 for (int k = i + 1; k < n; k++) {
@@ -499,7 +501,7 @@ static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *
                     Nout[k * n + i] = v;
                 }
             } else {
-                Oi[i] = 1 - c * (ui * ui);
+                Oi[i] = Nin[i] - c * (ui * ui);
                 for (int k = i + 1; k < n; k++) {
                     sbik_real v = 0 - c * (ui * u[k]);
                     Oi[k] = v;
@@ -511,12 +513,32 @@ static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *
     }
     for (int i = 0; i < n; i++) {
         for (int k = i; k < n; k++) {
-            sbik_real v = Nin ? Nin[i * n + k] : (sbik_real)(i == k);
+            sbik_real v = !coordinate ? Nin[i * n + k] : i == k ? Nin[i] : 0;
             for (int j = 0; j < f->nvec; j++) v -= f->coef[j] * (f->vec[j][i] * f->vec[j][k]);
             Nout[i * n + k] = v;
             Nout[k * n + i] = v;
         }
     }
+}
+
+/* The exact fold of the single-entry row (at) on the coordinate projector
+ * diag(d): the projected row is a multiple of e_at, so the new projector
+ * is diag(d) with d_at = 0 (unchanged when the row was dropped), again a
+ * coordinate projector: no product, and exactly 0 where the product would
+ * leave rounding. */
+static void update_coordinate(int n, const sbik_real *d, int at, const sbik_fold *f,
+                              sbik_real *dout)
+{
+    for (int i = 0; i < n; i++) dout[i] = d[i];
+    if (f->nvec > 0) dout[at] = 0;
+}
+
+/* M (n x n) = diag(d), for update_general. */
+static const sbik_real *dense_of_coordinate(int n, const sbik_real *d, sbik_real *M)
+{
+    for (int i = 0; i < n * n; i++) M[i] = 0;
+    for (int i = 0; i < n; i++) M[i * n + i] = d[i];
+    return M;
 }
 
 /* Nout = Nin - sum_j coef[j] (Nin u_j) u_j^T (Nin NULL: identity): the
@@ -594,21 +616,21 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
     f->nvec++;
 }
 
-/* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
+/* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
  * s->stack unless have_W (velocity_and_rows made it), its singular values
  * (recorded in out; the smallest square of the closed forms in *min_s2)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
  * fold. The closed forms for one and two rows are chosen here. */
 static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, const sbik_real *J,
-                         sbik_vec_shape row, const sbik_real *Nin, int have_W, sbik_fold *f,
-                         sbik_real *min_s2, sbik_outcome *out)
+                         sbik_vec_shape row, const sbik_real *Nin, int nkind, int have_W,
+                         sbik_fold *f, sbik_real *min_s2, sbik_outcome *out)
 {
     int n = s->n;
     const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
     f->nvec = 0;
     f->exact = 1;
-    if (!have_W) project_rows(n, rows, J, row, Nin, W);
+    if (!have_W) project_rows(n, rows, J, row, Nin, nkind, W);
 
     if (rows <= 2 && rows < n) {
         /* Closed forms: the (rotated) rows are s_j v_j, coef c_j / s_j^2. */
@@ -640,27 +662,35 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
     }
 }
 
-/* Nout = Nin (I - W^+ W) from f; exact: Nin is an orthogonal projector.
- * Returns whether Nout is one. */
-static int apply_fold(int n, const sbik_real *Nin, int exact, const sbik_fold *f,
-                      sbik_real *Nout)
+/* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
+ * shape; returns Nout's kind. Where Nin is an orthogonal projector and the
+ * fold exact, Nout is one too; scratch (n x n) holds a coordinate Nin
+ * written out for the general form. */
+static int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
+                      const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
 {
-    if (exact && f->exact) {
-        update_exact(n, Nin, f, Nout);
-        return 1;
+    if (f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT) {
+        update_coordinate(n, Nin, row.at, f, Nout);
+        return SBIK_PROJ_COORDINATE;
     }
+    if (f->exact && nkind != SBIK_PROJ_GENERAL) {
+        update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout);
+        return SBIK_PROJ_EXACT;
+    }
+    if (nkind == SBIK_PROJ_COORDINATE) Nin = dense_of_coordinate(n, Nin, scratch);
     update_general(n, Nin, f, Nout);
-    return 0;
+    return SBIK_PROJ_GENERAL;
 }
 
-/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the exact projector N
- * (symmetric, NULL the identity) and an exact fold f of it not applied yet:
- * the last live level needs only this product, not the projector. */
-static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
+/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the orthogonal
+ * projector N of kind nkind (coordinate or exact) and an exact fold f of it
+ * not applied yet: the last live level needs only this product, not the
+ * projector. */
+static void add_velocity_folded(int n, const sbik_real *N, int nkind, const sbik_fold *f,
                                 const sbik_real *y, sbik_vec_shape ys, const sbik_real *q_in,
                                 sbik_real *q_out)
 {
-    add_velocity(n, N, 1, y, ys, q_in, q_out);
+    add_velocity(n, N, nkind, y, ys, q_in, q_out);
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
         sbik_real uy = ys.kind == SBIK_SHAPE_UNIT ? u[ys.at] * y[ys.at] : sbik_vdot(n, u, y);
@@ -698,7 +728,7 @@ static sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
 {
     sbik_velocity_form form = w->plan->form[l];
     if (form == SBIK_VELOCITY_FOLDED && !w->pending_live) return SBIK_VELOCITY_PLAIN;
-    if (form == SBIK_VELOCITY_AND_ROWS && !(st->N && st->exact)) return SBIK_VELOCITY_PLAIN;
+    if (form == SBIK_VELOCITY_AND_ROWS && st->kind != SBIK_PROJ_EXACT) return SBIK_VELOCITY_PLAIN;
     return form;
 }
 
@@ -716,14 +746,14 @@ static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
     case SBIK_VELOCITY_NONE:
         return 0;
     case SBIK_VELOCITY_FOLDED:
-        add_velocity_folded(n, st->N, w->pending, s->y[t], ys, st->q, q_next);
+        add_velocity_folded(n, st->N, st->kind, w->pending, s->y[t], ys, st->q, q_next);
         break;
     case SBIK_VELOCITY_AND_ROWS:
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
         have_W = 1;
         break;
     case SBIK_VELOCITY_PLAIN:
-        add_velocity(n, st->N, st->exact, s->y[t], ys, st->q, q_next);
+        add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next);
         break;
     }
     st->q = q_next;
@@ -743,14 +773,16 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
     int builds = later_level_moves(w->plan, l);
     int have_W = level_velocity(w, l, st);
     if (!builds) return; /* nothing below moves: no projector needed */
-    analyse_fold(s, &w->lim, task->rows, task->J, w->plan->row_shape[l], st->N, have_W, w->fold,
+    sbik_vec_shape row = w->plan->row_shape[l];
+    analyse_fold(s, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->min_s2, w->out);
-    if (st->exact && w->fold->exact && w->fold->nvec == st->rank) {
+    int orthogonal = st->kind != SBIK_PROJ_GENERAL;
+    if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
         st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
         return;
     }
     if (is_above_last_live(w->plan, l)) {
-        w->pending_live = st->exact && w->fold->exact;
+        w->pending_live = orthogonal && w->fold->exact;
         if (w->pending_live) {
             sbik_fold *swap = w->pending;
             w->pending = w->fold;
@@ -761,10 +793,13 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
             return;
         }
     }
-    st->exact = apply_fold(s->n, st->N, st->exact, w->fold, s->level_N[l + 1]);
+    /* (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
+     * builds none) */
+    st->kind = apply_fold(s->n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
+                          s->level_N[l + 1]);
     st->N = s->level_N[l + 1];
-    /* the rank is known while the projector is exact; 0 only then */
-    st->rank = st->exact ? st->rank - w->fold->nvec : s->n;
+    /* the rank is known while the projector is orthogonal; 0 only then */
+    st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : s->n;
 }
 
 static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out,
@@ -782,8 +817,12 @@ static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome 
     w->pending = &s->prefix.folds[1];
     w->pending_live = 0;
     w->out = out;
-    for (int i = 0; i < s->n; i++) s->level_qdot[0][i] = 0;
-    sbik_level_state top = {s->level_qdot[0], NULL, 1, s->n};
+    /* the top projector is the identity, diag(1 .. 1), in level_N[0] */
+    for (int i = 0; i < s->n; i++) {
+        s->level_qdot[0][i] = 0;
+        s->level_N[0][i] = 1;
+    }
+    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, s->n};
     s->prefix.saved[0] = top;
 }
 

@@ -78,14 +78,22 @@ typedef struct {
     uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
 } sbik_prefix_plan;
 
-/* What is in force before a level: the velocity sum q, the projector N
- * (NULL = identity), whether N is an orthogonal projector (exact), and
- * its rank while it is one (n minus the directions folded; n again once a
- * fold was not exact, so 0 means N is zero). */
+/* What a level's projector N is (enumerate.c). */
+typedef enum {
+    SBIK_PROJ_COORDINATE, /* diag(d), d of 0s and 1s (N points to d, n entries): the
+                           * identity with single-entry rows folded (joint limits) */
+    SBIK_PROJ_EXACT,      /* an orthogonal projector, n x n, exactly symmetric */
+    SBIK_PROJ_GENERAL     /* N (I - W^+ W) as written after a damped fold, n x n */
+} sbik_projector_kind;
+
+/* What is in force before a level: the velocity sum q, the projector N of
+ * kind `kind` (sbik_projector_kind), and its rank while it is an orthogonal
+ * one (a coordinate or exact kind: n minus the directions folded; n again
+ * once a fold was not exact, so 0 means N is zero). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
-    int exact;
+    int kind;
     int rank;
 } sbik_level_state;
 
