@@ -95,10 +95,10 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 
 /* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
  * when it beats the best so far (sbik_rank_before: sbik_candidate_better). */
-static SBIK_ALWAYS_INLINE void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
-                                const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
+static SBIK_ALWAYS_INLINE void keep_if_best(sbik_solver_impl *s, int n, uint32_t mask, uint32_t key,
+                                            uint32_t violated, const sbik_real *qdot,
+                                            sbik_real norm2, sbik_outcome *out)
 {
-    int n = s->n;
     sbik_candidate_rank rank;
     rank.key = key;
     rank.norm2 = norm2;
@@ -135,7 +135,7 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
             violated |= (uint32_t)1 << t;
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, sbik_vdot(s->n, qdot, qdot), out);
+    keep_if_best(s, s->n, mask, key, violated, qdot, sbik_vdot(s->n, qdot, qdot), out);
 }
 
 /*
@@ -262,10 +262,10 @@ typedef struct {
 
 /* The violations and norm of qdot (consider() with the rows classified by
  * the plan): the first two dense rows' rates share the pass of the norm. */
-static candidate_eval evaluate_fast(const sbik_solver_impl *s, const sbik_prefix_plan *plan,
+static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s, int n, const sbik_prefix_plan *plan,
                                     const sbik_real *restrict qdot)
 {
-    int n = s->n, nd = plan->ndense;
+    int nd = plan->ndense;
     sbik_real vtol = s->params.vtol;
     const sbik_real *J0 = nd > 0 ? plan->dense_J[0] : qdot;
     const sbik_real *J1 = nd > 1 ? plan->dense_J[1] : qdot;
@@ -303,7 +303,7 @@ static candidate_eval evaluate_fast(const sbik_solver_impl *s, const sbik_prefix
 /* q_out = q_in + N y for N of kind nkind (sbik_projector_kind); ys the
  * shape of y (not zero). A symmetric N (exact) makes N y a sum of N's rows
  * (independent per entry, no chain of additions per dot product). */
-static void add_velocity(int n, const sbik_real *restrict N, int nkind,
+static SBIK_ALWAYS_INLINE void add_velocity(int n, const sbik_real *restrict N, int nkind,
                          const sbik_real *restrict y, sbik_vec_shape ys,
                          const sbik_real *restrict q_in, sbik_real *restrict q_out)
 {
@@ -342,7 +342,7 @@ static void add_velocity(int n, const sbik_real *restrict N, int nkind,
 
 /* W (rows x n) = J N for N of kind nkind; row: the shape of a 1-row J
  * (dense for more rows). */
-static void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
+static SBIK_ALWAYS_INLINE void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
                          const sbik_real *restrict N, int nkind, sbik_real *restrict W)
 {
     if (nkind == SBIK_PROJ_COORDINATE) {
@@ -428,7 +428,7 @@ static SBIK_ALWAYS_INLINE void fused_pass(int n, int R, const sbik_real *restric
 
 /* The level's velocity and the rows of its fold in one pass over the
  * symmetric N: q_out = q_in + N y and W (rows x n) = J N. */
-static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
+static SBIK_ALWAYS_INLINE void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
                               const sbik_real *restrict y, const sbik_real *restrict J,
                               const sbik_real *restrict q_in, sbik_real *restrict q_out,
                               sbik_real *restrict W)
@@ -466,7 +466,7 @@ typedef struct {
  * and one (eps) in the same power: x = s with (tol, eps) for the general
  * SVD, x = s^2 with (tol^2, eps^2) for the closed forms, which need no
  * square root. Sets out's damped flag as sbik_apply_pinv does. */
-static gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real drop, sbik_real one,
+static SBIK_ALWAYS_INLINE gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real drop, sbik_real one,
                                sbik_outcome *out)
 {
     if (!(x > drop)) {
@@ -483,7 +483,7 @@ static gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real dro
  * u_j[k]), the same rounded number as entry (k, i), so each entry above
  * the diagonal is computed once and stored at both places: Nout is exactly
  * symmetric too. One vector (the common fold) has its own loop. */
-static void update_exact(int n, const sbik_real *restrict Nin, int coordinate,
+static SBIK_ALWAYS_INLINE void update_exact(int n, const sbik_real *restrict Nin, int coordinate,
                          const sbik_fold *f, sbik_real *restrict Nout)
 {
     if (f->nvec == 1) {
@@ -526,7 +526,7 @@ static void update_exact(int n, const sbik_real *restrict Nin, int coordinate,
  * is diag(d) with d_at = 0 (unchanged when the row was dropped), again a
  * coordinate projector: no product, and exactly 0 where the product would
  * leave rounding. */
-static void update_coordinate(int n, const sbik_real *d, int at, const sbik_fold *f,
+static SBIK_ALWAYS_INLINE void update_coordinate(int n, const sbik_real *d, int at, const sbik_fold *f,
                               sbik_real *dout)
 {
     for (int i = 0; i < n; i++) dout[i] = d[i];
@@ -566,7 +566,7 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
  * svd.c, whose threshold it shares); their squared norms into a2, b2.
  * (No scaling: see classify_gain.) */
-static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
+static SBIK_ALWAYS_INLINE void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
                               sbik_real *a2, sbik_real *b2)
 {
     sbik_real alpha = 0, beta = 0, gamma = 0;
@@ -606,7 +606,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
 }
 
 /* Adds vector u with its gain to the fold f (nothing for a dropped one). */
-static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real one_coef,
+static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real one_coef,
                      sbik_real damped_coef)
 {
     if (kind == GAIN_DROPPED) return;
@@ -621,11 +621,10 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
  * (recorded in out; the smallest square of the closed forms in *min_s2)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
  * fold. The closed forms for one and two rows are chosen here. */
-static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, const sbik_real *J,
-                         sbik_vec_shape row, const sbik_real *Nin, int nkind, int have_W,
-                         sbik_fold *f, sbik_real *min_s2, sbik_outcome *out)
+static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fold_limits *lim, int rows,
+                         const sbik_real *J, sbik_vec_shape row, const sbik_real *Nin, int nkind,
+                         int have_W, sbik_fold *f, sbik_real *min_s2, sbik_outcome *out)
 {
-    int n = s->n;
     const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
     f->nvec = 0;
@@ -666,7 +665,7 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
  * shape; returns Nout's kind. Where Nin is an orthogonal projector and the
  * fold exact, Nout is one too; scratch (n x n) holds a coordinate Nin
  * written out for the general form. */
-static int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
+static SBIK_ALWAYS_INLINE int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
                       const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
 {
     if (f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT) {
@@ -686,7 +685,7 @@ static int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row
  * projector N of kind nkind (coordinate or exact) and an exact fold f of it
  * not applied yet: the last live level needs only this product, not the
  * projector. */
-static void add_velocity_folded(int n, const sbik_real *N, int nkind, const sbik_fold *f,
+static SBIK_ALWAYS_INLINE void add_velocity_folded(int n, const sbik_real *N, int nkind, const sbik_fold *f,
                                 const sbik_real *y, sbik_vec_shape ys, const sbik_real *q_in,
                                 sbik_real *q_out)
 {
@@ -723,7 +722,7 @@ typedef struct {
 
 /* The velocity form of level l for the state st: the plan's choice
  * (plan_form) where the state allows it. */
-static sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
+static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
                                            const sbik_level_state *st)
 {
     sbik_velocity_form form = w->plan->form[l];
@@ -734,10 +733,10 @@ static sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
 
 /* Level l's velocity into st->q; returns whether the fold's rows J N are
  * in s->stack already. */
-static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
-    int n = s->n, t = w->tree->level_task[l];
+    int t = w->tree->level_task[l];
     const sbik_task_record *task = &s->task[t];
     sbik_vec_shape ys = w->plan->y_shape[l];
     sbik_real *q_next = s->level_qdot[l + 1];
@@ -765,16 +764,16 @@ static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
  * Under an exact projector of rank 0 (the rows above span every joint)
  * the level and all below it have nothing left to move: N is zero but for
  * rounding, so they add nothing and build nothing. */
-static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
     if (st->rank == 0) return;
     int builds = later_level_moves(w->plan, l);
-    int have_W = level_velocity(w, l, st);
+    int have_W = level_velocity(w, n, l, st);
     if (!builds) return; /* nothing below moves: no projector needed */
     sbik_vec_shape row = w->plan->row_shape[l];
-    analyse_fold(s, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
+    analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->min_s2, w->out);
     int orthogonal = st->kind != SBIK_PROJ_GENERAL;
     if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
@@ -795,14 +794,14 @@ static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
     }
     /* (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
      * builds none) */
-    st->kind = apply_fold(s->n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
+    st->kind = apply_fold(n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
                           s->level_N[l + 1]);
     st->N = s->level_N[l + 1];
     /* the rank is known while the projector is orthogonal; 0 only then */
-    st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : s->n;
+    st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
 }
 
-static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out,
+static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n, sbik_outcome *out,
                        prefix_walk *w)
 {
     make_plan(s, tree, &s->prefix.plan);
@@ -818,11 +817,11 @@ static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome 
     w->pending_live = 0;
     w->out = out;
     /* the top projector is the identity, diag(1 .. 1), in level_N[0] */
-    for (int i = 0; i < s->n; i++) {
+    for (int i = 0; i < n; i++) {
         s->level_qdot[0][i] = 0;
         s->level_N[0][i] = 1;
     }
-    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, s->n};
+    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, n};
     s->prefix.saved[0] = top;
 }
 
@@ -832,10 +831,11 @@ static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome 
  * projector of rank 0 adds nothing to the velocity there, so its velocity
  * is the previous candidate's, and so is its evaluation (only its mask
  * differs, which keep_if_best ranks). */
-static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_tree *tree, int n,
+                                              sbik_outcome *out)
 {
     prefix_walk w;
-    start_walk(s, tree, out, &w);
+    start_walk(s, tree, n, out, &w);
     sbik_level_state *saved = s->prefix.saved;
     uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
     candidate_eval ev = {0, 0, 0};
@@ -852,13 +852,72 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
                     continue;
                 }
             }
-            walk_level(&w, l, &st);
+            walk_level(&w, n, l, &st);
         }
-        if (!same_velocity) ev = evaluate_fast(s, w.plan, st.q);
-        keep_if_best(s, mask, ev.key, ev.violated, st.q, ev.norm2, out);
+        if (!same_velocity) ev = evaluate_fast(s, n, w.plan, st.q);
+        keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);
     }
     sbik_real min_sv = sbik_sqrt(w.min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
+}
+
+/*
+ * ---- the specialisation layer ----
+ *
+ * walk_candidates above is the one definition of the walk; walk_for_N is it
+ * compiled with the joint count a constant N, for each count of
+ * SBIK_SPECIALISED_JOINTS (sbik_config.h), with every helper it calls
+ * inlined into it (flatten): the loops over the joints unroll and their
+ * counters, tests and index arithmetic go away, which on a small arm is
+ * most of what a step costs beside its arithmetic. The arithmetic, and so
+ * every result, is the same to the bit (tests/test_walk.c). Each count
+ * costs flash (README); other counts take walk_candidates with n read at
+ * run time. Chosen here, once per step.
+ */
+#if defined(__GNUC__)
+#define SBIK_FLATTEN __attribute__((flatten, noinline))
+#else
+#define SBIK_FLATTEN
+#endif
+#define SBIK_SPECIALISES(N) ((N) <= SBIK_MAX_JOINTS && ((SBIK_SPECIALISED_JOINTS >> (N)) & 1))
+#define SBIK_WALK_FOR(N)                                                                      \
+    static SBIK_FLATTEN void walk_for_##N(sbik_solver_impl *s, const sbik_tree *tree,      \
+                                          sbik_outcome *out)                               \
+    {                                                                                      \
+        walk_candidates(s, tree, N, out);                                                  \
+    }
+SBIK_WALK_FOR(2)
+SBIK_WALK_FOR(3)
+SBIK_WALK_FOR(4)
+SBIK_WALK_FOR(5)
+SBIK_WALK_FOR(6)
+SBIK_WALK_FOR(7)
+SBIK_WALK_FOR(8)
+
+/* A count that is not specialised leaves its walk_for_N referenced only in
+ * a branch that is constant false, which the compiler drops with it. */
+#define SBIK_WALK_CASE(N)               \
+    case N:                             \
+        if (SBIK_SPECIALISES(N)) {      \
+            walk_for_##N(s, tree, out); \
+            return;                     \
+        }                               \
+        break;
+
+static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+{
+    switch (s->n) {
+        SBIK_WALK_CASE(2)
+        SBIK_WALK_CASE(3)
+        SBIK_WALK_CASE(4)
+        SBIK_WALK_CASE(5)
+        SBIK_WALK_CASE(6)
+        SBIK_WALK_CASE(7)
+        SBIK_WALK_CASE(8)
+    default:
+        break;
+    }
+    walk_candidates(s, tree, s->n, out);
 }
 
 /* ---- 4. the reference method ---- */

@@ -67,6 +67,18 @@
 #define SBIK_SVD_MAX_SWEEPS 30
 #endif
 
+/*
+ * The joint counts whose candidate walk (src/enumerate.c) is also compiled
+ * with the count as a constant, which unrolls its loops over the joints:
+ * bit n set for n joints (2 <= n <= 8 and n <= SBIK_MAX_JOINTS are used).
+ * Other counts take the generic walk; the results are the same to the bit.
+ * Each count costs flash (README, "Speed"); 0 keeps only the generic walk,
+ * (1 << 6) only a 6-joint arm's.
+ */
+#ifndef SBIK_SPECIALISED_JOINTS
+#define SBIK_SPECIALISED_JOINTS ((1 << 4) | (1 << 6) | (1 << 7))
+#endif
+
 /* C99 compile-time assertion. */
 #define SBIK_STATIC_ASSERT(name, cond) typedef char sbik_check_##name[(cond) ? 1 : -1]
 
