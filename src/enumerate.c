@@ -233,13 +233,22 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
     for (int l = 0; l < tree->nlevels; l++) plan->form[l] = plan_form(plan, l);
     plan->nunit = 0;
     plan->ndense = 0;
+    for (int j = 0; j < n; j++) {
+        plan->joint_coef[j] = 0;
+        plan->joint_key[j] = 0;
+        plan->joint_task[j] = 0;
+    }
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
         const sbik_real *J = s->task[t].J;
         sbik_real side = (sbik_real)s->step_side[t];
         uint32_t key = sbik_violation_bit(tree->nactive, i), task = (uint32_t)1 << t;
         sbik_vec_shape shape = shape_of(n, J);
-        if (shape.kind == SBIK_SHAPE_UNIT) {
+        if (shape.kind == SBIK_SHAPE_UNIT && plan->joint_task[shape.at] == 0) {
+            plan->joint_coef[shape.at] = side * J[shape.at];
+            plan->joint_key[shape.at] = key;
+            plan->joint_task[shape.at] = task;
+        } else if (shape.kind == SBIK_SHAPE_UNIT) {
             int u = plan->nunit++;
             plan->unit_at[u] = shape.at;
             plan->unit_coef[u] = side * J[shape.at];
@@ -276,6 +285,10 @@ static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s
         ev.norm2 += qj * qj;
         r0 += J0[j] * qj;
         r1 += J1[j] * qj;
+        if (!(plan->joint_coef[j] * qj <= vtol)) {
+            ev.key |= plan->joint_key[j];
+            ev.violated |= plan->joint_task[j];
+        }
     }
     for (int u = 0; u < plan->nunit; u++) {
         if (!(plan->unit_coef[u] * qdot[plan->unit_at[u]] <= vtol)) {
@@ -825,6 +838,28 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
     s->prefix.saved[0] = top;
 }
 
+/* Candidate mask's levels from start, whose state st is saved there: an
+ * excluded level passes the state on, and is where a later candidate
+ * restarts (with that level included), so its state is saved. Below start
+ * every enumerated level is excluded (the candidate order), so the
+ * included ones are start itself, saved already, and the levels always
+ * included. */
+static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint32_t mask,
+                                         sbik_level_state *st)
+{
+    const sbik_tree *tree = w->tree;
+    sbik_level_state *saved = w->s->prefix.saved;
+    for (int l = start; l < tree->nlevels; l++) {
+        int b = tree->level_branch[l];
+        if (b >= 0 && !((mask >> b) & 1u)) {
+            saved[l] = *st;
+            if (is_above_last_live(w->plan, l)) w->pending_live = 0;
+            continue;
+        }
+        walk_level(w, n, l, st);
+    }
+}
+
 /* Every candidate in order, each restarting from the state saved at the
  * level of its first changed decision: a candidate that restarts at l
  * agrees with the previous one above l. One that restarts under a
@@ -836,25 +871,15 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
 {
     prefix_walk w;
     start_walk(s, tree, n, out, &w);
-    sbik_level_state *saved = s->prefix.saved;
     uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
     candidate_eval ev = {0, 0, 0};
     for (uint32_t c = 0; c < count; c++) {
         int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
-        sbik_level_state st = saved[start];
-        int same_velocity = c > 0 && st.rank == 0;
-        for (int l = start; l < tree->nlevels && !same_velocity; l++) {
-            int b = tree->level_branch[l];
-            if (b >= 0) {
-                saved[l] = st;
-                if (!((mask >> b) & 1u)) { /* excluded: the state passes on */
-                    if (is_above_last_live(w.plan, l)) w.pending_live = 0;
-                    continue;
-                }
-            }
-            walk_level(&w, n, l, &st);
+        sbik_level_state st = s->prefix.saved[start];
+        if (c == 0 || st.rank > 0) {
+            walk_from(&w, n, start, mask, &st);
+            ev = evaluate_fast(s, n, w.plan, st.q);
         }
-        if (!same_velocity) ev = evaluate_fast(s, n, w.plan, st.q);
         keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);
     }
     sbik_real min_sv = sbik_sqrt(w.min_s2);

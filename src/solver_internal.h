@@ -66,9 +66,14 @@ typedef struct {
      * walk may still fall back to SBIK_VELOCITY_PLAIN) */
     sbik_velocity_form form[SBIK_MAX_TASKS];
     /* The active tasks for the validity test, split by the shape of their
-     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
-     * ndense others (rate = side * J . qdot); rows of zeros are always
-     * valid (0 <= vtol) and left out. */
+     * rows: with a single nonzero, the first at each joint j in joint_*
+     * (rate = joint_coef[j] * qdot[j]; joint_coef[j] = 0 for none, a rate
+     * of 0 that is always valid) and any further one at the same joint in
+     * unit_* (rate = unit_coef * qdot[unit_at]); ndense others (rate =
+     * side * J . qdot); rows of zeros are always valid (0 <= vtol) and
+     * left out. */
+    sbik_real joint_coef[SBIK_MAX_JOINTS];
+    uint32_t joint_key[SBIK_MAX_JOINTS], joint_task[SBIK_MAX_JOINTS];
     int nunit, ndense;
     int unit_at[SBIK_MAX_TASKS];
     sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
