@@ -899,10 +899,21 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
  * costs flash (README); other counts take walk_candidates with n read at
  * run time. Chosen here, once per step.
  */
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(__clang__)
+/* peel-loops: GCC's -O2 unrolls a loop of constant count only where that
+ * does not grow the code; a walk for 4 joints would keep its 4-step loops */
+#define SBIK_FLATTEN __attribute__((flatten, noinline, optimize("peel-loops")))
+#elif defined(__GNUC__)
 #define SBIK_FLATTEN __attribute__((flatten, noinline))
 #else
 #define SBIK_FLATTEN
+#endif
+/* The generic walk in a frame of its own too, so that a step's stack holds
+ * one walk's frame, not the generic one's under a specialised one. */
+#if defined(__GNUC__)
+#define SBIK_NOINLINE __attribute__((noinline))
+#else
+#define SBIK_NOINLINE
 #endif
 #define SBIK_SPECIALISES(N) ((N) <= SBIK_MAX_JOINTS && ((SBIK_SPECIALISED_JOINTS >> (N)) & 1))
 #define SBIK_WALK_FOR(N)                                                                      \
@@ -929,6 +940,12 @@ SBIK_WALK_FOR(8)
         }                               \
         break;
 
+static SBIK_NOINLINE void walk_generic(sbik_solver_impl *s, const sbik_tree *tree,
+                                       sbik_outcome *out)
+{
+    walk_candidates(s, tree, s->n, out);
+}
+
 static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     switch (s->n) {
@@ -942,7 +959,7 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
     default:
         break;
     }
-    walk_candidates(s, tree, s->n, out);
+    walk_generic(s, tree, out);
 }
 
 /* ---- 4. the reference method ---- */
@@ -950,7 +967,8 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
 /* reference §4 by its definition, every candidate from scratch: at each level the
  * stacked Jacobian of the included tasks above it, its projector, and the
  * task's own pseudoinverse. */
-static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+static SBIK_NOINLINE void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree,
+                                              sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated;
     sbik_damping d = sbik_solver_damping(s);

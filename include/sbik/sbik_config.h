@@ -73,10 +73,11 @@
  * bit n set for n joints (2 <= n <= 8 and n <= SBIK_MAX_JOINTS are used).
  * Other counts take the generic walk; the results are the same to the bit.
  * Each count costs flash (README, "Speed"); 0 keeps only the generic walk,
- * (1 << 6) only a 6-joint arm's.
+ * (1 << 6) only a 6-joint arm's. The default: the gym's planar arm (4) and
+ * the Panda (7).
  */
 #ifndef SBIK_SPECIALISED_JOINTS
-#define SBIK_SPECIALISED_JOINTS ((1 << 4) | (1 << 6) | (1 << 7))
+#define SBIK_SPECIALISED_JOINTS ((1 << 4) | (1 << 7))
 #endif
 
 /* C99 compile-time assertion. */
