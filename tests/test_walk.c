@@ -1,0 +1,214 @@
+/*
+ * test_walk.c - enumerate.c's specialisation layer: the walk compiled for a
+ * constant joint count gives the generic walk's step to the bit, at every
+ * count 2..8 (and the library's max), on random problems that take every
+ * path of the walk: joint-limit rows (coordinate projectors), dense rows,
+ * near-parallel rows (damped folds, general projectors), more rows than
+ * joints (rank-0 projectors, whose candidates share a velocity), frozen
+ * and pushed-back tasks.
+ *
+ * The seam: this binary links two copies of src/enumerate.c under their
+ * own names (tests/walk/specialised.c with every count 2..8 specialised,
+ * tests/walk/generic.c with none; mk/walk.mk) and defines sbik_enumerate,
+ * which the solver calls, as a switch between them. The library's own
+ * enumerate.o is then not linked. The two copies are the same source, so
+ * what differs is only what the compiler made of a constant count.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "sbik_test.h"
+#include "solver_internal.h"
+
+void walk_test_specialised_enumerate(sbik_solver_impl *s, const sbik_tree *tree,
+                                     sbik_outcome *out);
+void walk_test_generic_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
+
+static int use_generic; /* which copy the next step runs */
+
+void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+{
+    if (use_generic) {
+        walk_test_generic_enumerate(s, tree, out);
+    } else {
+        walk_test_specialised_enumerate(s, tree, out);
+    }
+}
+
+#define MAXN (SBIK_MAX_JOINTS < 9 ? SBIK_MAX_JOINTS : 9)
+#define MAXC (1 << (SBIK_MAX_ENUMERATED < 7 ? SBIK_MAX_ENUMERATED : 7))
+
+/* Every candidate a step traced, as the trace saw it. */
+typedef struct {
+    int count;
+    uint32_t mask[MAXC], violated[MAXC];
+    sbik_real norm[MAXC];
+    sbik_real qdot[MAXC][MAXN];
+} trace_log;
+
+static void trace(void *user, uint32_t mask, int n, const sbik_real *qdot, sbik_real norm,
+                  uint32_t violated)
+{
+    trace_log *log = user;
+    if (log->count >= MAXC) return;
+    log->mask[log->count] = mask;
+    log->violated[log->count] = violated;
+    log->norm[log->count] = norm;
+    memcpy(log->qdot[log->count], qdot, (size_t)n * sizeof *qdot);
+    log->count++;
+}
+
+/* Two identical solvers, configured and fed alike. */
+static sbik_solver solvers[2];
+
+/* The same values to the bit (NaN included), not within a tolerance. */
+static void assert_same_reals(int count, const sbik_real *a, const sbik_real *b)
+{
+    assert_memory_equal(a, b, (size_t)count * sizeof *a);
+}
+
+static void compare_steps(int n, sbik_real qd[2][MAXN], const sbik_report rep[2],
+                          const trace_log log[2])
+{
+    assert_same_reals(n, qd[0], qd[1]);
+    assert_int_equal(rep[0].mask, rep[1].mask);
+    assert_int_equal(rep[0].included, rep[1].included);
+    assert_int_equal(rep[0].violated, rep[1].violated);
+    assert_int_equal(rep[0].candidates, rep[1].candidates);
+    assert_int_equal(rep[0].damped, rep[1].damped);
+    assert_int_equal(rep[0].singular_met, rep[1].singular_met);
+    assert_same_reals(1, &rep[0].min_singular, &rep[1].min_singular);
+    assert_same_reals(1, &rep[0].alpha, &rep[1].alpha);
+    assert_int_equal(log[0].count, log[1].count);
+    for (int c = 0; c < log[0].count; c++) {
+        assert_int_equal(log[0].mask[c], log[1].mask[c]);
+        assert_int_equal(log[0].violated[c], log[1].violated[c]);
+        assert_same_reals(1, &log[0].norm[c], &log[1].norm[c]);
+        assert_same_reals(n, log[0].qdot[c], log[1].qdot[c]);
+    }
+}
+
+/* What the problems met, so that the test can say it took every path. */
+typedef struct {
+    int steps, damped, shared; /* shared: a candidate with its predecessor's velocity */
+} coverage;
+
+/* A random row of n: a joint-limit row (one entry), a Gaussian one, or
+ * one nearly parallel to prev (when given), which damps its fold. */
+static void random_row(test_rng *rng, int n, const sbik_real *prev, sbik_real *row)
+{
+    double u = test_rng_uniform(rng);
+    for (int j = 0; j < n; j++) row[j] = 0;
+    if (u < 0.4) {
+        row[(int)(test_rng_uniform(rng) * n)] = test_rng_uniform(rng) < 0.5 ? 1 : -1;
+    } else if (u < 0.85 || !prev) {
+        for (int j = 0; j < n; j++) row[j] = (sbik_real)test_rng_normal(rng);
+    } else {
+        for (int j = 0; j < n; j++) row[j] = prev[j] + (sbik_real)(1e-3 * test_rng_normal(rng));
+    }
+}
+
+/* Adds and feeds one set-based task to both solvers: pushed back past a
+ * threshold, frozen in the band (side kept), or inactive. */
+static void add_set_task(test_rng *rng, int n, const sbik_real *row)
+{
+    sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), (sbik_real)test_rng_range(rng, 0.5, 3),
+                        SBIK_R(0.2)};
+    double u = test_rng_uniform(rng), sgn = test_rng_uniform(rng) < 0.5 ? -1 : 1, sigma;
+    int prev = 0;
+    if (u < 0.5) {
+        sigma = sgn * test_rng_range(rng, 0.52, 0.95);
+    } else if (u < 0.85) {
+        sigma = sgn * test_rng_range(rng, 0.32, 0.48);
+        prev = (int)sgn;
+    } else {
+        sigma = test_rng_range(rng, -0.25, 0.25);
+    }
+    for (int k = 0; k < 2; k++) {
+        int id;
+        assert_int_equal(sbik_solver_add_set(&solvers[k], &sp, &id), SBIK_OK);
+        assert_int_equal(sbik_solver_set_side(&solvers[k], id, prev), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_set(&solvers[k], id, row, (sbik_real)sigma), SBIK_OK);
+    }
+    (void)n;
+}
+
+/* One problem at n joints: an equality task of 1..3 rows among up to
+ * seven set-based tasks (at most K enumerated), stepped by both walks. */
+static void random_problem(test_rng *rng, int n, coverage *cov)
+{
+    sbik_params p;
+    sbik_params_default(&p);
+    p.eps = SBIK_R(1e-2);
+    p.lambda_max = SBIK_R(5e-2);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(sbik_solver_init(&solvers[k], n, &p), SBIK_OK);
+        assert_int_equal(sbik_solver_set_safety(&solvers[k], 0), SBIK_OK);
+    }
+    int nset = 1 + (int)(test_rng_uniform(rng) * (MAXC > 64 ? 6 : 5));
+    int eq_at = (int)(test_rng_uniform(rng) * (nset + 1));
+    sbik_real prev[MAXN], row[3 * MAXN];
+    for (int i = 0; i <= nset; i++) {
+        if (i == eq_at) {
+            int rows = 1 + (int)(test_rng_uniform(rng) * 3), id;
+            if (rows > SBIK_MAX_TASK_ROWS) rows = SBIK_MAX_TASK_ROWS;
+            sbik_real err[3];
+            for (int r = 0; r < rows; r++) {
+                random_row(rng, n, r > 0 ? row + (r - 1) * n : NULL, row + r * n);
+                err[r] = (sbik_real)test_rng_range(rng, -0.1, 0.1);
+            }
+            for (int k = 0; k < 2; k++) {
+                assert_int_equal(sbik_solver_add_equality(&solvers[k], rows, 2, &id), SBIK_OK);
+                assert_int_equal(sbik_solver_feed_equality(&solvers[k], id, row, err, NULL),
+                                 SBIK_OK);
+            }
+            continue;
+        }
+        random_row(rng, n, i > 0 ? prev : NULL, row);
+        memcpy(prev, row, (size_t)n * sizeof *row);
+        add_set_task(rng, n, row);
+    }
+
+    sbik_real qd[2][MAXN];
+    sbik_report rep[2];
+    trace_log log[2];
+    for (int k = 0; k < 2; k++) {
+        log[k].count = 0;
+        assert_int_equal(sbik_solver_set_trace(&solvers[k], trace, &log[k]), SBIK_OK);
+        use_generic = k;
+        assert_false(SBIK_FAILED(sbik_solver_step(&solvers[k], SBIK_R(0.001), qd[k], &rep[k])));
+    }
+    compare_steps(n, qd, rep, log);
+    cov->steps++;
+    cov->damped += rep[0].damped;
+    for (int c = 1; c < log[0].count; c++) {
+        if (!memcmp(log[0].qdot[c], log[0].qdot[c - 1], (size_t)n * sizeof(sbik_real))) {
+            cov->shared++;
+            break;
+        }
+    }
+}
+
+static void test_specialised_walks_equal_the_generic_walk(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 12);
+    for (int n = 2; n <= MAXN; n++) {
+        coverage cov = {0, 0, 0};
+        for (int i = 0; i < 150; i++) random_problem(&rng, n, &cov);
+        printf("n = %d: %d steps bit-identical (%d damped, %d with a shared velocity)\n", n,
+               cov.steps, cov.damped, cov.shared);
+        /* the problems reach the damped folds and the rank-0 sharing */
+        assert_true(cov.damped > 0);
+        assert_true(cov.shared > 0);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_specialised_walks_equal_the_generic_walk),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

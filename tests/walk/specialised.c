@@ -1,0 +1,8 @@
+/*
+ * walk/specialised.c - a copy of src/enumerate.c with every joint count
+ * 2..8 specialised (SBIK_SPECIALISED_JOINTS), under its own name, for
+ * tests/test_walk.c (which says why).
+ */
+#define SBIK_SPECIALISED_JOINTS 0x1FC /* bits 2 .. 8 */
+#define sbik_enumerate walk_test_specialised_enumerate
+#include "../../src/enumerate.c"
