@@ -23,10 +23,11 @@ VALGRIND ?= valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kind
 # SBIK_FMA=1: fused multiply-add wherever the compiler finds a * b + c
 # (-ffp-contract=fast; -mfma on x86-64, whose baseline has none), built in
 # build/fma/TYPE. `make test-fma` runs the whole suite so, in both types.
+# (SBIK_FP_CONTRACT tells the tests that results may differ in the last bits.)
 SBIK_FMA ?= 0
 ifeq ($(SBIK_FMA),1)
 BUILD ?= build/fma/$(SBIK_REAL)
-FMA_FLAGS := -ffp-contract=fast $(if $(findstring x86_64,$(shell $(CC) -dumpmachine)),-mfma)
+FMA_FLAGS := -ffp-contract=fast -DSBIK_FP_CONTRACT $(if $(findstring x86_64,$(shell $(CC) -dumpmachine)),-mfma)
 else ifneq ($(SBIK_FMA),0)
 $(error SBIK_FMA must be 0 or 1)
 endif

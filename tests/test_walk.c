@@ -7,6 +7,9 @@
  * joints (rank-0 projectors, whose candidates share a velocity), frozen
  * and pushed-back tasks.
  *
+ * (Bit for bit in a build that does not contract a * b + c across
+ * statements; see SBIK_FP_CONTRACT below for one that does.)
+ *
  * The seam: this binary links two copies of src/enumerate.c under their
  * own names (tests/walk/specialised.c with every count 2..8 specialised,
  * tests/walk/generic.c with none; mk/walk.mk) and defines sbik_enumerate,
@@ -61,6 +64,52 @@ static void trace(void *user, uint32_t mask, int n, const sbik_real *qdot, sbik_
 /* Two identical solvers, configured and fed alike. */
 static sbik_solver solvers[2];
 
+#ifdef SBIK_FP_CONTRACT
+/*
+ * A build with contraction across statements (SBIK_FMA=1,
+ * -ffp-contract=fast) lets the compiler fuse a * b + c where its unrolled
+ * code offers one, so the two walks agree to rounding, not to the bit: the
+ * candidates' velocities within CONTRACT_TOL (test_equivalence's margin
+ * for the rounding of a few SVDs and products; a few eps are seen), and
+ * the same choice but where a near-tie of validity or norm made it a coin
+ * toss (counted, and required rare).
+ */
+#define CONTRACT_TOL(scale) (1e3 * TEST_EPS * (1.0 + (scale)))
+static double worst_ratio;
+static int choice_differs;
+
+static double norm_inf(int n, const sbik_real *x)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++) m = fmax(m, fabs((double)x[i]));
+    return m;
+}
+
+static void assert_close(int n, const sbik_real *a, const sbik_real *b)
+{
+    double tol = CONTRACT_TOL(norm_inf(n, b));
+    for (int i = 0; i < n; i++) {
+        worst_ratio = fmax(worst_ratio, fabs((double)a[i] - (double)b[i]) / tol);
+    }
+    assert_vec_near(n, a, b, tol);
+}
+
+static void compare_steps(int n, sbik_real qd[2][MAXN], const sbik_report rep[2],
+                          const trace_log log[2])
+{
+    assert_int_equal(rep[0].candidates, rep[1].candidates);
+    assert_int_equal(log[0].count, log[1].count);
+    for (int c = 0; c < log[0].count; c++) {
+        assert_int_equal(log[0].mask[c], log[1].mask[c]);
+        assert_close(n, log[0].qdot[c], log[1].qdot[c]);
+    }
+    if (rep[0].mask != rep[1].mask) {
+        choice_differs++;
+        return;
+    }
+    assert_close(n, qd[0], qd[1]);
+}
+#else
 /* The same values to the bit (NaN included), not within a tolerance. */
 static void assert_same_reals(int count, const sbik_real *a, const sbik_real *b)
 {
@@ -87,6 +136,7 @@ static void compare_steps(int n, sbik_real qd[2][MAXN], const sbik_report rep[2]
         assert_same_reals(n, log[0].qdot[c], log[1].qdot[c]);
     }
 }
+#endif
 
 /* What the problems met, so that the test can say it took every path. */
 typedef struct {
@@ -197,12 +247,17 @@ static void test_specialised_walks_equal_the_generic_walk(void **state)
     for (int n = 2; n <= MAXN; n++) {
         coverage cov = {0, 0, 0};
         for (int i = 0; i < 150; i++) random_problem(&rng, n, &cov);
-        printf("n = %d: %d steps bit-identical (%d damped, %d with a shared velocity)\n", n,
+        printf("n = %d: %d steps compared (%d damped, %d with a shared velocity)\n", n,
                cov.steps, cov.damped, cov.shared);
         /* the problems reach the damped folds and the rank-0 sharing */
         assert_true(cov.damped > 0);
         assert_true(cov.shared > 0);
     }
+#ifdef SBIK_FP_CONTRACT
+    printf("contracting build: worst difference %.3g of the tolerance, %d choices differ\n",
+           worst_ratio, choice_differs);
+    assert_true(choice_differs <= 150 * (MAXN - 1) / 50);
+#endif
 }
 
 int main(void)
