@@ -199,9 +199,8 @@ static void configure_both(int n)
  * is, at random, pushed back (past a threshold, either side), frozen (in the
  * hysteresis band with the side kept from the previous step) or inactive.
  */
-static void random_problem(test_rng *rng, tally *t)
+static void random_problem(test_rng *rng, int n, tally *t)
 {
-    int n = 3 + (int)(test_rng_uniform(rng) * (MAXN < 10 ? MAXN - 2 : 8));
     int kind[SBIK_MAX_TASKS], rows[SBIK_MAX_TASKS], ntasks = 0, total = 0;
     int neq = 1 + (test_rng_uniform(rng) < 0.4);
     for (int e = 0; e < neq && total < n; e++) {
@@ -283,13 +282,34 @@ static void test_random_problems_agree(void **state)
     test_rng rng;
     test_rng_seed(&rng, 6);
     tally t = {0, 0, 0, 0, 0};
-    for (int p = 0; p < NPROBLEMS; p++) random_problem(&rng, &t);
+    for (int p = 0; p < NPROBLEMS; p++) {
+        int n = 3 + (int)(test_rng_uniform(&rng) * (MAXN < 10 ? MAXN - 2 : 8));
+        random_problem(&rng, n, &t);
+    }
     report("random problems", NPROBLEMS, &t);
     /* The construction keeps most steps away from damping and ties. */
     assert_true(t.compared >= NPROBLEMS * 3 / 4);
     /* In float, vtol (1e-5) is ~100 eps: a frozen task's rate is rounding
      * noise of that size, so its validity is a tie more often. */
     assert_true(t.tie_skipped <= t.compared / (TEST_EPS < 1e-10 ? 4 : 2));
+}
+
+/* Every joint count 2..8 (within the limits) in turn, each of which the
+ * shared-prefix method may run as a walk specialised for it (enumerate.c):
+ * each against the reference. */
+static void test_every_joint_count_agrees(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 7);
+    for (int n = 2; n <= (MAXN < 8 ? MAXN : 8); n++) {
+        tally t = {0, 0, 0, 0, 0};
+        for (int p = 0; p < 60; p++) random_problem(&rng, n, &t);
+        char what[32];
+        snprintf(what, sizeof what, "n = %d", n);
+        report(what, 60, &t);
+        assert_true(t.compared >= 60 / 2);
+    }
 }
 
 /* ---- the gym run ---- */
@@ -463,6 +483,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_problems_agree),
+        cmocka_unit_test(test_every_joint_count_agrees),
         cmocka_unit_test(test_gym_run_agrees),
         cmocka_unit_test(test_damped_steps_follow_recursive_form),
     };
