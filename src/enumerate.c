@@ -8,8 +8,12 @@
  *   2. the choice (keep_if_best, with sbik_candidate_better of select.c);
  *   3. the shared-prefix method: the plan of the step (make_plan), the
  *      kernels, a level's velocity and fold (walk_level, whose
- *      specialisations are chosen in velocity_form_of and analyse_fold
- *      only), the walk over the candidates (enumerate_shared_prefix);
+ *      specialisations by the data are chosen in velocity_form_of,
+ *      analyse_fold and apply_fold only), the walk over the candidates
+ *      (walk_candidates);
+ *   then the specialisation layer: walk_candidates compiled for a constant
+ *   joint count (walk_for_N, SBIK_SPECIALISED_JOINTS), chosen once per step
+ *   in enumerate_shared_prefix;
  *   4. the reference method (enumerate_reference).
  *
  * Candidate c (0 <= c < 2^e, e enumerated tasks) includes enumerated task b
@@ -22,7 +26,9 @@
  * its e bits reversed.
  *
  * The shared-prefix method builds projectors by reference §4's recursive form
- * (see "the shared-prefix method" below for how it is made cheap); where a
+ * (see "the shared-prefix method" below for how it is made cheap), and a
+ * candidate that restarts under a projector of rank 0 takes the previous
+ * candidate's velocity and evaluation, which it shares; where a
  * singular value lies in the damped band (tol < s < eps) it is that form as
  * written, which differs from the stacked reference near singularities, as
  * reference §4 allows. The reference method is reference §4's definition, unchanged.
@@ -84,13 +90,17 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
  * can no longer mean anything, and the step's end returns SBIK_ERR_STATE.
  * Rather than test for this once per candidate in the hot loops, the loops
  * run to their end harmlessly: the tables init zeroed are made valid again
- * (every saved velocity a zero vector; projectors NULL are the identity,
- * zeroed plans and tasks are rows of zeros), and what they compute into
- * the scratch is discarded. */
+ * (every saved state a zero velocity under a zero projector, whose rank 0,
+ * as init left it, makes every later candidate share the velocity without
+ * a walk; zeroed plans and tasks are rows of zeros), and what they compute
+ * into the scratch is discarded. */
 static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 {
     out->aborted = 1;
-    for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.saved[l].q = s->level_qdot[0];
+    for (int l = 0; l <= SBIK_MAX_TASKS; l++) {
+        s->prefix.saved[l].q = s->level_qdot[0];
+        s->prefix.saved[l].N = s->level_N[0];
+    }
 }
 
 /* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
@@ -143,17 +153,24 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
  *
  * Projectors by the recursive form of reference §4, N' = N (I - W^+ W) with
  * W = J N, W^+ W = V diag(c_j) V^T and c_j = s_j g(s_j) the damped gains of
- * W's singular values. Two facts make it cheap:
+ * W's singular values. These facts make it cheap:
  *
  * - While every fold so far had each c_j equal to 1 (s_j >= eps, or no
  *   damping) or 0 (dropped), N is the orthogonal projector onto the null
  *   space of the rows folded so far: symmetric and idempotent. The columns
  *   of V lie in the row space of W = J N, which is inside N's range, so
  *   N v_j = v_j and the fold is N' = N - sum_j v_j v_j^T: symmetric rank-one
- *   updates, no product with N. The flag `exact` of a level says N is such
- *   a projector; a damped fold (0 < c_j < 1) clears it for the levels below
- *   it, which then use N' = N - sum_j c_j (N v_j) v_j^T, the recursive form
- *   as written.
+ *   updates, no product with N. Such a projector is of kind
+ *   SBIK_PROJ_EXACT (or coordinate, below); a damped fold (0 < c_j < 1)
+ *   makes the levels below it SBIK_PROJ_GENERAL, which use
+ *   N' = N - sum_j c_j (N v_j) v_j^T, the recursive form as written.
+ * - The identity with single-entry rows folded (the joint limits, the
+ *   usual first tasks) is diag(d), d of 0s and 1s: SBIK_PROJ_COORDINATE,
+ *   kept as d, whose products and folds take n operations, not n^2.
+ * - An orthogonal projector's rank is n minus the directions folded; at 0
+ *   nothing below it moves: its levels are skipped, the fold that made it
+ *   is not applied, and the candidates that differ only below it share
+ *   one velocity (and evaluation).
  * - The SVD of W has closed forms for the common row counts: one row,
  *   s = ||w||, v = w / s; two rows (n > 2), one Jacobi rotation makes them
  *   orthogonal, and the rotated rows are s_j v_j. Other shapes go through
