@@ -198,6 +198,7 @@ static void random_problem(test_rng *rng, int n, coverage *cov)
     int nset = 1 + (int)(test_rng_uniform(rng) * (MAXC > 64 ? 6 : 5));
     int eq_at = (int)(test_rng_uniform(rng) * (nset + 1));
     sbik_real prev[MAXN], row[3 * MAXN];
+    int have_prev = 0;
     for (int i = 0; i <= nset; i++) {
         if (i == eq_at) {
             int rows = 1 + (int)(test_rng_uniform(rng) * 3), id;
@@ -214,8 +215,9 @@ static void random_problem(test_rng *rng, int n, coverage *cov)
             }
             continue;
         }
-        random_row(rng, n, i > 0 ? prev : NULL, row);
+        random_row(rng, n, have_prev ? prev : NULL, row);
         memcpy(prev, row, (size_t)n * sizeof *row);
+        have_prev = 1;
         add_set_task(rng, n, row);
     }
 
