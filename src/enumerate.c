@@ -663,7 +663,7 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
 
     if (rows <= 2 && rows < n) {
         /* Closed forms: the (rotated) rows are s_j v_j, coef c_j / s_j^2. */
-        sbik_real norm2[2];
+        sbik_real norm2[2] = {0, 0}; /* (all set below; gcc -fanalyzer cannot tell) */
         if (rows == 2) {
             orthogonalise_rows(n, W, W + n, &norm2[0], &norm2[1]);
         } else {
