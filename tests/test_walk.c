@@ -143,14 +143,16 @@ typedef struct {
     int steps, damped, shared; /* shared: a candidate with its predecessor's velocity */
 } coverage;
 
-/* A random row of n: a joint-limit row (one entry), a Gaussian one, or
- * one nearly parallel to prev (when given), which damps its fold. */
+/* A random row of n: a joint-limit row (one entry, now and then inside the
+ * damped band of the problems' eps), a Gaussian one, or one nearly
+ * parallel to prev (when given), which damps its fold. */
 static void random_row(test_rng *rng, int n, const sbik_real *prev, sbik_real *row)
 {
     double u = test_rng_uniform(rng);
     for (int j = 0; j < n; j++) row[j] = 0;
     if (u < 0.4) {
-        row[(int)(test_rng_uniform(rng) * n)] = test_rng_uniform(rng) < 0.5 ? 1 : -1;
+        sbik_real size = test_rng_uniform(rng) < 0.15 ? SBIK_R(3e-3) : 1;
+        row[(int)(test_rng_uniform(rng) * n)] = test_rng_uniform(rng) < 0.5 ? size : -size;
     } else if (u < 0.85 || !prev) {
         for (int j = 0; j < n; j++) row[j] = (sbik_real)test_rng_normal(rng);
     } else {
