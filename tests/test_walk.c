@@ -23,8 +23,7 @@
 #include "sbik_test.h"
 #include "solver_internal.h"
 
-void walk_test_specialised_enumerate(sbik_solver_impl *s, const sbik_tree *tree,
-                                     sbik_outcome *out);
+void walk_test_specialised_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 void walk_test_generic_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 
 static int use_generic; /* which copy the next step runs */
@@ -164,8 +163,8 @@ static void random_row(test_rng *rng, int n, const sbik_real *prev, sbik_real *r
  * threshold, frozen in the band (side kept), or inactive. */
 static void add_set_task(test_rng *rng, int n, const sbik_real *row)
 {
-    sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), (sbik_real)test_rng_range(rng, 0.5, 3),
-                        SBIK_R(0.2)};
+    sbik_set_spec sp = {
+        -1, 1, SBIK_R(-0.5), SBIK_R(0.5), (sbik_real)test_rng_range(rng, 0.5, 3), SBIK_R(0.2)};
     double u = test_rng_uniform(rng), sgn = test_rng_uniform(rng) < 0.5 ? -1 : 1, sigma;
     int prev = 0;
     if (u < 0.5) {
@@ -251,8 +250,8 @@ static void test_specialised_walks_equal_the_generic_walk(void **state)
     for (int n = 2; n <= MAXN; n++) {
         coverage cov = {0, 0, 0};
         for (int i = 0; i < 150; i++) random_problem(&rng, n, &cov);
-        printf("n = %d: %d steps compared (%d damped, %d with a shared velocity)\n", n,
-               cov.steps, cov.damped, cov.shared);
+        printf("n = %d: %d steps compared (%d damped, %d with a shared velocity)\n", n, cov.steps,
+               cov.damped, cov.shared);
         /* the problems reach the damped folds and the rank-0 sharing */
         assert_true(cov.damped > 0);
         assert_true(cov.shared > 0);
