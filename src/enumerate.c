@@ -8,8 +8,12 @@
  *   2. the choice (keep_if_best, with sbik_candidate_better of select.c);
  *   3. the shared-prefix method: the plan of the step (make_plan), the
  *      kernels, a level's velocity and fold (walk_level, whose
- *      specialisations are chosen in velocity_form_of and analyse_fold
- *      only), the walk over the candidates (enumerate_shared_prefix);
+ *      specialisations by the data are chosen in velocity_form_of,
+ *      analyse_fold and apply_fold only), the walk over the candidates
+ *      (walk_candidates);
+ *   then the specialisation layer: walk_candidates compiled for a constant
+ *   joint count (walk_for_N, SBIK_SPECIALISED_JOINTS), chosen once per step
+ *   in enumerate_shared_prefix;
  *   4. the reference method (enumerate_reference).
  *
  * Candidate c (0 <= c < 2^e, e enumerated tasks) includes enumerated task b
@@ -22,7 +26,9 @@
  * its e bits reversed.
  *
  * The shared-prefix method builds projectors by reference §4's recursive form
- * (see "the shared-prefix method" below for how it is made cheap); where a
+ * (see "the shared-prefix method" below for how it is made cheap), and a
+ * candidate that restarts under a projector of rank 0 takes the previous
+ * candidate's velocity and evaluation, which it shares; where a
  * singular value lies in the damped band (tol < s < eps) it is that form as
  * written, which differs from the stacked reference near singularities, as
  * reference §4 allows. The reference method is reference §4's definition, unchanged.
@@ -84,21 +90,25 @@ static int level_included(const sbik_tree *tree, int l, uint32_t mask)
  * can no longer mean anything, and the step's end returns SBIK_ERR_STATE.
  * Rather than test for this once per candidate in the hot loops, the loops
  * run to their end harmlessly: the tables init zeroed are made valid again
- * (every saved velocity a zero vector; projectors NULL are the identity,
- * zeroed plans and tasks are rows of zeros), and what they compute into
- * the scratch is discarded. */
+ * (every saved state a zero velocity under a zero projector, whose rank 0,
+ * as init left it, makes every later candidate share the velocity without
+ * a walk; zeroed plans and tasks are rows of zeros), and what they compute
+ * into the scratch is discarded. */
 static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
 {
     out->aborted = 1;
-    for (int l = 0; l <= SBIK_MAX_TASKS; l++) s->prefix.saved[l].q = s->level_qdot[0];
+    for (int l = 0; l <= SBIK_MAX_TASKS; l++) {
+        s->prefix.saved[l].q = s->level_qdot[0];
+        s->prefix.saved[l].N = s->level_N[0];
+    }
 }
 
 /* reference §5 steps 2-4: keep the candidate of rank (mask, key, norm2)
  * when it beats the best so far (sbik_rank_before: sbik_candidate_better). */
-static SBIK_ALWAYS_INLINE void keep_if_best(sbik_solver_impl *s, uint32_t mask, uint32_t key, uint32_t violated,
-                                const sbik_real *qdot, sbik_real norm2, sbik_outcome *out)
+static SBIK_ALWAYS_INLINE void keep_if_best(sbik_solver_impl *s, int n, uint32_t mask, uint32_t key,
+                                            uint32_t violated, const sbik_real *qdot,
+                                            sbik_real norm2, sbik_outcome *out)
 {
-    int n = s->n;
     sbik_candidate_rank rank;
     rank.key = key;
     rank.norm2 = norm2;
@@ -135,7 +145,7 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
             violated |= (uint32_t)1 << t;
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, sbik_vdot(s->n, qdot, qdot), out);
+    keep_if_best(s, s->n, mask, key, violated, qdot, sbik_vdot(s->n, qdot, qdot), out);
 }
 
 /*
@@ -143,17 +153,24 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
  *
  * Projectors by the recursive form of reference §4, N' = N (I - W^+ W) with
  * W = J N, W^+ W = V diag(c_j) V^T and c_j = s_j g(s_j) the damped gains of
- * W's singular values. Two facts make it cheap:
+ * W's singular values. These facts make it cheap:
  *
  * - While every fold so far had each c_j equal to 1 (s_j >= eps, or no
  *   damping) or 0 (dropped), N is the orthogonal projector onto the null
  *   space of the rows folded so far: symmetric and idempotent. The columns
  *   of V lie in the row space of W = J N, which is inside N's range, so
  *   N v_j = v_j and the fold is N' = N - sum_j v_j v_j^T: symmetric rank-one
- *   updates, no product with N. The flag `exact` of a level says N is such
- *   a projector; a damped fold (0 < c_j < 1) clears it for the levels below
- *   it, which then use N' = N - sum_j c_j (N v_j) v_j^T, the recursive form
- *   as written.
+ *   updates, no product with N. Such a projector is of kind
+ *   SBIK_PROJ_EXACT (or coordinate, below); a damped fold (0 < c_j < 1)
+ *   makes the levels below it SBIK_PROJ_GENERAL, which use
+ *   N' = N - sum_j c_j (N v_j) v_j^T, the recursive form as written.
+ * - The identity with single-entry rows folded (the joint limits, the
+ *   usual first tasks) is diag(d), d of 0s and 1s: SBIK_PROJ_COORDINATE,
+ *   kept as d, whose products and folds take n operations, not n^2.
+ * - An orthogonal projector's rank is n minus the directions folded; at 0
+ *   nothing below it moves: its levels are skipped, the fold that made it
+ *   is not applied, and the candidates that differ only below it share
+ *   one velocity (and evaluation).
  * - The SVD of W has closed forms for the common row counts: one row,
  *   s = ||w||, v = w / s; two rows (n > 2), one Jacobi rotation makes them
  *   orthogonal, and the rotated rows are s_j v_j. Other shapes go through
@@ -233,13 +250,22 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
     for (int l = 0; l < tree->nlevels; l++) plan->form[l] = plan_form(plan, l);
     plan->nunit = 0;
     plan->ndense = 0;
+    for (int j = 0; j < n; j++) {
+        plan->joint_coef[j] = 0;
+        plan->joint_key[j] = 0;
+        plan->joint_task[j] = 0;
+    }
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
         const sbik_real *J = s->task[t].J;
         sbik_real side = (sbik_real)s->step_side[t];
         uint32_t key = sbik_violation_bit(tree->nactive, i), task = (uint32_t)1 << t;
         sbik_vec_shape shape = shape_of(n, J);
-        if (shape.kind == SBIK_SHAPE_UNIT) {
+        if (shape.kind == SBIK_SHAPE_UNIT && plan->joint_task[shape.at] == 0) {
+            plan->joint_coef[shape.at] = side * J[shape.at];
+            plan->joint_key[shape.at] = key;
+            plan->joint_task[shape.at] = task;
+        } else if (shape.kind == SBIK_SHAPE_UNIT) {
             int u = plan->nunit++;
             plan->unit_at[u] = shape.at;
             plan->unit_coef[u] = side * J[shape.at];
@@ -254,59 +280,69 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         }
     }
 }
-/* consider() with the rows classified by the plan: the first two dense
- * rows' rates share the pass of the norm. */
-static void consider_fast(sbik_solver_impl *s, const sbik_prefix_plan *plan, uint32_t mask,
-                          const sbik_real *restrict qdot, sbik_outcome *out)
+/* What reference §5 reads of one candidate's velocity. */
+typedef struct {
+    uint32_t key, violated; /* violation key, violated task bits */
+    sbik_real norm2;        /* |qdot|^2 */
+} candidate_eval;
+
+/* The violations and norm of qdot (consider() with the rows classified by
+ * the plan): the first two dense rows' rates share the pass of the norm. */
+static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s, int n, const sbik_prefix_plan *plan,
+                                    const sbik_real *restrict qdot)
 {
-    int n = s->n, nd = plan->ndense;
+    int nd = plan->ndense;
     sbik_real vtol = s->params.vtol;
     const sbik_real *J0 = nd > 0 ? plan->dense_J[0] : qdot;
     const sbik_real *J1 = nd > 1 ? plan->dense_J[1] : qdot;
-    sbik_real norm2 = 0, r0 = 0, r1 = 0;
+    sbik_real r0 = 0, r1 = 0;
+    candidate_eval ev = {0, 0, 0};
     for (int j = 0; j < n; j++) {
         sbik_real qj = qdot[j];
-        norm2 += qj * qj;
+        ev.norm2 += qj * qj;
         r0 += J0[j] * qj;
         r1 += J1[j] * qj;
+        if (!(plan->joint_coef[j] * qj <= vtol)) {
+            ev.key |= plan->joint_key[j];
+            ev.violated |= plan->joint_task[j];
+        }
     }
-    uint32_t key = 0, violated = 0;
     for (int u = 0; u < plan->nunit; u++) {
         if (!(plan->unit_coef[u] * qdot[plan->unit_at[u]] <= vtol)) {
-            key |= plan->unit_key[u];
-            violated |= plan->unit_task[u];
+            ev.key |= plan->unit_key[u];
+            ev.violated |= plan->unit_task[u];
         }
     }
     if (nd > 0 && !(plan->dense_side[0] * r0 <= vtol)) {
-        key |= plan->dense_key[0];
-        violated |= plan->dense_task[0];
+        ev.key |= plan->dense_key[0];
+        ev.violated |= plan->dense_task[0];
     }
     if (nd > 1 && !(plan->dense_side[1] * r1 <= vtol)) {
-        key |= plan->dense_key[1];
-        violated |= plan->dense_task[1];
+        ev.key |= plan->dense_key[1];
+        ev.violated |= plan->dense_task[1];
     }
     for (int d = 2; d < nd; d++) {
         if (!(plan->dense_side[d] * sbik_vdot(n, plan->dense_J[d], qdot) <= vtol)) {
-            key |= plan->dense_key[d];
-            violated |= plan->dense_task[d];
+            ev.key |= plan->dense_key[d];
+            ev.violated |= plan->dense_task[d];
         }
     }
-    keep_if_best(s, mask, key, violated, qdot, norm2, out);
+    return ev;
 }
 
-/* q_out = q_in + N y; N NULL is the identity; ys the shape of y (not
- * zero); sym: N is symmetric, so N y is a sum of N's rows (independent per
- * entry, no chain of additions per dot product). */
-static void add_velocity(int n, const sbik_real *restrict N, int sym,
+/* q_out = q_in + N y for N of kind nkind (sbik_projector_kind); ys the
+ * shape of y (not zero). A symmetric N (exact) makes N y a sum of N's rows
+ * (independent per entry, no chain of additions per dot product). */
+static SBIK_ALWAYS_INLINE void add_velocity(int n, const sbik_real *restrict N, int nkind,
                          const sbik_real *restrict y, sbik_vec_shape ys,
                          const sbik_real *restrict q_in, sbik_real *restrict q_out)
 {
-    if (!N) {
-        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + y[i];
+    if (nkind == SBIK_PROJ_COORDINATE) {
+        for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i] * y[i];
     } else if (ys.kind == SBIK_SHAPE_UNIT) {
         sbik_real yk = y[ys.at];
         for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i * n + ys.at] * yk;
-    } else if (sym) {
+    } else if (nkind == SBIK_PROJ_EXACT) {
         /* q_out += sum_k y_k N_k (rows of N), four entries at a time */
         int i = 0;
         for (; i + 4 <= n; i += 4) {
@@ -334,13 +370,15 @@ static void add_velocity(int n, const sbik_real *restrict N, int sym,
     }
 }
 
-/* W (rows x n) = J N; N NULL is the identity; row: the shape of a 1-row J
+/* W (rows x n) = J N for N of kind nkind; row: the shape of a 1-row J
  * (dense for more rows). */
-static void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
-                         const sbik_real *restrict N, sbik_real *restrict W)
+static SBIK_ALWAYS_INLINE void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
+                         const sbik_real *restrict N, int nkind, sbik_real *restrict W)
 {
-    if (!N) {
-        memcpy(W, J, (size_t)(rows * n) * sizeof *J);
+    if (nkind == SBIK_PROJ_COORDINATE) {
+        for (int r = 0; r < rows; r++) {
+            for (int i = 0; i < n; i++) W[r * n + i] = J[r * n + i] * N[i];
+        }
         return;
     }
     if (row.kind == SBIK_SHAPE_UNIT) {
@@ -420,7 +458,7 @@ static SBIK_ALWAYS_INLINE void fused_pass(int n, int R, const sbik_real *restric
 
 /* The level's velocity and the rows of its fold in one pass over the
  * symmetric N: q_out = q_in + N y and W (rows x n) = J N. */
-static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
+static SBIK_ALWAYS_INLINE void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
                               const sbik_real *restrict y, const sbik_real *restrict J,
                               const sbik_real *restrict q_in, sbik_real *restrict q_out,
                               sbik_real *restrict W)
@@ -431,8 +469,8 @@ static void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
     } else if (rows == 2) {
         fused_pass(n, 2, N, y, J, q_in, q_out, W);
     } else {
-        add_velocity(n, N, 1, y, dense, q_in, q_out);
-        project_rows(n, rows, J, dense, N, W);
+        add_velocity(n, N, SBIK_PROJ_EXACT, y, dense, q_in, q_out);
+        project_rows(n, rows, J, dense, N, SBIK_PROJ_EXACT, W);
     }
 }
 
@@ -458,7 +496,7 @@ typedef struct {
  * and one (eps) in the same power: x = s with (tol, eps) for the general
  * SVD, x = s^2 with (tol^2, eps^2) for the closed forms, which need no
  * square root. Sets out's damped flag as sbik_apply_pinv does. */
-static gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real drop, sbik_real one,
+static SBIK_ALWAYS_INLINE gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real drop, sbik_real one,
                                sbik_outcome *out)
 {
     if (!(x > drop)) {
@@ -470,13 +508,13 @@ static gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real dro
     return GAIN_DAMPED;
 }
 
-/* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin (NULL: the
- * identity). Entry (i, k) subtracts coef[j] * (u_j[i] * u_j[k]), the same
- * rounded number as entry (k, i), so each entry above the diagonal is
- * computed once and stored at both places: Nout is exactly symmetric too.
- * One vector (the common fold) has its own loop. */
-static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *f,
-                         sbik_real *restrict Nout)
+/* Nout = Nin - sum_j coef[j] u_j u_j^T for a symmetric Nin, given as its
+ * diagonal when coordinate. Entry (i, k) subtracts coef[j] * (u_j[i] *
+ * u_j[k]), the same rounded number as entry (k, i), so each entry above
+ * the diagonal is computed once and stored at both places: Nout is exactly
+ * symmetric too. One vector (the common fold) has its own loop. */
+static SBIK_ALWAYS_INLINE void update_exact(int n, const sbik_real *restrict Nin, int coordinate,
+                         const sbik_fold *f, sbik_real *restrict Nout)
 {
     if (f->nvec == 1) {
         const sbik_real *u = f->vec[0];
@@ -484,7 +522,7 @@ static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *
         for (int i = 0; i < n; i++) {
             sbik_real ui = u[i];
             sbik_real *Oi = Nout + i * n;
-            if (Nin) {
+            if (!coordinate) {
                 const sbik_real *Ni = Nin + i * n;
                 Oi[i] = Ni[i] - c * (ui * ui);
                 for (int k = i + 1; k < n; k++) {
@@ -493,7 +531,7 @@ static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *
                     Nout[k * n + i] = v;
                 }
             } else {
-                Oi[i] = 1 - c * (ui * ui);
+                Oi[i] = Nin[i] - c * (ui * ui);
                 for (int k = i + 1; k < n; k++) {
                     sbik_real v = 0 - c * (ui * u[k]);
                     Oi[k] = v;
@@ -505,12 +543,32 @@ static void update_exact(int n, const sbik_real *restrict Nin, const sbik_fold *
     }
     for (int i = 0; i < n; i++) {
         for (int k = i; k < n; k++) {
-            sbik_real v = Nin ? Nin[i * n + k] : (sbik_real)(i == k);
+            sbik_real v = !coordinate ? Nin[i * n + k] : i == k ? Nin[i] : 0;
             for (int j = 0; j < f->nvec; j++) v -= f->coef[j] * (f->vec[j][i] * f->vec[j][k]);
             Nout[i * n + k] = v;
             Nout[k * n + i] = v;
         }
     }
+}
+
+/* The exact fold of the single-entry row (at) on the coordinate projector
+ * diag(d): the projected row is a multiple of e_at, so the new projector
+ * is diag(d) with d_at = 0 (unchanged when the row was dropped), again a
+ * coordinate projector: no product, and exactly 0 where the product would
+ * leave rounding. */
+static SBIK_ALWAYS_INLINE void update_coordinate(int n, const sbik_real *d, int at, const sbik_fold *f,
+                              sbik_real *dout)
+{
+    for (int i = 0; i < n; i++) dout[i] = d[i];
+    if (f->nvec > 0) dout[at] = 0;
+}
+
+/* M (n x n) = diag(d), for update_general. */
+static const sbik_real *dense_of_coordinate(int n, const sbik_real *d, sbik_real *M)
+{
+    for (int i = 0; i < n * n; i++) M[i] = 0;
+    for (int i = 0; i < n; i++) M[i * n + i] = d[i];
+    return M;
 }
 
 /* Nout = Nin - sum_j coef[j] (Nin u_j) u_j^T (Nin NULL: identity): the
@@ -538,7 +596,7 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
  * svd.c, whose threshold it shares); their squared norms into a2, b2.
  * (No scaling: see classify_gain.) */
-static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
+static SBIK_ALWAYS_INLINE void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
                               sbik_real *a2, sbik_real *b2)
 {
     sbik_real alpha = 0, beta = 0, gamma = 0;
@@ -578,7 +636,7 @@ static void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict
 }
 
 /* Adds vector u with its gain to the fold f (nothing for a dropped one). */
-static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real one_coef,
+static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real one_coef,
                      sbik_real damped_coef)
 {
     if (kind == GAIN_DROPPED) return;
@@ -588,25 +646,24 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
     f->nvec++;
 }
 
-/* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
+/* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
  * s->stack unless have_W (velocity_and_rows made it), its singular values
  * (recorded in out; the smallest square of the closed forms in *min_s2)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
  * fold. The closed forms for one and two rows are chosen here. */
-static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, const sbik_real *J,
-                         sbik_vec_shape row, const sbik_real *Nin, int have_W, sbik_fold *f,
-                         sbik_real *min_s2, sbik_outcome *out)
+static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fold_limits *lim, int rows,
+                         const sbik_real *J, sbik_vec_shape row, const sbik_real *Nin, int nkind,
+                         int have_W, sbik_fold *f, sbik_real *min_s2, sbik_outcome *out)
 {
-    int n = s->n;
     const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
     f->nvec = 0;
     f->exact = 1;
-    if (!have_W) project_rows(n, rows, J, row, Nin, W);
+    if (!have_W) project_rows(n, rows, J, row, Nin, nkind, W);
 
     if (rows <= 2 && rows < n) {
         /* Closed forms: the (rotated) rows are s_j v_j, coef c_j / s_j^2. */
-        sbik_real norm2[2];
+        sbik_real norm2[2] = {0, 0}; /* (all set below; gcc -fanalyzer cannot tell) */
         if (rows == 2) {
             orthogonalise_rows(n, W, W + n, &norm2[0], &norm2[1]);
         } else {
@@ -634,27 +691,35 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
     }
 }
 
-/* Nout = Nin (I - W^+ W) from f; exact: Nin is an orthogonal projector.
- * Returns whether Nout is one. */
-static int apply_fold(int n, const sbik_real *Nin, int exact, const sbik_fold *f,
-                      sbik_real *Nout)
+/* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
+ * shape; returns Nout's kind. Where Nin is an orthogonal projector and the
+ * fold exact, Nout is one too; scratch (n x n) holds a coordinate Nin
+ * written out for the general form. */
+static SBIK_ALWAYS_INLINE int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
+                      const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
 {
-    if (exact && f->exact) {
-        update_exact(n, Nin, f, Nout);
-        return 1;
+    if (f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT) {
+        update_coordinate(n, Nin, row.at, f, Nout);
+        return SBIK_PROJ_COORDINATE;
     }
+    if (f->exact && nkind != SBIK_PROJ_GENERAL) {
+        update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout);
+        return SBIK_PROJ_EXACT;
+    }
+    if (nkind == SBIK_PROJ_COORDINATE) Nin = dense_of_coordinate(n, Nin, scratch);
     update_general(n, Nin, f, Nout);
-    return 0;
+    return SBIK_PROJ_GENERAL;
 }
 
-/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the exact projector N
- * (symmetric, NULL the identity) and an exact fold f of it not applied yet:
- * the last live level needs only this product, not the projector. */
-static void add_velocity_folded(int n, const sbik_real *N, const sbik_fold *f,
+/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the orthogonal
+ * projector N of kind nkind (coordinate or exact) and an exact fold f of it
+ * not applied yet: the last live level needs only this product, not the
+ * projector. */
+static SBIK_ALWAYS_INLINE void add_velocity_folded(int n, const sbik_real *N, int nkind, const sbik_fold *f,
                                 const sbik_real *y, sbik_vec_shape ys, const sbik_real *q_in,
                                 sbik_real *q_out)
 {
-    add_velocity(n, N, 1, y, ys, q_in, q_out);
+    add_velocity(n, N, nkind, y, ys, q_in, q_out);
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
         sbik_real uy = ys.kind == SBIK_SHAPE_UNIT ? u[ys.at] * y[ys.at] : sbik_vdot(n, u, y);
@@ -687,21 +752,21 @@ typedef struct {
 
 /* The velocity form of level l for the state st: the plan's choice
  * (plan_form) where the state allows it. */
-static sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
+static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
                                            const sbik_level_state *st)
 {
     sbik_velocity_form form = w->plan->form[l];
     if (form == SBIK_VELOCITY_FOLDED && !w->pending_live) return SBIK_VELOCITY_PLAIN;
-    if (form == SBIK_VELOCITY_AND_ROWS && !(st->N && st->exact)) return SBIK_VELOCITY_PLAIN;
+    if (form == SBIK_VELOCITY_AND_ROWS && st->kind != SBIK_PROJ_EXACT) return SBIK_VELOCITY_PLAIN;
     return form;
 }
 
 /* Level l's velocity into st->q; returns whether the fold's rows J N are
  * in s->stack already. */
-static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
-    int n = s->n, t = w->tree->level_task[l];
+    int t = w->tree->level_task[l];
     const sbik_task_record *task = &s->task[t];
     sbik_vec_shape ys = w->plan->y_shape[l];
     sbik_real *q_next = s->level_qdot[l + 1];
@@ -710,14 +775,14 @@ static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
     case SBIK_VELOCITY_NONE:
         return 0;
     case SBIK_VELOCITY_FOLDED:
-        add_velocity_folded(n, st->N, w->pending, s->y[t], ys, st->q, q_next);
+        add_velocity_folded(n, st->N, st->kind, w->pending, s->y[t], ys, st->q, q_next);
         break;
     case SBIK_VELOCITY_AND_ROWS:
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
         have_W = 1;
         break;
     case SBIK_VELOCITY_PLAIN:
-        add_velocity(n, st->N, st->exact, s->y[t], ys, st->q, q_next);
+        add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next);
         break;
     }
     st->q = q_next;
@@ -729,32 +794,44 @@ static int level_velocity(prefix_walk *w, int l, sbik_level_state *st)
  * Under an exact projector of rank 0 (the rows above span every joint)
  * the level and all below it have nothing left to move: N is zero but for
  * rounding, so they add nothing and build nothing. */
-static void walk_level(prefix_walk *w, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
     if (st->rank == 0) return;
     int builds = later_level_moves(w->plan, l);
-    int have_W = level_velocity(w, l, st);
+    int have_W = level_velocity(w, n, l, st);
     if (!builds) return; /* nothing below moves: no projector needed */
-    analyse_fold(s, &w->lim, task->rows, task->J, w->plan->row_shape[l], st->N, have_W, w->fold,
+    sbik_vec_shape row = w->plan->row_shape[l];
+    analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->min_s2, w->out);
+    int orthogonal = st->kind != SBIK_PROJ_GENERAL;
+    if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
+        st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
+        return;
+    }
     if (is_above_last_live(w->plan, l)) {
-        w->pending_live = st->exact && w->fold->exact;
+        w->pending_live = orthogonal && w->fold->exact;
         if (w->pending_live) {
             sbik_fold *swap = w->pending;
             w->pending = w->fold;
             w->fold = swap;
+            /* the rank of N with the pending fold, which the last live
+             * level applies: 0 skips it as any rank-0 level */
+            st->rank -= w->pending->nvec;
             return;
         }
     }
-    st->exact = apply_fold(s->n, st->N, st->exact, w->fold, s->level_N[l + 1]);
+    /* (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
+     * builds none) */
+    st->kind = apply_fold(n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
+                          s->level_N[l + 1]);
     st->N = s->level_N[l + 1];
-    /* the rank is known while the projector is exact; 0 only then */
-    st->rank = st->exact ? st->rank - w->fold->nvec : s->n;
+    /* the rank is known while the projector is orthogonal; 0 only then */
+    st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
 }
 
-static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out,
+static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n, sbik_outcome *out,
                        prefix_walk *w)
 {
     make_plan(s, tree, &s->prefix.plan);
@@ -769,38 +846,137 @@ static void start_walk(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome 
     w->pending = &s->prefix.folds[1];
     w->pending_live = 0;
     w->out = out;
-    for (int i = 0; i < s->n; i++) s->level_qdot[0][i] = 0;
-    sbik_level_state top = {s->level_qdot[0], NULL, 1, s->n};
+    /* the top projector is the identity, diag(1 .. 1), in level_N[0] */
+    for (int i = 0; i < n; i++) {
+        s->level_qdot[0][i] = 0;
+        s->level_N[0][i] = 1;
+    }
+    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, n};
     s->prefix.saved[0] = top;
+}
+
+/* Candidate mask's levels from start, whose state st is saved there: an
+ * excluded level passes the state on, and is where a later candidate
+ * restarts (with that level included), so its state is saved. Below start
+ * every enumerated level is excluded (the candidate order), so the
+ * included ones are start itself, saved already, and the levels always
+ * included. */
+static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint32_t mask,
+                                         sbik_level_state *st)
+{
+    const sbik_tree *tree = w->tree;
+    sbik_level_state *saved = w->s->prefix.saved;
+    for (int l = start; l < tree->nlevels; l++) {
+        int b = tree->level_branch[l];
+        if (b >= 0 && !((mask >> b) & 1u)) {
+            saved[l] = *st;
+            if (is_above_last_live(w->plan, l)) w->pending_live = 0;
+            continue;
+        }
+        walk_level(w, n, l, st);
+    }
 }
 
 /* Every candidate in order, each restarting from the state saved at the
  * level of its first changed decision: a candidate that restarts at l
- * agrees with the previous one above l. */
-static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+ * agrees with the previous one above l. One that restarts under a
+ * projector of rank 0 adds nothing to the velocity there, so its velocity
+ * is the previous candidate's, and so is its evaluation (only its mask
+ * differs, which keep_if_best ranks). */
+static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_tree *tree, int n,
+                                              sbik_outcome *out)
 {
     prefix_walk w;
-    start_walk(s, tree, out, &w);
-    sbik_level_state *saved = s->prefix.saved;
+    start_walk(s, tree, n, out, &w);
     uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
+    candidate_eval ev = {0, 0, 0};
     for (uint32_t c = 0; c < count; c++) {
         int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
-        sbik_level_state st = saved[start];
-        for (int l = start; l < tree->nlevels; l++) {
-            int b = tree->level_branch[l];
-            if (b >= 0) {
-                saved[l] = st;
-                if (!((mask >> b) & 1u)) { /* excluded: the state passes on */
-                    if (is_above_last_live(w.plan, l)) w.pending_live = 0;
-                    continue;
-                }
-            }
-            walk_level(&w, l, &st);
+        sbik_level_state st = s->prefix.saved[start];
+        if (c == 0 || st.rank > 0) {
+            walk_from(&w, n, start, mask, &st);
+            ev = evaluate_fast(s, n, w.plan, st.q);
         }
-        consider_fast(s, w.plan, mask, st.q, out);
+        keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);
     }
     sbik_real min_sv = sbik_sqrt(w.min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
+}
+
+/*
+ * ---- the specialisation layer ----
+ *
+ * walk_candidates above is the one definition of the walk; walk_for_N is it
+ * compiled with the joint count a constant N, for each count of
+ * SBIK_SPECIALISED_JOINTS (sbik_config.h), with every helper it calls
+ * inlined into it (flatten): the loops over the joints unroll and their
+ * counters, tests and index arithmetic go away, which on a small arm is
+ * most of what a step costs beside its arithmetic. The arithmetic, and so
+ * every result, is the same to the bit (tests/test_walk.c). Each count
+ * costs flash (README); other counts take walk_candidates with n read at
+ * run time. Chosen here, once per step.
+ */
+#if defined(__GNUC__) && !defined(__clang__)
+/* peel-loops: GCC's -O2 unrolls a loop of constant count only where that
+ * does not grow the code; a walk for 4 joints would keep its 4-step loops */
+#define SBIK_FLATTEN __attribute__((flatten, noinline, optimize("peel-loops")))
+#elif defined(__GNUC__)
+#define SBIK_FLATTEN __attribute__((flatten, noinline))
+#else
+#define SBIK_FLATTEN
+#endif
+/* The generic walk in a frame of its own too, so that a step's stack holds
+ * one walk's frame, not the generic one's under a specialised one. */
+#if defined(__GNUC__)
+#define SBIK_NOINLINE __attribute__((noinline))
+#else
+#define SBIK_NOINLINE
+#endif
+#define SBIK_SPECIALISES(N) ((N) <= SBIK_MAX_JOINTS && ((SBIK_SPECIALISED_JOINTS >> (N)) & 1))
+#define SBIK_WALK_FOR(N)                                                                      \
+    static SBIK_FLATTEN void walk_for_##N(sbik_solver_impl *s, const sbik_tree *tree,      \
+                                          sbik_outcome *out)                               \
+    {                                                                                      \
+        walk_candidates(s, tree, N, out);                                                  \
+    }
+SBIK_WALK_FOR(2)
+SBIK_WALK_FOR(3)
+SBIK_WALK_FOR(4)
+SBIK_WALK_FOR(5)
+SBIK_WALK_FOR(6)
+SBIK_WALK_FOR(7)
+SBIK_WALK_FOR(8)
+
+/* A count that is not specialised leaves its walk_for_N referenced only in
+ * a branch that is constant false, which the compiler drops with it. */
+#define SBIK_WALK_CASE(N)               \
+    case N:                             \
+        if (SBIK_SPECIALISES(N)) {      \
+            walk_for_##N(s, tree, out); \
+            return;                     \
+        }                               \
+        break;
+
+static SBIK_NOINLINE void walk_generic(sbik_solver_impl *s, const sbik_tree *tree,
+                                       sbik_outcome *out)
+{
+    walk_candidates(s, tree, s->n, out);
+}
+
+static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+{
+    switch (s->n) {
+        SBIK_WALK_CASE(2)
+        SBIK_WALK_CASE(3)
+        SBIK_WALK_CASE(4)
+        SBIK_WALK_CASE(5)
+        SBIK_WALK_CASE(6)
+        SBIK_WALK_CASE(7)
+        SBIK_WALK_CASE(8)
+    default:
+        break;
+    }
+    walk_generic(s, tree, out);
 }
 
 /* ---- 4. the reference method ---- */
@@ -808,7 +984,8 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
 /* reference §4 by its definition, every candidate from scratch: at each level the
  * stacked Jacobian of the included tasks above it, its projector, and the
  * task's own pseudoinverse. */
-static void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
+static SBIK_NOINLINE void enumerate_reference(sbik_solver_impl *s, const sbik_tree *tree,
+                                              sbik_outcome *out)
 {
     int n = s->n, e = tree->nenumerated;
     sbik_damping d = sbik_solver_damping(s);
