@@ -29,8 +29,12 @@
  * bench-sweep` builds one whose limits hold them all), timed with the
  * budget given before it (default 10 ms per cell and method).
  *
- * --once NAME runs exactly one solve of NAME (gym-worst, arm7, wide, with
- * -naive for the reference path) and prints its result, for instruction
+ * --shape67 prints the 7-joint shape of every arm period (shape67.h) over
+ * k active set-based tasks: ns per step and per candidate.
+ *
+ * --once NAME runs exactly one solve of NAME (gym-worst, arm7, wide,
+ * arm7-kN for the shape67 scene with N tasks, with -naive for the
+ * reference path) and prints its result, for instruction
  * counts:  valgrind --tool=callgrind --toggle-collect=sbik_solver_step_abi
  *          build/sbik-bench --once gym-worst
  */
@@ -42,6 +46,7 @@
 #include <time.h>
 #include "scenarios.h"
 #include "panda_bench.h"
+#include "shape67_table.h"
 #include "sweep.h"
 #include "warm.h"
 
@@ -349,6 +354,8 @@ static int run_once(const char *name)
         printf("\n");
         return 0;
     }
+    int shaped = bench_shape67_once(name);
+    if (shaped >= 0) return shaped;
     fprintf(stderr, "sbik-bench: --once: unknown scenario %s\n", name);
     return 2;
 }
@@ -365,6 +372,9 @@ static void usage(FILE *f)
                "               gym-worst, arm7, wide, with -naive for the reference path\n"
                "  --path67 P M P periods of a 6-row task on a smooth 7-joint path; M is\n"
                "               cold, warm (the warm-started pinv) or both (their difference)\n"
+               "  --shape67    7 joints, k = 1..8 active set tasks above a 3-row position and\n"
+               "               a 3-row orientation: ns per step and candidate; --once\n"
+               "               arm7-kN[-naive] runs one step of it\n"
                "  --sweep      a table over k = 1..10 active set tasks, n = 4..30 joints\n"
                "               (budget per cell and method; default 10 ms)\n"
                "Scenarios:");
@@ -429,6 +439,8 @@ int main(int argc, char **argv)
             if (*end != '\0' || periods < 1)
                 return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
             return bench_path67(periods, argv[i + 2]);
+        } else if (strcmp(a, "--shape67") == 0) {
+            return bench_shape67(budget_set ? budget_ms * 1e6 : 2e7);
         } else if (strcmp(a, "--sweep") == 0) {
             return bench_sweep(budget_set ? budget_ms * 1e6 : 1e7);
         } else {

@@ -1,0 +1,102 @@
+/*
+ * shape67_table.c - sbik-bench --shape67 and --once arm7-kN: the 7-joint
+ * shape of shape67.h timed for k = 1..SHAPE67_MAX_K active set-based tasks
+ * (those the build's limits hold), with the time per candidate; --once
+ * runs one step of arm7-kN for an instruction count under callgrind
+ * (mk/bench.mk's bench-shape67 prints the instructions per candidate).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "shape67.h"
+#include "shape67_table.h"
+
+#define SHAPE67_REPS 4000
+
+static sbik_solver shape_solver;
+static shape67_scene shape_scene;
+static double shape_samples[SHAPE67_REPS];
+
+static double shape_now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static int shape_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Median ns of one step with k tasks by method, its report. */
+static int shape_time(int k, sbik_method method, double budget_ns, double *median,
+                      sbik_report *rep)
+{
+    sbik_real qdot[SHAPE67_DOF];
+    if (SBIK_FAILED(shape67_setup(&shape_scene, &shape_solver, k))) return 1;
+    if (SBIK_FAILED(sbik_solver_set_method(&shape_solver, method))) return 1;
+    double spent = 0;
+    int reps = 0;
+    while (reps < SHAPE67_REPS && (reps < 3 || spent < budget_ns)) {
+        if (SBIK_FAILED(shape67_feed(&shape_scene, &shape_solver))) return 1;
+        double t0 = shape_now_ns();
+        sbik_status st = sbik_solver_step(&shape_solver, SBIK_R(0.001), qdot, rep);
+        double t1 = shape_now_ns();
+        if (SBIK_FAILED(st)) return 1;
+        shape_samples[reps++] = t1 - t0;
+        spent += t1 - t0;
+    }
+    qsort(shape_samples, (size_t)reps, sizeof shape_samples[0], shape_cmp);
+    *median = shape_samples[reps / 2];
+    return 0;
+}
+
+int bench_shape67(double budget_ns)
+{
+    printf("# shape67: k active 1-row set-based tasks above a 3-row position and a 3-row\n"
+           "# orientation task, 7 joints; medians of one step (instructions per candidate:\n"
+           "# make bench-shape67)\n");
+    printf("%3s %6s %12s %14s %12s\n", "k", "cand.", "fast_ns", "ns/candidate", "naive_ns");
+    for (int k = 1; k <= SHAPE67_MAX_K; k++) {
+        if (k + 2 > SBIK_MAX_TASKS || k > SBIK_MAX_ENUMERATED) break;
+        double fast, naive;
+        sbik_report rf, rn;
+        if (shape_time(k, SBIK_METHOD_SHARED_PREFIX, budget_ns, &fast, &rf)) return 1;
+        if (shape_time(k, SBIK_METHOD_REFERENCE, budget_ns, &naive, &rn)) return 1;
+        if (rf.candidates != rn.candidates) return 1;
+        printf("%3d %6d %12.0f %14.1f %12.0f\n", k, rf.candidates, fast,
+               fast / rf.candidates, naive);
+    }
+    return 0;
+}
+
+int bench_shape67_once(const char *name)
+{
+    int k = 0, naive = 0;
+    char tail[8] = "";
+    if (sscanf(name, "arm7-k%d%7s", &k, tail) < 1) return -1;
+    if (tail[0] != '\0' && strcmp(tail, "-naive") != 0) return -1;
+    naive = tail[0] != '\0';
+    sbik_real qd[SHAPE67_DOF];
+    sbik_report rep;
+    sbik_status st = shape67_setup(&shape_scene, &shape_solver, k);
+    if (!SBIK_FAILED(st)) {
+        st = sbik_solver_set_method(&shape_solver,
+                                    naive ? SBIK_METHOD_REFERENCE : SBIK_METHOD_SHARED_PREFIX);
+    }
+    if (!SBIK_FAILED(st)) st = shape67_feed(&shape_scene, &shape_solver);
+    if (!SBIK_FAILED(st)) st = sbik_solver_step(&shape_solver, SBIK_R(0.001), qd, &rep);
+    if (SBIK_FAILED(st)) {
+        fprintf(stderr, "sbik-bench: %s: %s\n", name, sbik_status_str(st));
+        return 1;
+    }
+    printf("%s: status %s candidates %d mask 0x%x qdot", name, sbik_status_str(st), rep.candidates,
+           (unsigned)rep.mask);
+    for (int j = 0; j < SHAPE67_DOF; j++) printf(" %.17g", (double)qd[j]);
+    printf("\n");
+    return 0;
+}
