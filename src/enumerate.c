@@ -31,6 +31,7 @@
 #include <string.h>
 #include "solver_internal.h"
 #include "svd_internal.h"
+#include "rowspace_internal.h"
 #include "real_math.h"
 #include "vec.h"
 #include "select_internal.h"
@@ -588,6 +589,52 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
     f->nvec++;
 }
 
+/*
+ * The fold of a wide W (3 <= rows < n, in s->stack) by its row space
+ * (rowspace.c, reference §4): W = L Q, Q's rows orthonormal, W's singular
+ * values L's. Where the bound of L's smallest singular value shows every
+ * one undamped, and that this fold cannot be the step's smallest, the fold
+ * is Q's rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs; otherwise
+ * the SVD of the small L^T, its values classified as W's would be, and the
+ * vectors Q^T u_j (Q's rows again when all are undamped). Returns 0 (f
+ * untouched) where the LQ cannot be trusted at W's scale or the scratch is
+ * short: the caller takes the SVD of W.
+ */
+static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
+                            const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
+{
+    int n = s->n;
+    sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n;
+    int fits = 3 * rows * n + rows * rows <= (int)(sizeof s->stack / sizeof s->stack[0]);
+    if (!fits || rows >= n || !sbik_lq(rows, n, W, H, Q, Lt)) return 0;
+    sbik_real low = sbik_lq_min_singular_bound(rows, n, Lt);
+    int may_lower = low < out->min_singular && low * low < *min_s2;
+    if (!sbik_damping_acts(d, low) && !may_lower) {
+        for (int j = 0; j < rows; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
+        return 1;
+    }
+    sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);
+    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    if (SBIK_FAILED(st)) return 0; /* cannot happen: L is finite and in range */
+    gain_kind kind[SBIK_MAX_TASK_ROWS];
+    int ones = 0;
+    for (int j = 0; j < rows; j++) {
+        sbik_real sv = s->svd.s[j];
+        if (sv < out->min_singular) out->min_singular = sv;
+        kind[j] = classify_gain(d, sv, d->tol, d->eps, out);
+        ones += kind[j] == GAIN_ONE;
+    }
+    for (int j = 0; j < rows; j++) {
+        sbik_real *v = ones == rows ? Q + j * n : H + j * n;
+        if (ones < rows && kind[j] != GAIN_DROPPED) {
+            sbik_lq_map(rows, n, Q, sbik_svd_ucol(&s->svd, j), v);
+        }
+        sbik_real damped = kind[j] == GAIN_DAMPED ? sbik_damping_fraction(d, s->svd.s[j]) : 0;
+        fold_add(f, v, kind[j], 1, damped);
+    }
+    return 1;
+}
+
 /* The fold of a level: W = J Nin (rows x n, Nin NULL the identity) into
  * s->stack unless have_W (velocity_and_rows made it), its singular values
  * (recorded in out; the smallest square of the closed forms in *min_s2)
@@ -622,6 +669,7 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
         return;
     }
 
+    if (fold_by_rowspace(s, d, rows, min_s2, f, out)) return;
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
