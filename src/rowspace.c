@@ -26,7 +26,8 @@ static void sub_scaled(int len, sbik_real c, const sbik_real *v, sbik_real *x)
  * becomes v with (I - tau v v^T) x = beta e_1, beta = -sign(x_0) ||x|| (the
  * sign that avoids cancellation in v_0 = x_0 - beta), and is applied to
  * the tails of the rows below. A zero tail needs none (tau = 0). Returns
- * 0 when ||x||^2 is nonzero but outside the safe band.
+ * 0 when x is not zero but ||x||^2 is outside the safe band (underflowed
+ * to zero included).
  */
 static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tau, sbik_real *beta)
 {
@@ -35,8 +36,12 @@ static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tau, sbi
     sbik_real x2 = sbik_vdot(len, v, v);
     *tau = 0;
     *beta = 0;
-    if (x2 == 0) return 1;
-    if (!sbik_square_is_safe(x2)) return 0;
+    if (!sbik_square_is_safe(x2)) { /* zero tails only, not squares that underflowed */
+        for (int k = 0; k < len; k++) {
+            if (v[k] != 0) return 0;
+        }
+        return 1;
+    }
     sbik_real norm = sbik_sqrt(x2);
     *beta = v[0] < 0 ? norm : -norm;
     v[0] -= *beta;                       /* |v_0| = |x_0| + ||x|| */

@@ -16,7 +16,8 @@
  * row-major, upper triangular); H (rows x n) is scratch; W is left as it
  * was. Returns 0, with Q and Lt undefined, where the plain formulas cannot
  * be trusted at W's scale: an entry above SBIK_SCALE_HIGH, or a reflected
- * tail whose square is nonzero but outside the safe band (real_math.h).
+ * tail that is not zero but whose square is outside the safe band
+ * (real_math.h; underflowed to zero included).
  * The caller then takes the SVD of W itself. */
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt);
 

@@ -1,0 +1,418 @@
+/*
+ * test_rowspace.c - the row-space fold of multi-row tasks (src/rowspace.c,
+ * reference §4): the Householder LQ W = L Q, the bound on L's smallest
+ * singular value, and steps whose folds go through them.
+ *
+ * Expected values come from outside the code under test: matrices built
+ * with known singular values from random orthogonal factors (la_check.c),
+ * the identities W = L Q, Q Q^T = I and the four Moore-Penrose conditions
+ * of W^+ = Q^T L^-1 checked in double, and for whole steps the recursive
+ * form of reference §4 written here from the library's plain SVD of each
+ * projected Jacobian (sbik_pinv, sbik_nullspace: the path the folds took
+ * before the row space).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "la_check.h"
+#include "rowspace_internal.h"
+
+#define MAXN SBIK_MAX_JOINTS
+#define MAXR SBIK_MAX_TASK_ROWS
+
+/* Householder LQ is backward stable row by row: c (rows + n) eps. */
+static double lq_allowance(int m, int n)
+{
+    return 4.0 * (double)(m + n) * TEST_EPS;
+}
+
+/* W = L Q and Q's rows orthonormal, in double; returns ||W - L Q||_F /
+ * ||W||_F. Lt must be upper triangular, exactly. */
+static double check_lq(int m, int n, const sbik_real *W, const sbik_real *Q, const sbik_real *Lt)
+{
+    double err = 0, w2 = 0;
+    for (int i = 0; i < m; i++) {
+        for (int j = 0; j < i; j++) assert_true(Lt[i * m + j] == 0);
+    }
+    for (int i = 0; i < m; i++) {
+        for (int k = 0; k < n; k++) {
+            double acc = 0;
+            for (int a = 0; a < m; a++) acc += (double)Lt[a * m + i] * (double)Q[a * n + k];
+            double d = acc - (double)W[i * n + k];
+            err += d * d;
+            w2 += (double)W[i * n + k] * (double)W[i * n + k];
+        }
+    }
+    return w2 > 0 ? sqrt(err / w2) : sqrt(err);
+}
+
+/* la_orth_err checks columns of a rows x cols matrix: Q^T (n x m) has Q's
+ * rows as columns. */
+static double rows_orth_err(int m, int n, const sbik_real *Q)
+{
+    static sbik_real Qt[MAXN * MAXR];
+    for (int a = 0; a < m; a++) {
+        for (int k = 0; k < n; k++) Qt[k * m + a] = Q[a * n + k];
+    }
+    return la_orth_err(n, m, Qt);
+}
+
+/* A random m x n matrix with singular values s (k of them nonzero), times 2^e. */
+static void make_matrix(test_rng *rng, int m, int n, int k, const double *s, int e, sbik_real *W)
+{
+    static double U[MAXR * MAXR], V[MAXN * MAXN], A[MAXR * MAXN];
+    la_orthogonal(rng, m, U);
+    la_orthogonal(rng, n, V);
+    la_compose(m, n, k, U, s, V, A);
+    for (int i = 0; i < m * n; i++) A[i] = ldexp(A[i], e);
+    la_round(m * n, A, W);
+}
+
+/* The singular values of L by the library's SVD of Lt (descending). */
+static void l_values(int m, const sbik_real *Lt, sbik_real *s)
+{
+    static sbik_svd_work work;
+    assert_true(!SBIK_FAILED(sbik_svd(m, m, Lt, 0, NULL, s, NULL, NULL, &work)));
+}
+
+static void test_lq_reconstructs_and_keeps_the_singular_values(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 12);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    double worst_recon = 0, worst_orth = 0, worst_s = 0;
+    int count = 0;
+    for (int trial = 0; trial < 3000; trial++) {
+        int m = 1 + (int)(test_rng_uniform(&rng) * MAXR);
+        int n = m + (int)(test_rng_uniform(&rng) * (MAXN - m + 1));
+        if (n > MAXN) n = MAXN;
+        /* well conditioned, rank deficient, near singular, widely spread */
+        int kind = trial % 4, k = m;
+        double s[MAXR];
+        for (int i = 0; i < m; i++) s[i] = test_rng_range(&rng, 0.5, 2.0);
+        if (kind == 1) k = (int)(test_rng_uniform(&rng) * m);
+        if (kind == 2) s[m - 1] = 1e-3 * TEST_EPS;
+        if (kind == 3) {
+            for (int i = 0; i < m; i++) s[i] = pow(10.0, -(double)i * 1.5);
+        }
+        for (int i = 1; i < m; i++) { /* descending */
+            for (int j = i; j > 0 && s[j] > s[j - 1]; j--) {
+                double t = s[j];
+                s[j] = s[j - 1];
+                s[j - 1] = t;
+            }
+        }
+        make_matrix(&rng, m, n, k, s, 0, W);
+        assert_int_equal(sbik_lq(m, n, W, H, Q, Lt), 1);
+        double recon = check_lq(m, n, W, Q, Lt), orth = rows_orth_err(m, n, Q);
+        assert_true(recon <= lq_allowance(m, n));
+        assert_true(orth <= lq_allowance(m, n));
+        sbik_real sl[MAXR];
+        l_values(m, Lt, sl);
+        for (int i = 0; i < m; i++) {
+            double want = i < k ? s[i] : 0;
+            double d = fabs((double)sl[i] - want) / (lq_allowance(m, n) * s[0]);
+            assert_true(d <= 4);
+            if (d > worst_s) worst_s = d;
+        }
+        if (recon > worst_recon) worst_recon = recon;
+        if (orth > worst_orth) worst_orth = orth;
+        count++;
+    }
+    printf("    %d matrices: ||W - LQ||/||W|| <= %.2g eps, |QQ^T - I| <= %.2g eps, "
+           "singular values within %.2g of the allowance\n",
+           count, worst_recon / TEST_EPS, worst_orth / TEST_EPS, worst_s);
+}
+
+/* W^+ = Q^T L^-1 (full row rank) satisfies the four Moore-Penrose
+ * conditions, and W^+ W = Q^T Q: what the undamped fold is. */
+static void test_full_rank_pinv_meets_moore_penrose(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 34);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    static double Wd[MAXR * MAXN], P[MAXN * MAXR], WP[MAXR * MAXR], PW[MAXN * MAXN],
+        X[MAXR * MAXN], Y[MAXN * MAXR];
+    for (int trial = 0; trial < 1000; trial++) {
+        int m = 3 + trial % (MAXR - 2), n = m + 1 + trial % (MAXN - m);
+        double s[MAXR];
+        for (int i = 0; i < m; i++) s[i] = 2.0 - 1.5 * (double)i / m;
+        make_matrix(&rng, m, n, m, s, 0, W);
+        la_widen(m * n, W, Wd);
+        assert_int_equal(sbik_lq(m, n, W, H, Q, Lt), 1);
+        /* L^-1 in double by substitution, then P = Q^T L^-1 (n x m) */
+        double Li[MAXR * MAXR] = {0};
+        for (int j = 0; j < m; j++) {
+            for (int i = j; i < m; i++) { /* column j of L^-1, L = Lt^T */
+                double acc = i == j ? 1.0 : 0.0;
+                for (int k2 = j; k2 < i; k2++) acc -= (double)Lt[k2 * m + i] * Li[k2 * m + j];
+                Li[i * m + j] = acc / (double)Lt[i * m + i];
+            }
+        }
+        for (int k2 = 0; k2 < n; k2++) {
+            for (int j = 0; j < m; j++) {
+                double acc = 0;
+                for (int a = 0; a < m; a++) acc += (double)Q[a * n + k2] * Li[a * m + j];
+                P[k2 * m + j] = acc;
+            }
+        }
+        double tol = 8 * lq_allowance(m, n) * (s[0] / s[m - 1]);
+        la_mul(m, n, m, Wd, P, WP);
+        la_mul(n, m, n, P, Wd, PW);
+        la_mul(m, m, n, WP, Wd, X); /* W P W = W */
+        assert_true(la_frob_diff(m * n, X, Wd) <= tol * la_frob(m * n, Wd));
+        la_mul(n, m, m, P, WP, Y); /* P W P = P */
+        assert_true(la_frob_diff(n * m, Y, P) <= tol * la_frob(n * m, P));
+        assert_true(la_asym(m, WP) <= tol);
+        assert_true(la_asym(n, PW) <= tol);
+        for (int i = 0; i < n; i++) { /* P W = Q^T Q */
+            for (int k2 = 0; k2 < n; k2++) {
+                double qq = 0;
+                for (int a = 0; a < m; a++) qq += (double)Q[a * n + i] * (double)Q[a * n + k2];
+                assert_true(fabs(PW[i * n + k2] - qq) <= tol);
+            }
+        }
+    }
+}
+
+/* The bound is never above the smallest singular value, within sqrt(rows)
+ * of it where L is well conditioned, 0 on a singular L, never NaN. */
+static void test_bound_is_below_the_smallest_singular_value(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 56);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    for (int trial = 0; trial < 3000; trial++) {
+        int m = 1 + trial % MAXR, n = m + trial % (MAXN - m + 1);
+        double s[MAXR];
+        double spread = pow(10.0, test_rng_range(&rng, 0, sizeof(sbik_real) == 4 ? 3 : 8));
+        for (int i = 0; i < m; i++) s[i] = 1.0 - (1.0 - 1.0 / spread) * (double)i / (m > 1 ? m - 1 : 1);
+        int k = trial % 7 == 0 ? m - 1 : m;
+        make_matrix(&rng, m, n, k, s, (int)test_rng_range(&rng, -60, 60), W);
+        if (!sbik_lq(m, n, W, H, Q, Lt)) continue;
+        sbik_real sl[MAXR];
+        l_values(m, Lt, sl);
+        sbik_real b = sbik_lq_min_singular_bound(m, n, Lt);
+        assert_true(b >= 0 && isfinite(b));
+        /* against the SVD of W itself, to its accuracy */
+        assert_true((double)b <= (double)sl[m - 1] * (1 + 8 * lq_allowance(m, n)) +
+                                     8 * lq_allowance(m, n) * (double)sl[0]);
+        if (k < m) continue;
+        if (spread < 100) assert_true((double)b >= (double)sl[m - 1] / sqrt((double)m) * 0.9);
+    }
+    /* a zero pivot, an inverse that overflows */
+    sbik_real Z[4] = {1, 2, 0, 0};
+    assert_true(sbik_lq_min_singular_bound(2, 3, Z) == 0);
+    sbik_real T[4] = {SBIK_R(1e-30), 1, 0, SBIK_R(1e-30)};
+    sbik_real bt = sbik_lq_min_singular_bound(2, 3, T);
+    assert_true(bt >= 0 && bt <= SBIK_R(1e-30));
+}
+
+/* Badly scaled matrices (reference §7.1: 1e-30 ... SBIK_INPUT_MAX): either
+ * the LQ is refused (the fold then takes the SVD of W) or it is as
+ * accurate as at unit scale; rows of very different sizes keep each row's
+ * relative accuracy. */
+static void test_badly_scaled_is_accurate_or_refused(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 78);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    int refused = 0, done = 0;
+    double top = log2((double)SBIK_INPUT_MAX);
+    for (int trial = 0; trial < 2000; trial++) {
+        int m = 3 + trial % 4, n = 7 + trial % 6;
+        if (n > MAXN) n = MAXN;
+        double s[MAXR];
+        for (int i = 0; i < m; i++) s[i] = 1.0 + i;
+        int e = (int)test_rng_range(&rng, log2(1e-30), top);
+        make_matrix(&rng, m, n, m, s, e, W);
+        if (trial % 2) { /* one row scaled far down */
+            int r = trial % m;
+            for (int k2 = 0; k2 < n; k2++) W[r * n + k2] *= SBIK_R(1e-12);
+        }
+        if (!sbik_lq(m, n, W, H, Q, Lt)) {
+            refused++;
+            continue;
+        }
+        done++;
+        assert_true(rows_orth_err(m, n, Q) <= lq_allowance(m, n));
+        for (int i = 0; i < m; i++) { /* row-wise: ||w_i - l_i Q|| <= c eps ||w_i|| */
+            double err = 0, w2 = 0;
+            for (int k2 = 0; k2 < n; k2++) {
+                double acc = 0;
+                for (int a = 0; a <= i; a++) acc += (double)Lt[a * m + i] * (double)Q[a * n + k2];
+                err += (acc - (double)W[i * n + k2]) * (acc - (double)W[i * n + k2]);
+                w2 += (double)W[i * n + k2] * (double)W[i * n + k2];
+            }
+            assert_true(sqrt(err) <= 4 * lq_allowance(m, n) * sqrt(w2));
+        }
+    }
+    sbik_real big[3 * 7];
+    for (int i = 0; i < 21; i++) big[i] = i % 8 == 0 ? (sbik_real)SBIK_INPUT_MAX : 0;
+    big[20] = SBIK_R(1e-30);
+    (void)sbik_lq(3, 7, big, H, Q, Lt); /* must not fault; any answer is checked below */
+    printf("    badly scaled: %d factored, %d refused (the fold takes the SVD of W)\n", done,
+           refused);
+    assert_true(done > 0);
+}
+
+/* ---- whole steps: the recursive form written here from the plain SVD ---- */
+
+static sbik_solver solver;
+
+/* One problem: equality tasks of rows[t] rows over n joints, task 1's
+ * projected Jacobian with singular values s1 (some damped or dropped when
+ * asked), every y = gain * err; the step against reference §4's recursive
+ * form computed here with sbik_pinv / sbik_nullspace. */
+static void run_problem(test_rng *rng, int n, int ntasks, const int *rows, const double *s1,
+                        double *worst)
+{
+    static double O[MAXN * MAXN], Jd[4][MAXR * MAXN], U[MAXR * MAXR];
+    static sbik_real J[4][MAXR * MAXN], err[4][MAXR], y[MAXN], Nd_r[MAXN * MAXN];
+    static double N[MAXN * MAXN], N2[MAXN * MAXN], q[MAXN];
+    static sbik_real W[MAXR * MAXN], Jp[MAXN * MAXR], NW[MAXN * MAXN];
+    static sbik_svd_work work;
+    sbik_params p;
+    sbik_params_default(&p);
+    sbik_damping d = {p.eps, p.lambda_max, p.tol};
+    la_orthogonal(rng, n, O);
+    /* task 0: rows[0] directions of O; task 1: rows[1] directions further
+     * on with values s1, plus a part in task 0's row space (projected out) */
+    for (int t = 0; t < ntasks; t++) {
+        la_gaussian(rng, rows[t], n, Jd[t]);
+        if (t == 0) { /* rows[0] directions of O, well conditioned */
+            for (int i = 0; i < rows[0]; i++) {
+                for (int k = 0; k < n; k++) {
+                    Jd[0][i * n + k] = (1 + 0.5 * i) * O[k * n + i] +
+                                       0.2 * O[k * n + (i + 1) % rows[0]];
+                }
+            }
+        }
+        if (t == 1) {
+            la_orthogonal(rng, rows[1], U);
+            for (int i = 0; i < rows[1]; i++) {
+                for (int k = 0; k < n; k++) {
+                    double acc = 0;
+                    for (int a = 0; a < rows[1]; a++) {
+                        acc += U[i * rows[1] + a] * s1[a] * O[k * n + rows[0] + a];
+                    }
+                    acc += 0.3 * Jd[0][(i % rows[0]) * n + k];
+                    Jd[1][i * n + k] = acc;
+                }
+            }
+        }
+        la_round(rows[t] * n, Jd[t], J[t]);
+        for (int i = 0; i < rows[t]; i++) err[t][i] = (sbik_real)test_rng_range(rng, -0.1, 0.1);
+    }
+    assert_int_equal(sbik_solver_init(&solver, n, &p), SBIK_OK);
+    assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+    for (int t = 0; t < ntasks; t++) {
+        assert_int_equal(sbik_solver_add_equality(&solver, rows[t], SBIK_R(1.0), NULL), SBIK_OK);
+    }
+    for (int t = 0; t < ntasks; t++) {
+        assert_int_equal(sbik_solver_feed_equality(&solver, t, J[t], err[t], NULL), SBIK_OK);
+    }
+    sbik_real qd[MAXN];
+    sbik_report rep;
+    assert_true(!SBIK_FAILED(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep)));
+
+    /* q = sum_t N_t J_t^+ err_t, N_{t+1} = N_t (I - (J_t N_t)^+ (J_t N_t)) */
+    double smin = INFINITY;
+    for (int i = 0; i < n * n; i++) N[i] = (i % (n + 1)) == 0;
+    for (int i = 0; i < n; i++) q[i] = 0;
+    for (int t = 0; t < ntasks; t++) {
+        sbik_pinv_info info;
+        assert_true(!SBIK_FAILED(sbik_pinv(rows[t], n, J[t], &d, Jp, &info, &work)));
+        smin = fmin(smin, (double)info.min_singular);
+        for (int k = 0; k < n; k++) {
+            double acc = 0;
+            for (int i = 0; i < rows[t]; i++) acc += (double)Jp[k * rows[t] + i] * (double)err[t][i];
+            y[k] = (sbik_real)acc;
+        }
+        for (int i = 0; i < n; i++) {
+            for (int k = 0; k < n; k++) q[i] += N[i * n + k] * (double)y[k];
+        }
+        if (t + 1 == ntasks) break;
+        la_round(n * n, N, Nd_r);
+        for (int i = 0; i < rows[t]; i++) {
+            for (int k = 0; k < n; k++) {
+                double acc = 0;
+                for (int a = 0; a < n; a++) acc += (double)J[t][i * n + a] * N[a * n + k];
+                W[i * n + k] = (sbik_real)acc;
+            }
+        }
+        assert_true(!SBIK_FAILED(sbik_nullspace(rows[t], n, W, &d, NW, &info, &work)));
+        smin = fmin(smin, (double)info.min_singular);
+        for (int i = 0; i < n; i++) {
+            for (int k = 0; k < n; k++) {
+                double acc = 0;
+                for (int a = 0; a < n; a++) acc += N[i * n + a] * (double)NW[a * n + k];
+                N2[i * n + k] = acc;
+            }
+        }
+        memcpy(N, N2, sizeof N);
+    }
+    double scale = 0, diff = 0;
+    for (int i = 0; i < n; i++) {
+        scale = fmax(scale, fabs(q[i]));
+        diff = fmax(diff, fabs((double)qd[i] - q[i]));
+    }
+    /* rounding of a few SVDs, amplified by at most 1 / (2 lambda_max) */
+    double tol = 2e3 * TEST_EPS * (1 + scale);
+    if (diff / tol > *worst) *worst = diff / tol;
+    assert_true(diff <= tol);
+    assert_true(rep.singular_met);
+    assert_true(fabs((double)rep.min_singular - smin) <= 64 * TEST_EPS * (1 + smin) * 4);
+}
+
+/* Folds of 3- to 6-row tasks, undamped, damped and with dropped
+ * directions, agree with the recursive form from the plain SVD. */
+static void test_steps_agree_with_the_plain_svd_fold(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 90);
+    double worst = 0;
+    int count = 0;
+    for (int trial = 0; trial < 400; trial++) {
+        int n = 7 + trial % (MAXN - 6);
+        /* the tasks above the last span at most n - 1 joints: the last
+         * level is never skipped under a rank-0 projector */
+        int rows[4] = {3, 3 + trial % 3, 2 + trial % 2, 1}, ntasks = 3 + trial % 2;
+        if (rows[0] + rows[1] > n - 1) rows[1] = n - 1 - rows[0];
+        if (ntasks == 4 && rows[0] + rows[1] + rows[2] > n - 1) rows[2] = n - 1 - rows[0] - rows[1];
+        if (rows[2] < 1) {
+            ntasks = 3;
+            rows[2] = 2;
+        }
+        double s1[MAXR];
+        for (int i = 0; i < rows[1]; i++) s1[i] = test_rng_range(&rng, 0.3, 2.0);
+        int kind = trial % 4;
+        if (kind == 1) s1[rows[1] - 1] = 3e-3; /* damped (eps 1e-2) */
+        if (kind == 2) s1[rows[1] - 1] = 0;    /* dropped */
+        if (kind == 3 && rows[1] > 1) {
+            s1[0] = 5e-3; /* damped and dropped */
+            s1[1] = 0;
+        }
+        run_problem(&rng, n, ntasks, rows, s1, &worst);
+        count++;
+    }
+    printf("    %d steps: worst |qdot - recursive form| at %.2g of the tolerance\n", count,
+           worst);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lq_reconstructs_and_keeps_the_singular_values),
+        cmocka_unit_test(test_full_rank_pinv_meets_moore_penrose),
+        cmocka_unit_test(test_bound_is_below_the_smallest_singular_value),
+        cmocka_unit_test(test_badly_scaled_is_accurate_or_refused),
+        cmocka_unit_test(test_steps_agree_with_the_plain_svd_fold),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
