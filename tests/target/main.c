@@ -28,6 +28,7 @@ int main(void)
     suite_solver();
     suite_gym();
     suite_panda();
+    suite_shape67();
 
     printf("%d tests, %d failed\n", check_tests_run(), check_tests_failed());
     return check_tests_failed() == 0 ? 0 : 1;

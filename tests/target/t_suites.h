@@ -8,6 +8,7 @@ void suite_linalg(void);
 void suite_solver(void);
 void suite_gym(void);
 void suite_panda(void);
+void suite_shape67(void);
 
 /* Start the port's time base and calibrate: returns the port's nanoseconds
  * for a loop of exactly 100,000 instructions (100,000 under QEMU's

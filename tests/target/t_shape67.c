@@ -1,0 +1,48 @@
+/*
+ * t_shape67.c - the 7-joint shape of every arm period (tools/bench/shape67.h:
+ * k active 1-row set-based tasks above a 3-row position and a 3-row
+ * orientation task) on the target: the instruction count of one step for
+ * k = 2..8, per candidate, against a 1 kHz loop on a 168 MHz part.
+ */
+#include <stdio.h>
+#include "check.h"
+#include "t_suites.h"
+#include "../../port/sbik_port.h"
+#include "../../tools/bench/shape67.h"
+
+static sbik_solver solver;
+static shape67_scene scene;
+
+/* One instruction per cycle at 168 MHz and 1 kHz (a lower bound on cycles:
+ * VDIV and VSQRT take 14). */
+#define SHAPE67_BUDGET 168000u
+
+static void shape67_measured(void)
+{
+    const uint64_t overhead = measure_overhead();
+    int fits = 0;
+    for (int k = 2; k <= 8 && k <= SBIK_MAX_ENUMERATED; ++k) {
+        sbik_real qd[SHAPE67_DOF];
+        sbik_report rep;
+        CHECK_EQ(shape67_setup(&scene, &solver, k), SBIK_OK);
+        CHECK_EQ(shape67_feed(&scene, &solver), SBIK_OK);
+        const uint64_t t0 = sbik_port_now_ns();
+        const sbik_status st = sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep);
+        const uint64_t t1 = sbik_port_now_ns();
+        const unsigned long count = (unsigned long)(t1 - t0 - overhead);
+        CHECK(!SBIK_FAILED(st));
+        CHECK_EQ(rep.candidates, 1 << k);
+        CHECK(sbik_all_finite(SHAPE67_DOF, qd));
+        if (count <= SHAPE67_BUDGET) fits = k;
+        printf("measure: shape67 k=%d step (%d candidates): %lu instructions, %lu per "
+               "candidate\n",
+               k, rep.candidates, count, count / (unsigned long)rep.candidates);
+    }
+    printf("measure: shape67 largest k within %u instructions: %d\n", SHAPE67_BUDGET, fits);
+}
+
+void suite_shape67(void)
+{
+    check_run("shape67: 7 joints, k set tasks above position and orientation, counted",
+              shape67_measured);
+}
