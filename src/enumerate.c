@@ -601,12 +601,20 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
  * short: the caller takes the SVD of W.
  */
 static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
-                            const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
+                            const sbik_real *Nin, const sbik_real *min_s2, sbik_fold *f,
+                            sbik_outcome *out)
 {
     int n = s->n;
     sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n;
     int fits = 3 * rows * n + rows * rows <= (int)(sizeof s->stack / sizeof s->stack[0]);
-    if (!fits || rows >= n || !sbik_lq(rows, n, W, H, Q, Lt)) return 0;
+    if (!fits || rows >= n) return 0;
+    /* The trace of an orthogonal projector is its rank: below rows, W is
+     * rank deficient, no bound can show it undamped, and the LQ would only
+     * add to the SVD. (Only the cost depends on this test.) */
+    sbik_real trace = 0;
+    for (int i = 0; Nin && i < n; i++) trace += Nin[i * n + i];
+    if (Nin && trace < (sbik_real)rows - SBIK_R(0.5)) return 0;
+    if (!sbik_lq(rows, n, W, H, Q, Lt)) return 0;
     sbik_real low = sbik_lq_min_singular_bound(rows, n, Lt);
     int may_lower = low < out->min_singular && low * low < *min_s2;
     if (!sbik_damping_acts(d, low) && !may_lower) {
@@ -669,7 +677,7 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
         return;
     }
 
-    if (fold_by_rowspace(s, d, rows, min_s2, f, out)) return;
+    if (fold_by_rowspace(s, d, rows, Nin, min_s2, f, out)) return;
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
