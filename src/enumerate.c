@@ -591,34 +591,35 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
 
 /*
  * The fold of a wide W (3 <= rows < n, in s->stack) by its row space
- * (rowspace.c, reference §4): W = L Q, Q's rows orthonormal, W's singular
- * values L's. Where the bound of L's smallest singular value shows every
- * one undamped, and that this fold cannot be the step's smallest, the fold
- * is Q's rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs; otherwise
+ * (rowspace.c, reference §4): P W = L Q, Q's rows orthonormal, W's
+ * singular values L's, the k rows found within rounding of the span of
+ * the others zero singular values (dropped, when tol shows it). Where the
+ * bound of L's smallest singular value shows the k others undamped, and
+ * this fold cannot change the step's smallest singular value, the fold is
+ * Q's k rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs; otherwise
  * the SVD of the small L^T, its values classified as W's would be, and the
  * vectors Q^T u_j (Q's rows again when all are undamped). Returns 0 (f
- * untouched) where the LQ cannot be trusted at W's scale or the scratch is
- * short: the caller takes the SVD of W.
+ * untouched) where the LQ cannot be trusted at W's scale, the rounding
+ * rows cannot be shown dropped, or the scratch is short: the caller then
+ * takes the SVD of W.
  */
 static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
-                            const sbik_real *Nin, const sbik_real *min_s2, sbik_fold *f,
-                            sbik_outcome *out)
+                            const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
 {
     int n = s->n;
-    sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n;
+    sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
     int fits = 3 * rows * n + rows * rows <= (int)(sizeof s->stack / sizeof s->stack[0]);
     if (!fits || rows >= n) return 0;
-    /* The trace of an orthogonal projector is its rank: below rows, W is
-     * rank deficient, no bound can show it undamped, and the LQ would only
-     * add to the SVD. (Only the cost depends on this test.) */
-    sbik_real trace = 0;
-    for (int i = 0; Nin && i < n; i++) trace += Nin[i * n + i];
-    if (Nin && trace < (sbik_real)rows - SBIK_R(0.5)) return 0;
-    if (!sbik_lq(rows, n, W, H, Q, Lt)) return 0;
-    sbik_real low = sbik_lq_min_singular_bound(rows, n, Lt);
+    int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
+    if (k < 0 || !(noise2 <= d->tol * d->tol)) return 0;
+    sbik_real low = k > 0 ? sbik_lq_min_singular_bound(k, rows, n, Lt) : d->eps;
+    if (k < rows) { /* the rounding rows: zero singular values, dropped */
+        out->min_singular = 0;
+        out->damped = 1;
+    }
     int may_lower = low < out->min_singular && low * low < *min_s2;
     if (!sbik_damping_acts(d, low) && !may_lower) {
-        for (int j = 0; j < rows; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
+        for (int j = 0; j < k; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
         return 1;
     }
     sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);
@@ -633,9 +634,9 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
         ones += kind[j] == GAIN_ONE;
     }
     for (int j = 0; j < rows; j++) {
-        sbik_real *v = ones == rows ? Q + j * n : H + j * n;
-        if (ones < rows && kind[j] != GAIN_DROPPED) {
-            sbik_lq_map(rows, n, Q, sbik_svd_ucol(&s->svd, j), v);
+        sbik_real *v = ones == k ? Q + j * n : H + j * n;
+        if (ones < k && kind[j] != GAIN_DROPPED) {
+            sbik_lq_map(k, n, Q, sbik_svd_ucol(&s->svd, j), v);
         }
         sbik_real damped = kind[j] == GAIN_DAMPED ? sbik_damping_fraction(d, s->svd.s[j]) : 0;
         fold_add(f, v, kind[j], 1, damped);
@@ -677,7 +678,7 @@ static void analyse_fold(sbik_solver_impl *s, const fold_limits *lim, int rows, 
         return;
     }
 
-    if (fold_by_rowspace(s, d, rows, Nin, min_s2, f, out)) return;
+    if (fold_by_rowspace(s, d, rows, min_s2, f, out)) return;
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */

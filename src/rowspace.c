@@ -1,15 +1,20 @@
 /*
  * rowspace.c - the row space of a wide matrix W (rows x n, rows <= n) by
- * Householder LQ, W = L Q (rowspace_internal.h): the first step of the fold
- * of a multi-row task (reference §4), which then needs the SVD of the small
- * L only, or none at all.
+ * Householder LQ with row pivoting, P W = L Q (rowspace_internal.h): the
+ * first step of the fold of a multi-row task (reference §4), which then
+ * needs the SVD of the small L only, or none at all. The fold needs W's
+ * right singular vectors and values only, which P does not change, so P
+ * is not kept.
  *
- * Householder reflections are backward stable: the computed L and Q are the
- * exact factors of W + E with ||E|| of the order of (rows + n) eps ||W||, Q's
- * rows orthonormal to the same order, whatever W's rank or conditioning (no
- * loss of orthogonality as in Gram-Schmidt, no re-orthogonalisation). That
- * is the accuracy of the Jacobi SVD of W itself, so L's singular values are
- * W's to the SVD's own accuracy.
+ * Householder reflections are backward stable row by row: the computed L
+ * and Q are the exact factors of W + E, each row of E of the order of
+ * (rows + n) eps times that row of W, Q's rows orthonormal to the same
+ * order, whatever W's rank or conditioning (no loss of orthogonality as in
+ * Gram-Schmidt, no re-orthogonalisation). That is the accuracy of the
+ * Jacobi SVD of W itself, so L's singular values are W's to the SVD's own
+ * accuracy. Pivoting (the row with the longest tail first) puts rows that
+ * are within that rounding of the span of the others last, where they are
+ * recognised and taken as zero: the numerical rank.
  */
 #include "rowspace_internal.h"
 #include "real_math.h"
@@ -21,27 +26,35 @@ static void sub_scaled(int len, sbik_real c, const sbik_real *v, sbik_real *x)
     for (int k = 0; k < len; k++) x[k] -= c * v[k];
 }
 
+static void swap_rows(int n, sbik_real *a, sbik_real *b)
+{
+    for (int k = 0; k < n; k++) {
+        sbik_real t = a[k];
+        a[k] = b[k];
+        b[k] = t;
+    }
+}
+
+/* Whether x (len) is exactly zero. */
+static int all_zero(int len, const sbik_real *x)
+{
+    for (int k = 0; k < len; k++) {
+        if (x[k] != 0) return 0;
+    }
+    return 1;
+}
+
 /*
- * Reflector i of the LQ: the tail x of row i (coordinates i..n-1 of H)
- * becomes v with (I - tau v v^T) x = beta e_1, beta = -sign(x_0) ||x|| (the
- * sign that avoids cancellation in v_0 = x_0 - beta), and is applied to
- * the tails of the rows below. A zero tail needs none (tau = 0). Returns
- * 0 when x is not zero but ||x||^2 is outside the safe band (underflowed
- * to zero included).
+ * Reflector i of the LQ: the tail x of row i (coordinates i..n-1 of H, x2
+ * = ||x||^2 > 0 in the safe band) becomes v with (I - tau v v^T) x =
+ * beta e_1, beta = -sign(x_0) ||x|| (the sign that avoids cancellation in
+ * v_0 = x_0 - beta), and is applied to the tails of the rows below.
  */
-static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tau, sbik_real *beta)
+static void reflect_row(int rows, int n, int i, sbik_real x2, sbik_real *H, sbik_real *tau,
+                        sbik_real *beta)
 {
     sbik_real *v = H + i * n + i;
     int len = n - i;
-    sbik_real x2 = sbik_vdot(len, v, v);
-    *tau = 0;
-    *beta = 0;
-    if (!sbik_square_is_safe(x2)) { /* zero tails only, not squares that underflowed */
-        for (int k = 0; k < len; k++) {
-            if (v[k] != 0) return 0;
-        }
-        return 1;
-    }
     sbik_real norm = sbik_sqrt(x2);
     *beta = v[0] < 0 ? norm : -norm;
     v[0] -= *beta;                       /* |v_0| = |x_0| + ||x|| */
@@ -50,86 +63,127 @@ static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tau, sbi
         sbik_real *h = H + j * n + i;
         sub_scaled(len, *tau * sbik_vdot(len, h, v), v, h);
     }
-    return 1;
 }
 
-int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt)
+/*
+ * Step i's pivot: the row j >= i whose tail (coordinates i..) is longest
+ * among those above their noise floor2[j]; -1 when none is (every tail
+ * left is rounding). tail2 receives the squared tails. -2 when a tail is
+ * not zero but its square left the safe band.
+ */
+static int pick_pivot(int rows, int n, int i, const sbik_real *H, const sbik_real *floor2,
+                      sbik_real *tail2)
 {
-    sbik_real tau[SBIK_MAX_TASK_ROWS], beta[SBIK_MAX_TASK_ROWS];
-    if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return 0;
-    for (int i = 0; i < rows * n; i++) {
-        if (!(sbik_fabs(W[i]) <= SBIK_SCALE_HIGH)) return 0;
-        H[i] = W[i];
+    int p = -1;
+    for (int j = i; j < rows; j++) {
+        const sbik_real *t = H + j * n + i;
+        sbik_real t2 = sbik_vdot(n - i, t, t);
+        if (!sbik_square_is_safe(t2) && !all_zero(n - i, t)) return -2;
+        tail2[j] = t2;
+        if (t2 > floor2[j] && (p < 0 || t2 > tail2[p])) p = j;
     }
-    for (int i = 0; i < rows; i++) {
-        if (!reflect_row(rows, n, i, H, &tau[i], &beta[i])) return 0;
-    }
-    /* W H_0 ... H_(rows-1) = [L 0], so W = L Q with Q the first rows of
-     * H_(rows-1) ... H_0: the unit rows e_a reflected from the last
-     * reflector up. H_i touches coordinates i.. only, where e_a (a < i) is
-     * still zero, so it reflects rows a >= i only. */
-    for (int i = 0; i < rows * n; i++) Q[i] = 0;
-    for (int a = 0; a < rows; a++) Q[a * n + a] = 1;
-    for (int i = rows - 1; i >= 0; i--) {
-        if (tau[i] == 0) continue;
+    return p;
+}
+
+/* Q's first k rows: e_a reflected by H_(k-1) ... H_0 (W H_0 ... = [L 0],
+ * so W = L Q). H_i touches coordinates i.. only, where e_a (a < i) is
+ * still zero, so it reflects rows a >= i only. */
+static void form_q(int k, int n, const sbik_real *H, const sbik_real *tau, sbik_real *Q)
+{
+    for (int i = 0; i < k * n; i++) Q[i] = 0;
+    for (int a = 0; a < k; a++) Q[a * n + a] = 1;
+    for (int i = k - 1; i >= 0; i--) {
         const sbik_real *v = H + i * n + i;
-        for (int a = i; a < rows; a++) {
+        for (int a = i; a < k; a++) {
             sbik_real *q = Q + a * n + i;
             sub_scaled(n - i, tau[i] * sbik_vdot(n - i, q, v), v, q);
         }
     }
-    /* L's column i: beta_i on the diagonal, below it what reflector i left
-     * at coordinate i of the rows below (the later ones do not touch it). */
+}
+
+int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
+            sbik_real *noise2)
+{
+    sbik_real tau[SBIK_MAX_TASK_ROWS], beta[SBIK_MAX_TASK_ROWS];
+    sbik_real floor2[SBIK_MAX_TASK_ROWS], tail2[SBIK_MAX_TASK_ROWS];
+    if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return -1;
+    for (int i = 0; i < rows * n; i++) {
+        if (!(sbik_fabs(W[i]) <= SBIK_SCALE_HIGH)) return -1;
+        H[i] = W[i];
+    }
+    /* a row is rounding once its tail is within the LQ's own rounding of it */
+    sbik_real c = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON;
+    for (int j = 0; j < rows; j++) floor2[j] = c * c * sbik_vdot(n, W + j * n, W + j * n);
+    int k = 0;
+    for (; k < rows; k++) {
+        int p = pick_pivot(rows, n, k, H, floor2, tail2);
+        if (p == -2) return -1;
+        if (p < 0) break;
+        if (p != k) {
+            swap_rows(n, H + p * n, H + k * n);
+            sbik_real f = floor2[p];
+            floor2[p] = floor2[k];
+            floor2[k] = f;
+            tail2[k] = tail2[p];
+        }
+        reflect_row(rows, n, k, tail2[k], H, &tau[k], &beta[k]);
+    }
+    *noise2 = 0;
+    for (int j = k; j < rows; j++) *noise2 += tail2[j];
+    form_q(k, n, H, tau, Q);
+    /* L's column i < k: beta_i on the diagonal, below it what reflector i
+     * left at coordinate i of the rows below; the columns from k on (the
+     * rounding tails) are zero. */
     for (int i = 0; i < rows; i++) {
         for (int j = 0; j < rows; j++) {
-            sbik_real l_ji = j > i ? H[j * n + i] : 0;
-            Lt[i * rows + j] = j == i ? beta[i] : l_ji;
+            sbik_real l_ji = j > i && i < k ? H[j * n + i] : 0;
+            Lt[i * rows + j] = j == i && i < k ? beta[i] : l_ji;
         }
     }
-    return 1;
+    return k;
 }
 
 /*
  * ||L^-1||_F >= ||L^-1||_2 = 1 / s_min, so 1 / ||L^-1||_F <= s_min, and
- * since ||L^-1||_F <= sqrt(rows) ||L^-1||_2 it is within sqrt(rows) of it.
+ * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it.
  * The columns of X = (L^T)^-1 (upper triangular) by back substitution.
- * Rounding: the computed X is within about rows eps cond(L) of the exact
+ * Rounding: the computed X is within about k eps cond(L) of the exact
  * one (a triangular inverse, Higham, "Accuracy and Stability of Numerical
- * Algorithms", ch. 8), and L's singular values within about (rows + n) eps
- * ||W|| = (rows + n) eps cond(L) s_min of W's; delta = 4 (rows + n) eps
+ * Algorithms", ch. 8), and L's singular values within about (k + n) eps
+ * ||W|| = (k + n) eps cond(L) s_min of W's; delta = 4 (k + n) eps
  * cond(L), with cond(L) <= ||L||_F ||L^-1||_F, covers both.
  */
-sbik_real sbik_lq_min_singular_bound(int rows, int n, const sbik_real *Lt)
+sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
 {
     sbik_real x[SBIK_MAX_TASK_ROWS], inv2 = 0, l2 = 0;
-    if (rows < 1 || rows > SBIK_MAX_TASK_ROWS) return 0;
-    for (int j = 0; j < rows; j++) {
-        if (Lt[j * rows + j] == 0) return 0;
-        for (int i = 0; i <= j; i++) l2 += Lt[i * rows + j] * Lt[i * rows + j];
+    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
+    for (int j = 0; j < k; j++) {
+        if (Lt[j * ld + j] == 0) return 0;
+        for (int i = 0; i <= j; i++) l2 += Lt[i * ld + j] * Lt[i * ld + j];
     }
-    for (int j = 0; j < rows; j++) {
-        x[j] = 1 / Lt[j * rows + j];
+    for (int j = 0; j < k; j++) {
+        x[j] = 1 / Lt[j * ld + j];
         inv2 += x[j] * x[j];
         for (int i = j - 1; i >= 0; i--) {
             sbik_real acc = 0;
-            for (int k = i + 1; k <= j; k++) acc += Lt[i * rows + k] * x[k];
-            x[i] = -acc / Lt[i * rows + i];
+            for (int m = i + 1; m <= j; m++) acc += Lt[i * ld + m] * x[m];
+            x[i] = -acc / Lt[i * ld + i];
             inv2 += x[i] * x[i];
         }
     }
     if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return 0;
     sbik_real inv = sbik_sqrt(inv2);
-    sbik_real delta = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
+    sbik_real delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
     if (!(delta <= SBIK_R(0.25))) return 0;
     return (1 - delta) / inv;
 }
 
-void sbik_lq_map(int rows, int n, const sbik_real *Q, const sbik_real *u, sbik_real *v)
+void sbik_lq_map(int k, int n, const sbik_real *Q, const sbik_real *u, sbik_real *v)
 {
-    for (int k = 0; k < n; k++) v[k] = 0;
-    for (int a = 0; a < rows; a++) {
+    for (int i = 0; i < n; i++) v[i] = 0;
+    for (int a = 0; a < k; a++) {
         sbik_real ua = u[a];
         const sbik_real *q = Q + a * n;
-        for (int k = 0; k < n; k++) v[k] += ua * q[k];
+        for (int i = 0; i < n; i++) v[i] += ua * q[i];
     }
 }

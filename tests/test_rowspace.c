@@ -26,24 +26,54 @@ static double lq_allowance(int m, int n)
     return 4.0 * (double)(m + n) * TEST_EPS;
 }
 
-/* W = L Q and Q's rows orthonormal, in double; returns ||W - L Q||_F /
- * ||W||_F. Lt must be upper triangular, exactly. */
-static double check_lq(int m, int n, const sbik_real *W, const sbik_real *Q, const sbik_real *Lt)
+/* P W = L Q row by row (P unknown: each row of L Q is matched to the
+ * nearest unused row of W), in double; returns the largest ||w_j - (LQ)_i||
+ * / ||w_j||. Lt must be upper triangular and zero from row k on, exactly. */
+static double check_lq_perm(int m, int n, int k, const sbik_real *W, const sbik_real *Q,
+                            const sbik_real *Lt, int *perm)
 {
-    double err = 0, w2 = 0;
+    int used[MAXR] = {0};
+    double worst = 0;
     for (int i = 0; i < m; i++) {
         for (int j = 0; j < i; j++) assert_true(Lt[i * m + j] == 0);
+        for (int j = 0; i >= k && j < m; j++) assert_true(Lt[i * m + j] == 0);
     }
     for (int i = 0; i < m; i++) {
-        for (int k = 0; k < n; k++) {
+        double row[MAXN], best = INFINITY, w2best = 0;
+        int at = -1;
+        for (int c = 0; c < n; c++) {
             double acc = 0;
-            for (int a = 0; a < m; a++) acc += (double)Lt[a * m + i] * (double)Q[a * n + k];
-            double d = acc - (double)W[i * n + k];
-            err += d * d;
-            w2 += (double)W[i * n + k] * (double)W[i * n + k];
+            for (int a = 0; a < k; a++) acc += (double)Lt[a * m + i] * (double)Q[a * n + c];
+            row[c] = acc;
         }
+        for (int j = 0; j < m; j++) {
+            if (used[j]) continue;
+            double e2 = 0, w2 = 0;
+            for (int c = 0; c < n; c++) {
+                double dlt = row[c] - (double)W[j * n + c];
+                e2 += dlt * dlt;
+                w2 += (double)W[j * n + c] * (double)W[j * n + c];
+            }
+            double rel = w2 > 0 ? sqrt(e2 / w2) : sqrt(e2);
+            if (rel < best) {
+                best = rel;
+                at = j;
+                w2best = w2;
+            }
+        }
+        (void)w2best;
+        assert_true(at >= 0);
+        used[at] = 1;
+        if (perm) perm[i] = at;
+        if (best > worst) worst = best;
     }
-    return w2 > 0 ? sqrt(err / w2) : sqrt(err);
+    return worst;
+}
+
+static double check_lq(int m, int n, int k, const sbik_real *W, const sbik_real *Q,
+                       const sbik_real *Lt)
+{
+    return check_lq_perm(m, n, k, W, Q, Lt, NULL);
 }
 
 /* la_orth_err checks columns of a rows x cols matrix: Q^T (n x m) has Q's
@@ -104,9 +134,17 @@ static void test_lq_reconstructs_and_keeps_the_singular_values(void **state)
             }
         }
         make_matrix(&rng, m, n, k, s, 0, W);
-        assert_int_equal(sbik_lq(m, n, W, H, Q, Lt), 1);
-        double recon = check_lq(m, n, W, Q, Lt), orth = rows_orth_err(m, n, Q);
-        assert_true(recon <= lq_allowance(m, n));
+        sbik_real noise2;
+        int rank = sbik_lq(m, n, W, H, Q, Lt, &noise2);
+        /* the rank found: at most the construction's, and every singular
+         * value well above the LQ's rounding counted */
+        int clear = 0;
+        for (int i = 0; i < k; i++) clear += s[i] > 64 * lq_allowance(m, n) * s[0];
+        assert_true(rank >= clear && rank <= k);
+        assert_true(noise2 >= 0 && (double)noise2 <= 1e4 * lq_allowance(m, n) * s[0] * s[0]);
+        double recon = check_lq(m, n, rank, W, Q, Lt);
+        double orth = rank > 0 ? rows_orth_err(rank, n, Q) : 0;
+        assert_true(recon <= 4 * lq_allowance(m, n) * (s[0] / (k > 0 ? s[k - 1] : 1)));
         assert_true(orth <= lq_allowance(m, n));
         sbik_real sl[MAXR];
         l_values(m, Lt, sl);
@@ -120,7 +158,7 @@ static void test_lq_reconstructs_and_keeps_the_singular_values(void **state)
         if (orth > worst_orth) worst_orth = orth;
         count++;
     }
-    printf("    %d matrices: ||W - LQ||/||W|| <= %.2g eps, |QQ^T - I| <= %.2g eps, "
+    printf("    %d matrices: rows of P W - L Q <= %.2g eps, |QQ^T - I| <= %.2g eps, "
            "singular values within %.2g of the allowance\n",
            count, worst_recon / TEST_EPS, worst_orth / TEST_EPS, worst_s);
 }
@@ -140,8 +178,14 @@ static void test_full_rank_pinv_meets_moore_penrose(void **state)
         double s[MAXR];
         for (int i = 0; i < m; i++) s[i] = 2.0 - 1.5 * (double)i / m;
         make_matrix(&rng, m, n, m, s, 0, W);
-        la_widen(m * n, W, Wd);
-        assert_int_equal(sbik_lq(m, n, W, H, Q, Lt), 1);
+        sbik_real noise2;
+        int perm[MAXR];
+        assert_int_equal(sbik_lq(m, n, W, H, Q, Lt, &noise2), m);
+        /* Q^T L^-1 is the pseudoinverse of P W: W's rows in L Q's order */
+        (void)check_lq_perm(m, n, m, W, Q, Lt, perm);
+        for (int i = 0; i < m; i++) {
+            for (int c = 0; c < n; c++) Wd[i * n + c] = (double)W[perm[i] * n + c];
+        }
         /* L^-1 in double by substitution, then P = Q^T L^-1 (n x m) */
         double Li[MAXR * MAXR] = {0};
         for (int j = 0; j < m; j++) {
@@ -192,10 +236,13 @@ static void test_bound_is_below_the_smallest_singular_value(void **state)
         for (int i = 0; i < m; i++) s[i] = 1.0 - (1.0 - 1.0 / spread) * (double)i / (m > 1 ? m - 1 : 1);
         int k = trial % 7 == 0 ? m - 1 : m;
         make_matrix(&rng, m, n, k, s, (int)test_rng_range(&rng, -60, 60), W);
-        if (!sbik_lq(m, n, W, H, Q, Lt)) continue;
+        sbik_real noise2;
+        int rank = sbik_lq(m, n, W, H, Q, Lt, &noise2);
+        if (rank < 0) continue;
         sbik_real sl[MAXR];
         l_values(m, Lt, sl);
-        sbik_real b = sbik_lq_min_singular_bound(m, n, Lt);
+        if (rank < m) continue; /* the bound is of L's first rank rows */
+        sbik_real b = sbik_lq_min_singular_bound(m, m, n, Lt);
         assert_true(b >= 0 && isfinite(b));
         /* against the SVD of W itself, to its accuracy */
         assert_true((double)b <= (double)sl[m - 1] * (1 + 8 * lq_allowance(m, n)) +
@@ -205,9 +252,9 @@ static void test_bound_is_below_the_smallest_singular_value(void **state)
     }
     /* a zero pivot, an inverse that overflows */
     sbik_real Z[4] = {1, 2, 0, 0};
-    assert_true(sbik_lq_min_singular_bound(2, 3, Z) == 0);
+    assert_true(sbik_lq_min_singular_bound(2, 2, 3, Z) == 0);
     sbik_real T[4] = {SBIK_R(1e-30), 1, 0, SBIK_R(1e-30)};
-    sbik_real bt = sbik_lq_min_singular_bound(2, 3, T);
+    sbik_real bt = sbik_lq_min_singular_bound(2, 2, 3, T);
     assert_true(bt >= 0 && bt <= SBIK_R(1e-30));
 }
 
@@ -234,27 +281,24 @@ static void test_badly_scaled_is_accurate_or_refused(void **state)
             int r = trial % m;
             for (int k2 = 0; k2 < n; k2++) W[r * n + k2] *= SBIK_R(1e-12);
         }
-        if (!sbik_lq(m, n, W, H, Q, Lt)) {
+        sbik_real noise2;
+        int rank = sbik_lq(m, n, W, H, Q, Lt, &noise2);
+        if (rank < 0) {
             refused++;
             continue;
         }
         done++;
+        assert_int_equal(rank, m);
         assert_true(rows_orth_err(m, n, Q) <= lq_allowance(m, n));
-        for (int i = 0; i < m; i++) { /* row-wise: ||w_i - l_i Q|| <= c eps ||w_i|| */
-            double err = 0, w2 = 0;
-            for (int k2 = 0; k2 < n; k2++) {
-                double acc = 0;
-                for (int a = 0; a <= i; a++) acc += (double)Lt[a * m + i] * (double)Q[a * n + k2];
-                err += (acc - (double)W[i * n + k2]) * (acc - (double)W[i * n + k2]);
-                w2 += (double)W[i * n + k2] * (double)W[i * n + k2];
-            }
-            assert_true(sqrt(err) <= 4 * lq_allowance(m, n) * sqrt(w2));
-        }
+        /* row-wise: ||w_j - (L Q)_i|| <= c eps ||w_j|| */
+        assert_true(check_lq(m, n, rank, W, Q, Lt) <= 4 * lq_allowance(m, n) * 1e1);
     }
     sbik_real big[3 * 7];
     for (int i = 0; i < 21; i++) big[i] = i % 8 == 0 ? (sbik_real)SBIK_INPUT_MAX : 0;
     big[20] = SBIK_R(1e-30);
-    (void)sbik_lq(3, 7, big, H, Q, Lt); /* must not fault; any answer is checked below */
+    sbik_real noise2;
+    int rank = sbik_lq(3, 7, big, H, Q, Lt, &noise2); /* must not fault */
+    assert_true(rank == -1 || (rank >= 0 && rank <= 3));
     printf("    badly scaled: %d factored, %d refused (the fold takes the SVD of W)\n", done,
            refused);
     assert_true(done > 0);
