@@ -87,14 +87,18 @@ static int pick_pivot(int rows, int n, int i, const sbik_real *H, const sbik_rea
 
 /* Q's first k rows: e_a reflected by H_(k-1) ... H_0 (W H_0 ... = [L 0],
  * so W = L Q). H_i touches coordinates i.. only, where e_a (a < i) is
- * still zero, so it reflects rows a >= i only. */
+ * still zero, so it reflects rows a >= i only, and row i is still e_i
+ * when H_i meets it: e_i - tau v_0 v. */
 static void form_q(int k, int n, const sbik_real *H, const sbik_real *tau, sbik_real *Q)
 {
-    for (int i = 0; i < k * n; i++) Q[i] = 0;
-    for (int a = 0; a < k; a++) Q[a * n + a] = 1;
     for (int i = k - 1; i >= 0; i--) {
         const sbik_real *v = H + i * n + i;
-        for (int a = i; a < k; a++) {
+        sbik_real *qi = Q + i * n;
+        sbik_real c = tau[i] * v[0];
+        for (int m = 0; m < i; m++) qi[m] = 0;
+        for (int m = 0; m < n - i; m++) qi[i + m] = -c * v[m];
+        qi[i] += 1;
+        for (int a = i + 1; a < k; a++) {
             sbik_real *q = Q + a * n + i;
             sub_scaled(n - i, tau[i] * sbik_vdot(n - i, q, v), v, q);
         }
@@ -107,13 +111,17 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
     sbik_real tau[SBIK_MAX_TASK_ROWS], beta[SBIK_MAX_TASK_ROWS];
     sbik_real floor2[SBIK_MAX_TASK_ROWS], tail2[SBIK_MAX_TASK_ROWS];
     if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return -1;
-    for (int i = 0; i < rows * n; i++) {
-        if (!(sbik_fabs(W[i]) <= SBIK_SCALE_HIGH)) return -1;
-        H[i] = W[i];
-    }
-    /* a row is rounding once its tail is within the LQ's own rounding of it */
+    /* Rows whose squares are in the safe band bound every product below
+     * (a tail times a reflector is at most twice a row's square); a row
+     * is rounding once its tail is within the LQ's own rounding of it. */
     sbik_real c = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON;
-    for (int j = 0; j < rows; j++) floor2[j] = c * c * sbik_vdot(n, W + j * n, W + j * n);
+    for (int j = 0; j < rows; j++) {
+        const sbik_real *w = W + j * n;
+        sbik_real w2 = sbik_vdot(n, w, w);
+        if (!sbik_square_is_safe(w2) && !all_zero(n, w)) return -1;
+        floor2[j] = c * c * w2;
+    }
+    for (int i = 0; i < rows * n; i++) H[i] = W[i];
     int k = 0;
     for (; k < rows; k++) {
         int p = pick_pivot(rows, n, k, H, floor2, tail2);
@@ -134,11 +142,10 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
     /* L's column i < k: beta_i on the diagonal, below it what reflector i
      * left at coordinate i of the rows below; the columns from k on (the
      * rounding tails) are zero. */
-    for (int i = 0; i < rows; i++) {
-        for (int j = 0; j < rows; j++) {
-            sbik_real l_ji = j > i && i < k ? H[j * n + i] : 0;
-            Lt[i * rows + j] = j == i && i < k ? beta[i] : l_ji;
-        }
+    for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
+    for (int i = 0; i < k; i++) {
+        Lt[i * rows + i] = beta[i];
+        for (int j = i + 1; j < rows; j++) Lt[i * rows + j] = H[j * n + i];
     }
     return k;
 }

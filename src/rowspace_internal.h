@@ -20,10 +20,10 @@
  * so that P W - E = L Q exactly factors a matrix of rank k with E the
  * tails. Lt = L^T (rows x rows, row-major, upper triangular, zero from row
  * k on) and Q's first k rows are written. Returns -1, the rest undefined,
- * where the plain formulas cannot be trusted at W's scale: an entry above
- * SBIK_SCALE_HIGH, or a tail that is not zero but whose square is outside
- * the safe band (real_math.h; underflowed to zero included). The caller
- * then takes the SVD of W itself.
+ * where the plain formulas cannot be trusted at W's scale: a row or a
+ * tail that is not zero but whose square is outside the safe band
+ * (real_math.h; underflowed to zero included). The caller then takes the
+ * SVD of W itself.
  */
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
             sbik_real *noise2);
