@@ -16,6 +16,7 @@
  * are within that rounding of the span of the others last, where they are
  * recognised and taken as zero: the numerical rank.
  */
+#include <string.h>
 #include "rowspace_internal.h"
 #include "real_math.h"
 #include "vec.h"
@@ -44,43 +45,53 @@ static int all_zero(int len, const sbik_real *x)
     return 1;
 }
 
+/* ||x||^2 of the len entries of x; -1 when x is not zero but its square
+ * left the safe band. */
+static sbik_real tail_square(int len, const sbik_real *x)
+{
+    sbik_real x2 = sbik_vdot(len, x, x);
+    return sbik_square_is_safe(x2) || all_zero(len, x) ? x2 : -1;
+}
+
 /*
  * Reflector i of the LQ: the tail x of row i (coordinates i..n-1 of H, x2
  * = ||x||^2 > 0 in the safe band) becomes v with (I - tau v v^T) x =
  * beta e_1, beta = -sign(x_0) ||x|| (the sign that avoids cancellation in
- * v_0 = x_0 - beta), and is applied to the tails of the rows below.
+ * v_0 = x_0 - beta), and is applied to the tails of the rows below, whose
+ * squares in tail2 lose their first entry's: tail2[j] - L_ji^2, measured
+ * again where that cancels (below a quarter of what it was) or leaves the
+ * safe band. Returns 0 when a tail's square does.
  */
-static void reflect_row(int rows, int n, int i, sbik_real x2, sbik_real *H, sbik_real *tau,
-                        sbik_real *beta)
+static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tail2, sbik_real *tau,
+                       sbik_real *beta)
 {
     sbik_real *v = H + i * n + i;
     int len = n - i;
-    sbik_real norm = sbik_sqrt(x2);
+    sbik_real norm = sbik_sqrt(tail2[i]);
     *beta = v[0] < 0 ? norm : -norm;
     v[0] -= *beta;                       /* |v_0| = |x_0| + ||x|| */
     *tau = 1 / (norm * sbik_fabs(v[0])); /* 2 / (v . v) */
     for (int j = i + 1; j < rows; j++) {
         sbik_real *h = H + j * n + i;
         sub_scaled(len, *tau * sbik_vdot(len, h, v), v, h);
+        sbik_real left = tail2[j] - h[0] * h[0];
+        if (!(left >= SBIK_R(0.25) * tail2[j]) || !sbik_square_is_safe(left)) {
+            left = tail_square(len - 1, h + 1);
+            if (left < 0) return 0;
+        }
+        tail2[j] = left;
     }
+    return 1;
 }
 
-/*
- * Step i's pivot: the row j >= i whose tail (coordinates i..) is longest
+/* Step i's pivot: the row j >= i whose tail (squares in tail2) is longest
  * among those above their noise floor2[j]; -1 when none is (every tail
- * left is rounding). tail2 receives the squared tails. -2 when a tail is
- * not zero but its square left the safe band.
- */
-static int pick_pivot(int rows, int n, int i, const sbik_real *H, const sbik_real *floor2,
-                      sbik_real *tail2)
+ * left is rounding). */
+static int pick_pivot(int rows, int i, const sbik_real *floor2, const sbik_real *tail2)
 {
     int p = -1;
     for (int j = i; j < rows; j++) {
-        const sbik_real *t = H + j * n + i;
-        sbik_real t2 = sbik_vdot(n - i, t, t);
-        if (!sbik_square_is_safe(t2) && !all_zero(n - i, t)) return -2;
-        tail2[j] = t2;
-        if (t2 > floor2[j] && (p < 0 || t2 > tail2[p])) p = j;
+        if (tail2[j] > floor2[j] && (p < 0 || tail2[j] > tail2[p])) p = j;
     }
     return p;
 }
@@ -116,25 +127,24 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
      * is rounding once its tail is within the LQ's own rounding of it. */
     sbik_real c = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON;
     for (int j = 0; j < rows; j++) {
-        const sbik_real *w = W + j * n;
-        sbik_real w2 = sbik_vdot(n, w, w);
-        if (!sbik_square_is_safe(w2) && !all_zero(n, w)) return -1;
-        floor2[j] = c * c * w2;
+        tail2[j] = tail_square(n, W + j * n);
+        if (tail2[j] < 0) return -1;
+        floor2[j] = c * c * tail2[j];
     }
-    for (int i = 0; i < rows * n; i++) H[i] = W[i];
+    memcpy(H, W, (size_t)(rows * n) * sizeof *W);
     int k = 0;
     for (; k < rows; k++) {
-        int p = pick_pivot(rows, n, k, H, floor2, tail2);
-        if (p == -2) return -1;
+        int p = pick_pivot(rows, k, floor2, tail2);
         if (p < 0) break;
         if (p != k) {
             swap_rows(n, H + p * n, H + k * n);
-            sbik_real f = floor2[p];
+            sbik_real f = floor2[p], t = tail2[p];
             floor2[p] = floor2[k];
+            tail2[p] = tail2[k];
             floor2[k] = f;
-            tail2[k] = tail2[p];
+            tail2[k] = t;
         }
-        reflect_row(rows, n, k, tail2[k], H, &tau[k], &beta[k]);
+        if (!reflect_row(rows, n, k, H, tail2, &tau[k], &beta[k])) return -1;
     }
     *noise2 = 0;
     for (int j = k; j < rows; j++) *noise2 += tail2[j];
