@@ -9,9 +9,11 @@
 #include "t_suites.h"
 #include "../../port/sbik_port.h"
 #include "../../tools/bench/shape67.h"
+#include "../../tools/bench/panda_scene.h"
 
 static sbik_solver solver;
 static shape67_scene scene;
+static panda_scene panda;
 
 /* One instruction per cycle at 168 MHz and 1 kHz (a lower bound on cycles:
  * VDIV and VSQRT take 14). */
@@ -41,8 +43,43 @@ static void shape67_measured(void)
     printf("measure: shape67 largest k within %u instructions: %d\n", SHAPE67_BUDGET, fits);
 }
 
+/* The Panda's worst period (panda_scene.h) with fewer active set-based
+ * tasks: joints 0..m-1 moved to the middle of their range (their limits
+ * inactive; the clearances, the table and the cone as that pose makes
+ * them), m = 7 .. 0: the whole period's count against the number active,
+ * and the largest number that fits the budget. */
+static void panda_by_active(void)
+{
+    const uint64_t overhead = measure_overhead();
+    int fits = -1;
+    for (int m = PANDA_DOF; m >= 0; --m) {
+        sbik_real qd[PANDA_DOF];
+        sbik_report rep;
+        CHECK_EQ(panda_scene_worst(&panda, &solver), SBIK_OK);
+        for (int i = 0; i < m; ++i) {
+            panda.q[i] = SBIK_R(0.5) * (panda.world.qmin[i] + panda.world.qmax[i]);
+        }
+        const uint64_t t0 = sbik_port_now_ns();
+        const sbik_status st = panda_scene_period(&panda, &solver, qd, &rep);
+        const uint64_t t1 = sbik_port_now_ns();
+        const unsigned long count = (unsigned long)(t1 - t0 - overhead);
+        CHECK(!SBIK_FAILED(st));
+        CHECK(sbik_all_finite(PANDA_DOF, qd));
+        int active = 0;
+        for (uint32_t a = rep.active; a; a &= a - 1) active++;
+        if (count <= SHAPE67_BUDGET && active > fits) fits = active;
+        printf("measure: panda period, %d joints centred: %d active set tasks, %d candidates,"
+               " %lu instructions\n",
+               m, active, rep.candidates, count);
+    }
+    printf("measure: panda largest number of active set tasks within %u instructions: %d\n",
+           SHAPE67_BUDGET, fits);
+}
+
 void suite_shape67(void)
 {
+    check_run("shape67: the Panda's worst period with fewer active set tasks, counted",
+              panda_by_active);
     check_run("shape67: 7 joints, k set tasks above position and orientation, counted",
               shape67_measured);
 }
