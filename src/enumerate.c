@@ -628,7 +628,9 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
     gain_kind kind[SBIK_MAX_TASK_ROWS];
     int ones = 0;
     for (int j = 0; j < rows; j++) {
-        sbik_real sv = s->svd.s[j];
+        /* the rows past k were taken as zero: L has rank k, its values
+         * past k are 0 (whatever rounding the Jacobi left there) */
+        sbik_real sv = j < k ? s->svd.s[j] : 0;
         if (sv < out->min_singular) out->min_singular = sv;
         kind[j] = classify_gain(d, sv, d->tol, d->eps, out);
         ones += kind[j] == GAIN_ONE;
