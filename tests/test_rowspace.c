@@ -171,8 +171,8 @@ static void test_full_rank_pinv_meets_moore_penrose(void **state)
     test_rng rng;
     test_rng_seed(&rng, 34);
     static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
-    static double Wd[MAXR * MAXN], P[MAXN * MAXR], WP[MAXR * MAXR], PW[MAXN * MAXN],
-        X[MAXR * MAXN], Y[MAXN * MAXR];
+    static double Wd[MAXR * MAXN], P[MAXN * MAXR], WP[MAXR * MAXR], PW[MAXN * MAXN], X[MAXR * MAXN],
+        Y[MAXN * MAXR];
     for (int trial = 0; trial < 1000; trial++) {
         int m = 3 + trial % (MAXR - 2), n = m + 1 + trial % (MAXN - m);
         double s[MAXR];
@@ -233,7 +233,8 @@ static void test_bound_is_below_the_smallest_singular_value(void **state)
         int m = 1 + trial % MAXR, n = m + trial % (MAXN - m + 1);
         double s[MAXR];
         double spread = pow(10.0, test_rng_range(&rng, 0, sizeof(sbik_real) == 4 ? 3 : 8));
-        for (int i = 0; i < m; i++) s[i] = 1.0 - (1.0 - 1.0 / spread) * (double)i / (m > 1 ? m - 1 : 1);
+        for (int i = 0; i < m; i++)
+            s[i] = 1.0 - (1.0 - 1.0 / spread) * (double)i / (m > 1 ? m - 1 : 1);
         int k = trial % 7 == 0 ? m - 1 : m;
         make_matrix(&rng, m, n, k, s, (int)test_rng_range(&rng, -60, 60), W);
         sbik_real noise2;
@@ -331,8 +332,8 @@ static void run_problem(test_rng *rng, int n, int ntasks, const int *rows, const
         if (t == 0) { /* rows[0] directions of O, well conditioned */
             for (int i = 0; i < rows[0]; i++) {
                 for (int k = 0; k < n; k++) {
-                    Jd[0][i * n + k] = (1 + 0.5 * i) * O[k * n + i] +
-                                       0.2 * O[k * n + (i + 1) % rows[0]];
+                    Jd[0][i * n + k] =
+                        (1 + 0.5 * i) * O[k * n + i] + 0.2 * O[k * n + (i + 1) % rows[0]];
                 }
             }
         }
@@ -374,7 +375,8 @@ static void run_problem(test_rng *rng, int n, int ntasks, const int *rows, const
         smin = fmin(smin, (double)info.min_singular);
         for (int k = 0; k < n; k++) {
             double acc = 0;
-            for (int i = 0; i < rows[t]; i++) acc += (double)Jp[k * rows[t] + i] * (double)err[t][i];
+            for (int i = 0; i < rows[t]; i++)
+                acc += (double)Jp[k * rows[t] + i] * (double)err[t][i];
             y[k] = (sbik_real)acc;
         }
         for (int i = 0; i < n; i++) {
@@ -445,8 +447,7 @@ static void test_steps_agree_with_the_plain_svd_fold(void **state)
         run_problem(&rng, n, ntasks, rows, s1, &worst);
         count++;
     }
-    printf("    %d steps: worst |qdot - recursive form| at %.2g of the tolerance\n", count,
-           worst);
+    printf("    %d steps: worst |qdot - recursive form| at %.2g of the tolerance\n", count, worst);
 }
 
 int main(void)

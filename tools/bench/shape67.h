@@ -16,10 +16,10 @@
 #define SHAPE67_MAX_K 10
 
 typedef struct {
-    int k;                                 /* set-based tasks, ids 0..k-1 */
+    int k; /* set-based tasks, ids 0..k-1 */
     sbik_real row[SHAPE67_MAX_K][SHAPE67_DOF];
     sbik_real value[SHAPE67_MAX_K];
-    sbik_real J[6 * SHAPE67_DOF];          /* rows 0-2 position, 3-5 orientation */
+    sbik_real J[6 * SHAPE67_DOF]; /* rows 0-2 position, 3-5 orientation */
     sbik_real err[6];
 } shape67_scene;
 

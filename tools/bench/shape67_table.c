@@ -33,8 +33,7 @@ static int shape_cmp(const void *a, const void *b)
 }
 
 /* Median ns of one step with k tasks by method, its report. */
-static int shape_time(int k, sbik_method method, double budget_ns, double *median,
-                      sbik_report *rep)
+static int shape_time(int k, sbik_method method, double budget_ns, double *median, sbik_report *rep)
 {
     sbik_real qdot[SHAPE67_DOF];
     if (SBIK_FAILED(shape67_setup(&shape_scene, &shape_solver, k))) return 1;
@@ -68,8 +67,8 @@ int bench_shape67(double budget_ns)
         if (shape_time(k, SBIK_METHOD_SHARED_PREFIX, budget_ns, &fast, &rf)) return 1;
         if (shape_time(k, SBIK_METHOD_REFERENCE, budget_ns, &naive, &rn)) return 1;
         if (rf.candidates != rn.candidates) return 1;
-        printf("%3d %6d %12.0f %14.1f %12.0f\n", k, rf.candidates, fast,
-               fast / rf.candidates, naive);
+        printf("%3d %6d %12.0f %14.1f %12.0f\n", k, rf.candidates, fast, fast / rf.candidates,
+               naive);
     }
     return 0;
 }
