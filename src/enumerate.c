@@ -603,6 +603,9 @@ static void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real
  * rows cannot be shown dropped, or the scratch is short: the caller then
  * takes the SVD of W.
  */
+#if defined(__GNUC__)
+__attribute__((noinline)) /* kept out of the walk it would crowd (registers, code) */
+#endif
 static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
                             const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
 {
@@ -625,23 +628,21 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
     sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return 0; /* cannot happen: L is finite and in range */
-    gain_kind kind[SBIK_MAX_TASK_ROWS];
+    /* the rows past k were taken as zero: L has rank k, its values past k
+     * are 0 (whatever rounding the Jacobi left there) */
+    for (int j = k; j < rows; j++) s->svd.s[j] = 0;
     int ones = 0;
     for (int j = 0; j < rows; j++) {
-        /* the rows past k were taken as zero: L has rank k, its values
-         * past k are 0 (whatever rounding the Jacobi left there) */
-        sbik_real sv = j < k ? s->svd.s[j] : 0;
+        sbik_real sv = s->svd.s[j];
         if (sv < out->min_singular) out->min_singular = sv;
-        kind[j] = classify_gain(d, sv, d->tol, d->eps, out);
-        ones += kind[j] == GAIN_ONE;
+        ones += classify_gain(d, sv, d->tol, d->eps, out) == GAIN_ONE;
     }
     for (int j = 0; j < rows; j++) {
+        sbik_real sv = s->svd.s[j];
+        gain_kind kind = classify_gain(d, sv, d->tol, d->eps, out);
         sbik_real *v = ones == k ? Q + j * n : H + j * n;
-        if (ones < k && kind[j] != GAIN_DROPPED) {
-            sbik_lq_map(k, n, Q, sbik_svd_ucol(&s->svd, j), v);
-        }
-        sbik_real damped = kind[j] == GAIN_DAMPED ? sbik_damping_fraction(d, s->svd.s[j]) : 0;
-        fold_add(f, v, kind[j], 1, damped);
+        if (ones < k && kind != GAIN_DROPPED) sbik_lq_map(k, n, Q, sbik_svd_ucol(&s->svd, j), v);
+        fold_add(f, v, kind, 1, kind == GAIN_DAMPED ? sbik_damping_fraction(d, sv) : 0);
     }
     return 1;
 }
