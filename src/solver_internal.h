@@ -66,9 +66,14 @@ typedef struct {
      * walk may still fall back to SBIK_VELOCITY_PLAIN) */
     sbik_velocity_form form[SBIK_MAX_TASKS];
     /* The active tasks for the validity test, split by the shape of their
-     * rows: nunit with a single nonzero (rate = unit_coef * qdot[unit_at]),
-     * ndense others (rate = side * J . qdot); rows of zeros are always
-     * valid (0 <= vtol) and left out. */
+     * rows: with a single nonzero, the first at each joint j in joint_*
+     * (rate = joint_coef[j] * qdot[j]; joint_coef[j] = 0 for none, a rate
+     * of 0 that is always valid) and any further one at the same joint in
+     * unit_* (rate = unit_coef * qdot[unit_at]); ndense others (rate =
+     * side * J . qdot); rows of zeros are always valid (0 <= vtol) and
+     * left out. */
+    sbik_real joint_coef[SBIK_MAX_JOINTS];
+    uint32_t joint_key[SBIK_MAX_JOINTS], joint_task[SBIK_MAX_JOINTS];
     int nunit, ndense;
     int unit_at[SBIK_MAX_TASKS];
     sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
@@ -78,14 +83,22 @@ typedef struct {
     uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
 } sbik_prefix_plan;
 
-/* What is in force before a level: the velocity sum q, the projector N
- * (NULL = identity), whether N is an orthogonal projector (exact), and
- * its rank while it is one (n minus the directions folded; n again once a
- * fold was not exact, so 0 means N is zero). */
+/* What a level's projector N is (enumerate.c). */
+typedef enum {
+    SBIK_PROJ_COORDINATE, /* diag(d), d of 0s and 1s (N points to d, n entries): the
+                           * identity with single-entry rows folded (joint limits) */
+    SBIK_PROJ_EXACT,      /* an orthogonal projector, n x n, exactly symmetric */
+    SBIK_PROJ_GENERAL     /* N (I - W^+ W) as written after a damped fold, n x n */
+} sbik_projector_kind;
+
+/* What is in force before a level: the velocity sum q, the projector N of
+ * kind `kind` (sbik_projector_kind), and its rank while it is an orthogonal
+ * one (a coordinate or exact kind: n minus the directions folded; n again
+ * once a fold was not exact, so 0 means N is zero). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
-    int exact;
+    int kind;
     int rank;
 } sbik_level_state;
 
