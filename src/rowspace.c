@@ -21,13 +21,21 @@
 #include "real_math.h"
 #include "vec.h"
 
+/* The helpers of the LQ, inlined into each of its two instances (see
+ * sbik_lq) so that their loops see the instance's sizes. */
+#if defined(__GNUC__)
+#define LQ_INLINE inline __attribute__((always_inline))
+#else
+#define LQ_INLINE inline
+#endif
+
 /* x (len) -= c v */
-static void sub_scaled(int len, sbik_real c, const sbik_real *v, sbik_real *x)
+static LQ_INLINE void sub_scaled(int len, sbik_real c, const sbik_real *v, sbik_real *x)
 {
     for (int k = 0; k < len; k++) x[k] -= c * v[k];
 }
 
-static void swap_rows(int n, sbik_real *a, sbik_real *b)
+static LQ_INLINE void swap_rows(int n, sbik_real *a, sbik_real *b)
 {
     for (int k = 0; k < n; k++) {
         sbik_real t = a[k];
@@ -37,7 +45,7 @@ static void swap_rows(int n, sbik_real *a, sbik_real *b)
 }
 
 /* Whether x (len) is exactly zero. */
-static int all_zero(int len, const sbik_real *x)
+static LQ_INLINE int all_zero(int len, const sbik_real *x)
 {
     for (int k = 0; k < len; k++) {
         if (x[k] != 0) return 0;
@@ -47,7 +55,7 @@ static int all_zero(int len, const sbik_real *x)
 
 /* ||x||^2 of the len entries of x; -1 when x is not zero but its square
  * left the safe band. */
-static sbik_real tail_square(int len, const sbik_real *x)
+static LQ_INLINE sbik_real tail_square(int len, const sbik_real *x)
 {
     sbik_real x2 = sbik_vdot(len, x, x);
     return sbik_square_is_safe(x2) || all_zero(len, x) ? x2 : -1;
@@ -62,7 +70,7 @@ static sbik_real tail_square(int len, const sbik_real *x)
  * again where that cancels (below a quarter of what it was) or leaves the
  * safe band. Returns 0 when a tail's square does.
  */
-static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tail2, sbik_real *tau,
+static LQ_INLINE int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tail2, sbik_real *tau,
                        sbik_real *beta)
 {
     sbik_real *v = H + i * n + i;
@@ -87,7 +95,7 @@ static int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tail2, s
 /* Step i's pivot: the row j >= i whose tail (squares in tail2) is longest
  * among those above their noise floor2[j]; -1 when none is (every tail
  * left is rounding). */
-static int pick_pivot(int rows, int i, const sbik_real *floor2, const sbik_real *tail2)
+static LQ_INLINE int pick_pivot(int rows, int i, const sbik_real *floor2, const sbik_real *tail2)
 {
     int p = -1;
     for (int j = i; j < rows; j++) {
@@ -100,7 +108,7 @@ static int pick_pivot(int rows, int i, const sbik_real *floor2, const sbik_real 
  * so W = L Q). H_i touches coordinates i.. only, where e_a (a < i) is
  * still zero, so it reflects rows a >= i only, and row i is still e_i
  * when H_i meets it: e_i - tau v_0 v. */
-static void form_q(int k, int n, const sbik_real *H, const sbik_real *tau, sbik_real *Q)
+static LQ_INLINE void form_q(int k, int n, const sbik_real *H, const sbik_real *tau, sbik_real *Q)
 {
     for (int i = k - 1; i >= 0; i--) {
         const sbik_real *v = H + i * n + i;
@@ -116,8 +124,8 @@ static void form_q(int k, int n, const sbik_real *H, const sbik_real *tau, sbik_
     }
 }
 
-int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
-            sbik_real *noise2)
+static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
+                           sbik_real *Lt, sbik_real *noise2)
 {
     sbik_real tau[SBIK_MAX_TASK_ROWS], beta[SBIK_MAX_TASK_ROWS];
     sbik_real floor2[SBIK_MAX_TASK_ROWS], tail2[SBIK_MAX_TASK_ROWS];
@@ -158,6 +166,16 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
         for (int j = i + 1; j < rows; j++) Lt[i * rows + j] = H[j * n + i];
     }
     return k;
+}
+
+/* One definition, two instances: a 3-row task (position, orientation) on
+ * 7 joints, the fold of every 7-DOF arm's period, with its sizes known to
+ * the compiler, and every other size. */
+int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
+            sbik_real *noise2)
+{
+    if (rows == 3 && n == 7) return lq_of(3, 7, W, H, Q, Lt, noise2);
+    return lq_of(rows, n, W, H, Q, Lt, noise2);
 }
 
 /*
