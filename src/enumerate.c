@@ -37,6 +37,7 @@
 #include <string.h>
 #include "solver_internal.h"
 #include "svd_internal.h"
+#include "rowspace_internal.h"
 #include "real_math.h"
 #include "vec.h"
 #include "select_internal.h"
@@ -646,6 +647,64 @@ static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_k
     f->nvec++;
 }
 
+/*
+ * The fold of a wide W (3 <= rows < n, in s->stack) by its row space
+ * (rowspace.c, reference §4): P W = L Q, Q's rows orthonormal, W's
+ * singular values L's, the k rows found within rounding of the span of
+ * the others zero singular values (dropped, when tol shows it). Where the
+ * bound of L's smallest singular value shows the k others undamped, and
+ * this fold cannot change the step's smallest singular value, the fold is
+ * Q's k rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs; otherwise
+ * the SVD of the small L^T, its values classified as W's would be, and the
+ * vectors Q^T u_j (Q's rows again when all are undamped). Returns 0 (f
+ * untouched) where the LQ cannot be trusted at W's scale, the rounding
+ * rows cannot be shown dropped, or the scratch is short: the caller then
+ * takes the SVD of W.
+ */
+#if defined(__GNUC__)
+__attribute__((noinline)) /* kept out of the walk it would crowd (registers, code) */
+#endif
+static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
+                            const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
+{
+    int n = s->n;
+    sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
+    int fits = 3 * rows * n + rows * rows <= (int)(sizeof s->stack / sizeof s->stack[0]);
+    if (!fits || rows >= n) return 0;
+    int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
+    if (k < 0 || !(noise2 <= d->tol * d->tol)) return 0;
+    sbik_real low = k > 0 ? sbik_lq_min_singular_bound(k, rows, n, Lt) : d->eps;
+    if (k < rows) { /* the rounding rows: zero singular values, dropped */
+        out->min_singular = 0;
+        out->damped = 1;
+    }
+    int may_lower = low < out->min_singular && low * low < *min_s2;
+    if (!sbik_damping_acts(d, low) && !may_lower) {
+        for (int j = 0; j < k; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
+        return 1;
+    }
+    sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);
+    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    if (SBIK_FAILED(st)) return 0; /* cannot happen: L is finite and in range */
+    /* the rows past k were taken as zero: L has rank k, its values past k
+     * are 0 (whatever rounding the Jacobi left there) */
+    for (int j = k; j < rows; j++) s->svd.s[j] = 0;
+    int ones = 0;
+    for (int j = 0; j < rows; j++) {
+        sbik_real sv = s->svd.s[j];
+        if (sv < out->min_singular) out->min_singular = sv;
+        ones += classify_gain(d, sv, d->tol, d->eps, out) == GAIN_ONE;
+    }
+    for (int j = 0; j < rows; j++) {
+        sbik_real sv = s->svd.s[j];
+        gain_kind kind = classify_gain(d, sv, d->tol, d->eps, out);
+        sbik_real *v = ones == k ? Q + j * n : H + j * n;
+        if (ones < k && kind != GAIN_DROPPED) sbik_lq_map(k, n, Q, sbik_svd_ucol(&s->svd, j), v);
+        fold_add(f, v, kind, 1, kind == GAIN_DAMPED ? sbik_damping_fraction(d, sv) : 0);
+    }
+    return 1;
+}
+
 /* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
  * s->stack unless have_W (velocity_and_rows made it), its singular values
  * (recorded in out; the smallest square of the closed forms in *min_s2)
@@ -679,6 +738,7 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
         return;
     }
 
+    if (fold_by_rowspace(s, d, rows, min_s2, f, out)) return;
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
