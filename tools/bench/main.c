@@ -23,6 +23,7 @@
  *
  * --path67 PERIODS MODE runs the warm start of a task's pseudoinverse on a
  * smooth 7-joint path (warm.c): cold, warm, or both with their difference.
+ * --panda-pinv PERIODS MODE the same along the Panda scenario's run.
  *
  * --sweep prints a table over k = 1..10 active set-based tasks and n = 4..30
  * joints (sweep.c; cells beyond the build's limits are skipped: `make
@@ -365,6 +366,8 @@ static void usage(FILE *f)
                "               gym-worst, arm7, wide, with -naive for the reference path\n"
                "  --path67 P M P periods of a 6-row task on a smooth 7-joint path; M is\n"
                "               cold, warm (the warm-started pinv) or both (their difference)\n"
+               "  --panda-pinv P M  the same for the Panda's 6-row flange pose task along\n"
+               "               the Panda scenario's run (played back and forth past 10 s)\n"
                "  --sweep      a table over k = 1..10 active set tasks, n = 4..30 joints\n"
                "               (budget per cell and method; default 10 ms)\n"
                "Scenarios:");
@@ -429,6 +432,13 @@ int main(int argc, char **argv)
             if (*end != '\0' || periods < 1)
                 return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
             return bench_path67(periods, argv[i + 2]);
+        } else if (strcmp(a, "--panda-pinv") == 0) {
+            if (i + 2 >= argc) return bad_usage("--panda-pinv takes PERIODS and MODE after", a);
+            char *end;
+            long periods = strtol(argv[i + 1], &end, 10);
+            if (*end != '\0' || periods < 1)
+                return bad_usage("--panda-pinv takes periods >= 1, not", argv[i + 1]);
+            return bench_panda_pinv(periods, argv[i + 2]);
         } else if (strcmp(a, "--sweep") == 0) {
             return bench_sweep(budget_set ? budget_ms * 1e6 : 1e7);
         } else {

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "scenarios.h"
+#include "panda_pinv.h"
 #include "warm.h"
 
 static sbik_solver path_solver[2];
@@ -35,6 +36,17 @@ static void path_jacobian(double t, sbik_real *J)
         q[i] = BENCH_DEG(qdeg[i] + 25.0 * sin(0.5 * t + 0.7 * i));
     }
     bench_dh_jacobian(BENCH_ARM7_DOF, a, d, alpha, q, J);
+}
+
+/* max |warm - cold| / max |cold| (over 1 when cold is zero) */
+static double relative_difference(int n, const sbik_real *cold, const sbik_real *warm)
+{
+    double size = 0, diff = 0;
+    for (int i = 0; i < n; i++) {
+        size = fmax(size, fabs((double)cold[i]));
+        diff = fmax(diff, fabs((double)cold[i] - (double)warm[i]));
+    }
+    return diff / (size > 0 ? size : 1);
 }
 
 static int path_setup(sbik_solver *s, int warm)
@@ -66,17 +78,82 @@ int bench_path67(long periods, const char *mode)
             }
         }
         if (!both) continue;
-        double size = 0, diff = 0;
-        for (int i = 0; i < BENCH_ARM7_DOF; i++) {
-            size = fmax(size, fabs((double)qdot[0][i]));
-            diff = fmax(diff, fabs((double)qdot[0][i] - (double)qdot[1][i]));
-        }
-        worst = fmax(worst, diff / (size > 0 ? size : 1));
+        worst = fmax(worst, relative_difference(BENCH_ARM7_DOF, qdot[0], qdot[1]));
         if ((p + 1) % 100000 == 0 || p + 1 == periods) {
             printf("path67: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps)\n", p + 1,
                    worst, worst / (double)SBIK_REAL_EPSILON);
         }
     }
     /* the SVD's accuracy on this path (condition ~10) is well inside 1e4 eps */
+    return both && worst > 1e4 * (double)SBIK_REAL_EPSILON;
+}
+
+/*
+ * --panda-pinv PERIODS MODE: the 6x7 pose task of panda_pinv.h along the
+ * Panda scenario's safe run (10 s, PANDA_STEPS + 1 periods). Past the run
+ * the recorded joint path is played backwards and forwards again (smooth
+ * at the turns), so that 10^6 periods test the drift:
+ *
+ *   build/sbik-bench --panda-pinv 1000000 both
+ *
+ * Per-period instruction counts of the measured step alone:
+ * valgrind --tool=callgrind --toggle-collect=panda_pinv_step
+ * build/sbik-bench --panda-pinv 10001 warm (and cold), total / 10001.
+ */
+static panda_scene pinv_scene;
+static sbik_solver pinv_run_solver;
+static sbik_real pinv_path_q[PANDA_STEPS + 1][PANDA_DOF];
+
+/* Period p's index into the recorded run: 0..S, S-1..0, 1..S, ... */
+static long played_index(long p)
+{
+    long turn = p % (2 * PANDA_STEPS);
+    return turn <= PANDA_STEPS ? turn : 2 * PANDA_STEPS - turn;
+}
+
+/* The chain at period p: the run's own step while it lasts (recording its
+ * q), the recorded q afterwards; *t the scenario time of that q. */
+static sbik_status pinv_chain_at(long p, sbik_real *t)
+{
+    if (p <= PANDA_STEPS) {
+        sbik_real qd[PANDA_DOF];
+        pinv_scene.t = panda_time(p);
+        memcpy(pinv_path_q[p], pinv_scene.q, sizeof pinv_path_q[p]);
+        sbik_status st = panda_scene_period(&pinv_scene, &pinv_run_solver, qd, NULL);
+        sbik_integrate(PANDA_DOF, PANDA_DT, qd, pinv_scene.q);
+        *t = panda_time(p);
+        return st;
+    }
+    long k = played_index(p);
+    *t = panda_time(k);
+    return sbik_chain_update(&pinv_scene.chain, pinv_path_q[k]);
+}
+
+int bench_panda_pinv(long periods, const char *mode)
+{
+    int both = strcmp(mode, "both") == 0, warm = strcmp(mode, "warm") == 0;
+    if (!both && !warm && strcmp(mode, "cold") != 0) return 1;
+    int nsolvers = both ? 2 : 1;
+    if (SBIK_FAILED(panda_scene_typical(&pinv_scene, &pinv_run_solver))) return 1;
+    for (int k = 0; k < nsolvers; k++) {
+        if (SBIK_FAILED(panda_pinv_setup(&path_solver[k], both ? k : warm))) return 1;
+    }
+    sbik_real qdot[2][PANDA_DOF];
+    double worst = 0;
+    for (long p = 0; p < periods; p++) {
+        sbik_real t;
+        if (SBIK_FAILED(pinv_chain_at(p, &t))) return 1;
+        for (int k = 0; k < nsolvers; k++) {
+            sbik_solver *s = &path_solver[k];
+            if (SBIK_FAILED(panda_pinv_feed(&pinv_scene.world, &pinv_scene.chain, t, s))) return 1;
+            if (SBIK_FAILED(panda_pinv_step(s, qdot[k]))) return 1;
+        }
+        if (!both) continue;
+        worst = fmax(worst, relative_difference(PANDA_DOF, qdot[0], qdot[1]));
+        if ((p + 1) % 100000 == 0 || p + 1 == periods) {
+            printf("panda-pinv: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps)\n",
+                   p + 1, worst, worst / (double)SBIK_REAL_EPSILON);
+        }
+    }
     return both && worst > 1e4 * (double)SBIK_REAL_EPSILON;
 }
