@@ -18,7 +18,7 @@ TARGET_ELF := $(ARM_BUILD)/sbik-target.elf
 TARGET_LD := port/cortex-m/mps2_an386.ld
 TARGET_C := $(wildcard tests/target/*.c) tests/support/sbik_test_common.c \
             port/cortex-m/sbik_port_cortex_m.c $(GYM_ARM) \
-            tools/gym/panda.c tools/bench/panda_scene.c
+            tools/gym/panda.c tools/bench/panda_scene.c tools/bench/panda_pinv.c
 TARGET_OBJ := $(patsubst %.c,$(ARM_BUILD)/obj/%.o,$(TARGET_C)) \
               $(ARM_BUILD)/obj/port/cortex-m/startup.o
 QEMU_RUN := $(QEMU) -M mps2-an386 -nographic -semihosting-config enable=on,target=native \

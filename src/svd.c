@@ -29,26 +29,28 @@ static void swap_columns(sbik_real *a, sbik_real *b, int len)
     }
 }
 
-/* Apply to the pair (p, q) the rotation that makes them orthogonal, given
- * zeta = (|q|^2 - |p|^2) / (2 p . q). Returns 0 when its angle is below
- * the resolution of the scalar type (zeta overflowed or t underflowed):
- * the pair is then as orthogonal as it can be made. */
-static int rotate_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
-                       sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
-                       sbik_real zeta)
+/* tan of the angle of the rotation that makes a pair orthogonal, given
+ * zeta = (|q|^2 - |p|^2) / (2 p . q): the smaller root of
+ * t^2 + 2 zeta t - 1 = 0. For huge |zeta| the square would overflow;
+ * t -> 1/(2 zeta) there. 0 when the angle is below the resolution of the
+ * scalar type (zeta overflowed or t underflowed): the pair is then as
+ * orthogonal as it can be made. */
+static sbik_real rotation_tangent(sbik_real zeta)
 {
-    /* tan of the rotation angle: the smaller root of t^2 + 2 zeta t - 1 = 0.
-     * For huge |zeta| the square would overflow; t -> 1/(2 zeta) there. */
-    sbik_real t;
-    if (sbik_fabs(zeta) > 1 / SBIK_REAL_EPSILON) {
-        t = 1 / (2 * zeta);
-    } else {
-        t = 1 / (sbik_fabs(zeta) + sbik_sqrt(1 + zeta * zeta));
-        if (zeta < 0) t = -t;
-    }
-    if (t == 0) return 0;
+    if (sbik_fabs(zeta) > 1 / SBIK_REAL_EPSILON) return 1 / (2 * zeta);
+    sbik_real t = 1 / (sbik_fabs(zeta) + sbik_sqrt(1 + zeta * zeta));
+    return zeta < 0 ? -t : t;
+}
+
+/* Columns p and q of W and of v turned by the angle of tangent t, and
+ * their noise by the same rotation of absolute values. */
+static void rotate_columns(sbik_svd_work *work, int p, int q, sbik_real t)
+{
+    int rows = work->rows, cols = work->cols;
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
     sbik_real s = c * t;
+    sbik_real *wp = work->w + p * rows, *wq = work->w + q * rows;
+    sbik_real *vp = work->v + p * cols, *vq = work->v + q * cols;
     for (int i = 0; i < rows; i++) {
         sbik_real a = wp[i], b = wq[i];
         wp[i] = c * a - s * b;
@@ -59,114 +61,158 @@ static int rotate_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *v
         vp[i] = c * a - s * b;
         vq[i] = s * a + c * b;
     }
-    sbik_real np = *noise_p, nq = *noise_q;
-    *noise_p = sbik_fabs(c) * np + sbik_fabs(s) * nq;
-    *noise_q = sbik_fabs(s) * np + sbik_fabs(c) * nq;
-    return 1;
+    sbik_real np = work->noise[p], nq = work->noise[q];
+    work->noise[p] = sbik_fabs(c) * np + sbik_fabs(s) * nq;
+    work->noise[q] = sbik_fabs(s) * np + sbik_fabs(c) * nq;
 }
 
 /* The rotation's limit for a column x far shorter than y (|x| < eps |y|):
  * its angle, about cos |x| / |y|, may be below the smallest number while
  * what it takes from x, cos |x| along y, is not. x loses its component
  * along y (Gram-Schmidt); y would change by less than its rounding. */
-static void project_out(sbik_real *wx, const sbik_real *wy, sbik_real *vx, const sbik_real *vy,
-                        sbik_real *noise_x, const sbik_real *noise_y, int rows, int cols,
-                        sbik_real cosine, sbik_real norm_x, sbik_real norm_y)
+static void project_out(sbik_svd_work *work, int x, int y, sbik_real cosine, sbik_real norm_x,
+                        sbik_real norm_y)
 {
+    int rows = work->rows, cols = work->cols;
+    sbik_real *wx = work->w + x * rows, *vx = work->v + x * cols;
+    const sbik_real *wy = work->w + y * rows, *vy = work->v + y * cols;
     sbik_real along = cosine * norm_x;          /* x's component along unit y */
     sbik_real coef = (cosine * norm_x) / norm_y; /* the same in units of y: tiny */
     for (int i = 0; i < rows; i++) wx[i] -= along * (wy[i] / norm_y);
     for (int i = 0; i < cols; i++) vx[i] -= coef * vy[i];
-    *noise_x += sbik_fabs(coef) * *noise_y + SBIK_REAL_EPSILON * sbik_fabs(along);
+    work->noise[x] += sbik_fabs(coef) * work->noise[y] + SBIK_REAL_EPSILON * sbik_fabs(along);
 }
 
 /* orthogonalise_pair() for columns whose squared norms leave the safe band
  * (a column far smaller than the matrix's largest entry): the angle from
- * the scaled norms and the cosine of unit columns, no square formed. */
-static int orthogonalise_pair_scaled(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
-                                     sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
-                                     sbik_real threshold)
+ * the scaled norms and the cosine of unit columns, no square formed. The
+ * two squares kept in work->s are computed afresh after a change. */
+static int orthogonalise_pair_scaled(sbik_svd_work *work, int p, int q, sbik_real threshold)
 {
+    int rows = work->rows;
+    sbik_real *wp = work->w + p * rows, *wq = work->w + q * rows;
     sbik_real norm_p = sbik_norm(rows, wp), norm_q = sbik_norm(rows, wq);
-    if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
+    if (!(norm_p > work->noise[p]) || !(norm_q > work->noise[q])) return 0;
     sbik_real cosine = 0;
     for (int i = 0; i < rows; i++) cosine += (wp[i] / norm_p) * (wq[i] / norm_q);
     if (!(sbik_fabs(cosine) > threshold)) return 0;
     /* zeta = (|q|^2 - |p|^2) / (2 |p| |q| cos) = (r - 1/r) / (2 cos), r = |q| / |p| */
     sbik_real ratio = norm_q / norm_p;
     if (ratio < SBIK_REAL_EPSILON) {
-        project_out(wq, wp, vq, vp, noise_q, noise_p, rows, cols, cosine, norm_q, norm_p);
-        return 1;
+        project_out(work, q, p, cosine, norm_q, norm_p);
+    } else if (ratio > 1 / SBIK_REAL_EPSILON) {
+        project_out(work, p, q, cosine, norm_p, norm_q);
+    } else {
+        sbik_real t = rotation_tangent((ratio - 1 / ratio) / (2 * cosine));
+        if (t == 0) return 0;
+        rotate_columns(work, p, q, t);
     }
-    if (ratio > 1 / SBIK_REAL_EPSILON) {
-        project_out(wp, wq, vp, vq, noise_p, noise_q, rows, cols, cosine, norm_p, norm_q);
-        return 1;
-    }
-    sbik_real zeta = (ratio - 1 / ratio) / (2 * cosine);
-    return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
+    work->s[p] = sbik_vdot(rows, wp, wp);
+    work->s[q] = sbik_vdot(rows, wq, wq);
+    return 1;
+}
+
+/* A squared column norm that a rotation changed from before to updated
+ * (|p|^2 - t p.q or |q|^2 + t p.q): kept while it is more than a quarter
+ * of before, whose rounding it then carries to a few eps; computed afresh
+ * when the update cancelled. */
+static sbik_real updated_square(sbik_real updated, sbik_real before, const sbik_real *col,
+                                int rows)
+{
+    return updated > SBIK_R(0.25) * before ? updated : sbik_vdot(rows, col, col);
 }
 
 /* Rotate the column pair (p, q) so that they become orthogonal. Returns 0
  * when they already are, to working precision, or when either column is no
  * more than its own rounding error (its direction is noise: rotating it
- * would only chase that noise through every sweep). */
-static int orthogonalise_pair(sbik_real *wp, sbik_real *wq, sbik_real *vp, sbik_real *vq,
-                              sbik_real *noise_p, sbik_real *noise_q, int rows, int cols,
-                              sbik_real threshold)
+ * would only chase that noise through every sweep). The squared norms come
+ * from work->s and are updated there, so a pair costs one dot product. */
+static int orthogonalise_pair(sbik_svd_work *work, int p, int q, sbik_real threshold)
 {
-    sbik_real alpha = sbik_vdot(rows, wp, wp);
-    sbik_real beta = sbik_vdot(rows, wq, wq);
+    int rows = work->rows;
+    sbik_real *sq = work->s;
+    sbik_real alpha = sq[p], beta = sq[q];
     if (!sbik_square_is_safe(alpha) || !sbik_square_is_safe(beta)) {
-        return orthogonalise_pair_scaled(wp, wq, vp, vq, noise_p, noise_q, rows, cols, threshold);
+        return orthogonalise_pair_scaled(work, p, q, threshold);
     }
     sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
-    if (!(norm_p > *noise_p) || !(norm_q > *noise_q)) return 0;
+    if (!(norm_p > work->noise[p]) || !(norm_q > work->noise[q])) return 0;
+    const sbik_real *wp = work->w + p * rows, *wq = work->w + q * rows;
     sbik_real gamma = sbik_vdot(rows, wp, wq);
     if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
-    sbik_real zeta = (beta - alpha) / (2 * gamma);
-    return rotate_pair(wp, wq, vp, vq, noise_p, noise_q, rows, cols, zeta);
+    sbik_real t = rotation_tangent((beta - alpha) / (2 * gamma));
+    if (t == 0) return 0;
+    rotate_columns(work, p, q, t);
+    sq[p] = updated_square(alpha - t * gamma, alpha, wp, rows);
+    sq[q] = updated_square(beta + t * gamma, beta, wq, rows);
+    return 1;
 }
 
-/*
- * W = A (m >= n) or A^T, column-major, scaled by 2^-e when A's largest
- * entry is outside [SBIK_SCALE_LOW, SBIK_SCALE_HIGH] (real_math.h): then the largest entry
- * of W is in [1/2, 1), so no column's square overflows and a matrix of
- * denormals keeps all its bits. A power of two scales exactly (but for
- * entries that fall below the smallest normal, far under eps of the
- * largest). Returns e (0: not scaled, the common case, one pass).
- */
-static int load_scaled(int m, int n, const sbik_real *A, int transposed, sbik_real *w)
+/* Largest |entry| of the count entries of A, or -1 when one is not finite
+ * (a NaN fails the comparison). */
+static sbik_real largest_entry(int count, const sbik_real *A)
 {
-    int rows = transposed ? n : m;
     sbik_real largest = 0;
-    if (transposed) {
-        for (int i = 0; i < m * n; i++) {
-            w[i] = A[i];
-            sbik_real a = sbik_fabs(A[i]);
-            if (a > largest) largest = a;
-        }
-    } else {
-        for (int i = 0; i < m; i++) {
-            for (int j = 0; j < n; j++) {
-                sbik_real x = A[i * n + j];
-                w[j * rows + i] = x;
-                sbik_real a = sbik_fabs(x);
-                if (a > largest) largest = a;
-            }
-        }
+    for (int i = 0; i < count; i++) {
+        sbik_real a = sbik_fabs(A[i]);
+        if (!(a <= SBIK_REAL_MAX)) return -1;
+        if (a > largest) largest = a;
     }
+    return largest;
+}
+
+/* The power of two e by which load_scaled() divides A: 0 (the common case)
+ * while A's largest entry is in [SBIK_SCALE_LOW, SBIK_SCALE_HIGH]
+ * (real_math.h), else the one that takes it into [1/2, 1), so that no
+ * column's square overflows and a matrix of denormals keeps all its bits. */
+static int scale_exponent(sbik_real largest)
+{
     if (largest == 0 || (largest >= SBIK_SCALE_LOW && largest <= SBIK_SCALE_HIGH)) return 0;
     int e = 0;
     (void)sbik_frexp(largest, &e);
-    for (int i = 0; i < m * n; i++) w[i] = sbik_ldexp(w[i], -e);
     return e;
 }
 
-/* After the sweeps: the singular values are the column norms of W, sorted
- * descending with their columns (selection sort: at most
- * SBIK_SVD_MAX_COLS), W's columns normalised, and the values taken back to
- * A's scale (2^shift). Returns 0 when one exceeds the largest finite
- * number (only for entries near it). */
+/* W = A (m >= n) or A^T, column-major, times 2^-shift. A power of two
+ * scales exactly (but for entries that fall below the smallest normal, far
+ * under eps of the largest). For m < n, column j of A^T is row j of A, so
+ * W is A's storage as it stands. */
+static void load_scaled(int m, int n, const sbik_real *A, int transposed, int shift, sbik_real *w)
+{
+    if (transposed) {
+        for (int i = 0; i < m * n; i++) w[i] = A[i];
+    } else {
+        for (int i = 0; i < m; i++) {
+            for (int j = 0; j < n; j++) w[j * m + i] = A[i * n + j];
+        }
+    }
+    if (shift == 0) return;
+    for (int i = 0; i < m * n; i++) w[i] = sbik_ldexp(w[i], -shift);
+}
+
+/* work->s <- the squared column norms of W (the sweeps keep them there). */
+static void column_squares(sbik_svd_work *work)
+{
+    for (int j = 0; j < work->cols; j++) {
+        const sbik_real *col = work->w + j * work->rows;
+        work->s[j] = sbik_vdot(work->rows, col, col);
+    }
+}
+
+/* |column j of W| from its square in work->s: its root in the safe band,
+ * sbik_norm's scaling outside it. */
+static sbik_real column_norm(const sbik_svd_work *work, int j)
+{
+    sbik_real sq = work->s[j];
+    if (sbik_square_is_safe(sq)) return sbik_sqrt(sq);
+    return sbik_norm(work->rows, work->w + j * work->rows);
+}
+
+/* After the sweeps (work->s the columns' squares): the singular values are
+ * the column norms of W, sorted descending with their columns (selection
+ * sort: at most SBIK_SVD_MAX_COLS), W's columns normalised, and the values
+ * taken back to A's scale (2^shift). Returns 0 when one exceeds the
+ * largest finite number (only for entries near it). */
 static int collect_values(sbik_svd_work *work, int shift)
 {
     int rows = work->rows, cols = work->cols;
@@ -174,7 +220,7 @@ static int collect_values(sbik_svd_work *work, int shift)
     /* A column down to its rounding error is a zero singular value. */
     sbik_real *s = work->s;
     for (int j = 0; j < cols; j++) {
-        s[j] = sbik_vnorm(rows, w + j * rows, NULL);
+        s[j] = column_norm(work, j);
         if (!(s[j] > noise[j])) s[j] = 0;
     }
     for (int j = 0; j < cols - 1; j++) {
@@ -208,9 +254,10 @@ static int collect_values(sbik_svd_work *work, int shift)
     return 1;
 }
 
-/* W <- W Q and v <- Q for the cols x cols orthonormal Q (column-major, as
- * v): Jacobi then starts from A's factor in Q's basis. */
-static void start_from(sbik_svd_work *work, const sbik_real *Q)
+/* W <- src Q and v <- Q for the cols x cols orthonormal Q (column-major,
+ * as v; src column-major like W, and may be W itself): Jacobi then starts
+ * from A's factor in Q's basis. */
+static void start_from(sbik_svd_work *work, const sbik_real *src, const sbik_real *Q)
 {
     int rows = work->rows, cols = work->cols;
     sbik_real *w = work->w;
@@ -218,7 +265,7 @@ static void start_from(sbik_svd_work *work, const sbik_real *Q)
     for (int i = 0; i < rows; i++) {
         for (int j = 0; j < cols; j++) {
             sbik_real acc = 0;
-            for (int k = 0; k < cols; k++) acc += w[k * rows + i] * Q[j * cols + k];
+            for (int k = 0; k < cols; k++) acc += src[k * rows + i] * Q[j * cols + k];
             row[j] = acc;
         }
         for (int j = 0; j < cols; j++) w[j * rows + i] = row[j];
@@ -227,26 +274,24 @@ static void start_from(sbik_svd_work *work, const sbik_real *Q)
 }
 
 /* Sweeps until no pair rotates or max_sweeps; returns whether the last
- * sweep still rotated, the count into *sweeps. */
+ * sweep still rotated, the count into *sweeps. work->s holds the columns'
+ * squares on entry and again on return: recomputed after every sweep that
+ * rotated, so that the updates' rounding does not add up. */
 static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
 {
-    int rows = work->rows, cols = work->cols;
-    sbik_real *w = work->w, *v = work->v, *noise = work->noise;
+    int cols = work->cols;
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
      * factor rows allows for the rounding of a dot product of that length. */
-    sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)rows;
+    sbik_real threshold = SBIK_REAL_EPSILON * (sbik_real)work->rows;
     int sweep = 0;
     int rotated = 1;
     while (rotated && sweep < max_sweeps) {
         rotated = 0;
         sweep++;
         for (int p = 0; p < cols - 1; p++) {
-            for (int q = p + 1; q < cols; q++) {
-                rotated |= orthogonalise_pair(w + p * rows, w + q * rows, v + p * cols,
-                                              v + q * cols, noise + p, noise + q, rows, cols,
-                                              threshold);
-            }
+            for (int q = p + 1; q < cols; q++) rotated |= orthogonalise_pair(work, p, q, threshold);
         }
+        if (rotated) column_squares(work);
     }
     *sweeps = sweep;
     return rotated;
@@ -259,31 +304,30 @@ sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_re
     if (!dims_ok(m, n)) return SBIK_ERR_SIZE;
     if (max_sweeps == 0) max_sweeps = SBIK_SVD_MAX_SWEEPS;
     if (max_sweeps < 1 || max_sweeps > SBIK_SVD_MAX_SWEEPS) return SBIK_ERR_PARAM;
-    if (!sbik_all_finite(m * n, A)) return SBIK_ERR_NONFINITE;
+    sbik_real largest = largest_entry(m * n, A);
+    if (!(largest >= 0)) return SBIK_ERR_NONFINITE;
 
     int transposed = m < n;
     int rows = transposed ? n : m;
     int cols = transposed ? m : n;
-    sbik_real *v = work->v;
     work->m = m;
     work->n = n;
     work->rows = rows;
     work->cols = cols;
     work->transposed = transposed;
 
-    /* W column-major: for m < n, column j of A^T is row j of A, so W is A's
-     * storage as it stands. */
-    int shift = load_scaled(m, n, A, transposed, work->w);
+    int shift = scale_exponent(largest);
+    /* A^T Q straight from A's storage when there is nothing to scale */
+    int direct = Q && transposed && shift == 0;
+    if (!direct) load_scaled(m, n, A, transposed, shift, work->w);
     if (Q) {
-        start_from(work, Q);
+        start_from(work, direct ? A : work->w, Q);
     } else {
-        for (int i = 0; i < cols * cols; i++) v[i] = 0;
-        for (int j = 0; j < cols; j++) v[j * cols + j] = 1;
+        for (int i = 0; i < cols * cols; i++) work->v[i] = 0;
+        for (int j = 0; j < cols; j++) work->v[j * cols + j] = 1;
     }
-    sbik_real *noise = work->noise;
-    for (int j = 0; j < cols; j++) {
-        noise[j] = SBIK_REAL_EPSILON * sbik_vnorm(rows, work->w + j * rows, NULL);
-    }
+    column_squares(work);
+    for (int j = 0; j < cols; j++) work->noise[j] = SBIK_REAL_EPSILON * column_norm(work, j);
     int sweep;
     int rotated = run_sweeps(work, max_sweeps, &sweep);
     if (!collect_values(work, shift)) return SBIK_ERR_RANGE;

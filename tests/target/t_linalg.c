@@ -4,11 +4,15 @@
  * orthogonal (products of random Givens rotations, in double). Then the
  * singular values are s, A^+ = V0 diag(g(s)) U0^T with reference §2's g, and
  * N = I - V0 diag(s g(s)) V0^T, all known before the library runs.
+ * Then the warm-started pseudoinverse along the Panda's path, measured.
  */
 #include <math.h>
 #include <string.h>
+#include <stdio.h>
 #include "check.h"
 #include "t_suites.h"
+#include "../../port/sbik_port.h"
+#include "../../tools/bench/panda_pinv.h"
 
 #define MAXD 12
 
@@ -222,10 +226,62 @@ static void pinv_undamped_and_damped(void)
     check_pinv_of(&b, &d, 2e-3);
 }
 
+/* The 6x7 flange pose task of tools/bench/panda_pinv.h along the Panda
+ * scenario's safe run, its step cold and warm: the mean over every period
+ * after the first (the steady state; the first is cold in both) and over
+ * the moving ones (from 1 s on; the first second is at rest), printed, not
+ * asserted. The two agree to the SVD tests' 50 eps times the path's
+ * condition (below 10): no near-tie here, one task. */
+static panda_scene pinv_scene;
+static sbik_solver pinv_run, pinv_solver[2];
+
+static void panda_pinv_measured(void)
+{
+    const uint64_t overhead = measure_overhead();
+    const uint64_t moving_from = 1000;
+    uint64_t all[2] = {0, 0}, moving[2] = {0, 0};
+    double worst = 0;
+    int w, i;
+    long k;
+
+    CHECK_EQ(panda_scene_typical(&pinv_scene, &pinv_run), SBIK_OK);
+    for (w = 0; w < 2; ++w) CHECK_EQ(panda_pinv_setup(&pinv_solver[w], w), SBIK_OK);
+    for (k = 0; k <= PANDA_STEPS; ++k) {
+        sbik_real qd[PANDA_DOF], qdot[2][PANDA_DOF];
+        double size = 0, diff = 0;
+        pinv_scene.t = panda_time(k);
+        CHECK(!SBIK_FAILED(panda_scene_period(&pinv_scene, &pinv_run, qd, NULL)));
+        for (w = 0; w < 2; ++w) {
+            uint64_t t0, t1;
+            CHECK_EQ(panda_pinv_feed(&pinv_scene.world, &pinv_scene.chain, pinv_scene.t,
+                                     &pinv_solver[w]),
+                     SBIK_OK);
+            t0 = sbik_port_now_ns();
+            CHECK_EQ(panda_pinv_step(&pinv_solver[w], qdot[w]), SBIK_OK);
+            t1 = sbik_port_now_ns();
+            if (k >= 1) all[w] += t1 - t0 - overhead;
+            if ((uint64_t)k >= moving_from) moving[w] += t1 - t0 - overhead;
+        }
+        for (i = 0; i < PANDA_DOF; ++i) {
+            size = fmax(size, fabs((double)qdot[0][i]));
+            diff = fmax(diff, fabs((double)qdot[0][i] - (double)qdot[1][i]));
+        }
+        worst = fmax(worst, diff / (size > 0 ? size : 1));
+        sbik_integrate(PANDA_DOF, PANDA_DT, qd, pinv_scene.q);
+    }
+    CHECK(worst <= 500 * CHECK_EPS);
+    printf("measure: panda-pinv 6x7 step, mean after the first period: cold %lu, warm %lu "
+           "instructions; moving (from 1 s): cold %lu, warm %lu; |warm - cold| <= %.1f eps\n",
+           (unsigned long)(all[0] / PANDA_STEPS), (unsigned long)(all[1] / PANDA_STEPS),
+           (unsigned long)(moving[0] / (PANDA_STEPS + 1 - moving_from)),
+           (unsigned long)(moving[1] / (PANDA_STEPS + 1 - moving_from)), worst / CHECK_EPS);
+}
+
 void suite_linalg(void)
 {
     check_run("svd: singular values and factors of built matrices", svd_known_singular_values);
     check_run("svd: rank-deficient and zero matrices", svd_rank_deficient_and_zero);
     check_run("svd: NaN and Inf refused before any work", svd_rejects_nonfinite);
     check_run("pinv, projector: undamped and damped (reference §2)", pinv_undamped_and_damped);
+    check_run("pinv: warm-started 6x7 along the Panda's path measured", panda_pinv_measured);
 }
