@@ -342,28 +342,30 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
 }
 
 /* Q (cols x cols, column-major) <- its columns made orthonormal again by
- * modified Gram-Schmidt, twice (the rounding of a period's rotations would
- * otherwise add up over a long run). A column that has lost its length
+ * one pass of modified Gram-Schmidt. Q is a product of rotations, off
+ * orthonormal by the rounding of one period's rotations (a few eps), which
+ * one pass takes back to the rounding of the pass itself: without it the
+ * rounding of every period would add up over a long run. (A second pass
+ * only helps a Q far from orthonormal.) A column that has lost its length
  * (cannot happen for a product of rotations) makes the whole Q the
  * identity. */
 void sbik_svd_reorthonormalise(int cols, sbik_real *Q)
 {
-    for (int pass = 0; pass < 2; pass++) {
-        for (int j = 0; j < cols; j++) {
-            sbik_real *qj = Q + j * cols;
-            for (int k = 0; k < j; k++) {
-                const sbik_real *qk = Q + k * cols;
-                sbik_real d = sbik_vdot(cols, qk, qj);
-                for (int i = 0; i < cols; i++) qj[i] -= d * qk[i];
-            }
-            sbik_real len = sbik_vnorm(cols, qj, NULL);
-            if (!(len > SBIK_R(0.5))) {
-                for (int i = 0; i < cols * cols; i++) Q[i] = 0;
-                for (int i = 0; i < cols; i++) Q[i * cols + i] = 1;
-                return;
-            }
-            for (int i = 0; i < cols; i++) qj[i] /= len;
+    for (int j = 0; j < cols; j++) {
+        sbik_real *qj = Q + j * cols;
+        for (int k = 0; k < j; k++) {
+            const sbik_real *qk = Q + k * cols;
+            sbik_real d = sbik_vdot(cols, qk, qj);
+            for (int i = 0; i < cols; i++) qj[i] -= d * qk[i];
         }
+        sbik_real len = sbik_vnorm(cols, qj, NULL);
+        if (!(len > SBIK_R(0.5))) {
+            for (int i = 0; i < cols * cols; i++) Q[i] = 0;
+            for (int i = 0; i < cols; i++) Q[i * cols + i] = 1;
+            return;
+        }
+        sbik_real inv = 1 / len;
+        for (int i = 0; i < cols; i++) qj[i] *= inv;
     }
 }
 
