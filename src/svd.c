@@ -42,6 +42,26 @@ static sbik_real rotation_tangent(sbik_real zeta)
     return zeta < 0 ? -t : t;
 }
 
+/* (x, y) <- (c x - s y, s x + c y) over len entries; for c = 1 (an angle
+ * below sqrt(eps), as most rotations after a warm start are) the two
+ * multiplications by c are left out, which changes no bit. */
+static void rotate_vectors(sbik_real *x, sbik_real *y, int len, sbik_real c, sbik_real s)
+{
+    if (c == 1) {
+        for (int i = 0; i < len; i++) {
+            sbik_real a = x[i], b = y[i];
+            x[i] = a - s * b;
+            y[i] = s * a + b;
+        }
+        return;
+    }
+    for (int i = 0; i < len; i++) {
+        sbik_real a = x[i], b = y[i];
+        x[i] = c * a - s * b;
+        y[i] = s * a + c * b;
+    }
+}
+
 /* Columns p and q of W and of v turned by the angle of tangent t, and
  * their noise by the same rotation of absolute values. */
 static void rotate_columns(sbik_svd_work *work, int p, int q, sbik_real t)
@@ -49,18 +69,8 @@ static void rotate_columns(sbik_svd_work *work, int p, int q, sbik_real t)
     int rows = work->rows, cols = work->cols;
     sbik_real c = 1 / sbik_sqrt(1 + t * t);
     sbik_real s = c * t;
-    sbik_real *wp = work->w + p * rows, *wq = work->w + q * rows;
-    sbik_real *vp = work->v + p * cols, *vq = work->v + q * cols;
-    for (int i = 0; i < rows; i++) {
-        sbik_real a = wp[i], b = wq[i];
-        wp[i] = c * a - s * b;
-        wq[i] = s * a + c * b;
-    }
-    for (int i = 0; i < cols; i++) {
-        sbik_real a = vp[i], b = vq[i];
-        vp[i] = c * a - s * b;
-        vq[i] = s * a + c * b;
-    }
+    rotate_vectors(work->w + p * rows, work->w + q * rows, rows, c, s);
+    rotate_vectors(work->v + p * cols, work->v + q * cols, cols, c, s);
     sbik_real np = work->noise[p], nq = work->noise[q];
     work->noise[p] = sbik_fabs(c) * np + sbik_fabs(s) * nq;
     work->noise[q] = sbik_fabs(s) * np + sbik_fabs(c) * nq;
@@ -83,11 +93,18 @@ static void project_out(sbik_svd_work *work, int x, int y, sbik_real cosine, sbi
     work->noise[x] += sbik_fabs(coef) * work->noise[y] + SBIK_REAL_EPSILON * sbik_fabs(along);
 }
 
+/* How far a sweep's rotations turned: the largest |cos| of a pair they made
+ * orthogonal and the largest |tan| of their angles (both 0: none). */
+typedef struct {
+    sbik_real cosine, tangent;
+} sweep_extent;
+
 /* orthogonalise_pair() for columns whose squared norms leave the safe band
  * (a column far smaller than the matrix's largest entry): the angle from
  * the scaled norms and the cosine of unit columns, no square formed. The
  * two squares kept in work->s are computed afresh after a change. */
-static int orthogonalise_pair_scaled(sbik_svd_work *work, int p, int q, sbik_real threshold)
+static int orthogonalise_pair_scaled(sbik_svd_work *work, int p, int q, sbik_real threshold,
+                                     sweep_extent *extent)
 {
     int rows = work->rows;
     sbik_real *wp = work->w + p * rows, *wq = work->w + q * rows;
@@ -109,6 +126,7 @@ static int orthogonalise_pair_scaled(sbik_svd_work *work, int p, int q, sbik_rea
     }
     work->s[p] = sbik_vdot(rows, wp, wp);
     work->s[q] = sbik_vdot(rows, wq, wq);
+    extent->cosine = extent->tangent = 1; /* no early stop after these */
     return 1;
 }
 
@@ -126,23 +144,29 @@ static sbik_real updated_square(sbik_real updated, sbik_real before, const sbik_
  * when they already are, to working precision, or when either column is no
  * more than its own rounding error (its direction is noise: rotating it
  * would only chase that noise through every sweep). The squared norms come
- * from work->s and are updated there, so a pair costs one dot product. */
-static int orthogonalise_pair(sbik_svd_work *work, int p, int q, sbik_real threshold)
+ * from work->s and are updated there, so a pair costs one dot product. A
+ * rotation widens extent to its cosine and tangent. */
+static int orthogonalise_pair(sbik_svd_work *work, int p, int q, sbik_real threshold,
+                              sweep_extent *extent)
 {
     int rows = work->rows;
     sbik_real *sq = work->s;
     sbik_real alpha = sq[p], beta = sq[q];
     if (!sbik_square_is_safe(alpha) || !sbik_square_is_safe(beta)) {
-        return orthogonalise_pair_scaled(work, p, q, threshold);
+        return orthogonalise_pair_scaled(work, p, q, threshold, extent);
     }
     sbik_real norm_p = sbik_sqrt(alpha), norm_q = sbik_sqrt(beta);
     if (!(norm_p > work->noise[p]) || !(norm_q > work->noise[q])) return 0;
     const sbik_real *wp = work->w + p * rows, *wq = work->w + q * rows;
     sbik_real gamma = sbik_vdot(rows, wp, wq);
-    if (!(sbik_fabs(gamma) > threshold * norm_p * norm_q)) return 0;
+    sbik_real norms = norm_p * norm_q;
+    if (!(sbik_fabs(gamma) > threshold * norms)) return 0;
     sbik_real t = rotation_tangent((beta - alpha) / (2 * gamma));
     if (t == 0) return 0;
     rotate_columns(work, p, q, t);
+    sbik_real cosine = sbik_fabs(gamma) / norms;
+    if (cosine > extent->cosine) extent->cosine = cosine;
+    if (sbik_fabs(t) > extent->tangent) extent->tangent = sbik_fabs(t);
     sq[p] = updated_square(alpha - t * gamma, alpha, wp, rows);
     sq[q] = updated_square(beta + t * gamma, beta, wq, rows);
     return 1;
@@ -256,27 +280,44 @@ static int collect_values(sbik_svd_work *work, int shift)
 
 /* W <- src Q and v <- Q for the cols x cols orthonormal Q (column-major,
  * as v; src column-major like W, and may be W itself): Jacobi then starts
- * from A's factor in Q's basis. */
+ * from A's factor in Q's basis. Row by row, so that each entry is a dot
+ * product of contiguous vectors and W can be overwritten in place. */
 static void start_from(sbik_svd_work *work, const sbik_real *src, const sbik_real *Q)
 {
     int rows = work->rows, cols = work->cols;
     sbik_real *w = work->w;
-    sbik_real row[SBIK_SVD_MAX_COLS];
+    sbik_real in[SBIK_SVD_MAX_COLS], out[SBIK_SVD_MAX_COLS];
     for (int i = 0; i < rows; i++) {
-        for (int j = 0; j < cols; j++) {
-            sbik_real acc = 0;
-            for (int k = 0; k < cols; k++) acc += src[k * rows + i] * Q[j * cols + k];
-            row[j] = acc;
-        }
-        for (int j = 0; j < cols; j++) w[j * rows + i] = row[j];
+        for (int k = 0; k < cols; k++) in[k] = src[k * rows + i];
+        for (int j = 0; j < cols; j++) out[j] = sbik_vdot(cols, in, Q + j * cols);
+        for (int j = 0; j < cols; j++) w[j * rows + i] = out[j];
     }
     for (int i = 0; i < cols * cols; i++) work->v[i] = Q[i];
 }
 
-/* Sweeps until no pair rotates or max_sweeps; returns whether the last
- * sweep still rotated, the count into *sweeps. work->s holds the columns'
- * squares on entry and again on return: recomputed after every sweep that
- * rotated, so that the updates' rounding does not add up. */
+/*
+ * Whether a sweep of the given extent left every pair orthogonal to the
+ * threshold, so that the next would rotate nothing (but for rounding at the
+ * threshold's own level) and need not run. A pair the sweep made
+ * orthogonal is disturbed only by its later rotations of one of its two
+ * columns, at most 2 (cols - 2) of them, each by at most
+ * 2 max(|tan|, |cos|) times the cosine of another pair (the factor 2
+ * covers columns of unequal norms: the smaller one's angle is then
+ * smaller in proportion). Quadratic convergence makes this hold one sweep
+ * before the sweep that finds nothing to rotate; a warm start from a
+ * nearby factor often meets it after its first.
+ */
+static int sweep_settled(sweep_extent extent, int cols, sbik_real threshold)
+{
+    sbik_real turn = extent.tangent > extent.cosine ? extent.tangent : extent.cosine;
+    return 4 * (sbik_real)cols * turn * extent.cosine <= threshold;
+}
+
+/* Sweeps until no pair rotates, a sweep settled everything, or
+ * max_sweeps; returns whether the iteration did not converge, the count
+ * into *sweeps. work->s holds the columns' squares on entry and again on
+ * return: recomputed after every sweep that rotated, so that the updates'
+ * rounding does not add up. */
 static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
 {
     int cols = work->cols;
@@ -286,12 +327,17 @@ static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
     int sweep = 0;
     int rotated = 1;
     while (rotated && sweep < max_sweeps) {
+        sweep_extent extent = {0, 0};
         rotated = 0;
         sweep++;
         for (int p = 0; p < cols - 1; p++) {
-            for (int q = p + 1; q < cols; q++) rotated |= orthogonalise_pair(work, p, q, threshold);
+            for (int q = p + 1; q < cols; q++) {
+                rotated |= orthogonalise_pair(work, p, q, threshold, &extent);
+            }
         }
-        if (rotated) column_squares(work);
+        if (!rotated) break;
+        column_squares(work);
+        if (sweep_settled(extent, cols, threshold)) rotated = 0;
     }
     *sweeps = sweep;
     return rotated;
