@@ -512,8 +512,18 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
     pinv_of_factor(s, rows, st, rhs, y, out);
 }
 
+/*
+ * A kept factor is a product of rotations, so it loses orthonormality by
+ * their rounding: about 2 eps a period on a 6 x 7 path, without bound over
+ * a long run. One Gram-Schmidt pass every this many periods takes it back
+ * to a few eps, so it stays within 2 eps times this many of orthonormal
+ * (the SVD's own accuracy is a few tens of eps): a quarter of the cost of
+ * a pass every period.
+ */
+#define WARM_REORTHONORMALISE_EVERY 4
+
 /* sbik_apply_pinv for task t, started from its kept factor when warm start
- * is on; the new factor is kept, re-orthonormalised. */
+ * is on; the new factor is kept. */
 static void task_pinv(sbik_solver_impl *s, int t, sbik_outcome *out)
 {
     const sbik_task_record *task = &s->task[t];
@@ -528,7 +538,12 @@ static void task_pinv(sbik_solver_impl *s, int t, sbik_outcome *out)
     s->warm_cols[t] = 0;
     if (SBIK_FAILED(st)) return;
     memcpy(s->warm_q[t], s->svd.v, (size_t)(cols * cols) * sizeof *s->svd.v);
-    sbik_svd_reorthonormalise(cols, s->warm_q[t]);
+    /* a cold start's factor is as orthonormal as a freshly cleaned one */
+    s->warm_age[t] = Q ? s->warm_age[t] + 1 : 0;
+    if (s->warm_age[t] >= WARM_REORTHONORMALISE_EVERY) {
+        sbik_svd_reorthonormalise(cols, s->warm_q[t]);
+        s->warm_age[t] = 0;
+    }
     s->warm_cols[t] = cols;
 }
 

@@ -138,9 +138,11 @@ typedef struct {
     sbik_motion motion;             /* issue 13's rules: motion.c */
     /* Warm start of the tasks' own pseudoinverses (sbik_solver_set_warm_start):
      * per task the previous factor warm_q (warm_cols x warm_cols,
-     * column-major, as sbik_svd_work.v), warm_cols 0 when there is none. */
+     * column-major, as sbik_svd_work.v), warm_cols 0 when there is none,
+     * and the periods since it was last re-orthonormalised. */
     int warm_start;
     int warm_cols[SBIK_MAX_TASKS];
+    int warm_age[SBIK_MAX_TASKS];
     sbik_real warm_q[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS];
 } sbik_solver_impl;
 

@@ -189,7 +189,7 @@ typedef struct {
      SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS * SBIK_MAX_JOINTS) + \
      SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS) + \
      SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)) + SBIK_SZ_MOTION_ + \
-     SBIK_SZ_I_(1 + SBIK_MAX_TASKS) + \
+     SBIK_SZ_I_(1 + 2 * SBIK_MAX_TASKS) + \
      SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS))
 
 /* The solver: SBIK_SOLVER_SIZE bytes of caller-owned storage, aligned for

@@ -257,7 +257,7 @@ static void panda_pinv_measured(void)
                                      &pinv_solver[w]),
                      SBIK_OK);
             t0 = sbik_port_now_ns();
-            CHECK_EQ(panda_pinv_step(&pinv_solver[w], qdot[w]), SBIK_OK);
+            CHECK_EQ(panda_pinv_step(&pinv_solver[w], qdot[w], NULL), SBIK_OK);
             t1 = sbik_port_now_ns();
             if (k >= 1) all[w] += t1 - t0 - overhead;
             if ((uint64_t)k >= moving_from) moving[w] += t1 - t0 - overhead;

@@ -21,7 +21,7 @@ sbik_status panda_pinv_feed(const panda_world *w, const sbik_chain *c, sbik_real
     return sbik_chain_feed_pose(s, 0, c, PANDA_DOF + 1, des.p, Rd, twist);
 }
 
-sbik_status panda_pinv_step(sbik_solver *s, sbik_real qdot[PANDA_DOF])
+sbik_status panda_pinv_step(sbik_solver *s, sbik_real qdot[PANDA_DOF], sbik_report *report)
 {
-    return sbik_solver_step(s, PANDA_DT, qdot, NULL);
+    return sbik_solver_step(s, PANDA_DT, qdot, report);
 }

@@ -9,7 +9,7 @@
  *
  *     panda_scene_period(&scene, &scene_solver, qd, NULL);   the run's step at q_k
  *     panda_pinv_feed(&scene.world, &scene.chain, scene.t, &pinv_solver);
- *     panda_pinv_step(&pinv_solver, qdot);                   the measured step
+ *     panda_pinv_step(&pinv_solver, qdot, NULL);             the measured step
  *     sbik_integrate(PANDA_DOF, PANDA_DT, qd, scene.q);
  */
 #ifndef SBIK_BENCH_PANDA_PINV_H
@@ -26,9 +26,9 @@ sbik_status panda_pinv_setup(sbik_solver *s, int warm);
 sbik_status panda_pinv_feed(const panda_world *w, const sbik_chain *c, sbik_real t,
                             sbik_solver *s);
 
-/* sbik_solver_step of PANDA_DT without a report: a function of its own,
+/* sbik_solver_step of PANDA_DT (report may be NULL): a function of its own,
  * called from other files, so that callgrind counts it alone
  * (--toggle-collect=panda_pinv_step) while the run's own steps go on. */
-sbik_status panda_pinv_step(sbik_solver *s, sbik_real qdot[PANDA_DOF]);
+sbik_status panda_pinv_step(sbik_solver *s, sbik_real qdot[PANDA_DOF], sbik_report *report);
 
 #endif /* SBIK_BENCH_PANDA_PINV_H */

@@ -49,12 +49,45 @@ static double relative_difference(int n, const sbik_real *cold, const sbik_real 
     return diff / (size > 0 ? size : 1);
 }
 
+/*
+ * The warm and the cold step's largest differences so far: of the commands
+ * (relative to their size) and of the smallest singular values (relative).
+ * The second shows a kept factor that drifted from orthonormal even where
+ * the first cannot: for a full-row-rank J without damping, J^T Q for any
+ * invertible Q gives the exact J^+ (the drift is then in the singular
+ * values only, and so in the damping they decide).
+ */
+typedef struct {
+    double qdot, singular;
+} warm_difference;
+
+static void note_difference(warm_difference *d, int n, const sbik_real *cold, const sbik_real *warm,
+                            const sbik_report *cold_rep, const sbik_report *warm_rep)
+{
+    d->qdot = fmax(d->qdot, relative_difference(n, cold, warm));
+    double sc = (double)cold_rep->min_singular, sw = (double)warm_rep->min_singular;
+    d->singular = fmax(d->singular, fabs(sc - sw) / (sc > 0 ? sc : 1));
+}
+
 static int path_setup(sbik_solver *s, int warm)
 {
     if (SBIK_FAILED(sbik_solver_init(s, BENCH_ARM7_DOF, NULL))) return 1;
     if (SBIK_FAILED(sbik_solver_add_equality(s, 6, SBIK_R(1.0), NULL))) return 1;
     if (SBIK_FAILED(sbik_solver_set_safety(s, 0))) return 1;
     return SBIK_FAILED(sbik_solver_set_warm_start(s, warm));
+}
+
+static void print_difference(const char *name, long periods, const warm_difference *d)
+{
+    double eps = (double)SBIK_REAL_EPSILON;
+    printf("%s: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps), of the smallest "
+           "singular value %.3g (%.1f eps)\n",
+           name, periods, d->qdot, d->qdot / eps, d->singular, d->singular / eps);
+}
+
+static int beyond_accuracy(const warm_difference *d)
+{
+    return d->qdot > 1e4 * (double)SBIK_REAL_EPSILON || d->singular > 1e4 * (double)SBIK_REAL_EPSILON;
 }
 
 int bench_path67(long periods, const char *mode)
@@ -68,24 +101,23 @@ int bench_path67(long periods, const char *mode)
     static const sbik_real err[6] = {SBIK_R(0.002), SBIK_R(-0.001), SBIK_R(0.003),
                                      SBIK_R(0.005), SBIK_R(-0.002), SBIK_R(0.001)};
     sbik_real J[6 * BENCH_ARM7_DOF], qdot[2][BENCH_ARM7_DOF];
-    double worst = 0;
+    sbik_report rep[2];
+    warm_difference worst = {0, 0};
     for (long p = 0; p < periods; p++) {
         path_jacobian(0.001 * (double)p, J);
         for (int k = 0; k < nsolvers; k++) {
-            if (SBIK_FAILED(sbik_solver_feed_equality(&path_solver[k], 0, J, err, NULL))) return 1;
-            if (SBIK_FAILED(sbik_solver_step(&path_solver[k], SBIK_R(0.001), qdot[k], NULL))) {
+            sbik_solver *s = &path_solver[k];
+            if (SBIK_FAILED(sbik_solver_feed_equality(s, 0, J, err, NULL))) return 1;
+            if (SBIK_FAILED(sbik_solver_step(s, SBIK_R(0.001), qdot[k], both ? &rep[k] : NULL))) {
                 return 1;
             }
         }
         if (!both) continue;
-        worst = fmax(worst, relative_difference(BENCH_ARM7_DOF, qdot[0], qdot[1]));
-        if ((p + 1) % 100000 == 0 || p + 1 == periods) {
-            printf("path67: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps)\n", p + 1,
-                   worst, worst / (double)SBIK_REAL_EPSILON);
-        }
+        note_difference(&worst, BENCH_ARM7_DOF, qdot[0], qdot[1], &rep[0], &rep[1]);
+        if ((p + 1) % 100000 == 0 || p + 1 == periods) print_difference("path67", p + 1, &worst);
     }
     /* the SVD's accuracy on this path (condition ~10) is well inside 1e4 eps */
-    return both && worst > 1e4 * (double)SBIK_REAL_EPSILON;
+    return both && beyond_accuracy(&worst);
 }
 
 /*
@@ -139,21 +171,20 @@ int bench_panda_pinv(long periods, const char *mode)
         if (SBIK_FAILED(panda_pinv_setup(&path_solver[k], both ? k : warm))) return 1;
     }
     sbik_real qdot[2][PANDA_DOF];
-    double worst = 0;
+    sbik_report rep[2];
+    warm_difference worst = {0, 0};
     for (long p = 0; p < periods; p++) {
         sbik_real t;
         if (SBIK_FAILED(pinv_chain_at(p, &t))) return 1;
         for (int k = 0; k < nsolvers; k++) {
             sbik_solver *s = &path_solver[k];
             if (SBIK_FAILED(panda_pinv_feed(&pinv_scene.world, &pinv_scene.chain, t, s))) return 1;
-            if (SBIK_FAILED(panda_pinv_step(s, qdot[k]))) return 1;
+            if (SBIK_FAILED(panda_pinv_step(s, qdot[k], both ? &rep[k] : NULL))) return 1;
         }
         if (!both) continue;
-        worst = fmax(worst, relative_difference(PANDA_DOF, qdot[0], qdot[1]));
-        if ((p + 1) % 100000 == 0 || p + 1 == periods) {
-            printf("panda-pinv: %ld periods, largest |warm - cold| / |cold| = %.3g (%.1f eps)\n",
-                   p + 1, worst, worst / (double)SBIK_REAL_EPSILON);
-        }
+        note_difference(&worst, PANDA_DOF, qdot[0], qdot[1], &rep[0], &rep[1]);
+        if ((p + 1) % 100000 == 0 || p + 1 == periods) print_difference("panda-pinv", p + 1, &worst);
     }
-    return both && worst > 1e4 * (double)SBIK_REAL_EPSILON;
+    /* the path's condition is below 10: well inside 1e4 eps */
+    return both && beyond_accuracy(&worst);
 }
