@@ -15,6 +15,7 @@ BENCH_ARGS ?=
 TOOL_EXTRA_bench = $(GYM_ARM) tools/gym/panda.c
 TEST_EXTRA_test_bench_scenarios = tools/bench/scenarios.c $(GYM_ARM)
 TEST_EXTRA_test_equivalence = $(GYM_ARM)
+TEST_EXTRA_test_warm = tools/bench/panda_pinv.c tools/gym/panda.c $(GYM_ARM)
 
 # make bench-sweep: sbik-bench --sweep from a build whose limits hold every
 # cell (30 joints, 24 tasks, K = 10), in its own folder.

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "la_check.h"
+#include "svd_internal.h" /* the warm start, sbik_svd_factor_from */
 
 #define MAXR SBIK_SVD_MAX_ROWS
 #define MAXC SBIK_SVD_MAX_COLS
@@ -197,6 +198,110 @@ static void test_svd_small_shapes_all_kinds(void **state)
                 make_matrix(&rng, kind, m, n, A_buf);
                 check_svd(m, n, A_buf, kind_name[kind]);
             }
+}
+
+/*
+ * The factorisation left in work by sbik_svd_factor_from, against
+ * check_svd's bounds: A = sum s_j u_j v_j^T, the u_j and v_j of nonzero
+ * s_j orthonormal, the accumulated factor (work->v) orthonormal, and the
+ * singular values the cold start's s_cold to the same bound (both
+ * factorisations are backward stable, so Weyl's inequality holds them
+ * within their backward errors). The start's product A Q (or A^T Q) adds
+ * its own rounding: at most r eps |row| per entry (Cauchy-Schwarz on a dot
+ * product of length r), r^1.5 eps ||A||_F in all, added to the bound.
+ */
+static void check_factor(int m, int n, const sbik_real *A, const sbik_svd_work *work,
+                         const sbik_real *s_cold, const char *what)
+{
+    int r = rmin(m, n);
+    double c = size_factor(m, n) + (double)r * sqrt((double)r);
+    double norm = la_frob_real(m * n, A), err2 = 0;
+    for (int i = 0; i < m; i++) {
+        for (int j = 0; j < n; j++) {
+            double acc = 0;
+            for (int k = 0; k < r; k++) {
+                acc += (double)work->s[k] * (double)sbik_svd_ucol(work, k)[i] *
+                       (double)sbik_svd_vcol(work, k)[j];
+            }
+            err2 += (acc - (double)A[i * n + j]) * (acc - (double)A[i * n + j]);
+        }
+    }
+    if (!(sqrt(err2) <= c * TEST_EPS * norm))
+        fail_msg("%s %dx%d: ||U S V^T - A|| = %.3g eps ||A||", what, m, n,
+                 sqrt(err2) / (TEST_EPS * norm));
+    for (int k = 0; k < r; k++) {
+        if (!(fabs((double)work->s[k] - (double)s_cold[k]) <= c * TEST_EPS * norm))
+            fail_msg("%s %dx%d: s[%d] = %.17g, cold %.17g", what, m, n, k, (double)work->s[k],
+                     (double)s_cold[k]);
+    }
+    for (int a = 0; a < r; a++) {
+        for (int b = 0; b < r; b++) {
+            if (!(work->s[a] > 0 && work->s[b] > 0)) continue;
+            double uu = 0, vv = 0;
+            for (int i = 0; i < m; i++)
+                uu += (double)sbik_svd_ucol(work, a)[i] * (double)sbik_svd_ucol(work, b)[i];
+            for (int j = 0; j < n; j++)
+                vv += (double)sbik_svd_vcol(work, a)[j] * (double)sbik_svd_vcol(work, b)[j];
+            double want = a == b ? 1.0 : 0.0;
+            if (!(fabs(uu - want) <= c * TEST_EPS && fabs(vv - want) <= c * TEST_EPS))
+                fail_msg("%s %dx%d: u or v of %d, %d not orthonormal", what, m, n, a, b);
+        }
+    }
+    if (!(la_orth_err(r, r, work->v) <= c * TEST_EPS))
+        fail_msg("%s %dx%d: the accumulated factor is not orthonormal", what, m, n);
+}
+
+/*
+ * The warm start (sbik_svd_factor_from) of every small shape and kind from
+ * two starts: a random orthonormal Q (made so to the build's rounding, as
+ * the solver keeps its factors), and the factor of a nearby matrix
+ * (A plus a 1e-3 relative perturbation, what one period of a smooth path
+ * leaves), re-orthonormalised as the solver keeps it. Both give the cold
+ * start's factorisation to check_svd's bounds; the nearby start, fewer
+ * sweeps (printed).
+ */
+static void test_svd_warm_start_every_kind(void **state)
+{
+    (void)state;
+    static sbik_svd_work work;
+    static sbik_real near[MAXC * MAXC], Q[MAXC * MAXC], s_cold[MAXC];
+    static double G[MAXC * MAXC];
+    test_rng rng;
+    test_rng_seed(&rng, 21);
+    long cold_sweeps = 0, near_sweeps = 0;
+    for (int m = 1; m <= MAXC; m++) {
+        for (int n = 1; n <= MAXC; n++) {
+            int r = rmin(m, n);
+            for (int kind = 0; kind < K_COUNT; kind++) {
+                int sweeps = 0;
+                make_matrix(&rng, kind, m, n, A_buf);
+                assert_int_equal(sbik_svd_factor(m, n, A_buf, 0, &work, &sweeps), SBIK_OK);
+                cold_sweeps += sweeps;
+                memcpy(s_cold, work.s, sizeof(sbik_real) * (size_t)r);
+
+                la_orthogonal(&rng, r, G);
+                la_round(r * r, G, Q);
+                sbik_svd_reorthonormalise(r, Q); /* orthonormal in the build's own rounding */
+                assert_int_equal(sbik_svd_factor_from(m, n, A_buf, Q, 0, &work, NULL), SBIK_OK);
+                check_factor(m, n, A_buf, &work, s_cold, "warm from a random Q");
+
+                double size = la_frob_real(m * n, A_buf) / sqrt((double)(m * n));
+                la_gaussian(&rng, m, n, G);
+                for (int i = 0; i < m * n; i++)
+                    near[i] = A_buf[i] + (sbik_real)(1e-3 * size * G[i]);
+                assert_int_equal(sbik_svd_factor(m, n, near, 0, &work, NULL), SBIK_OK);
+                memcpy(Q, work.v, sizeof(sbik_real) * (size_t)(r * r));
+                sbik_svd_reorthonormalise(r, Q);
+                assert_int_equal(sbik_svd_factor_from(m, n, A_buf, Q, 0, &work, &sweeps), SBIK_OK);
+                near_sweeps += sweeps;
+                check_factor(m, n, A_buf, &work, s_cold, "warm from a nearby factor");
+            }
+        }
+    }
+    print_message("warm start: %.2f sweeps a matrix from a nearby factor, %.2f cold\n",
+                  (double)near_sweeps / (MAXC * MAXC * K_COUNT),
+                  (double)cold_sweeps / (MAXC * MAXC * K_COUNT));
+    assert_true(near_sweeps < cold_sweeps);
 }
 
 /*
@@ -489,6 +594,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_svd_every_shape_every_kind),
         cmocka_unit_test(test_svd_small_shapes_all_kinds),
+        cmocka_unit_test(test_svd_warm_start_every_kind),
         cmocka_unit_test(test_svd_zero_rows_converge),
         cmocka_unit_test(test_svd_one_by_one),
         cmocka_unit_test(test_svd_known_singular_values),

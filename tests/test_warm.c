@@ -1,14 +1,17 @@
 /*
  * test_warm.c - the warm start of the tasks' own pseudoinverses
- * (sbik_solver_set_warm_start): along a smooth path it gives the cold
- * start's steps to the SVD's accuracy, it is deterministic, a reset makes
- * the next step the cold one bit for bit, and bad arguments are refused.
- * The long-run drift (10^6 periods) is `sbik-bench --warm-drift`, outside
- * valgrind.
+ * (sbik_solver_set_warm_start): along a smooth path and along the Panda's
+ * it gives the cold start's steps and singular values to the SVD's
+ * accuracy, its kept factor stays orthonormal, it is deterministic, a
+ * reset makes the next step the cold one bit for bit, and bad arguments
+ * are refused. The long-run drift (10^6 periods) is `sbik-bench
+ * --panda-pinv 1000000 both`, outside valgrind.
  */
 #include <math.h>
 #include <string.h>
 #include "sbik_test.h"
+#include "solver_internal.h" /* to read the kept factor */
+#include "../tools/bench/panda_pinv.h"
 
 #define N 7
 static sbik_solver cold, warm, warm2;
@@ -121,6 +124,79 @@ static void test_reset_gives_the_cold_step(void **state)
     assert_memory_equal(a, b, sizeof a);
 }
 
+/*
+ * The Panda's 6-row flange pose task (tools/bench/panda_pinv.h) from 1 s,
+ * where the scenario's path starts to move, for 1.5 s, the arm driven by
+ * the cold command: warm and cold agree to the SVD tests' 50 eps times the
+ * path's condition (below 10; no damping, no near-tie: one task), the
+ * smallest singular value to 50 eps of itself.
+ */
+static void test_warm_equals_cold_along_the_panda_path(void **state)
+{
+    (void)state;
+    static panda_world world;
+    static sbik_chain chain;
+    static sbik_solver scene;
+    assert_int_equal(panda_setup(&world, &chain, &scene, GYM_MODE_SAFE), SBIK_OK);
+    assert_int_equal(panda_pinv_setup(&cold, 0), SBIK_OK);
+    assert_int_equal(panda_pinv_setup(&warm, 1), SBIK_OK);
+    sbik_real q[PANDA_DOF];
+    panda_initial_q(&world, q);
+    double worst = 0, worst_singular = 0;
+    for (int k = 0; k < 1500; k++) {
+        sbik_real t = SBIK_R(1.0) + panda_time(k), qc[PANDA_DOF], qw[PANDA_DOF];
+        sbik_report rc, rw;
+        assert_int_equal(sbik_chain_update(&chain, q), SBIK_OK);
+        assert_int_equal(panda_pinv_feed(&world, &chain, t, &cold), SBIK_OK);
+        assert_int_equal(panda_pinv_feed(&world, &chain, t, &warm), SBIK_OK);
+        assert_int_equal(panda_pinv_step(&cold, qc, &rc), SBIK_OK);
+        assert_int_equal(panda_pinv_step(&warm, qw, &rw), SBIK_OK);
+        for (int i = 0; i < PANDA_DOF; i++) {
+            worst = fmax(worst, fabs((double)qc[i] - (double)qw[i]) / (TEST_EPS * inf_norm(qc)));
+        }
+        worst_singular =
+            fmax(worst_singular, fabs((double)(rc.min_singular - rw.min_singular)) /
+                                     (TEST_EPS * (double)rc.min_singular));
+        sbik_integrate(PANDA_DOF, PANDA_DT, qc, q);
+    }
+    print_message("panda path: |warm - cold| <= %.1f eps |qdot|, smallest singular value %.1f eps\n",
+                  worst, worst_singular);
+    assert_true(worst <= 500);
+    assert_true(worst_singular <= 50);
+}
+
+/*
+ * The kept factor loses about 2 eps of orthonormality a period (the
+ * rounding of its rotations), about 6000 eps over the 3000 periods here
+ * were it never cleaned; re-orthonormalised every few periods it stays
+ * within a few tens of eps (the SVD tests' bound for a fresh factor).
+ */
+static void test_kept_factor_stays_orthonormal(void **state)
+{
+    (void)state;
+    setup(&warm, 1);
+    const sbik_solver_impl *impl = sbik_solver_impl_of(&warm);
+    double worst = 0;
+    for (int k = 0; k < 3000; k++) {
+        sbik_real qw[N];
+        step_at(&warm, k, 1.0, qw);
+        for (int t = 0; t < 2; t++) {
+            int c = impl->warm_cols[t];
+            assert_int_equal(c, t == 0 ? 6 : 3);
+            const sbik_real *Q = impl->warm_q[t];
+            for (int i = 0; i < c; i++) {
+                for (int j = 0; j < c; j++) {
+                    double d = 0;
+                    for (int r = 0; r < c; r++) d += (double)Q[i * c + r] * (double)Q[j * c + r];
+                    worst = fmax(worst, fabs(d - (i == j ? 1.0 : 0.0)) / TEST_EPS);
+                }
+            }
+        }
+    }
+    print_message("kept factor: |Q^T Q - I| <= %.1f eps over 3000 periods\n", worst);
+    assert_true(worst <= 50);
+}
+
 /* A task of more rows than joints keeps an n x n factor. */
 static void test_tall_task(void **state)
 {
@@ -161,6 +237,8 @@ int main(void)
         cmocka_unit_test(test_warm_equals_cold_through_damping),
         cmocka_unit_test(test_warm_is_deterministic),
         cmocka_unit_test(test_reset_gives_the_cold_step),
+        cmocka_unit_test(test_warm_equals_cold_along_the_panda_path),
+        cmocka_unit_test(test_kept_factor_stays_orthonormal),
         cmocka_unit_test(test_tall_task),
         cmocka_unit_test(test_arguments_refused),
     };
