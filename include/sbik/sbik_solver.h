@@ -249,12 +249,13 @@ sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled);
 /* Warm start of each multi-row task's own pseudoinverse J_t^+ (reference
  * §2's Jacobi SVD, on J_t^T): on (1), a task's factorisation starts from
  * the previous step's right factor of the transpose (one small matrix per
- * task, kept in the solver and re-orthonormalised after every step) and
+ * task, kept in the solver and re-orthonormalised every 4th step) and
  * so needs fewer sweeps while J_t moves little; the sweep cap and so the
  * worst case are unchanged, the result equals the cold start's to the
  * SVD's accuracy (not bit for bit; a choice at a near-tie may differ). Off
- * (0) by default: then a step depends only on its inputs and the
- * hysteresis and motion state. With it on a step depends on the history of
+ * (0) by default (reference §2 says why): then a step depends only on its
+ * inputs and the hysteresis and motion state, so one logged step replays
+ * alone (sbik-solve). With it on a step depends on the history of
  * factorisations since the last reset too: a logged run replays exactly
  * when the replay starts from sbik_solver_reset_warm_start (or init) at the
  * same period and steps through the same inputs. Candidates' projected
