@@ -278,19 +278,24 @@ static int collect_values(sbik_svd_work *work, int shift)
     return 1;
 }
 
-/* W <- src Q and v <- Q for the cols x cols orthonormal Q (column-major,
- * as v; src column-major like W, and may be W itself): Jacobi then starts
- * from A's factor in Q's basis. Row by row, so that each entry is a dot
- * product of contiguous vectors and W can be overwritten in place. */
-static void start_from(sbik_svd_work *work, const sbik_real *src, const sbik_real *Q)
+/* W <- (A or A^T, times 2^-shift, as load_scaled() makes it) Q and v <- Q
+ * for the cols x cols orthonormal Q (column-major, as v): Jacobi then
+ * starts from A's factor in Q's basis. Row by row, straight from A: each
+ * row gathered once, each entry a dot product of contiguous vectors. */
+static void start_from(sbik_svd_work *work, const sbik_real *A, int shift, const sbik_real *Q)
 {
     int rows = work->rows, cols = work->cols;
+    /* entry (i, k) of W at A[i * along + k * across]: row i of A^T is
+     * column i of A */
+    int along = work->transposed ? 1 : work->n, across = work->transposed ? work->n : 1;
     sbik_real *w = work->w;
-    sbik_real in[SBIK_SVD_MAX_COLS], out[SBIK_SVD_MAX_COLS];
+    sbik_real row[SBIK_SVD_MAX_COLS];
     for (int i = 0; i < rows; i++) {
-        for (int k = 0; k < cols; k++) in[k] = src[k * rows + i];
-        for (int j = 0; j < cols; j++) out[j] = sbik_vdot(cols, in, Q + j * cols);
-        for (int j = 0; j < cols; j++) w[j * rows + i] = out[j];
+        for (int k = 0; k < cols; k++) row[k] = A[i * along + k * across];
+        if (shift != 0) {
+            for (int k = 0; k < cols; k++) row[k] = sbik_ldexp(row[k], -shift);
+        }
+        for (int j = 0; j < cols; j++) w[j * rows + i] = sbik_vdot(cols, row, Q + j * cols);
     }
     for (int i = 0; i < cols * cols; i++) work->v[i] = Q[i];
 }
@@ -363,12 +368,10 @@ sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_re
     work->transposed = transposed;
 
     int shift = scale_exponent(largest);
-    /* A^T Q straight from A's storage when there is nothing to scale */
-    int direct = Q && transposed && shift == 0;
-    if (!direct) load_scaled(m, n, A, transposed, shift, work->w);
     if (Q) {
-        start_from(work, direct ? A : work->w, Q);
+        start_from(work, A, shift, Q);
     } else {
+        load_scaled(m, n, A, transposed, shift, work->w);
         for (int i = 0; i < cols * cols; i++) work->v[i] = 0;
         for (int j = 0; j < cols; j++) work->v[j * cols + j] = 1;
     }
