@@ -300,6 +300,35 @@ static void start_from(sbik_svd_work *work, const sbik_real *A, int shift, const
     for (int i = 0; i < cols * cols; i++) work->v[i] = Q[i];
 }
 
+/* de Rijk's pivoting: before a sweep's pairs (p, q > p), the longest of
+ * the columns p.. moves to p, with its v, square (work->s) and noise. The
+ * sweep then rotates the longer columns first and the values come out
+ * nearly sorted: from a cold start, on random matrices 12 % fewer rotations
+ * at 6 x 7 (24 % at 12 x 12), on the Panda's cold 6 x 7 pose Jacobians 15 %.
+ * On 3 columns it gains 4 % on random matrices but costs 15 % on the Panda's
+ * 3-row tasks and folds (the 3 x 7s of its every period), so it starts at
+ * 4 columns. A warm start's columns come sorted (the previous factor's,
+ * collect_values() sorts them): it skips the search. */
+#define SVD_PIVOT_FROM_COLS 4
+
+static void bring_longest_forward(sbik_svd_work *work, int p)
+{
+    int rows = work->rows, cols = work->cols, best = p;
+    sbik_real *sq = work->s, *noise = work->noise;
+    for (int k = p + 1; k < cols; k++) {
+        if (sq[k] > sq[best]) best = k;
+    }
+    if (best == p) return;
+    swap_columns(work->w + p * rows, work->w + best * rows, rows);
+    swap_columns(work->v + p * cols, work->v + best * cols, cols);
+    sbik_real t = sq[p];
+    sq[p] = sq[best];
+    sq[best] = t;
+    t = noise[p];
+    noise[p] = noise[best];
+    noise[best] = t;
+}
+
 /*
  * Whether a sweep of the given extent left every pair orthogonal to the
  * threshold, so that the next would rotate nothing (but for rounding at the
@@ -318,12 +347,13 @@ static int sweep_settled(sweep_extent extent, int cols, sbik_real threshold)
     return 4 * (sbik_real)cols * turn * extent.cosine <= threshold;
 }
 
-/* Sweeps until no pair rotates, a sweep settled everything, or
- * max_sweeps; returns whether the iteration did not converge, the count
+/* Sweeps (with de Rijk's pivoting when pivot) until no pair rotates, a
+ * sweep settled everything, or max_sweeps; returns whether the iteration
+ * did not converge, the count
  * into *sweeps. work->s holds the columns' squares on entry and again on
  * return: recomputed after every sweep that rotated, so that the updates'
  * rounding does not add up. */
-static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
+static int run_sweeps(sbik_svd_work *work, int max_sweeps, int pivot, int *sweeps)
 {
     int cols = work->cols;
     /* A pair counts as orthogonal when |cos| of its angle is below this; the
@@ -336,6 +366,7 @@ static int run_sweeps(sbik_svd_work *work, int max_sweeps, int *sweeps)
         rotated = 0;
         sweep++;
         for (int p = 0; p < cols - 1; p++) {
+            if (pivot) bring_longest_forward(work, p);
             for (int q = p + 1; q < cols; q++) {
                 rotated |= orthogonalise_pair(work, p, q, threshold, &extent);
             }
@@ -378,7 +409,7 @@ sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_re
     column_squares(work);
     for (int j = 0; j < cols; j++) work->noise[j] = SBIK_REAL_EPSILON * column_norm(work, j);
     int sweep;
-    int rotated = run_sweeps(work, max_sweeps, &sweep);
+    int rotated = run_sweeps(work, max_sweeps, !Q && cols >= SVD_PIVOT_FROM_COLS, &sweep);
     if (!collect_values(work, shift)) return SBIK_ERR_RANGE;
     if (sweeps) *sweeps = sweep;
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;

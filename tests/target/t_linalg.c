@@ -231,15 +231,21 @@ static void pinv_undamped_and_damped(void)
  * after the first (the steady state; the first is cold in both) and over
  * the moving ones (from 1 s on; the first second is at rest), printed, not
  * asserted. The two agree to the SVD tests' 50 eps times the path's
- * condition (below 10): no near-tie here, one task. */
+ * condition (below 10): no near-tie here, one task. A sample of more than
+ * GLITCH instructions, far beyond a step at the sweep cap (30 sweeps of 15
+ * pairs, under 150,000), is the port clock reading one tick (10^6) late
+ * under QEMU, a known fault of the Cortex-M port: it is left out of the
+ * means and counted. */
+#define GLITCH 500000u
 static panda_scene pinv_scene;
 static sbik_solver pinv_run, pinv_solver[2];
 
 static void panda_pinv_measured(void)
 {
     const uint64_t overhead = measure_overhead();
-    const uint64_t moving_from = 1000;
+    const long moving_from = 1000;
     uint64_t all[2] = {0, 0}, moving[2] = {0, 0};
+    long counted[2] = {0, 0}, counted_moving[2] = {0, 0}, glitches = 0;
     double worst = 0;
     int w, i;
     long k;
@@ -259,8 +265,16 @@ static void panda_pinv_measured(void)
             t0 = sbik_port_now_ns();
             CHECK_EQ(panda_pinv_step(&pinv_solver[w], qdot[w], NULL), SBIK_OK);
             t1 = sbik_port_now_ns();
-            if (k >= 1) all[w] += t1 - t0 - overhead;
-            if ((uint64_t)k >= moving_from) moving[w] += t1 - t0 - overhead;
+            if (t1 - t0 - overhead > GLITCH) {
+                glitches += 1;
+            } else if (k >= 1) {
+                all[w] += t1 - t0 - overhead;
+                counted[w] += 1;
+                if (k >= moving_from) {
+                    moving[w] += t1 - t0 - overhead;
+                    counted_moving[w] += 1;
+                }
+            }
         }
         for (i = 0; i < PANDA_DOF; ++i) {
             size = fmax(size, fabs((double)qdot[0][i]));
@@ -270,11 +284,17 @@ static void panda_pinv_measured(void)
         sbik_integrate(PANDA_DOF, PANDA_DT, qd, pinv_scene.q);
     }
     CHECK(worst <= 500 * CHECK_EPS);
+    CHECK(glitches <= 10);
+    for (w = 0; w < 2; ++w) {
+        CHECK(counted[w] > 0 && counted_moving[w] > 0);
+        all[w] /= (uint64_t)(counted[w] > 0 ? counted[w] : 1);
+        moving[w] /= (uint64_t)(counted_moving[w] > 0 ? counted_moving[w] : 1);
+    }
     printf("measure: panda-pinv 6x7 step, mean after the first period: cold %lu, warm %lu "
-           "instructions; moving (from 1 s): cold %lu, warm %lu; |warm - cold| <= %.1f eps\n",
-           (unsigned long)(all[0] / PANDA_STEPS), (unsigned long)(all[1] / PANDA_STEPS),
-           (unsigned long)(moving[0] / (PANDA_STEPS + 1 - moving_from)),
-           (unsigned long)(moving[1] / (PANDA_STEPS + 1 - moving_from)), worst / CHECK_EPS);
+           "instructions; moving (from 1 s): cold %lu, warm %lu; |warm - cold| <= %.1f eps "
+           "(%ld clock glitches left out)\n",
+           (unsigned long)all[0], (unsigned long)all[1], (unsigned long)moving[0],
+           (unsigned long)moving[1], worst / CHECK_EPS, glitches);
 }
 
 void suite_linalg(void)
