@@ -86,7 +86,7 @@ static void project_out(sbik_svd_work *work, int x, int y, sbik_real cosine, sbi
     int rows = work->rows, cols = work->cols;
     sbik_real *wx = work->w + x * rows, *vx = work->v + x * cols;
     const sbik_real *wy = work->w + y * rows, *vy = work->v + y * cols;
-    sbik_real along = cosine * norm_x;          /* x's component along unit y */
+    sbik_real along = cosine * norm_x;           /* x's component along unit y */
     sbik_real coef = (cosine * norm_x) / norm_y; /* the same in units of y: tiny */
     for (int i = 0; i < rows; i++) wx[i] -= along * (wy[i] / norm_y);
     for (int i = 0; i < cols; i++) vx[i] -= coef * vy[i];
@@ -134,8 +134,7 @@ static int orthogonalise_pair_scaled(sbik_svd_work *work, int p, int q, sbik_rea
  * (|p|^2 - t p.q or |q|^2 + t p.q): kept while it is more than a quarter
  * of before, whose rounding it then carries to a few eps; computed afresh
  * when the update cancelled. */
-static sbik_real updated_square(sbik_real updated, sbik_real before, const sbik_real *col,
-                                int rows)
+static sbik_real updated_square(sbik_real updated, sbik_real before, const sbik_real *col, int rows)
 {
     return updated > SBIK_R(0.25) * before ? updated : sbik_vdot(rows, col, col);
 }
@@ -415,8 +414,8 @@ sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_re
     return rotated ? SBIK_WARN_NOT_CONVERGED : SBIK_OK;
 }
 
-sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
-                            sbik_svd_work *work, int *sweeps)
+sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps, sbik_svd_work *work,
+                            int *sweeps)
 {
     return sbik_svd_factor_from(m, n, A, NULL, max_sweeps, work, sweeps);
 }
@@ -492,9 +491,8 @@ static void complete_basis(sbik_svd_work *work)
     }
 }
 
-sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps,
-                         sbik_real *U, sbik_real *s, sbik_real *V,
-                         int *sweeps, sbik_svd_work *work, sbik_abi abi)
+sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps, sbik_real *U,
+                         sbik_real *s, sbik_real *V, int *sweeps, sbik_svd_work *work, sbik_abi abi)
 {
     if (sbik_abi_check(&abi, sizeof(sbik_svd_work)) != SBIK_OK) return SBIK_ERR_CONFIG;
     if (!s) return SBIK_ERR_NULL;
@@ -529,8 +527,7 @@ sbik_status sbik_damping_check(const sbik_damping *d)
  * s and l(s) = lambda_max sqrt(1 - (s/eps)^2). While s^2 + l^2 is in the
  * safe band the plain quotients; otherwise both terms are divided by the
  * larger first, so nothing overflows or underflows on the way. */
-static void damped_band(const sbik_damping *d, sbik_real s, sbik_real *gain,
-                        sbik_real *fraction)
+static void damped_band(const sbik_damping *d, sbik_real s, sbik_real *gain, sbik_real *fraction)
 {
     sbik_real ratio = s / d->eps;
     sbik_real s2 = s * s;
@@ -586,9 +583,8 @@ static sbik_status summarise(const sbik_damping *d, const sbik_svd_work *work, i
     return st;
 }
 
-sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
-                          sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work,
-                          sbik_abi abi)
+sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d, sbik_real *Aplus,
+                          sbik_pinv_info *info, sbik_svd_work *work, sbik_abi abi)
 {
     if (sbik_abi_check(&abi, sizeof(sbik_svd_work)) != SBIK_OK) return SBIK_ERR_CONFIG;
     if (!Aplus) return SBIK_ERR_NULL;
@@ -627,8 +623,8 @@ sbik_status sbik_nullspace_abi(int m, int n, const sbik_real *A, const sbik_damp
     return sbik_nullspace_of(m, n, A, d, N, info, work);
 }
 
-sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d,
-                              sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work)
+sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d, sbik_real *N,
+                              sbik_pinv_info *info, sbik_svd_work *work)
 {
     if (!N || !work) return SBIK_ERR_NULL;
     sbik_status st = sbik_damping_check(d);

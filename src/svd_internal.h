@@ -15,8 +15,8 @@
 #include "sbik/sbik_linalg.h"
 
 /* Checks, factors A into work; statuses as sbik_svd. */
-sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps,
-                            sbik_svd_work *work, int *sweeps);
+sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps, sbik_svd_work *work,
+                            int *sweeps);
 
 /* sbik_svd_factor started from Q instead of the identity: Q (cols x cols,
  * cols = min(m, n), column-major like work->v, orthonormal) is a previous
@@ -34,8 +34,8 @@ sbik_real sbik_damping_fraction(const sbik_damping *d, sbik_real s);
 
 /* sbik_nullspace for the library's own scratch, whose configuration is the
  * library's by construction: no guard. */
-sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d,
-                              sbik_real *N, sbik_pinv_info *info, sbik_svd_work *work);
+sbik_status sbik_nullspace_of(int m, int n, const sbik_real *A, const sbik_damping *d, sbik_real *N,
+                              sbik_pinv_info *info, sbik_svd_work *work);
 
 /* Column j of U (length m) and of V (length n) of the last factorisation. */
 static inline const sbik_real *sbik_svd_ucol(const sbik_svd_work *w, int j)

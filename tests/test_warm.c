@@ -154,13 +154,13 @@ static void test_warm_equals_cold_along_the_panda_path(void **state)
         for (int i = 0; i < PANDA_DOF; i++) {
             worst = fmax(worst, fabs((double)qc[i] - (double)qw[i]) / (TEST_EPS * inf_norm(qc)));
         }
-        worst_singular =
-            fmax(worst_singular, fabs((double)(rc.min_singular - rw.min_singular)) /
-                                     (TEST_EPS * (double)rc.min_singular));
+        worst_singular = fmax(worst_singular, fabs((double)(rc.min_singular - rw.min_singular)) /
+                                                  (TEST_EPS * (double)rc.min_singular));
         sbik_integrate(PANDA_DOF, PANDA_DT, qc, q);
     }
-    print_message("panda path: |warm - cold| <= %.1f eps |qdot|, smallest singular value %.1f eps\n",
-                  worst, worst_singular);
+    print_message(
+        "panda path: |warm - cold| <= %.1f eps |qdot|, smallest singular value %.1f eps\n", worst,
+        worst_singular);
     assert_true(worst <= 500);
     assert_true(worst_singular <= 50);
 }

@@ -10,8 +10,7 @@ sbik_status panda_pinv_setup(sbik_solver *s, int warm)
     return st;
 }
 
-sbik_status panda_pinv_feed(const panda_world *w, const sbik_chain *c, sbik_real t,
-                            sbik_solver *s)
+sbik_status panda_pinv_feed(const panda_world *w, const sbik_chain *c, sbik_real t, sbik_solver *s)
 {
     panda_target des;
     sbik_real Rd[9], twist[6];

@@ -23,8 +23,7 @@ sbik_status panda_pinv_setup(sbik_solver *s, int warm);
 
 /* Feed s's pose task from the chain's last update and the scenario's
  * desired flange motion at t. */
-sbik_status panda_pinv_feed(const panda_world *w, const sbik_chain *c, sbik_real t,
-                            sbik_solver *s);
+sbik_status panda_pinv_feed(const panda_world *w, const sbik_chain *c, sbik_real t, sbik_solver *s);
 
 /* sbik_solver_step of PANDA_DT (report may be NULL): a function of its own,
  * called from other files, so that callgrind counts it alone

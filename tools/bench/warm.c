@@ -87,7 +87,8 @@ static void print_difference(const char *name, long periods, const warm_differen
 
 static int beyond_accuracy(const warm_difference *d)
 {
-    return d->qdot > 1e4 * (double)SBIK_REAL_EPSILON || d->singular > 1e4 * (double)SBIK_REAL_EPSILON;
+    return d->qdot > 1e4 * (double)SBIK_REAL_EPSILON ||
+           d->singular > 1e4 * (double)SBIK_REAL_EPSILON;
 }
 
 int bench_path67(long periods, const char *mode)
@@ -183,7 +184,8 @@ int bench_panda_pinv(long periods, const char *mode)
         }
         if (!both) continue;
         note_difference(&worst, PANDA_DOF, qdot[0], qdot[1], &rep[0], &rep[1]);
-        if ((p + 1) % 100000 == 0 || p + 1 == periods) print_difference("panda-pinv", p + 1, &worst);
+        if ((p + 1) % 100000 == 0 || p + 1 == periods)
+            print_difference("panda-pinv", p + 1, &worst);
     }
     /* the path's condition is below 10: well inside 1e4 eps */
     return both && beyond_accuracy(&worst);
