@@ -331,20 +331,21 @@ static void bring_longest_forward(sbik_svd_work *work, int p)
 
 /*
  * Whether a sweep of the given extent left every pair orthogonal to the
- * threshold, so that the next would rotate nothing (but for rounding at the
- * threshold's own level) and need not run. A pair the sweep made
- * orthogonal is disturbed only by its later rotations of one of its two
+ * threshold's level, so that the next sweep would at most turn pairs by
+ * rounding and need not run. A pair the sweep made orthogonal (or found
+ * so) is disturbed only by the sweep's later rotations of one of its two
  * columns, at most 2 (cols - 2) of them, each by at most
  * 2 max(|tan|, |cos|) times the cosine of another pair (the factor 2
  * covers columns of unequal norms: the smaller one's angle is then
- * smaller in proportion). Quadratic convergence makes this hold one sweep
- * before the sweep that finds nothing to rotate; a warm start from a
- * nearby factor often meets it after its first.
+ * smaller in proportion); so every cosine ends below twice the threshold.
+ * Two columns settle with their one rotation; in float a warm start from a
+ * nearby factor often settles after its first sweep; in double the bound
+ * is seldom that small before the sweep that finds nothing to rotate.
  */
 static int sweep_settled(sweep_extent extent, int cols, sbik_real threshold)
 {
     sbik_real turn = extent.tangent > extent.cosine ? extent.tangent : extent.cosine;
-    return 4 * (sbik_real)cols * turn * extent.cosine <= threshold;
+    return 4 * (sbik_real)(cols - 2) * turn * extent.cosine <= threshold;
 }
 
 /* Sweeps (with de Rijk's pivoting when pivot) until no pair rotates, a
