@@ -337,15 +337,18 @@ static void bring_longest_forward(sbik_svd_work *work, int p)
  * columns, at most 2 (cols - 2) of them, each by at most
  * 2 max(|tan|, |cos|) times the cosine of another pair (the factor 2
  * covers columns of unequal norms: the smaller one's angle is then
- * smaller in proportion); so every cosine ends below twice the threshold.
- * Two columns settle with their one rotation; in float a warm start from a
- * nearby factor often settles after its first sweep; in double the bound
- * is seldom that small before the sweep that finds nothing to rotate.
+ * smaller in proportion): 4 (cols - 2) max(T, C) C in all. Its own
+ * rotation leaves it orthogonal to rounding only when small (a large one
+ * can make a short column by cancellation, whose direction the next sweep
+ * corrects): 8 max(T, C) C more asks for that. Below the threshold, every
+ * cosine ends below twice it. In float a warm start from a nearby factor
+ * often settles after its first sweep; in double the bound is seldom that
+ * small before the sweep that finds nothing to rotate.
  */
 static int sweep_settled(sweep_extent extent, int cols, sbik_real threshold)
 {
     sbik_real turn = extent.tangent > extent.cosine ? extent.tangent : extent.cosine;
-    return 4 * (sbik_real)(cols - 2) * turn * extent.cosine <= threshold;
+    return 4 * (sbik_real)cols * turn * extent.cosine <= threshold;
 }
 
 /* Sweeps (with de Rijk's pivoting when pivot) until no pair rotates, a
