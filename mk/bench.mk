@@ -36,3 +36,14 @@ bench: $(BUILD)/sbik-bench
 	@$(BENCH_WIDE_BUILD)/tests/test_bench_scenarios > $(BENCH_WIDE_BUILD)/test_bench_scenarios.log 2>&1 \
 	  && echo "wide build: test_bench_scenarios passed" \
 	  || { cat $(BENCH_WIDE_BUILD)/test_bench_scenarios.log; exit 1; }
+
+# make warm-drift: the warm-started task pseudoinverse against the cold one
+# over 10^6 periods of the Panda's path, outside valgrind, in both scalar
+# types (sbik-bench --panda-pinv ... both fails on a difference beyond the
+# SVD's accuracy; about 10 s each).
+.PHONY: warm-drift
+warm-drift:
+	$(MAKE) --no-print-directory SBIK_REAL=double build/sbik-bench
+	$(MAKE) --no-print-directory SBIK_REAL=float build/float/sbik-bench
+	build/sbik-bench --panda-pinv 1000000 both
+	build/float/sbik-bench --panda-pinv 1000000 both

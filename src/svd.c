@@ -232,6 +232,28 @@ static sbik_real column_norm(const sbik_svd_work *work, int j)
     return sbik_norm(work->rows, work->w + j * work->rows);
 }
 
+/* The column of the largest entry of work->s among j.. moves to j: W's and
+ * v's columns exchanged with their s and noise entries. The singular
+ * values' sort (collect_values()) and de Rijk's pivoting (run_sweeps())
+ * are this, on the norms and on the squares. */
+static void bring_largest_forward(sbik_svd_work *work, int j)
+{
+    int rows = work->rows, cols = work->cols, best = j;
+    sbik_real *s = work->s, *noise = work->noise;
+    for (int k = j + 1; k < cols; k++) {
+        if (s[k] > s[best]) best = k;
+    }
+    if (best == j) return;
+    swap_columns(work->w + j * rows, work->w + best * rows, rows);
+    swap_columns(work->v + j * cols, work->v + best * cols, cols);
+    sbik_real t = s[j];
+    s[j] = s[best];
+    s[best] = t;
+    t = noise[j];
+    noise[j] = noise[best];
+    noise[best] = t;
+}
+
 /* After the sweeps (work->s the columns' squares): the singular values are
  * the column norms of W, sorted descending with their columns (selection
  * sort: at most SBIK_SVD_MAX_COLS), W's columns normalised, and the values
@@ -240,26 +262,14 @@ static sbik_real column_norm(const sbik_svd_work *work, int j)
 static int collect_values(sbik_svd_work *work, int shift)
 {
     int rows = work->rows, cols = work->cols;
-    sbik_real *w = work->w, *v = work->v, *noise = work->noise;
+    sbik_real *w = work->w, *noise = work->noise;
     /* A column down to its rounding error is a zero singular value. */
     sbik_real *s = work->s;
     for (int j = 0; j < cols; j++) {
         s[j] = column_norm(work, j);
         if (!(s[j] > noise[j])) s[j] = 0;
     }
-    for (int j = 0; j < cols - 1; j++) {
-        int best = j;
-        for (int k = j + 1; k < cols; k++) {
-            if (s[k] > s[best]) best = k;
-        }
-        if (best != j) {
-            sbik_real t = s[j];
-            s[j] = s[best];
-            s[best] = t;
-            swap_columns(w + j * rows, w + best * rows, rows);
-            swap_columns(v + j * cols, v + best * cols, cols);
-        }
-    }
+    for (int j = 0; j < cols - 1; j++) bring_largest_forward(work, j);
     for (int j = 0; j < cols; j++) {
         if (s[j] > SBIK_REAL_MIN) {
             sbik_real inv = 1 / s[j];
@@ -301,7 +311,7 @@ static void start_from(sbik_svd_work *work, const sbik_real *A, int shift, const
 }
 
 /* de Rijk's pivoting: before a sweep's pairs (p, q > p), the longest of
- * the columns p.. moves to p, with its v, square (work->s) and noise. The
+ * the columns p.. moves to p (bring_largest_forward() on the squares). The
  * sweep then rotates the longer columns first and the values come out
  * nearly sorted: from a cold start, on random matrices 12 % fewer rotations
  * at 6 x 7 (24 % at 12 x 12), on the Panda's cold 6 x 7 pose Jacobians 15 %.
@@ -310,24 +320,6 @@ static void start_from(sbik_svd_work *work, const sbik_real *A, int shift, const
  * 4 columns. A warm start's columns come sorted (the previous factor's,
  * collect_values() sorts them): it skips the search. */
 #define SVD_PIVOT_FROM_COLS 4
-
-static void bring_longest_forward(sbik_svd_work *work, int p)
-{
-    int rows = work->rows, cols = work->cols, best = p;
-    sbik_real *sq = work->s, *noise = work->noise;
-    for (int k = p + 1; k < cols; k++) {
-        if (sq[k] > sq[best]) best = k;
-    }
-    if (best == p) return;
-    swap_columns(work->w + p * rows, work->w + best * rows, rows);
-    swap_columns(work->v + p * cols, work->v + best * cols, cols);
-    sbik_real t = sq[p];
-    sq[p] = sq[best];
-    sq[best] = t;
-    t = noise[p];
-    noise[p] = noise[best];
-    noise[best] = t;
-}
 
 /*
  * Whether a sweep of the given extent left every pair orthogonal to the
@@ -370,7 +362,7 @@ static int run_sweeps(sbik_svd_work *work, int max_sweeps, int pivot, int *sweep
         rotated = 0;
         sweep++;
         for (int p = 0; p < cols - 1; p++) {
-            if (pivot) bring_longest_forward(work, p);
+            if (pivot) bring_largest_forward(work, p);
             for (int q = p + 1; q < cols; q++) {
                 rotated |= orthogonalise_pair(work, p, q, threshold, &extent);
             }

@@ -425,20 +425,14 @@ int main(int argc, char **argv)
             i++;
         } else if (strcmp(a, "--once") == 0) {
             return run_once(argv[++i]);
-        } else if (strcmp(a, "--path67") == 0) {
-            if (i + 2 >= argc) return bad_usage("--path67 takes PERIODS and MODE after", a);
+        } else if (strcmp(a, "--path67") == 0 || strcmp(a, "--panda-pinv") == 0) {
+            if (i + 2 >= argc) return bad_usage("PERIODS and MODE must follow", a);
             char *end;
             long periods = strtol(argv[i + 1], &end, 10);
             if (*end != '\0' || periods < 1)
-                return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
-            return bench_path67(periods, argv[i + 2]);
-        } else if (strcmp(a, "--panda-pinv") == 0) {
-            if (i + 2 >= argc) return bad_usage("--panda-pinv takes PERIODS and MODE after", a);
-            char *end;
-            long periods = strtol(argv[i + 1], &end, 10);
-            if (*end != '\0' || periods < 1)
-                return bad_usage("--panda-pinv takes periods >= 1, not", argv[i + 1]);
-            return bench_panda_pinv(periods, argv[i + 2]);
+                return bad_usage("PERIODS must be an integer >= 1, not", argv[i + 1]);
+            int path67 = strcmp(a, "--path67") == 0;
+            return (path67 ? bench_path67 : bench_panda_pinv)(periods, argv[i + 2]);
         } else if (strcmp(a, "--sweep") == 0) {
             return bench_sweep(budget_set ? budget_ms * 1e6 : 1e7);
         } else {
