@@ -305,6 +305,47 @@ static void test_svd_warm_start_every_kind(void **state)
 }
 
 /*
+ * The warm start of matrices that the factorisation scales by a power of
+ * two first (largest entry outside [SBIK_SCALE_LOW, SBIK_SCALE_HIGH]: here
+ * 2^+-400 in double, 2^+-50 in float, whose squares the checks in double
+ * still hold), wide and tall, from the factor of a nearby matrix: the
+ * start's product then takes A's entries through that scaling, and the
+ * factorisation must still meet check_factor's bounds against the cold
+ * one.
+ */
+static void test_svd_warm_start_scaled_wide_and_tall(void **state)
+{
+    (void)state;
+    static const int shapes[][2] = {{6, 7}, {7, 6}, {3, 3}, {2, 5}, {5, 2}};
+    static sbik_svd_work work;
+    static sbik_real near[MAXC * MAXC], Q[MAXC * MAXC], s_cold[MAXC];
+    static double G[MAXC * MAXC];
+    const double big = sizeof(sbik_real) == sizeof(float) ? 0x1p50 : 0x1p400;
+    const double scales[] = {big, 1 / big};
+    test_rng rng;
+    test_rng_seed(&rng, 22);
+    for (unsigned k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+        for (int e = 0; e < 2; e++) {
+            int m = shapes[k][0], n = shapes[k][1], r = rmin(m, n);
+            la_gaussian(&rng, m, n, D_buf);
+            for (int i = 0; i < m * n; i++) D_buf[i] *= scales[e];
+            la_round(m * n, D_buf, A_buf);
+            assert_int_equal(sbik_svd_factor(m, n, A_buf, 0, &work, NULL), SBIK_OK);
+            memcpy(s_cold, work.s, sizeof(sbik_real) * (size_t)r);
+            la_gaussian(&rng, m, n, G);
+            for (int i = 0; i < m * n; i++)
+                near[i] = A_buf[i] + (sbik_real)(1e-3 * scales[e] * G[i]);
+            assert_int_equal(sbik_svd_factor(m, n, near, 0, &work, NULL), SBIK_OK);
+            memcpy(Q, work.v, sizeof(sbik_real) * (size_t)(r * r));
+            sbik_svd_reorthonormalise(r, Q);
+            assert_int_equal(sbik_svd_factor_from(m, n, A_buf, Q, 0, &work, NULL), SBIK_OK);
+            check_factor(m, n, A_buf, &work, s_cold,
+                         e == 0 ? "warm, scaled up" : "warm, scaled down");
+        }
+    }
+}
+
+/*
  * Columns confined to a coordinate subspace: a matrix with zero rows (a planar
  * arm in a 6-row task) or, wide, zero columns (joints a task does not move).
  * Exact rank deficiency of this kind must converge like any other matrix.
@@ -595,6 +636,7 @@ int main(void)
         cmocka_unit_test(test_svd_every_shape_every_kind),
         cmocka_unit_test(test_svd_small_shapes_all_kinds),
         cmocka_unit_test(test_svd_warm_start_every_kind),
+        cmocka_unit_test(test_svd_warm_start_scaled_wide_and_tall),
         cmocka_unit_test(test_svd_zero_rows_converge),
         cmocka_unit_test(test_svd_one_by_one),
         cmocka_unit_test(test_svd_known_singular_values),
