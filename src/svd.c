@@ -46,7 +46,7 @@ static sbik_real rotation_tangent(sbik_real zeta)
  * below sqrt(eps), as nearly half the rotations after a warm start are)
  * the two multiplications by c are left out, which changes no bit (with
  * fused multiply-add, SBIK_FMA, it saves a rounding). */
-static void rotate_vectors(sbik_real *x, sbik_real *y, int len, sbik_real c, sbik_real s)
+static inline void rotate_vectors(sbik_real *x, sbik_real *y, int len, sbik_real c, sbik_real s)
 {
     if (c == 1) {
         for (int i = 0; i < len; i++) {
