@@ -45,8 +45,9 @@ static sbik_real rotation_tangent(sbik_real zeta)
 /* (x, y) <- (c x - s y, s x + c y) over len entries; for c = 1 (an angle
  * below sqrt(eps), as nearly half the rotations after a warm start are)
  * the two multiplications by c are left out, which changes no bit (with
- * fused multiply-add, SBIK_FMA, it saves a rounding). Inline: its two calls
- * a rotation cost a tenth of the rotation of columns this short. */
+ * fused multiply-add, SBIK_FMA, it saves a rounding). Inline: out of line
+ * its two calls a rotation cost 3 % of a 6 x 7's rotation on x86-64, 8 %
+ * on the Cortex-M4F. */
 static inline void rotate_vectors(sbik_real *x, sbik_real *y, int len, sbik_real c, sbik_real s)
 {
     if (c == 1) {
