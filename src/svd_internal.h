@@ -21,7 +21,10 @@ sbik_status sbik_svd_factor(int m, int n, const sbik_real *A, int max_sweeps, sb
 /* sbik_svd_factor started from Q instead of the identity: Q (cols x cols,
  * cols = min(m, n), column-major like work->v, orthonormal) is a previous
  * factorisation's work->v, so that a matrix that moved little since needs
- * fewer sweeps; the same cap and statuses. Q NULL: the cold start. */
+ * fewer sweeps; the same cap and statuses. The result is A's factorisation
+ * to the cold start's accuracy plus the rounding of the product A^T Q (or
+ * A Q); Q's columns come sorted, so there is no pivoting. Q NULL: the cold
+ * start. */
 sbik_status sbik_svd_factor_from(int m, int n, const sbik_real *A, const sbik_real *Q,
                                  int max_sweeps, sbik_svd_work *work, int *sweeps);
 
