@@ -233,9 +233,10 @@ static void pinv_undamped_and_damped(void)
  * asserted. The two agree to the SVD tests' 50 eps times the path's
  * condition (below 10): no near-tie here, one task. A sample of more than
  * GLITCH instructions, far beyond a step at the sweep cap (30 sweeps of 15
- * pairs, under 150,000), is the port clock reading one tick (10^6) late
- * under QEMU, a known fault of the Cortex-M port: it is left out of the
- * means and counted. */
+ * pairs, under 150,000), could only be a misread port clock (a tick, 10^6,
+ * late: what the Cortex-M port's wrap guard now prevents, t_port.c): such
+ * samples would be left out of the means and counted, and more than a few
+ * fail the test. */
 #define GLITCH 500000u
 static panda_scene pinv_scene;
 static sbik_solver pinv_run, pinv_solver[2];
