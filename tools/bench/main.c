@@ -23,6 +23,7 @@
  *
  * --path67 PERIODS MODE runs the warm start of a task's pseudoinverse on a
  * smooth 7-joint path (warm.c): cold, warm, or both with their difference.
+ * --panda-pinv PERIODS MODE the same along the Panda scenario's run.
  *
  * --sweep prints a table over k = 1..10 active set-based tasks and n = 4..30
  * joints (sweep.c; cells beyond the build's limits are skipped: `make
@@ -375,6 +376,8 @@ static void usage(FILE *f)
                "  --shape67    7 joints, k = 1..8 active set tasks above a 3-row position and\n"
                "               a 3-row orientation: ns per step and candidate; --once\n"
                "               arm7-kN[-naive] runs one step of it\n"
+               "  --panda-pinv P M  the same for the Panda's 6-row flange pose task along\n"
+               "               the Panda scenario's run (played back and forth past 10 s)\n"
                "  --sweep      a table over k = 1..10 active set tasks, n = 4..30 joints\n"
                "               (budget per cell and method; default 10 ms)\n"
                "Scenarios:");
@@ -432,13 +435,14 @@ int main(int argc, char **argv)
             i++;
         } else if (strcmp(a, "--once") == 0) {
             return run_once(argv[++i]);
-        } else if (strcmp(a, "--path67") == 0) {
-            if (i + 2 >= argc) return bad_usage("--path67 takes PERIODS and MODE after", a);
+        } else if (strcmp(a, "--path67") == 0 || strcmp(a, "--panda-pinv") == 0) {
+            if (i + 2 >= argc) return bad_usage("PERIODS and MODE must follow", a);
             char *end;
             long periods = strtol(argv[i + 1], &end, 10);
             if (*end != '\0' || periods < 1)
-                return bad_usage("--path67 takes periods >= 1, not", argv[i + 1]);
-            return bench_path67(periods, argv[i + 2]);
+                return bad_usage("PERIODS must be an integer >= 1, not", argv[i + 1]);
+            int path67 = strcmp(a, "--path67") == 0;
+            return (path67 ? bench_path67 : bench_panda_pinv)(periods, argv[i + 2]);
         } else if (strcmp(a, "--shape67") == 0) {
             return bench_shape67(budget_set ? budget_ms * 1e6 : 2e7);
         } else if (strcmp(a, "--sweep") == 0) {
