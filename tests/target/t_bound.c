@@ -3,8 +3,9 @@
  * Cortex-M4F: the per-unit costs measured from kernels and unit-isolating
  * steps, each against the table (fails when one exceeds it), then the bound
  * against full steps it was not derived from: the sweep cells (k set tasks
- * above a 6-row pose, several n). gym-worst and the Panda periods are
- * checked where they are measured (t_gym.c, t_panda.c).
+ * above a 6-row pose, several n) and the 7-joint shape (k set tasks above
+ * a 3-row position and a 3-row orientation). gym-worst and the Panda
+ * periods are checked where they are measured (t_gym.c, t_panda.c).
  */
 #include <stdio.h>
 #include "check.h"
@@ -12,6 +13,8 @@
 #include "../../port/sbik_port.h"
 #include "../../tools/bench/bound.h"
 #include "../../tools/bench/sweep_scene.h"
+#include "../../tools/bench/shape67.h"
+#include "rowspace_internal.h"
 
 static sbik_solver solver;
 static sbik_svd_work svd_work;
@@ -19,15 +22,22 @@ static test_rng rng;
 
 #define CAL_MAX_N (SBIK_MAX_JOINTS < 12 ? SBIK_MAX_JOINTS : 12)
 
-/* Instructions of one sbik_svd of A (rows x n) at max_sweeps; its sweeps. */
+/* Instructions of one sbik_svd of A (rows x n) at max_sweeps; its sweeps.
+ * The least of three runs: a clock reading near a SysTick wrap is retried
+ * (port/cortex-m), which only ever adds to a count. */
 static long svd_instructions(int rows, int n, const sbik_real *A, int max_sweeps, int *sweeps)
 {
     static sbik_real s[SBIK_MAX_TASK_ROWS];
-    const uint64_t overhead = measure_overhead();
-    const uint64_t t0 = sbik_port_now_ns();
-    (void)sbik_svd(rows, n, A, max_sweeps, NULL, s, NULL, sweeps, &svd_work);
-    const uint64_t t1 = sbik_port_now_ns();
-    return (long)(t1 - t0 - overhead);
+    long least = 0;
+    for (int run = 0; run < 3; run++) {
+        const uint64_t overhead = measure_overhead();
+        const uint64_t t0 = sbik_port_now_ns();
+        (void)sbik_svd(rows, n, A, max_sweeps, NULL, s, NULL, sweeps, &svd_work);
+        const uint64_t t1 = sbik_port_now_ns();
+        long count = (long)(t1 - t0 - overhead);
+        if (run == 0 || count < least) least = count;
+    }
+    return least;
 }
 
 static void random_matrix(int count, sbik_real *A)
@@ -95,6 +105,56 @@ static void svd_costs_within_table(void)
            worst_pair, worst_setup);
     CHECK(worst_pair <= 1.0);
     CHECK(worst_setup <= 1.0);
+}
+
+/* The row-space kernels of a fold of rows >= 3 (src/rowspace.c) over
+ * rows 3..6 and n = rows + 1..12: the LQ, the bound of its smallest
+ * singular value and rows maps, against lq_pair pairs + lq_entry rows^2 n
+ * (pairs = rows (rows - 1) / 2). */
+static void lq_costs_within_table(void)
+{
+    static sbik_real W[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS],
+        H[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS];
+    static sbik_real Q[SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS],
+        Lt[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS];
+    static double cost[CAL_MAX_N + 1][SBIK_MAX_TASK_ROWS + 1];
+    const bound_costs *c = &bound_m4f;
+    sbik_real u[SBIK_MAX_TASK_ROWS] = {1, 1, 1, 1, 1, 1}, v[SBIK_MAX_JOINTS], noise2;
+    double entry = 0, fixed = 0, worst = 0;
+    test_rng_seed(&rng, 56);
+    for (int rows = 3; rows <= SBIK_MAX_TASK_ROWS; rows++) {
+        for (int n = rows + 1; n <= CAL_MAX_N; n++) {
+            random_matrix(rows * n, W);
+            for (int run = 0; run < 3; run++) { /* the least of three: see svd_instructions */
+                const uint64_t overhead = measure_overhead();
+                const uint64_t t0 = sbik_port_now_ns();
+                int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
+                (void)sbik_lq_min_singular_bound(k, rows, n, Lt);
+                for (int j = 0; j < rows; j++) sbik_lq_map(k, n, Q, u, v);
+                const uint64_t t1 = sbik_port_now_ns();
+                CHECK_EQ(k, rows);
+                double count = (double)(t1 - t0 - overhead);
+                if (run == 0 || count < cost[n][rows]) cost[n][rows] = count;
+            }
+        }
+        double slope = (cost[CAL_MAX_N][rows] - cost[rows + 1][rows]) /
+                       ((double)(CAL_MAX_N - rows - 1) * rows * rows);
+        if (slope > entry) entry = slope;
+    }
+    for (int rows = 3; rows <= SBIK_MAX_TASK_ROWS; rows++) {
+        for (int n = rows + 1; n <= CAL_MAX_N; n++) {
+            double pairs = rows * (rows - 1) / 2.0;
+            double r = (cost[n][rows] - entry * rows * rows * n) / pairs;
+            double t = (double)c->lq_pair * pairs + (double)c->lq_entry * rows * rows * n;
+            if (r > fixed) fixed = r;
+            if (cost[n][rows] / t > worst) worst = cost[n][rows] / t;
+        }
+    }
+    printf("measure: bound unit: row-space LQ %.0f per pair + %.1f per rows^2 x joint (table %ld "
+           "+ %ld); "
+           "largest measured/table %.3f\n",
+           fixed, entry, c->lq_pair, c->lq_entry, worst);
+    CHECK(worst <= 1.0);
 }
 
 /* One step's instructions on solver. */
@@ -215,9 +275,32 @@ static void bound_holds_on_sweep_cells(void)
            1.0 / worst, 1.0 / loosest);
 }
 
+/* The 7-joint shape (tools/bench/shape67.h: k set tasks above a 3-row
+ * position and a 3-row orientation, whose folds take the row-space path)
+ * at k = 1..8. */
+static void bound_holds_on_shape67(void)
+{
+    static shape67_scene scene;
+    double worst = 0, loosest = 1e30;
+    for (int k = 1; k <= 8 && k + 2 <= SBIK_MAX_TASKS; k++) {
+        CHECK_EQ(shape67_setup(&scene, &solver, k), SBIK_OK);
+        CHECK_EQ(shape67_feed(&scene, &solver), SBIK_OK);
+        long measured = step_instructions();
+        double b = bound_of_solver(&bound_m4f, &solver);
+        double r = (double)measured / b;
+        if (r > worst) worst = r;
+        if (r < loosest) loosest = r;
+        CHECK((double)measured <= b);
+    }
+    printf("measure: bound: shape67 k=1..8: bound/measured from %.1f to %.1f\n", 1.0 / worst,
+           1.0 / loosest);
+}
+
 void suite_bound(void)
 {
     check_run("bound: SVD kernel costs within the table", svd_costs_within_table);
+    check_run("bound: row-space LQ costs within the table", lq_costs_within_table);
     check_run("bound: step units within the table", step_units_within_table);
     check_run("bound: at or above the sweep cells' steps", bound_holds_on_sweep_cells);
+    check_run("bound: at or above the 7-joint shape's steps", bound_holds_on_shape67);
 }

@@ -12,6 +12,14 @@
  *                      pair the largest remainder; rounded up
  *   pinv, pinv_entry   the one-sweep SVD less that sweep (set-up, loads,
  *                      values), the same way per matrix entry; rounded up
+ *   lq_pair, lq_entry  sbik_lq, sbik_lq_min_singular_bound and rows
+ *                      sbik_lq_map on dense random matrices, rows 3..6,
+ *                      n = rows + 1..12 (the worst fold of a multi-row task
+ *                      takes them and then the SVD of W all the same):
+ *                      lq_entry the largest slope per rows^2 x joint,
+ *                      lq_pair the largest remainder per column pair (so
+ *                      that 1-row pseudoinverses, which take no LQ, pay
+ *                      none); rounded up
  *   step, task_entry, fold, fold_entry, fold_square, candidate,
  *   candidate_entry    steps that run no SVD, over n = 2..12: chains of 1 to
  *                      6 one-row equality tasks of random dense rows (exact
@@ -28,7 +36,9 @@ const bound_costs bound_m4f = {
     /* task_entry */ 40,
     /* pinv */ 1800,
     /* pinv_entry */ 45,
-    /* pair */ 230,
+    /* lq_pair */ 600,
+    /* lq_entry */ 25,
+    /* pair */ 280,
     /* pair_entry */ 30,
     /* fold */ 250,
     /* fold_entry */ 20,
@@ -46,6 +56,10 @@ double bound_instructions(const bound_costs *c, const sbik_work_bound *wb, int n
     double b = (double)c->step;
     b += (double)c->task_entry * task_rows * n;
     b += (double)c->pinv * (double)wb->pinvs + (double)c->pinv_entry * (double)wb->pinv_rows * n;
+    /* sum over the pseudoinverses of rows^2 = 2 pairs + rows (rows <= n;
+     * more where rows > n: the LQ is then not taken) */
+    b += (double)c->lq_pair * (double)wb->svd_pairs +
+         (double)c->lq_entry * n * (2.0 * (double)wb->svd_pairs + (double)wb->pinv_rows);
     b += (double)SBIK_SVD_MAX_SWEEPS * (double)wb->svd_pairs *
          ((double)c->pair + (double)c->pair_entry * col_len);
     b += (double)c->fold_entry * (double)wb->projector_rows * n2;

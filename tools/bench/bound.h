@@ -22,6 +22,10 @@ typedef struct {
     long pinv;            /* per pseudoinverse: calls, set-up, the values */
     long pinv_entry;      /* per entry (row x joint) of a pseudoinverse's matrix:
                            * loading, scaling, norms, the product with the values */
+    long lq_pair;         /* the row-space LQ of a fold of three rows or more, its
+                           * bound and maps (src/rowspace.c): per column pair of the
+                           * pseudoinverse (a part growing with rows only) ... */
+    long lq_entry;        /* ... and per rows^2 x joints */
     long pair;            /* per pair rotation of a Jacobi sweep: the angle */
     long pair_entry;      /* per pair rotation and entry of its two columns and two
                            * V columns (n + min(rows, n) of each) */
