@@ -127,13 +127,16 @@ analyze:
 
 # ---- coverage (gcov) ----
 # The whole suite (double build, -O0 --coverage, no valgrind), then line
-# and branch coverage per file of src/ and in total.
+# and branch coverage per file of src/ and in total. The walk is measured
+# in its one definition (no joint count specialised): gcov would count
+# every compiled instance of it apart, and test_walk checks the instances
+# against that definition bit for bit.
 COV_BUILD := build/coverage
 coverage:
 	@mkdir -p $(COV_BUILD)
 	@find $(COV_BUILD) -name '*.gcda' -delete
 	$(MAKE) --no-print-directory check SBIK_REAL=double BUILD=$(COV_BUILD) \
-	  CFLAGS="--coverage -O0" VALGRIND= > $(COV_BUILD)/check.log 2>&1 \
+	  CFLAGS="--coverage -O0 -DSBIK_SPECIALISED_JOINTS=0" VALGRIND= > $(COV_BUILD)/check.log 2>&1 \
 	  || { tail -40 $(COV_BUILD)/check.log; exit 1; }
 	@printf '%-18s %16s %18s\n' file lines branches
 	@for f in $(LIB_SRC); do gcov -b -n -o $(COV_BUILD)/obj/src $$f 2>/dev/null | awk -v f=$$f ' \
