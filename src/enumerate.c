@@ -999,23 +999,34 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
     {                                                                                      \
         walk_candidates(s, tree, N, out);                                                  \
     }
+#if SBIK_SPECIALISES(2)
 SBIK_WALK_FOR(2)
+#endif
+#if SBIK_SPECIALISES(3)
 SBIK_WALK_FOR(3)
+#endif
+#if SBIK_SPECIALISES(4)
 SBIK_WALK_FOR(4)
+#endif
+#if SBIK_SPECIALISES(5)
 SBIK_WALK_FOR(5)
+#endif
+#if SBIK_SPECIALISES(6)
 SBIK_WALK_FOR(6)
+#endif
+#if SBIK_SPECIALISES(7)
 SBIK_WALK_FOR(7)
+#endif
+#if SBIK_SPECIALISES(8)
 SBIK_WALK_FOR(8)
+#endif
 
-/* A count that is not specialised leaves its walk_for_N referenced only in
- * a branch that is constant false, which the compiler drops with it. */
-#define SBIK_WALK_CASE(N)               \
-    case N:                             \
-        if (SBIK_SPECIALISES(N)) {      \
-            walk_for_##N(s, tree, out); \
-            return;                     \
-        }                               \
-        break;
+/* A count that is not specialised is not compiled at all (the preprocessor
+ * drops it, at every optimisation level: -O0 and coverage builds too). */
+#define SBIK_WALK_CASE(N)           \
+    case N:                         \
+        walk_for_##N(s, tree, out); \
+        return;
 
 static SBIK_NOINLINE void walk_generic(sbik_solver_impl *s, const sbik_tree *tree,
                                        sbik_outcome *out)
@@ -1026,13 +1037,27 @@ static SBIK_NOINLINE void walk_generic(sbik_solver_impl *s, const sbik_tree *tre
 static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     switch (s->n) {
+#if SBIK_SPECIALISES(2)
         SBIK_WALK_CASE(2)
+#endif
+#if SBIK_SPECIALISES(3)
         SBIK_WALK_CASE(3)
+#endif
+#if SBIK_SPECIALISES(4)
         SBIK_WALK_CASE(4)
+#endif
+#if SBIK_SPECIALISES(5)
         SBIK_WALK_CASE(5)
+#endif
+#if SBIK_SPECIALISES(6)
         SBIK_WALK_CASE(6)
+#endif
+#if SBIK_SPECIALISES(7)
         SBIK_WALK_CASE(7)
+#endif
+#if SBIK_SPECIALISES(8)
         SBIK_WALK_CASE(8)
+#endif
     default:
         break;
     }
