@@ -5,11 +5,17 @@
 #include "sbik/sbik_abi.h"
 
 /* The archive's configuration, fixed when this file was compiled. */
-static const sbik_abi library_abi = {
-    (uint32_t)SBIK_VERSION_NUMBER, (uint32_t)SBIK_SCALAR, (uint32_t)sizeof(sbik_real),
-    (uint32_t)sizeof(void *), (uint32_t)SBIK_MAX_JOINTS, (uint32_t)SBIK_MAX_TASKS,
-    (uint32_t)SBIK_MAX_TASK_ROWS, (uint32_t)SBIK_MAX_ENUMERATED, (uint32_t)SBIK_MAX_STACK_ROWS,
-    (uint32_t)SBIK_SVD_MAX_SWEEPS, 0u};
+static const sbik_abi library_abi = {(uint32_t)SBIK_VERSION_NUMBER,
+                                     (uint32_t)SBIK_SCALAR,
+                                     (uint32_t)sizeof(sbik_real),
+                                     (uint32_t)sizeof(void *),
+                                     (uint32_t)SBIK_MAX_JOINTS,
+                                     (uint32_t)SBIK_MAX_TASKS,
+                                     (uint32_t)SBIK_MAX_TASK_ROWS,
+                                     (uint32_t)SBIK_MAX_ENUMERATED,
+                                     (uint32_t)SBIK_MAX_STACK_ROWS,
+                                     (uint32_t)SBIK_SVD_MAX_SWEEPS,
+                                     0u};
 
 sbik_abi sbik_abi_library(void)
 {
@@ -61,15 +67,16 @@ sbik_status sbik_abi_check(const sbik_abi *caller, size_t library_object_size)
 {
     if (!caller) return SBIK_ERR_NULL;
     const sbik_abi *lib = &library_abi;
-    uint32_t differ = (caller->version ^ lib->version) | (caller->scalar ^ lib->scalar) |
-                      (caller->scalar_size ^ lib->scalar_size) |
-                      (caller->pointer_size ^ lib->pointer_size) |
-                      (caller->max_joints ^ lib->max_joints) | (caller->max_tasks ^ lib->max_tasks) |
-                      (caller->max_task_rows ^ lib->max_task_rows) |
-                      (caller->max_enumerated ^ lib->max_enumerated) |
-                      (caller->max_stack_rows ^ lib->max_stack_rows) |
-                      (caller->svd_max_sweeps ^ lib->svd_max_sweeps);
-    int size_differs = library_object_size != 0 && (size_t)caller->object_size != library_object_size;
+    uint32_t differ =
+        (caller->version ^ lib->version) | (caller->scalar ^ lib->scalar) |
+        (caller->scalar_size ^ lib->scalar_size) | (caller->pointer_size ^ lib->pointer_size) |
+        (caller->max_joints ^ lib->max_joints) | (caller->max_tasks ^ lib->max_tasks) |
+        (caller->max_task_rows ^ lib->max_task_rows) |
+        (caller->max_enumerated ^ lib->max_enumerated) |
+        (caller->max_stack_rows ^ lib->max_stack_rows) |
+        (caller->svd_max_sweeps ^ lib->svd_max_sweeps);
+    int size_differs =
+        library_object_size != 0 && (size_t)caller->object_size != library_object_size;
     return differ == 0 && !size_differs ? SBIK_OK : SBIK_ERR_CONFIG;
 }
 
@@ -110,8 +117,7 @@ static void put_value(char *buf, size_t len, size_t *at, size_t field, unsigned 
     put_uint(buf, len, at, value);
 }
 
-char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char *buf,
-                       size_t len)
+char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char *buf, size_t len)
 {
     if (!buf || len == 0) return buf;
     size_t at = 0;
@@ -123,8 +129,8 @@ char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char 
         put_text(buf, len, &at, "configuration matches");
     } else {
         unsigned long mine = i < ABI_NFIELDS ? field_value(caller, i) : caller->object_size;
-        unsigned long theirs = i < ABI_NFIELDS ? field_value(&library, i)
-                                               : (unsigned long)library_object_size;
+        unsigned long theirs =
+            i < ABI_NFIELDS ? field_value(&library, i) : (unsigned long)library_object_size;
         put_text(buf, len, &at, i < ABI_NFIELDS ? abi_fields[i].name : "object size");
         put_text(buf, len, &at, ": application ");
         put_value(buf, len, &at, i, mine);

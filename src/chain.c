@@ -19,8 +19,8 @@ static void xform_mul(const sbik_xform *a, const sbik_xform *b, sbik_xform *c)
         for (int j = 0; j < 3; j++)
             r.R[i * 3 + j] = a->R[i * 3] * b->R[j] + a->R[i * 3 + 1] * b->R[3 + j] +
                              a->R[i * 3 + 2] * b->R[6 + j];
-        r.p[i] = a->R[i * 3] * b->p[0] + a->R[i * 3 + 1] * b->p[1] + a->R[i * 3 + 2] * b->p[2] +
-                 a->p[i];
+        r.p[i] =
+            a->R[i * 3] * b->p[0] + a->R[i * 3 + 1] * b->p[1] + a->R[i * 3 + 2] * b->p[2] + a->p[i];
     }
     *c = r;
 }
@@ -45,9 +45,15 @@ static void xform_of_spec(const sbik_frame_spec *f, sbik_xform *x)
     sbik_real cr = sbik_cos(f->rpy[0]), sr = sbik_sin(f->rpy[0]);
     sbik_real cp = sbik_cos(f->rpy[1]), sp = sbik_sin(f->rpy[1]);
     sbik_real cy = sbik_cos(f->rpy[2]), sy = sbik_sin(f->rpy[2]);
-    const sbik_real r[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-                            sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-                            -sp,     cp * sr,                cp * cr};
+    const sbik_real r[9] = {cy * cp,
+                            cy * sp * sr - sy * cr,
+                            cy * sp * cr + sy * sr,
+                            sy * cp,
+                            sy * sp * sr + cy * cr,
+                            sy * sp * cr - cy * sr,
+                            -sp,
+                            cp * sr,
+                            cp * cr};
     memcpy(x->R, r, sizeof r);
     memcpy(x->p, f->xyz, sizeof x->p);
 }
@@ -108,8 +114,7 @@ static sbik_status check_limits(const sbik_joint_spec *j)
     if (isnan(j->qmin) || isnan(j->qmax) || isnan(j->qdmax)) return SBIK_ERR_NONFINITE;
     if (isfinite(j->qmin) && check_value(j->qmin) != SBIK_OK) return SBIK_ERR_RANGE;
     if (isfinite(j->qmax) && check_value(j->qmax) != SBIK_OK) return SBIK_ERR_RANGE;
-    if (!(j->qmin <= j->qmax) || j->qmin == (sbik_real)INFINITY ||
-        j->qmax == -(sbik_real)INFINITY)
+    if (!(j->qmin <= j->qmax) || j->qmin == (sbik_real)INFINITY || j->qmax == -(sbik_real)INFINITY)
         return SBIK_ERR_BOUNDS;
     if (!(j->qdmax > 0)) return SBIK_ERR_BOUNDS;
     return SBIK_OK;
@@ -310,8 +315,8 @@ static int joints_moving(const sbik_chain_state *c, int frame)
 
 /* Linear (rows 0-2 of J, stride n) and, when ang is not NULL, angular
  * columns of the world point pw moving with frame. */
-static void point_columns(const sbik_chain_state *c, int frame, const sbik_real pw[3],
-                          sbik_real *J, sbik_real *ang)
+static void point_columns(const sbik_chain_state *c, int frame, const sbik_real pw[3], sbik_real *J,
+                          sbik_real *ang)
 {
     int n = c->n, moving = joints_moving(c, frame);
     for (int j = 0; j < n; j++) {
@@ -319,7 +324,7 @@ static void point_columns(const sbik_chain_state *c, int frame, const sbik_real 
         sbik_real lin[3] = {0, 0, 0}, rot[3] = {0, 0, 0};
         if (j < moving && c->type[j] == SBIK_JOINT_REVOLUTE) {
             const sbik_real r[3] = {pw[0] - c->joint_point[j][0], pw[1] - c->joint_point[j][1],
-                              pw[2] - c->joint_point[j][2]};
+                                    pw[2] - c->joint_point[j][2]};
             lin[0] = w[1] * r[2] - w[2] * r[1];
             lin[1] = w[2] * r[0] - w[0] * r[2];
             lin[2] = w[0] * r[1] - w[1] * r[0];

@@ -16,9 +16,9 @@ typedef struct {
  * `axis` (in pre's frame) by q + offset, fixed `post`; link frame i =
  * frame before joint i * pre * motion * post. */
 typedef struct {
-    uint32_t abi_state;  /* SBIK_ABI_STATE_*: first, where a refusal can mark it */
+    uint32_t abi_state; /* SBIK_ABI_STATE_*: first, where a refusal can mark it */
     int n;
-    int ready;   /* 1 after a good update */
+    int ready; /* 1 after a good update */
     int type[SBIK_MAX_JOINTS];
     sbik_real axis[SBIK_MAX_JOINTS][3];
     sbik_real offset[SBIK_MAX_JOINTS];

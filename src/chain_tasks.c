@@ -172,8 +172,8 @@ sbik_status sbik_chain_feed_orientation(sbik_solver *solver, int id, const sbik_
     return sbik_solver_feed_equality(solver, id, J, err, w_des);
 }
 
-sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain,
-                                 int frame, const sbik_real p_des[3], const sbik_real R_des[9],
+sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain, int frame,
+                                 const sbik_real p_des[3], const sbik_real R_des[9],
                                  const sbik_real twist_des[6])
 {
     sbik_status guard = check_feed(solver, chain);
@@ -186,9 +186,8 @@ sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *
     return sbik_solver_feed_equality(solver, id, J, err, twist_des);
 }
 
-sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
-                                     const sbik_real axis[3], const sbik_real dir[3],
-                                     sbik_real *sigma, sbik_real *J)
+sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame, const sbik_real axis[3],
+                                     const sbik_real dir[3], sbik_real *sigma, sbik_real *J)
 {
     sbik_real Jall[6 * SBIK_MAX_JOINTS], R[9], u[3], a[3], d[3], m[3], g[3];
     if (!axis || !dir || !sigma || !J) return SBIK_ERR_NULL;

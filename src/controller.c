@@ -10,11 +10,9 @@
 /* Most periods the watchdog's ramp waits through (at 1 ms: 100 s). */
 #define SBIK_RAMP_MAX_PERIODS 100000u
 
-sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver,
-                                     const sbik_real *q0, sbik_real dt,
-                                     sbik_controller_update_fn update,
-                                     sbik_controller_actuate_fn actuate, void *user,
-                                     sbik_abi abi)
+sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver, const sbik_real *q0,
+                                     sbik_real dt, sbik_controller_update_fn update,
+                                     sbik_controller_actuate_fn actuate, void *user, sbik_abi abi)
 {
     int i;
     int n;
@@ -83,8 +81,7 @@ void sbik_controller_safe_stop(sbik_controller *ctl)
     (void)stop_period(ctl);
 }
 
-sbik_status sbik_controller_resync(sbik_controller *ctl, const sbik_real *q,
-                                   const sbik_real *qdot)
+sbik_status sbik_controller_resync(sbik_controller *ctl, const sbik_real *q, const sbik_real *qdot)
 {
     sbik_motion_state state;
     sbik_status st;

@@ -121,8 +121,7 @@ sbik_status sbik_solver_brake(sbik_solver *handle, sbik_real dt, sbik_real *qdot
          * so that a ramp of k steps ends in k periods. */
         sbik_real v = m->state.qdot[i], step = m->has_accel ? m->qddmax[i] * dt : 0;
         sbik_real left = sbik_fabs(v) - step;
-        qdot[i] = m->has_accel && left > 16 * SBIK_REAL_EPSILON * step ? (v > 0 ? left : -left)
-                                                                        : 0;
+        qdot[i] = m->has_accel && left > 16 * SBIK_REAL_EPSILON * step ? (v > 0 ? left : -left) : 0;
     }
     memcpy(m->state.qdot_before, m->state.qdot, (size_t)n * sizeof *qdot);
     memcpy(m->state.qdot, qdot, (size_t)n * sizeof *qdot);
@@ -224,8 +223,8 @@ sbik_real sbik_motion_room(const sbik_solver_impl *s, const sbik_real *J, sbik_r
 
 /* The largest s in [0, 1] with |s dir_i| <= limit_i * per for every joint;
  * *joint the one that sets it (-1: none). */
-static sbik_real budget_scale(int n, const sbik_real *dir, const sbik_real *limit,
-                              sbik_real per, int *joint)
+static sbik_real budget_scale(int n, const sbik_real *dir, const sbik_real *limit, sbik_real per,
+                              int *joint)
 {
     sbik_real scale = 1;
     *joint = -1;
@@ -350,8 +349,7 @@ void sbik_motion_limit(sbik_solver_impl *s, sbik_real dt, uint32_t violated, sbi
     for (int i = 0; i < n; i++) target[i] = qdot[i];
     if (m->has_accel) {
         sbik_limit by = {SBIK_LIMIT_ACCEL, -1};
-        rep->accel_scale =
-            limit_change(s, dt, violated, prev, m->qddmax, dt, qdot, &override, &by);
+        rep->accel_scale = limit_change(s, dt, violated, prev, m->qddmax, dt, qdot, &override, &by);
         if (rep->accel_scale < 1) rep->acted |= SBIK_MOTION_ACCEL;
         if (override) rep->acted |= SBIK_MOTION_OVERRIDE;
         if (rep->accel_scale < 1 || override) *limit = by;

@@ -41,8 +41,8 @@ static uint64_t diff_or_zero(uint64_t later, uint64_t earlier)
 
 /* Everything a finished cycle changes in the statistics, done inside the
  * port's critical section so that a reader never sees half of it. */
-static void account(sbik_rate *rate, const sbik_rate_tick *tick, uint64_t end_ns,
-                    int have_cycles, uint32_t cycles_used, int overrun)
+static void account(sbik_rate *rate, const sbik_rate_tick *tick, uint64_t end_ns, int have_cycles,
+                    uint32_t cycles_used, int overrun)
 {
     sbik_rate_stats *s = &rate->stats;
     const uint64_t lateness = diff_or_zero(tick->start_ns, tick->release_ns);

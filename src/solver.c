@@ -234,8 +234,8 @@ sbik_status sbik_solver_add_set(sbik_solver *handle, const sbik_set_spec *spec, 
 }
 
 sbik_status sbik_solver_add_joint_limits(sbik_solver *handle, const sbik_real *qmin,
-                                         const sbik_real *qmax, sbik_real margin,
-                                         sbik_real gain, sbik_real hyst, int *first_id)
+                                         const sbik_real *qmax, sbik_real margin, sbik_real gain,
+                                         sbik_real hyst, int *first_id)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
@@ -377,14 +377,12 @@ sbik_status sbik_solver_feed_equality(sbik_solver *handle, int id, const sbik_re
         memset(t->ff, 0, sizeof t->ff);
     }
     t->fed = 1;
-    st = worse(check_data(m * n, t->J),
-               worse(check_data(m, t->error), check_data(m, t->ff)));
+    st = worse(check_data(m * n, t->J), worse(check_data(m, t->error), check_data(m, t->ff)));
     t->nonfinite = (int)st;
     return st;
 }
 
-sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J,
-                                 sbik_real sigma)
+sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J, sbik_real sigma)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_task(solver, id, SBIK_KIND_SET);
@@ -400,8 +398,7 @@ sbik_status sbik_solver_feed_set(sbik_solver *handle, int id, const sbik_real *J
     return st;
 }
 
-sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id,
-                                          const sbik_real *q)
+sbik_status sbik_solver_feed_joint_limits(sbik_solver *handle, int first_id, const sbik_real *q)
 {
     sbik_solver_impl *solver = sbik_solver_impl_of(handle);
     sbik_status st = check_solver(solver);
@@ -438,8 +435,8 @@ static void reference_velocity(sbik_solver_impl *s, int t)
         return;
     }
     /* Push back to the threshold when past it, freeze inside the band. */
-    sbik_real past = s->step_side[t] > 0 ? task->set.amax - task->sigma
-                                         : task->set.amin - task->sigma;
+    sbik_real past =
+        s->step_side[t] > 0 ? task->set.amax - task->sigma : task->set.amin - task->sigma;
     if (s->step_side[t] > 0) {
         ref[0] = task->gain * (past < 0 ? past : 0);
     } else {
@@ -631,8 +628,8 @@ static sbik_real shape_command(sbik_solver_impl *s, sbik_real dt, sbik_outcome *
                                sbik_real *qdot, sbik_motion_report *motion, sbik_limit *limit)
 {
     if (sbik_motion_select(s, out)) motion->acted |= SBIK_MOTION_KEPT;
-    sbik_real alpha = s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out->best_violated, limit)
-                                : 1;
+    sbik_real alpha =
+        s->safety ? sbik_safety_scale(s, s->best_qdot, dt, out->best_violated, limit) : 1;
     for (int i = 0; i < s->n; i++) qdot[i] = alpha * s->best_qdot[i];
     sbik_motion_limit(s, dt, out->best_violated, qdot, motion, limit);
     return alpha;

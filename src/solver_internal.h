@@ -13,7 +13,7 @@ enum { SBIK_KIND_EQUALITY = 0, SBIK_KIND_SET = 1 };
 
 /* A task's record. */
 typedef struct {
-    int kind;                       /* 0 equality, 1 set-based */
+    int kind; /* 0 equality, 1 set-based */
     int rows;
     sbik_real gain;
     sbik_set_spec set;
@@ -21,9 +21,9 @@ typedef struct {
     sbik_real error[SBIK_MAX_TASK_ROWS];
     sbik_real ff[SBIK_MAX_TASK_ROWS];
     sbik_real sigma;
-    int fed;                        /* given its data since the last step */
-    int nonfinite;                  /* 0, or the status refusing its data (NaN/Inf, range) */
-    int side;                       /* activation side kept for hysteresis */
+    int fed;       /* given its data since the last step */
+    int nonfinite; /* 0, or the status refusing its data (NaN/Inf, range) */
+    int side;      /* activation side kept for hysteresis */
 } sbik_task_record;
 
 /* Per-step tables of the shared-prefix method (enumerate.c), kept in the
@@ -61,7 +61,7 @@ typedef struct {
      * dense: the general path), and of y_t */
     sbik_vec_shape row_shape[SBIK_MAX_TASKS];
     sbik_vec_shape y_shape[SBIK_MAX_TASKS];
-    int live_end;                     /* one past the last level whose y_t is not zero; 0: none */
+    int live_end; /* one past the last level whose y_t is not zero; 0: none */
     /* per level: its velocity's form as far as the step decides it (the
      * walk may still fall back to SBIK_VELOCITY_PLAIN) */
     sbik_velocity_form form[SBIK_MAX_TASKS];
@@ -76,7 +76,7 @@ typedef struct {
     uint32_t joint_key[SBIK_MAX_JOINTS], joint_task[SBIK_MAX_JOINTS];
     int nunit, ndense;
     int unit_at[SBIK_MAX_TASKS];
-    sbik_real unit_coef[SBIK_MAX_TASKS];    /* side * the nonzero entry */
+    sbik_real unit_coef[SBIK_MAX_TASKS];                          /* side * the nonzero entry */
     uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
     const sbik_real *dense_J[SBIK_MAX_TASKS];
     sbik_real dense_side[SBIK_MAX_TASKS];
@@ -113,7 +113,7 @@ typedef struct {
 /* Issue 13's rules (motion.c): parameters and the previous period. Its
  * size term in SBIK_SOLVER_SIZE is SBIK_SZ_MOTION_. */
 typedef struct {
-    sbik_real continuity;                 /* 0 off, else in (0, 1) */
+    sbik_real continuity; /* 0 off, else in (0, 1) */
     int has_accel, has_jerk;
     sbik_real qddmax[SBIK_MAX_JOINTS];    /* rad/s^2, > 0, may be INFINITY */
     sbik_real qdddmax[SBIK_MAX_JOINTS];   /* rad/s^3 */
@@ -125,30 +125,30 @@ typedef struct {
  * (sbik_solver.h) in step with these members: solver.c asserts that it is
  * large enough. */
 typedef struct {
-    uint32_t abi_state;             /* SBIK_ABI_STATE_*: first, where a refusal can mark it */
-    int n;                          /* joints */
+    uint32_t abi_state; /* SBIK_ABI_STATE_*: first, where a refusal can mark it */
+    int n;              /* joints */
     int ntasks;
     sbik_params params;
     int method;
     int safety;
     int has_speed_limits;
-    int stepping;                   /* 1 while a step runs: refuse re-entry from the trace */
+    int stepping; /* 1 while a step runs: refuse re-entry from the trace */
     sbik_real qdmax[SBIK_MAX_JOINTS];
     sbik_trace_fn trace;
     void *trace_user;
     sbik_task_record task[SBIK_MAX_TASKS];
 
     /* step scratch: everything a step needs, so the stack stays small */
-    signed char step_side[SBIK_MAX_TASKS];                  /* sides of this step */
-    sbik_real sigma_ref[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS];/* sigma_dot_ref,t */
-    sbik_real y[SBIK_MAX_TASKS][SBIK_MAX_JOINTS];           /* J_t^+ sigma_ref,t */
+    signed char step_side[SBIK_MAX_TASKS];                   /* sides of this step */
+    sbik_real sigma_ref[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS]; /* sigma_dot_ref,t */
+    sbik_real y[SBIK_MAX_TASKS][SBIK_MAX_JOINTS];            /* J_t^+ sigma_ref,t */
     sbik_real level_qdot[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS];
     sbik_real level_N[SBIK_MAX_TASKS + 1][SBIK_MAX_JOINTS * SBIK_MAX_JOINTS];
     sbik_real best_qdot[SBIK_MAX_JOINTS];
-    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS];  /* stacked / projected Jacobian */
+    sbik_real stack[SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS]; /* stacked / projected Jacobian */
     sbik_prefix_scratch prefix;
     sbik_svd_work svd;
-    sbik_motion motion;             /* issue 13's rules: motion.c */
+    sbik_motion motion; /* issue 13's rules: motion.c */
     /* Warm start of the tasks' own pseudoinverses (sbik_solver_set_warm_start):
      * per task the previous factor warm_q (warm_cols x warm_cols,
      * column-major, as sbik_svd_work.v), warm_cols 0 when there is none,
@@ -177,9 +177,9 @@ typedef struct {
     int level_task[SBIK_MAX_TASKS];   /* task index of each level */
     int level_branch[SBIK_MAX_TASKS]; /* enumerated index b, or -1: always included */
     int branch_level[SBIK_MAX_ENUMERATED > 0 ? SBIK_MAX_ENUMERATED : 1];
-    int nactive;                      /* k */
-    int active_task[SBIK_MAX_TASKS];  /* A = (j_1 .. j_k), task indices */
-    int nenumerated;                  /* min(k, K) */
+    int nactive;                     /* k */
+    int active_task[SBIK_MAX_TASKS]; /* A = (j_1 .. j_k), task indices */
+    int nenumerated;                 /* min(k, K) */
 } sbik_tree;
 
 /* ---- tree.c: the candidate tree ---- */
@@ -212,7 +212,7 @@ typedef struct {
     int have_keep;
     sbik_candidate_rank keep;
     uint32_t keep_violated;
-    int aborted;            /* the trace re-initialised the solver: stop */
+    int aborted; /* the trace re-initialised the solver: stop */
 } sbik_outcome;
 
 /* Damping parameters of the solver as the linalg module wants them. */

@@ -139,8 +139,7 @@ const char *sbik_abi_mismatch(const sbik_abi *caller, size_t library_object_size
  * "SBIK_MAX_JOINTS: application 4, library 12", or "configuration matches".
  * Returns buf.
  */
-char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char *buf,
-                       size_t len);
+char *sbik_abi_explain(const sbik_abi *caller, size_t library_object_size, char *buf, size_t len);
 
 /* ---- for the library's modules: the state word of a guarded object ---- */
 
@@ -172,7 +171,8 @@ typedef union {
  * over the members bounds a private layout from above. src/ checks every
  * bound by static assertion, so a wrong one stops the build. */
 #define SBIK_PAD_UNIT 8u
-#define SBIK_PADDED(bytes) ((((size_t)(bytes)) + SBIK_PAD_UNIT - 1u) / SBIK_PAD_UNIT * SBIK_PAD_UNIT)
+#define SBIK_PADDED(bytes) \
+    ((((size_t)(bytes)) + SBIK_PAD_UNIT - 1u) / SBIK_PAD_UNIT * SBIK_PAD_UNIT)
 
 #ifdef __cplusplus
 }

@@ -33,10 +33,7 @@
 extern "C" {
 #endif
 
-typedef enum {
-    SBIK_JOINT_REVOLUTE = 0,
-    SBIK_JOINT_PRISMATIC = 1
-} sbik_joint_type;
+typedef enum { SBIK_JOINT_REVOLUTE = 0, SBIK_JOINT_PRISMATIC = 1 } sbik_joint_type;
 
 /* How a joint's transform is written (q the joint variable):
  *   DH      standard DH  T = Rz(theta) Tz(d) Tx(a) Rx(alpha)
@@ -46,11 +43,7 @@ typedef enum {
  *   ORIGIN  URDF style: the fixed origin (xyz, then R = Rz(yaw) Ry(pitch)
  *           Rx(roll)), then the motion about / along the unit axis (given
  *           in the origin's frame, normalised at init) by q + offset. */
-typedef enum {
-    SBIK_FORM_DH = 0,
-    SBIK_FORM_MDH = 1,
-    SBIK_FORM_ORIGIN = 2
-} sbik_joint_form;
+typedef enum { SBIK_FORM_DH = 0, SBIK_FORM_MDH = 1, SBIK_FORM_ORIGIN = 2 } sbik_joint_form;
 
 /* A fixed transform: translation xyz (m), then rotation Rz(rpy[2])
  * Ry(rpy[1]) Rx(rpy[0]) (rad, about fixed X, Y, Z). All zero: identity. */
@@ -65,9 +58,9 @@ typedef struct {
     /* DH and MDH: a (m), alpha (rad), and the fixed one of d (m, revolute)
      * or theta (rad, prismatic). */
     sbik_real a, alpha, fixed;
-    sbik_real offset;          /* added to q (rad or m), every form */
-    sbik_frame_spec origin;    /* ORIGIN only */
-    sbik_real axis[3];         /* ORIGIN only: nonzero */
+    sbik_real offset;       /* added to q (rad or m), every form */
+    sbik_frame_spec origin; /* ORIGIN only */
+    sbik_real axis[3];      /* ORIGIN only: nonzero */
     /* Position limits qmin <= qmax (-INFINITY / INFINITY: none) and speed
      * limit qdmax > 0 (INFINITY: none). */
     sbik_real qmin, qmax, qdmax;
@@ -101,11 +94,10 @@ void sbik_joint_spec_default(sbik_joint_spec *joint);
 #define SBIK_CHAIN_SZ_R_(count) SBIK_PADDED((size_t)(count) * sizeof(sbik_real))
 #define SBIK_CHAIN_SIZE                                                                   \
     (SBIK_PADDED(sizeof(uint32_t)) + SBIK_PADDED(2 * sizeof(int)) +                       \
-     SBIK_PADDED(SBIK_MAX_JOINTS * sizeof(int)) +                                         \
-     SBIK_CHAIN_SZ_R_(3 * SBIK_MAX_JOINTS) + 4 * SBIK_CHAIN_SZ_R_(SBIK_MAX_JOINTS) +      \
-     2 * SBIK_CHAIN_SZ_R_(12 * SBIK_MAX_JOINTS) + 2 * SBIK_CHAIN_SZ_R_(12) +             \
-     SBIK_CHAIN_SZ_R_(SBIK_MAX_JOINTS) + SBIK_CHAIN_SZ_R_(12 * (SBIK_MAX_JOINTS + 2)) +   \
-     2 * SBIK_CHAIN_SZ_R_(3 * SBIK_MAX_JOINTS))
+     SBIK_PADDED(SBIK_MAX_JOINTS * sizeof(int)) + SBIK_CHAIN_SZ_R_(3 * SBIK_MAX_JOINTS) + \
+     4 * SBIK_CHAIN_SZ_R_(SBIK_MAX_JOINTS) + 2 * SBIK_CHAIN_SZ_R_(12 * SBIK_MAX_JOINTS) + \
+     2 * SBIK_CHAIN_SZ_R_(12) + SBIK_CHAIN_SZ_R_(SBIK_MAX_JOINTS) +                       \
+     SBIK_CHAIN_SZ_R_(12 * (SBIK_MAX_JOINTS + 2)) + 2 * SBIK_CHAIN_SZ_R_(3 * SBIK_MAX_JOINTS))
 
 /* The chain: SBIK_CHAIN_SIZE bytes of caller-owned storage, aligned for
  * anything (keep it in a static or in your own struct). Only the functions
@@ -185,8 +177,8 @@ sbik_status sbik_chain_feed_orientation(sbik_solver *solver, int id, const sbik_
 
 /* Pose of a frame: 6 rows, position error then rotation error, the frame's
  * geometric Jacobian, ff = twist_des (vx vy vz wx wy wz; NULL: zero). */
-sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain,
-                                 int frame, const sbik_real p_des[3], const sbik_real R_des[9],
+sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *chain, int frame,
+                                 const sbik_real p_des[3], const sbik_real R_des[9],
                                  const sbik_real twist_des[6]);
 
 /* Pointing cone (scalar, set-based, bounds [0, max]): sigma = the angle
@@ -196,9 +188,8 @@ sbik_status sbik_chain_feed_pose(sbik_solver *solver, int id, const sbik_chain *
  * push). At and near pi, where a x d vanishes, any axis normal to d turns
  * the axis back at unit rate: the one normal to d and to the world axis
  * least aligned with d is used, so the push-back still acts. */
-sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame,
-                                     const sbik_real axis[3], const sbik_real dir[3],
-                                     sbik_real *sigma, sbik_real *J);
+sbik_status sbik_chain_eval_pointing(const sbik_chain *chain, int frame, const sbik_real axis[3],
+                                     const sbik_real dir[3], sbik_real *sigma, sbik_real *J);
 sbik_status sbik_chain_feed_pointing(sbik_solver *solver, int id, const sbik_chain *chain,
                                      int frame, const sbik_real axis[3], const sbik_real dir[3]);
 
@@ -222,8 +213,7 @@ typedef struct {
  * centre to w. When the centre lies on the segment (n undefined) a normal
  * perpendicular to the segment is used (any one, for a point capsule). */
 sbik_status sbik_chain_eval_clearance(const sbik_chain *chain, const sbik_capsule *capsule,
-                                      const sbik_sphere *sphere, sbik_real *sigma,
-                                      sbik_real *J);
+                                      const sbik_sphere *sphere, sbik_real *sigma, sbik_real *J);
 sbik_status sbik_chain_feed_clearance(sbik_solver *solver, int id, const sbik_chain *chain,
                                       const sbik_capsule *capsule, const sbik_sphere *sphere);
 

@@ -107,9 +107,9 @@
 
 #if defined(SBIK_CHECK_CONFIG_AT_COMPILE_TIME) && defined(SBIK_ARCHIVE_MAX_JOINTS)
 #if SBIK_MAX_JOINTS != SBIK_ARCHIVE_MAX_JOINTS || SBIK_MAX_TASKS != SBIK_ARCHIVE_MAX_TASKS || \
-    SBIK_MAX_TASK_ROWS != SBIK_ARCHIVE_MAX_TASK_ROWS || \
-    SBIK_MAX_ENUMERATED != SBIK_ARCHIVE_MAX_ENUMERATED || \
-    SBIK_MAX_STACK_ROWS != SBIK_ARCHIVE_MAX_STACK_ROWS || \
+    SBIK_MAX_TASK_ROWS != SBIK_ARCHIVE_MAX_TASK_ROWS ||                                       \
+    SBIK_MAX_ENUMERATED != SBIK_ARCHIVE_MAX_ENUMERATED ||                                     \
+    SBIK_MAX_STACK_ROWS != SBIK_ARCHIVE_MAX_STACK_ROWS ||                                     \
     SBIK_SVD_MAX_SWEEPS != SBIK_ARCHIVE_SVD_MAX_SWEEPS
 #error "sbik limits differ from the installed archive's (sbik_installed_*.h)"
 #endif

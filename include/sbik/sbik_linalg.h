@@ -19,7 +19,8 @@ extern "C" {
 
 /* Largest matrix the SVD accepts: max(m, n) <= SBIK_SVD_MAX_ROWS and
  * min(m, n) <= SBIK_SVD_MAX_COLS. */
-#define SBIK_SVD_MAX_ROWS (SBIK_MAX_STACK_ROWS > SBIK_MAX_JOINTS ? SBIK_MAX_STACK_ROWS : SBIK_MAX_JOINTS)
+#define SBIK_SVD_MAX_ROWS \
+    (SBIK_MAX_STACK_ROWS > SBIK_MAX_JOINTS ? SBIK_MAX_STACK_ROWS : SBIK_MAX_JOINTS)
 #define SBIK_SVD_MAX_COLS SBIK_MAX_JOINTS
 
 /* Scratch for one SVD; keep it in a static or in your own struct, it is too
@@ -57,10 +58,10 @@ typedef struct {
  * (sbik_abi.h), checked first. The same guard is in sbik_pinv and
  * sbik_nullspace.
  */
-sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps,
-                         sbik_real *U, sbik_real *s, sbik_real *V,
-                         int *sweeps, sbik_svd_work *work, sbik_abi abi);
-#define sbik_svd(m, n, A, max_sweeps, U, s, V, sweeps, work) \
+sbik_status sbik_svd_abi(int m, int n, const sbik_real *A, int max_sweeps, sbik_real *U,
+                         sbik_real *s, sbik_real *V, int *sweeps, sbik_svd_work *work,
+                         sbik_abi abi);
+#define sbik_svd(m, n, A, max_sweeps, U, s, V, sweeps, work)                   \
     sbik_svd_abi((m), (n), (A), (max_sweeps), (U), (s), (V), (sweeps), (work), \
                  SBIK_ABI_OF(sbik_svd_work))
 
@@ -107,9 +108,8 @@ typedef struct {
  * SBIK_ERR_RANGE too when A^+ has an entry beyond the largest finite number
  * (singular values near the smallest numbers that tol does not drop).
  */
-sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d,
-                          sbik_real *Aplus, sbik_pinv_info *info, sbik_svd_work *work,
-                          sbik_abi abi);
+sbik_status sbik_pinv_abi(int m, int n, const sbik_real *A, const sbik_damping *d, sbik_real *Aplus,
+                          sbik_pinv_info *info, sbik_svd_work *work, sbik_abi abi);
 #define sbik_pinv(m, n, A, d, Aplus, info, work) \
     sbik_pinv_abi((m), (n), (A), (d), (Aplus), (info), (work), SBIK_ABI_OF(sbik_svd_work))
 

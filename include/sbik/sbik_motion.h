@@ -41,16 +41,16 @@ typedef struct {
     sbik_real qdot_before[SBIK_MAX_JOINTS]; /* the command of the period before it; the
                                              * previous acceleration is
                                              * (qdot - qdot_before) / dt */
-    uint32_t included;  /* tasks included in the previous choice (task bits) */
-    int has_choice;     /* 0: no previous choice, continuity does not act */
+    uint32_t included;                      /* tasks included in the previous choice (task bits) */
+    int has_choice;                         /* 0: no previous choice, continuity does not act */
 } sbik_motion_state;
 
 /* What the rules did in a step (sbik_report.motion). */
 enum {
-    SBIK_MOTION_KEPT = 1,     /* continuity kept the previous choice over reference §5's best */
-    SBIK_MOTION_ACCEL = 2,    /* the acceleration limits shortened the change (beta < 1) */
-    SBIK_MOTION_JERK = 4,     /* the jerk limits shortened it (gamma < 1) */
-    SBIK_MOTION_OVERRIDE = 8  /* a hard bound needed more change than the acceleration or
+    SBIK_MOTION_KEPT = 1,    /* continuity kept the previous choice over reference §5's best */
+    SBIK_MOTION_ACCEL = 2,   /* the acceleration limits shortened the change (beta < 1) */
+    SBIK_MOTION_JERK = 4,    /* the jerk limits shortened it (gamma < 1) */
+    SBIK_MOTION_OVERRIDE = 8 /* a hard bound needed more change than the acceleration or
                                * jerk limits allow and got it: some joint exceeds them */
 };
 

@@ -49,7 +49,7 @@ typedef enum {
 } sbik_overrun_policy;
 
 typedef struct {
-    uint64_t period_ns;          /* > 0 */
+    uint64_t period_ns; /* > 0 */
     sbik_overrun_policy policy;
     /* Trip the watchdog when this many consecutive cycles overran (>= 1);
      * 0 disables it. On tripping, the runner calls the stop callback once
@@ -59,10 +59,10 @@ typedef struct {
 
 /* Why sbik_rate_run returned. */
 typedef enum {
-    SBIK_RATE_NOT_RUN = 0,   /* not run yet */
-    SBIK_RATE_DONE = 1,      /* ran the number of cycles asked for */
-    SBIK_RATE_CALLBACK = 2,  /* the cycle callback asked to stop */
-    SBIK_RATE_WATCHDOG = 3   /* the watchdog tripped; the stop callback was called */
+    SBIK_RATE_NOT_RUN = 0,  /* not run yet */
+    SBIK_RATE_DONE = 1,     /* ran the number of cycles asked for */
+    SBIK_RATE_CALLBACK = 2, /* the cycle callback asked to stop */
+    SBIK_RATE_WATCHDOG = 3  /* the watchdog tripped; the stop callback was called */
 } sbik_rate_outcome;
 
 /* What the cycle callback is told about its cycle. */
@@ -78,29 +78,29 @@ typedef struct {
  * cycle; compute time is end - start; jitter is how much the time between
  * two consecutive starts differs from the time between their releases. */
 typedef struct {
-    uint64_t cycles;                /* cycles run (callback calls) */
-    uint64_t overruns;              /* cycles that ended after release + period */
-    uint64_t missed;                /* releases dropped by the SKIP policy */
+    uint64_t cycles;   /* cycles run (callback calls) */
+    uint64_t overruns; /* cycles that ended after release + period */
+    uint64_t missed;   /* releases dropped by the SKIP policy */
     uint64_t worst_lateness_ns;
-    uint64_t sum_lateness_ns;       /* sum over cycles, for the mean */
+    uint64_t sum_lateness_ns; /* sum over cycles, for the mean */
     uint64_t worst_compute_ns;
     uint64_t worst_jitter_ns;
-    uint32_t worst_compute_cycles;  /* by sbik_port_cycles; 0 when the port has none */
-    uint32_t consecutive_overruns;  /* current run of overruns */
+    uint32_t worst_compute_cycles; /* by sbik_port_cycles; 0 when the port has none */
+    uint32_t consecutive_overruns; /* current run of overruns */
     uint32_t worst_consecutive_overruns;
-    int watchdog_tripped;           /* 1 once the watchdog has tripped */
-    sbik_rate_outcome outcome;      /* of the last sbik_rate_run */
+    int watchdog_tripped;      /* 1 once the watchdog has tripped */
+    sbik_rate_outcome outcome; /* of the last sbik_rate_run */
 } sbik_rate_stats;
 
 /* The runner. Treat every field as private; read stats with
  * sbik_rate_get_stats. */
 typedef struct {
-    uint32_t abi_state;      /* SBIK_ABI_STATE_* (sbik_abi.h): first, for the guard */
+    uint32_t abi_state; /* SBIK_ABI_STATE_* (sbik_abi.h): first, for the guard */
     sbik_rate_config config;
-    int started;             /* the origin is set */
-    uint64_t origin_ns;      /* release 0 */
-    uint64_t next;           /* index of the next release */
-    uint64_t last_start_ns;  /* start of the previous cycle, for jitter */
+    int started;            /* the origin is set */
+    uint64_t origin_ns;     /* release 0 */
+    uint64_t next;          /* index of the next release */
+    uint64_t last_start_ns; /* start of the previous cycle, for jitter */
     uint64_t last_release_ns;
     int have_last;
     sbik_rate_stats stats;
@@ -149,8 +149,7 @@ void sbik_rate_get_stats(const sbik_rate *rate, sbik_rate_stats *stats);
  * SBIK_OK, or an error status to make the cycle actuate qdot = 0.
  */
 typedef sbik_status (*sbik_controller_update_fn)(void *user, sbik_solver *solver,
-                                                 const sbik_real *q,
-                                                 const sbik_rate_tick *tick);
+                                                 const sbik_real *q, const sbik_rate_tick *tick);
 
 /* Send the joint reference q_des (n) and velocity qdot (n) to the robot.
  * On a safe stop qdot is all zero (and q_des unchanged), or the ramp's
@@ -159,19 +158,19 @@ typedef void (*sbik_controller_actuate_fn)(void *user, int n, const sbik_real *q
                                            const sbik_real *qdot);
 
 typedef struct {
-    uint32_t abi_state;                  /* SBIK_ABI_STATE_* (sbik_abi.h): first, for the guard */
+    uint32_t abi_state; /* SBIK_ABI_STATE_* (sbik_abi.h): first, for the guard */
     sbik_solver *solver;
     int n;
-    sbik_real dt;                        /* step length, seconds */
+    sbik_real dt; /* step length, seconds */
     sbik_controller_update_fn update;
     sbik_controller_actuate_fn actuate;
     void *user;
-    sbik_real q_des[SBIK_MAX_JOINTS];    /* integrated joint reference */
-    sbik_real qdot[SBIK_MAX_JOINTS];     /* last commanded velocity */
-    sbik_report report;                  /* of the last step */
-    sbik_status last_status;             /* of the last update or step */
-    uint64_t failures;                   /* cycles that actuated qdot = 0 */
-    int safe_stops;                      /* watchdog stops */
+    sbik_real q_des[SBIK_MAX_JOINTS]; /* integrated joint reference */
+    sbik_real qdot[SBIK_MAX_JOINTS];  /* last commanded velocity */
+    sbik_report report;               /* of the last step */
+    sbik_status last_status;          /* of the last update or step */
+    uint64_t failures;                /* cycles that actuated qdot = 0 */
+    int safe_stops;                   /* watchdog stops */
 } sbik_controller;
 
 /*
@@ -185,12 +184,10 @@ typedef struct {
  * solver was refused: nothing is written but the refusal mark, and the
  * controller's later calls return SBIK_ERR_CONFIG too.
  */
-sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver,
-                                     const sbik_real *q0, sbik_real dt,
-                                     sbik_controller_update_fn update,
-                                     sbik_controller_actuate_fn actuate, void *user,
-                                     sbik_abi abi);
-#define sbik_controller_init(ctl, solver, q0, dt, update, actuate, user) \
+sbik_status sbik_controller_init_abi(sbik_controller *ctl, sbik_solver *solver, const sbik_real *q0,
+                                     sbik_real dt, sbik_controller_update_fn update,
+                                     sbik_controller_actuate_fn actuate, void *user, sbik_abi abi);
+#define sbik_controller_init(ctl, solver, q0, dt, update, actuate, user)               \
     sbik_controller_init_abi((ctl), (solver), (q0), (dt), (update), (actuate), (user), \
                              SBIK_ABI_OF(sbik_controller))
 
@@ -212,8 +209,7 @@ void sbik_controller_safe_stop(sbik_controller *ctl);
  * command of the solver's motion rules, with no previous acceleration; the
  * previous choice is kept. Returns SBIK_OK, SBIK_ERR_NULL,
  * SBIK_ERR_NONFINITE (nothing changed) or the solver's refusal. */
-sbik_status sbik_controller_resync(sbik_controller *ctl, const sbik_real *q,
-                                   const sbik_real *qdot);
+sbik_status sbik_controller_resync(sbik_controller *ctl, const sbik_real *q, const sbik_real *qdot);
 
 /* Run the controller on rate for up to cycles cycles. When the watchdog
  * trips, the stop ramps to rest (safe stops one period apart on the

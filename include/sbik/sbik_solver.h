@@ -78,12 +78,12 @@ void sbik_params_default(sbik_params *params);
 /* A scalar set-based task (reference §3.2): hard bounds, activation thresholds,
  * gain and hysteresis band, all in the task's own units. */
 typedef struct {
-    sbik_real min;   /* sigma_min, may be -INFINITY */
-    sbik_real max;   /* sigma_max, may be +INFINITY; min <= amin < amax <= max */
-    sbik_real amin;  /* lower activation threshold (= min: no lower bearing area) */
-    sbik_real amax;  /* upper activation threshold (= max: no upper bearing area) */
-    sbik_real gain;  /* lambda >= 0; 0 freezes the task when it is included */
-    sbik_real hyst;  /* hysteresis band h >= 0 */
+    sbik_real min;  /* sigma_min, may be -INFINITY */
+    sbik_real max;  /* sigma_max, may be +INFINITY; min <= amin < amax <= max */
+    sbik_real amin; /* lower activation threshold (= min: no lower bearing area) */
+    sbik_real amax; /* upper activation threshold (= max: no upper bearing area) */
+    sbik_real gain; /* lambda >= 0; 0 freezes the task when it is included */
+    sbik_real hyst; /* hysteresis band h >= 0 */
 } sbik_set_spec;
 
 /* How candidates are built (reference §4). */
@@ -114,9 +114,9 @@ typedef enum {
     /* The motion rules (sbik_motion.h), after alpha: the last rule that
      * shortened the command. Selection continuity changes the choice, not
      * the length, and is reported in sbik_report.motion. */
-    SBIK_LIMIT_ACCEL = 3,       /* limit_index: the joint whose acceleration limit set beta */
-    SBIK_LIMIT_JERK = 4,        /* limit_index: the joint whose jerk limit set gamma */
-    SBIK_LIMIT_BRAKING = 5      /* limit_index: the set-based task whose braking bound needed
+    SBIK_LIMIT_ACCEL = 3,  /* limit_index: the joint whose acceleration limit set beta */
+    SBIK_LIMIT_JERK = 4,   /* limit_index: the joint whose jerk limit set gamma */
+    SBIK_LIMIT_BRAKING = 5 /* limit_index: the set-based task whose braking bound needed
                                  * more change than the limits allow, and got it (a joint
                                  * speed limit that did so reads SBIK_LIMIT_JOINT_SPEED) */
 } sbik_limiter;
@@ -124,22 +124,22 @@ typedef enum {
 /* What a step did (reference §7). Task masks have bit t for task t (priority
  * order, from 0, the order they were added in). */
 typedef struct {
-    uint32_t active;       /* active set-based tasks */
-    uint32_t included;     /* active tasks included in the chosen candidate */
-    uint32_t violated;     /* active tasks the chosen candidate does not keep valid */
-    uint32_t mask;         /* chosen candidate over the enumerated tasks */
-    int enumerated;        /* min(k, K): active tasks enumerated */
-    int candidates;        /* candidates evaluated, 2^enumerated */
-    int saturated;         /* 1: more than K active tasks; the extras were included */
-    sbik_real alpha;       /* reference §6 scale applied (1 when off) */
-    sbik_limiter limiter;  /* what set alpha (SBIK_LIMIT_NONE when alpha = 1) */
-    int limit_index;       /* the joint or task of limiter; -1 with SBIK_LIMIT_NONE */
-    int singular_met;      /* 1: some SVD ran this step, min_singular is its smallest value */
-    sbik_real min_singular;/* smallest singular value met by any SVD of the step; 0 and
+    uint32_t active;        /* active set-based tasks */
+    uint32_t included;      /* active tasks included in the chosen candidate */
+    uint32_t violated;      /* active tasks the chosen candidate does not keep valid */
+    uint32_t mask;          /* chosen candidate over the enumerated tasks */
+    int enumerated;         /* min(k, K): active tasks enumerated */
+    int candidates;         /* candidates evaluated, 2^enumerated */
+    int saturated;          /* 1: more than K active tasks; the extras were included */
+    sbik_real alpha;        /* reference §6 scale applied (1 when off) */
+    sbik_limiter limiter;   /* what set alpha (SBIK_LIMIT_NONE when alpha = 1) */
+    int limit_index;        /* the joint or task of limiter; -1 with SBIK_LIMIT_NONE */
+    int singular_met;       /* 1: some SVD ran this step, min_singular is its smallest value */
+    sbik_real min_singular; /* smallest singular value met by any SVD of the step; 0 and
                             * meaningless when singular_met is 0 (print "none") */
-    int damped;            /* 1: some pseudoinverse of the step damped or dropped a value */
+    int damped;             /* 1: some pseudoinverse of the step damped or dropped a value */
     signed char side[SBIK_MAX_TASKS]; /* -1, 0, +1 for set-based tasks; 0 for equality */
-    sbik_motion_report motion; /* what the motion rules did (sbik_motion.h); with them,
+    sbik_motion_report motion;        /* what the motion rules did (sbik_motion.h); with them,
                                 * violated is recomputed on the final qdot */
 } sbik_report;
 
@@ -152,12 +152,12 @@ const char *sbik_limiter_str(sbik_limiter limiter);
  * Multiplied by the per-unit instruction costs of the README's table these
  * bound a step's instructions (tools/bench/bound.h). */
 typedef struct {
-    long candidates;       /* leaves of the candidate tree */
-    long pinvs;            /* pseudoinverses (SVDs) of one step */
-    long projector_rows;   /* task rows folded into projectors, summed over the tree */
-    long pinv_rows;        /* rows of every pseudoinverse (the tasks' own and the
+    long candidates;     /* leaves of the candidate tree */
+    long pinvs;          /* pseudoinverses (SVDs) of one step */
+    long projector_rows; /* task rows folded into projectors, summed over the tree */
+    long pinv_rows;      /* rows of every pseudoinverse (the tasks' own and the
                             * projectors'), summed */
-    long svd_pairs;        /* column pairs one Jacobi sweep rotates, summed over the
+    long svd_pairs;      /* column pairs one Jacobi sweep rotates, summed over the
                             * pseudoinverses: r (r - 1) / 2 for r = min(rows, n); a
                             * step's rotations are at most SBIK_SVD_MAX_SWEEPS times this */
 } sbik_work_bound;
@@ -174,31 +174,31 @@ typedef struct {
 #define SBIK_SZ_I_(count) SBIK_PADDED((size_t)(count) * sizeof(int))
 #define SBIK_SZ_P_(count) SBIK_PADDED((size_t)(count) * sizeof(void *))
 #define SBIK_SZ_U_(count) SBIK_PADDED((size_t)(count) * sizeof(uint32_t))
-#define SBIK_SZ_TASK_ \
-    (SBIK_SZ_I_(2) + SBIK_SZ_R_(1) + SBIK_SZ_R_(6) + \
+#define SBIK_SZ_TASK_                                                                        \
+    (SBIK_SZ_I_(2) + SBIK_SZ_R_(1) + SBIK_SZ_R_(6) +                                         \
      SBIK_SZ_R_(SBIK_MAX_TASK_ROWS * SBIK_MAX_JOINTS) + 2 * SBIK_SZ_R_(SBIK_MAX_TASK_ROWS) + \
      SBIK_SZ_R_(1) + SBIK_SZ_I_(3))
-#define SBIK_SZ_PLAN_ \
-    (SBIK_SZ_I_(5 * SBIK_MAX_TASKS + 3) + SBIK_SZ_I_(SBIK_MAX_TASKS) + \
-     SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_P_(SBIK_MAX_TASKS) + \
-     SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + \
-     SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_U_(2 * SBIK_MAX_JOINTS))
-#define SBIK_SZ_PREFIX_ \
+#define SBIK_SZ_PLAN_                                                                            \
+    (SBIK_SZ_I_(5 * SBIK_MAX_TASKS + 3) + SBIK_SZ_I_(SBIK_MAX_TASKS) +                           \
+     SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_P_(SBIK_MAX_TASKS) +  \
+     SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
+     SBIK_SZ_U_(2 * SBIK_MAX_JOINTS))
+#define SBIK_SZ_PREFIX_                                                                        \
     (SBIK_SZ_PLAN_ + 2 * SBIK_SZ_P_(SBIK_MAX_TASKS + 1) + 2 * SBIK_SZ_I_(SBIK_MAX_TASKS + 1) + \
      2 * (SBIK_SZ_I_(2) + SBIK_SZ_P_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_JOINTS)))
-#define SBIK_SZ_MOTION_ \
+#define SBIK_SZ_MOTION_                                                \
     (SBIK_SZ_R_(1) + SBIK_SZ_I_(2) + 3 * SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
      SBIK_PADDED(sizeof(sbik_motion_state)))
-#define SBIK_SOLVER_SIZE \
-    (SBIK_SZ_U_(1) + SBIK_SZ_I_(6) + SBIK_SZ_R_(4) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
-     SBIK_SZ_P_(2) + SBIK_MAX_TASKS * SBIK_SZ_TASK_ + SBIK_PADDED(SBIK_MAX_TASKS) + \
-     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS) + \
-     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_JOINTS) + \
-     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS) + \
-     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS * SBIK_MAX_JOINTS) + \
-     SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS) + \
-     SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)) + SBIK_SZ_MOTION_ + \
-     SBIK_SZ_I_(1 + 2 * SBIK_MAX_TASKS) + \
+#define SBIK_SOLVER_SIZE                                                                           \
+    (SBIK_SZ_U_(1) + SBIK_SZ_I_(6) + SBIK_SZ_R_(4) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_P_(2) + \
+     SBIK_MAX_TASKS * SBIK_SZ_TASK_ + SBIK_PADDED(SBIK_MAX_TASKS) +                                \
+     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS) +                                             \
+     SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_JOINTS) +                                                \
+     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS) +                                          \
+     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS * SBIK_MAX_JOINTS) +                        \
+     SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS) +             \
+     SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)) + SBIK_SZ_MOTION_ +                      \
+     SBIK_SZ_I_(1 + 2 * SBIK_MAX_TASKS) +                                                          \
      SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS))
 
 /* The solver: SBIK_SOLVER_SIZE bytes of caller-owned storage, aligned for
@@ -245,8 +245,8 @@ sbik_status sbik_solver_add_set(sbik_solver *solver, const sbik_set_spec *spec, 
  * Either all are added or none. first_id (may be NULL) receives the index of
  * joint 0's task; feed them with sbik_solver_feed_joint_limits. */
 sbik_status sbik_solver_add_joint_limits(sbik_solver *solver, const sbik_real *qmin,
-                                         const sbik_real *qmax, sbik_real margin,
-                                         sbik_real gain, sbik_real hyst, int *first_id);
+                                         const sbik_real *qmax, sbik_real margin, sbik_real gain,
+                                         sbik_real hyst, int *first_id);
 
 /* reference §6 step safety on (1, the default) or off (0: exactly the paper).
  * The scale protects every set-based task that the chosen candidate keeps
@@ -348,12 +348,10 @@ sbik_status sbik_solver_feed_equality(sbik_solver *solver, int id, const sbik_re
                                       const sbik_real *error, const sbik_real *ff);
 
 /* Set-based task id: its Jacobian row J (n) and value sigma. */
-sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J,
-                                 sbik_real sigma);
+sbik_status sbik_solver_feed_set(sbik_solver *solver, int id, const sbik_real *J, sbik_real sigma);
 
 /* The n joint-limit tasks starting at first_id: J = unit rows, sigma = q[i]. */
-sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id,
-                                          const sbik_real *q);
+sbik_status sbik_solver_feed_joint_limits(sbik_solver *solver, int first_id, const sbik_real *q);
 
 /*
  * One control step of length dt > 0 (seconds; used by reference §6). Writes the

@@ -33,20 +33,20 @@ typedef enum {
     SBIK_OK = 0,
 
     /* "You called it wrong": API and configuration errors. */
-    SBIK_ERR_NULL = -1,          /* a required pointer is NULL */
-    SBIK_ERR_SIZE = -2,          /* a dimension is zero, negative or over its cap */
-    SBIK_ERR_NONFINITE = -3,     /* NaN or Inf in an input */
-    SBIK_ERR_BOUNDS = -4,        /* set bounds or thresholds out of order */
-    SBIK_ERR_GAIN = -5,          /* a gain or band is negative, zero or not finite where it must not be */
-    SBIK_ERR_PARAM = -6,         /* a solver parameter is out of its range */
-    SBIK_ERR_TOO_MANY_TASKS = -7,/* more tasks than SBIK_MAX_TASKS */
-    SBIK_ERR_TASK_ID = -8,       /* no such task, or a task of the other kind */
-    SBIK_ERR_MISSING_DATA = -9,  /* a task was not given its data this step */
-    SBIK_ERR_DT = -10,           /* step length not finite and positive */
-    SBIK_ERR_STATE = -11,        /* call out of order (e.g. no joints configured) */
-    SBIK_ERR_CONFIG = -12,       /* the caller was compiled with other limits, scalar type or
+    SBIK_ERR_NULL = -1,      /* a required pointer is NULL */
+    SBIK_ERR_SIZE = -2,      /* a dimension is zero, negative or over its cap */
+    SBIK_ERR_NONFINITE = -3, /* NaN or Inf in an input */
+    SBIK_ERR_BOUNDS = -4,    /* set bounds or thresholds out of order */
+    SBIK_ERR_GAIN = -5,  /* a gain or band is negative, zero or not finite where it must not be */
+    SBIK_ERR_PARAM = -6, /* a solver parameter is out of its range */
+    SBIK_ERR_TOO_MANY_TASKS = -7, /* more tasks than SBIK_MAX_TASKS */
+    SBIK_ERR_TASK_ID = -8,        /* no such task, or a task of the other kind */
+    SBIK_ERR_MISSING_DATA = -9,   /* a task was not given its data this step */
+    SBIK_ERR_DT = -10,            /* step length not finite and positive */
+    SBIK_ERR_STATE = -11,         /* call out of order (e.g. no joints configured) */
+    SBIK_ERR_CONFIG = -12,        /* the caller was compiled with other limits, scalar type or
                                   * version than the library: nothing was written */
-    SBIK_ERR_RANGE = -13,        /* a finite input outside the documented magnitude range */
+    SBIK_ERR_RANGE = -13,         /* a finite input outside the documented magnitude range */
 
     /* Usable but degraded outcomes. */
     SBIK_WARN_NOT_CONVERGED = 1, /* an SVD hit its sweep cap; its best result was used */

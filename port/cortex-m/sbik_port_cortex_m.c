@@ -49,19 +49,19 @@
 /* NOLINTBEGIN(performance-no-int-to-ptr): a memory-mapped register is an
  * integer address by definition; the cast is the only way to reach it. */
 #define REG(addr) (*(volatile uint32_t *)(addr))
-#define SYST_CSR REG(0xE000E010u)   /* SysTick control and status */
-#define SYST_RVR REG(0xE000E014u)   /* reload value */
-#define SYST_CVR REG(0xE000E018u)   /* current value (counts down) */
+#define SYST_CSR REG(0xE000E010u) /* SysTick control and status */
+#define SYST_RVR REG(0xE000E014u) /* reload value */
+#define SYST_CVR REG(0xE000E018u) /* current value (counts down) */
 #define SCB_CPUID REG(0xE000ED00u)
-#define SCB_ICSR REG(0xE000ED04u)   /* bit 26: SysTick pending */
-#define SCB_DEMCR REG(0xE000EDFCu)  /* bit 24: TRCENA, enables the DWT */
-#define DWT_CTRL REG(0xE0001000u)   /* bit 0: CYCCNTENA; bit 25: NOCYCCNT */
+#define SCB_ICSR REG(0xE000ED04u)  /* bit 26: SysTick pending */
+#define SCB_DEMCR REG(0xE000EDFCu) /* bit 24: TRCENA, enables the DWT */
+#define DWT_CTRL REG(0xE0001000u)  /* bit 0: CYCCNTENA; bit 25: NOCYCCNT */
 #define DWT_CYCCNT REG(0xE0001004u)
-#define DWT_LAR REG(0xE0001FB0u)    /* software lock (Cortex-M7) */
+#define DWT_LAR REG(0xE0001FB0u) /* software lock (Cortex-M7) */
 
 #define SYST_ENABLE 1u
 #define SYST_TICKINT 2u
-#define SYST_CLKSOURCE 4u          /* processor clock */
+#define SYST_CLKSOURCE 4u /* processor clock */
 #define ICSR_PENDSTSET (1u << 26)
 
 static volatile uint64_t tick_count;

@@ -83,22 +83,23 @@ unsigned sbik_posix_realtime(int priority, char *msg, size_t len)
     rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
     if (rc != 0) {
         missing |= SBIK_POSIX_NO_FIFO;
-        (void)snprintf(fifo_text, sizeof fifo_text,
-                 "SCHED_FIFO %d refused (%s): run as root, or grant CAP_SYS_NICE or an rtprio limit",
-                 priority, strerror(rc));
+        (void)snprintf(
+            fifo_text, sizeof fifo_text,
+            "SCHED_FIFO %d refused (%s): run as root, or grant CAP_SYS_NICE or an rtprio limit",
+            priority, strerror(rc));
     }
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
         missing |= SBIK_POSIX_NO_MLOCK;
         (void)snprintf(lock_text, sizeof lock_text,
-                 "mlockall refused (%s): grant CAP_IPC_LOCK or raise the memlock limit",
-                 strerror(errno));
+                       "mlockall refused (%s): grant CAP_IPC_LOCK or raise the memlock limit",
+                       strerror(errno));
     }
     if (msg != NULL && len > 0) {
         if (missing == 0) {
             (void)snprintf(msg, len, "SCHED_FIFO priority %d, memory locked", priority);
         } else {
             (void)snprintf(msg, len, "%s%s%s; running without them", fifo_text,
-                     (fifo_text[0] && lock_text[0]) ? "; " : "", lock_text);
+                           (fifo_text[0] && lock_text[0]) ? "; " : "", lock_text);
         }
     }
     return missing;

@@ -17,8 +17,8 @@ extern "C" {
 #endif
 
 /* Bits of sbik_posix_realtime's result: what could not be had. */
-#define SBIK_POSIX_NO_FIFO 1u   /* SCHED_FIFO refused (no CAP_SYS_NICE / rtprio limit) */
-#define SBIK_POSIX_NO_MLOCK 2u  /* mlockall refused (no CAP_IPC_LOCK / memlock limit) */
+#define SBIK_POSIX_NO_FIFO 1u  /* SCHED_FIFO refused (no CAP_SYS_NICE / rtprio limit) */
+#define SBIK_POSIX_NO_MLOCK 2u /* mlockall refused (no CAP_IPC_LOCK / memlock limit) */
 
 /*
  * Ask for SCHED_FIFO at priority (1..99, clamped to what the system allows)
