@@ -171,10 +171,26 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
 /* One definition, two instances: a 3-row task (position, orientation) on
  * 7 joints, the fold of every 7-DOF arm's period, with its sizes known to
  * the compiler, and every other size. */
+#if defined(__GNUC__) && !defined(__clang__)
+/* peel-loops: GCC's -O2 unrolls a loop of constant count only where that
+ * does not grow the code; the 3-row LQ's loops (3 reflections, tails 7, 6
+ * and 5 long) would stay loops with their counters and tests */
+#define LQ_UNROLLED __attribute__((noinline, optimize("peel-loops")))
+#elif defined(__GNUC__)
+#define LQ_UNROLLED __attribute__((noinline))
+#else
+#define LQ_UNROLLED
+#endif
+static LQ_UNROLLED int lq_3x7(const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
+                              sbik_real *noise2)
+{
+    return lq_of(3, 7, W, H, Q, Lt, noise2);
+}
+
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
             sbik_real *noise2)
 {
-    if (rows == 3 && n == 7) return lq_of(3, 7, W, H, Q, Lt, noise2);
+    if (rows == 3 && n == 7) return lq_3x7(W, H, Q, Lt, noise2);
     return lq_of(rows, n, W, H, Q, Lt, noise2);
 }
 
@@ -188,10 +204,9 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
  * ||W|| = (k + n) eps cond(L) s_min of W's; delta = 4 (k + n) eps
  * cond(L), with cond(L) <= ||L||_F ||L^-1||_F, covers both.
  */
-sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
+static LQ_INLINE sbik_real bound_of(int k, int ld, int n, const sbik_real *Lt)
 {
     sbik_real x[SBIK_MAX_TASK_ROWS], inv2 = 0, l2 = 0;
-    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
     for (int j = 0; j < k; j++) {
         if (Lt[j * ld + j] == 0) return 0;
         for (int i = 0; i <= j; i++) l2 += Lt[i * ld + j] * Lt[i * ld + j];
@@ -211,6 +226,19 @@ sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
     sbik_real delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
     if (!(delta <= SBIK_R(0.25))) return 0;
     return (1 - delta) / inv;
+}
+
+/* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ. */
+static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
+{
+    return bound_of(3, 3, 7, Lt);
+}
+
+sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
+{
+    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
+    if (k == 3 && ld == 3 && n == 7) return bound_3x7(Lt);
+    return bound_of(k, ld, n, Lt);
 }
 
 void sbik_lq_map(int k, int n, const sbik_real *Q, const sbik_real *u, sbik_real *v)
