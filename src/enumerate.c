@@ -486,6 +486,17 @@ typedef struct {
     sbik_real drop2, eps2;  /* tol^2 (tol >= SBIK_SINGULAR_MIN), eps^2 */
 } fold_limits;
 
+/* What the walk knows of the step's smallest singular value beside
+ * out->min_singular: the smallest square of the closed forms, and the
+ * one factor L of a row-space fold whose SVD is put off (hold_smallest). */
+typedef struct {
+    sbik_real min_s2;
+    int held;            /* Lt, rows, low, high hold an L */
+    int rows;            /* L is rows x rows, full rank */
+    sbik_real low, high; /* its interval (sbik_lq_singular_interval) */
+    sbik_real Lt[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS];
+} smallest_seen;
+
 /* Within the input range (sbik_solver.h) the squares of the closed forms
  * need no scaling. Above: a projected row is at most its Jacobian row,
  * n * SBIK_INPUT_MAX^2, far inside the safe band. Below: the step's tol is
@@ -647,14 +658,72 @@ static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_k
     f->nvec++;
 }
 
+/* Whether a singular value of at least low may still lower what the step
+ * reports. */
+static int may_lower(const smallest_seen *seen, sbik_real low, const sbik_outcome *out)
+{
+    return low < out->min_singular && low * low < seen->min_s2;
+}
+
+/* The smallest singular value of the full-rank L (L^T in Lt, rows x rows)
+ * by the SVD of reference §2, into out: what the SVD of W reports, to its
+ * accuracy. */
+static void report_smallest_of(sbik_solver_impl *s, int rows, const sbik_real *Lt,
+                               sbik_outcome *out)
+{
+    sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);
+    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    if (SBIK_FAILED(st)) return; /* cannot happen: L is finite and in range */
+    for (int j = 0; j < rows; j++) {
+        if (s->svd.s[j] < out->min_singular) out->min_singular = s->svd.s[j];
+    }
+}
+
+/*
+ * An undamped fold's full-rank L, whose smallest singular value lies in
+ * [low, high] and may be the step's least: only that value is wanted (the
+ * fold is Q's rows either way), and most such L are beaten by a later
+ * candidate's, which folds more rows above. So one L is held, its SVD put
+ * off: a new one whose interval lies above the held one's cannot be the
+ * least and is forgotten, one below replaces it, and where they overlap
+ * the new one's SVD runs now and the held one stays while it may still be
+ * the least. finish_smallest runs the held one's SVD at the step's end.
+ * The step reports the value it reported with every such SVD run at once:
+ * the least L is SVD'd, or beaten by one that is.
+ */
+static void hold_smallest(sbik_solver_impl *s, int rows, const sbik_real *Lt, sbik_real low,
+                          sbik_real high, smallest_seen *seen, sbik_outcome *out)
+{
+    if (seen->held && low >= seen->high) return;
+    if (seen->held && seen->low < high) {
+        report_smallest_of(s, rows, Lt, out);
+        seen->held = may_lower(seen, seen->low, out);
+        return;
+    }
+    seen->held = 1;
+    seen->rows = rows;
+    seen->low = low;
+    seen->high = high;
+    memcpy(seen->Lt, Lt, (size_t)(rows * rows) * sizeof *Lt);
+}
+
+/* The held L's SVD, where it may still lower the step's least value. */
+static void finish_smallest(sbik_solver_impl *s, const smallest_seen *seen, sbik_outcome *out)
+{
+    if (seen->held && may_lower(seen, seen->low, out)) {
+        report_smallest_of(s, seen->rows, seen->Lt, out);
+    }
+}
+
 /*
  * The fold of a wide W (3 <= rows < n, in s->stack) by its row space
  * (rowspace.c, reference §4): P W = L Q, Q's rows orthonormal, W's
  * singular values L's, the k rows found within rounding of the span of
  * the others zero singular values (dropped, when tol shows it). Where the
- * bound of L's smallest singular value shows the k others undamped, and
- * this fold cannot change the step's smallest singular value, the fold is
- * Q's k rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs; otherwise
+ * bound of L's smallest singular value shows the k others undamped, the
+ * fold is Q's k rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs
+ * (where the fold may lower the step's smallest singular value, L is
+ * held for that value: hold_smallest); otherwise
  * the SVD of the small L^T, its values classified as W's would be, and the
  * vectors Q^T u_j (Q's rows again when all are undamped). Returns 0 (f
  * untouched) where the LQ cannot be trusted at W's scale, the rounding
@@ -665,7 +734,7 @@ static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_k
 __attribute__((noinline)) /* kept out of the walk it would crowd (registers, code) */
 #endif
 static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
-                            const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
+                            smallest_seen *seen, sbik_fold *f, sbik_outcome *out)
 {
     int n = s->n;
     sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
@@ -673,13 +742,15 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
     if (!fits || rows >= n) return 0;
     int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
     if (k < 0 || !(noise2 <= d->tol * d->tol)) return 0;
-    sbik_real low = k > 0 ? sbik_lq_min_singular_bound(k, rows, n, Lt) : d->eps;
+    sbik_real low = d->eps, high = SBIK_REAL_MAX;
+    if (k > 0) sbik_lq_singular_interval(k, rows, n, Lt, &low, &high);
     if (k < rows) { /* the rounding rows: zero singular values, dropped */
         out->min_singular = 0;
         out->damped = 1;
     }
-    int may_lower = low < out->min_singular && low * low < *min_s2;
-    if (!sbik_damping_acts(d, low) && !may_lower) {
+    if (!sbik_damping_acts(d, low)) {
+        /* (k < rows set the least to 0, which nothing lowers) */
+        if (k == rows && may_lower(seen, low, out)) hold_smallest(s, rows, Lt, low, high, seen, out);
         for (int j = 0; j < k; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
         return 1;
     }
@@ -707,12 +778,13 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
 
 /* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
  * s->stack unless have_W (velocity_and_rows made it), its singular values
- * (recorded in out; the smallest square of the closed forms in *min_s2)
+ * (recorded in out; the smallest square of the closed forms and a held L
+ * in *seen)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
  * fold. The closed forms for one and two rows are chosen here. */
 static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fold_limits *lim, int rows,
                          const sbik_real *J, sbik_vec_shape row, const sbik_real *Nin, int nkind,
-                         int have_W, sbik_fold *f, sbik_real *min_s2, sbik_outcome *out)
+                         int have_W, sbik_fold *f, smallest_seen *seen, sbik_outcome *out)
 {
     const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
@@ -730,7 +802,7 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
         }
         for (int r = 0; r < rows; r++) {
             sbik_real s2 = norm2[r];
-            if (s2 < *min_s2) *min_s2 = s2;
+            if (s2 < seen->min_s2) seen->min_s2 = s2;
             gain_kind kind = classify_gain(d, s2, lim->drop2, lim->eps2, out);
             sbik_real damped = kind == GAIN_DAMPED ? sbik_damping_fraction(d, sbik_sqrt(s2)) / s2 : 0;
             fold_add(f, W + r * n, kind, 1 / s2, damped);
@@ -738,7 +810,7 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
         return;
     }
 
-    if (fold_by_rowspace(s, d, rows, min_s2, f, out)) return;
+    if (fold_by_rowspace(s, d, rows, seen, f, out)) return;
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
@@ -803,7 +875,7 @@ typedef struct {
     const sbik_tree *tree;
     const sbik_prefix_plan *plan;
     fold_limits lim;
-    sbik_real min_s2;       /* smallest squared singular value of the closed forms */
+    smallest_seen seen;     /* the closed forms' smallest square, a held L */
     sbik_fold *fold;        /* the fold being built */
     sbik_fold *pending;     /* the exact fold above the last live level, not applied */
     int pending_live;       /* pending holds the fold the last live level needs */
@@ -864,7 +936,7 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     if (!builds) return; /* nothing below moves: no projector needed */
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
-                 &w->min_s2, w->out);
+                 &w->seen, w->out);
     int orthogonal = st->kind != SBIK_PROJ_GENERAL;
     if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
         st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
@@ -901,7 +973,8 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
     w->lim.d = sbik_solver_damping(s);
     w->lim.drop2 = w->lim.d.tol * w->lim.d.tol;
     w->lim.eps2 = w->lim.d.eps * w->lim.d.eps;
-    w->min_s2 = out->min_singular * out->min_singular;
+    w->seen.min_s2 = out->min_singular * out->min_singular;
+    w->seen.held = 0;
     w->fold = &s->prefix.folds[0];
     w->pending = &s->prefix.folds[1];
     w->pending_live = 0;
@@ -959,7 +1032,8 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
         }
         keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);
     }
-    sbik_real min_sv = sbik_sqrt(w.min_s2);
+    finish_smallest(s, &w.seen, out);
+    sbik_real min_sv = sbik_sqrt(w.seen.min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
 }
 

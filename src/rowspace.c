@@ -196,19 +196,28 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
 
 /*
  * ||L^-1||_F >= ||L^-1||_2 = 1 / s_min, so 1 / ||L^-1||_F <= s_min, and
- * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it.
- * The columns of X = (L^T)^-1 (upper triangular) by back substitution.
- * Rounding: the computed X is within about k eps cond(L) of the exact
- * one (a triangular inverse, Higham, "Accuracy and Stability of Numerical
- * Algorithms", ch. 8), and L's singular values within about (k + n) eps
- * ||W|| = (k + n) eps cond(L) s_min of W's; delta = 4 (k + n) eps
- * cond(L), with cond(L) <= ||L||_F ||L^-1||_F, covers both.
+ * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it:
+ * s_min <= sqrt(k) / ||L^-1||_F. A triangular L's eigenvalues are its
+ * diagonal, and no eigenvalue is below s_min in modulus: s_min <= min_i
+ * |L_ii| too (often the tighter one after pivoting, which leaves the
+ * smallest pivot last). The columns of X = (L^T)^-1 (upper triangular) by
+ * back substitution. Rounding: the computed X is within about k eps
+ * cond(L) of the exact one (a triangular inverse, Higham, "Accuracy and
+ * Stability of Numerical Algorithms", ch. 8), and L's singular values (and
+ * the Jacobi's values of L) within about (k + n) eps ||W|| = (k + n) eps
+ * cond(L) s_min of W's; delta = 4 (k + n) eps cond(L), with cond(L) <=
+ * ||L||_F ||L^-1||_F, covers both, on either side.
  */
-static LQ_INLINE sbik_real bound_of(int k, int ld, int n, const sbik_real *Lt)
+static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
+                                  sbik_real *high)
 {
-    sbik_real x[SBIK_MAX_TASK_ROWS], inv2 = 0, l2 = 0;
+    sbik_real x[SBIK_MAX_TASK_ROWS], inv2 = 0, l2 = 0, pivot = SBIK_REAL_MAX;
+    *low = 0;
+    *high = SBIK_REAL_MAX; /* true of any matrix: no bound claimed */
     for (int j = 0; j < k; j++) {
-        if (Lt[j * ld + j] == 0) return 0;
+        if (Lt[j * ld + j] == 0) return;
+        sbik_real p = sbik_fabs(Lt[j * ld + j]);
+        if (p < pivot) pivot = p;
         for (int i = 0; i <= j; i++) l2 += Lt[i * ld + j] * Lt[i * ld + j];
     }
     for (int j = 0; j < k; j++) {
@@ -221,24 +230,39 @@ static LQ_INLINE sbik_real bound_of(int k, int ld, int n, const sbik_real *Lt)
             inv2 += x[i] * x[i];
         }
     }
-    if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return 0;
+    if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return;
     sbik_real inv = sbik_sqrt(inv2);
     sbik_real delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
-    if (!(delta <= SBIK_R(0.25))) return 0;
-    return (1 - delta) / inv;
+    if (!(delta <= SBIK_R(0.25))) return;
+    sbik_real frobenius = sbik_sqrt((sbik_real)k) / inv;
+    *low = (1 - delta) / inv;
+    *high = (frobenius < pivot ? frobenius : pivot) * (1 + delta);
 }
 
 /* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ. */
-static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
+static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_real *high)
 {
-    return bound_of(3, 3, 7, Lt);
+    interval_of(3, 3, 7, Lt, low, high);
+}
+
+void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
+                               sbik_real *high)
+{
+    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) {
+        *low = 0;
+        *high = SBIK_REAL_MAX;
+    } else if (k == 3 && ld == 3 && n == 7) {
+        interval_3x7(Lt, low, high);
+    } else {
+        interval_of(k, ld, n, Lt, low, high);
+    }
 }
 
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
 {
-    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
-    if (k == 3 && ld == 3 && n == 7) return bound_3x7(Lt);
-    return bound_of(k, ld, n, Lt);
+    sbik_real low, high;
+    sbik_lq_singular_interval(k, ld, n, Lt, &low, &high);
+    return low;
 }
 
 void sbik_lq_map(int k, int n, const sbik_real *Q, const sbik_real *u, sbik_real *v)

@@ -36,6 +36,14 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
  * 1 / (16 (k + n) eps). Never NaN. */
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt);
 
+/* An interval [*low, *high] that holds the smallest singular value of L Q
+ * (as sbik_lq_min_singular_bound: *low is that bound) and the value the
+ * Jacobi SVD of L finds for it, to the rounding delta covers: *high =
+ * min(sqrt(k) / ||L^-1||_F, min_i |L_ii|) (1 + delta). With no bound
+ * (a zero pivot, ...) [0, SBIK_REAL_MAX]. */
+void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
+                               sbik_real *high);
+
 /* v (n) = Q^T u for Q's first k rows and u's first k entries. */
 void sbik_lq_map(int k, int n, const sbik_real *Q, const sbik_real *u, sbik_real *v);
 

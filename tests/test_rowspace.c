@@ -1,6 +1,6 @@
 /*
  * test_rowspace.c - the row-space fold of multi-row tasks (src/rowspace.c,
- * reference §4): the Householder LQ W = L Q, the bound on L's smallest
+ * reference §4): the Householder LQ W = L Q, the interval of L's smallest
  * singular value, and steps whose folds go through them.
  *
  * Expected values come from outside the code under test: matrices built
@@ -248,8 +248,16 @@ static void test_bound_is_below_the_smallest_singular_value(void **state)
         /* against the SVD of W itself, to its accuracy */
         assert_true((double)b <= (double)sl[m - 1] * (1 + 8 * lq_allowance(m, n)) +
                                      8 * lq_allowance(m, n) * (double)sl[0]);
+        /* the interval's top: never below the smallest value, to the same
+         * accuracy, and within sqrt(rows) of it where L is well conditioned */
+        sbik_real lo, hi;
+        sbik_lq_singular_interval(m, m, n, Lt, &lo, &hi);
+        assert_true(lo == b && hi >= lo);
+        assert_true((double)hi >= (double)sl[m - 1] * (1 - 8 * lq_allowance(m, n)) -
+                                      8 * lq_allowance(m, n) * (double)sl[0]);
         if (k < m) continue;
         if (spread < 100) assert_true((double)b >= (double)sl[m - 1] / sqrt((double)m) * 0.9);
+        if (spread < 100) assert_true((double)hi <= (double)sl[m - 1] * sqrt((double)m) * 1.1);
     }
     /* a zero pivot, an inverse that overflows */
     sbik_real Z[4] = {1, 2, 0, 0};
@@ -450,6 +458,107 @@ static void test_steps_agree_with_the_plain_svd_fold(void **state)
     printf("    %d steps: worst |qdot - recursive form| at %.2g of the tolerance\n", count, worst);
 }
 
+/* The smallest singular value met by the recursive form of reference §4
+ * over every candidate of set tasks 0..k-1 (rows R[i]) above a 3-row task
+ * P and a last task: per candidate the included rows' projected norms and
+ * the singular values of P's projected Jacobian, from the plain SVD
+ * (sbik_nullspace), with every task's own J^+ (Own, found by the caller). */
+static double least_over_candidates(int n, int k, sbik_real R[][MAXN], const sbik_real *P,
+                                    const sbik_damping *d, double own)
+{
+    static sbik_real N[MAXN * MAXN], NW[MAXN * MAXN], N2[MAXN * MAXN], W[MAXR * MAXN];
+    static sbik_svd_work work;
+    double least = own;
+    for (uint32_t mask = 0; mask < (1u << k); mask++) {
+        sbik_pinv_info info;
+        for (int i = 0; i < n * n; i++) N[i] = (sbik_real)((i % (n + 1)) == 0);
+        for (int level = 0; level <= k; level++) {
+            if (level < k && !((mask >> level) & 1u)) continue;
+            int rows = level < k ? 1 : 3;
+            const sbik_real *J = level < k ? R[level] : P;
+            for (int i = 0; i < rows * n; i++) {
+                double acc = 0;
+                for (int a = 0; a < n; a++)
+                    acc += (double)J[i / n * n + a] * (double)N[a * n + i % n];
+                W[i] = (sbik_real)acc;
+            }
+            assert_true(!SBIK_FAILED(sbik_nullspace(rows, n, W, d, NW, &info, &work)));
+            least = fmin(least, (double)info.min_singular);
+            for (int i = 0; i < n * n; i++) {
+                double acc = 0;
+                for (int a = 0; a < n; a++)
+                    acc += (double)N[i / n * n + a] * (double)NW[a * n + i % n];
+                N2[i] = (sbik_real)acc;
+            }
+            memcpy(N, N2, sizeof N);
+        }
+    }
+    return least;
+}
+
+/* A step over 2^k candidates (k set tasks above a 3-row and a last 3-row
+ * task on 7 joints, the shape of a 7-DOF arm) reports the smallest
+ * singular value of all its folds, as the plain SVD of each finds it,
+ * although the SVDs of the row-space folds' L are put off and most skipped
+ * (hold_smallest in enumerate.c). Rows near P's row space make small values
+ * that later candidates lower again and again. */
+static void test_step_reports_the_least_value_of_every_candidate(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 31);
+    static double Pd[3 * 7], Ld[3 * 7], Rd[4 * 7];
+    static sbik_real P[3 * 7], L[3 * 7], R[4][MAXN],
+        err[3] = {SBIK_R(0.02), SBIK_R(-0.01), SBIK_R(0.03)};
+    static sbik_real Jp[7 * 3];
+    static sbik_svd_work work;
+    sbik_params p;
+    sbik_params_default(&p);
+    sbik_damping d = {p.eps, p.lambda_max, p.tol};
+    sbik_set_spec sp = {-10, 10, -1, SBIK_R(0.5), 1, 0};
+    double worst = 0;
+    for (int trial = 0; trial < 60; trial++) {
+        int n = 7, k = 2 + trial % 3;
+        la_gaussian(&rng, 3, n, Pd);
+        la_gaussian(&rng, 3, n, Ld);
+        la_gaussian(&rng, k, n, Rd);
+        double near = trial % 2 ? test_rng_range(&rng, 0.02, 0.3) : 1;
+        for (int i = 0; i < k * n; i++) Rd[i] = near * Rd[i] + Pd[(i / n) % 3 * n + i % n];
+        la_round(3 * n, Pd, P);
+        la_round(3 * n, Ld, L);
+        la_round(k * n, Rd, R[0]);
+        for (int i = 1; i < k; i++) memcpy(R[i], R[0] + i * n, (size_t)n * sizeof R[0][0]);
+        assert_int_equal(sbik_solver_init(&solver, n, &p), SBIK_OK);
+        assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
+        for (int t = 0; t < k; t++)
+            assert_int_equal(sbik_solver_add_set(&solver, &sp, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_add_equality(&solver, 3, 1, NULL), SBIK_OK);
+        for (int t = 0; t < k; t++)
+            assert_int_equal(sbik_solver_feed_set(&solver, t, R[t], 1), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_equality(&solver, k, P, err, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_feed_equality(&solver, k + 1, L, err, NULL), SBIK_OK);
+        sbik_real qd[MAXN];
+        sbik_report rep;
+        assert_true(!SBIK_FAILED(sbik_solver_step(&solver, SBIK_R(0.001), qd, &rep)));
+        assert_true(rep.candidates == (1 << k));
+        double own = INFINITY;
+        const sbik_real *tasks[6] = {R[0], R[1], R[2], R[3], P, L};
+        for (int t = 0; t < 6; t++) {
+            if (t < 4 && t >= k) continue;
+            sbik_pinv_info info;
+            int rows = t < 4 ? 1 : 3;
+            assert_true(!SBIK_FAILED(sbik_pinv(rows, n, tasks[t], &d, Jp, &info, &work)));
+            own = fmin(own, (double)info.min_singular);
+        }
+        double least = least_over_candidates(n, k, R, P, &d, own);
+        double gap = fabs((double)rep.min_singular - least) / (64 * TEST_EPS * (1 + least) * 4);
+        if (gap > worst) worst = gap;
+        assert_true(gap <= 1);
+    }
+    printf("    60 steps: worst |min_singular - plain SVDs'| at %.2g of the tolerance\n", worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -458,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_bound_is_below_the_smallest_singular_value),
         cmocka_unit_test(test_badly_scaled_is_accurate_or_refused),
         cmocka_unit_test(test_steps_agree_with_the_plain_svd_fold),
+        cmocka_unit_test(test_step_reports_the_least_value_of_every_candidate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
