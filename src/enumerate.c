@@ -681,7 +681,7 @@ static void report_smallest_of(sbik_solver_impl *s, int rows, const sbik_real *L
 
 /*
  * An undamped fold's full-rank L, whose smallest singular value lies in
- * [low, high] and may be the step's least: only that value is wanted (the
+ * [low, high] (sbik_lq_singular_interval) and may be the step's least: only that value is wanted (the
  * fold is Q's rows either way), and most such L are beaten by a later
  * candidate's, which folds more rows above. So one L is held, its SVD put
  * off: a new one whose interval lies above the held one's cannot be the
@@ -691,9 +691,11 @@ static void report_smallest_of(sbik_solver_impl *s, int rows, const sbik_real *L
  * The step reports the value it reported with every such SVD run at once:
  * the least L is SVD'd, or beaten by one that is.
  */
-static void hold_smallest(sbik_solver_impl *s, int rows, const sbik_real *Lt, sbik_real low,
-                          sbik_real high, smallest_seen *seen, sbik_outcome *out)
+static void hold_smallest(sbik_solver_impl *s, int rows, const sbik_real *Lt, smallest_seen *seen,
+                          sbik_outcome *out)
 {
+    sbik_real low, high;
+    sbik_lq_singular_interval(rows, rows, s->n, Lt, &low, &high);
     if (seen->held && low >= seen->high) return;
     if (seen->held && seen->low < high) {
         report_smallest_of(s, rows, Lt, out);
@@ -742,15 +744,14 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
     if (!fits || rows >= n) return 0;
     int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
     if (k < 0 || !(noise2 <= d->tol * d->tol)) return 0;
-    sbik_real low = d->eps, high = SBIK_REAL_MAX;
-    if (k > 0) sbik_lq_singular_interval(k, rows, n, Lt, &low, &high);
+    sbik_real low = k > 0 ? sbik_lq_min_singular_bound(k, rows, n, Lt) : d->eps;
     if (k < rows) { /* the rounding rows: zero singular values, dropped */
         out->min_singular = 0;
         out->damped = 1;
     }
     if (!sbik_damping_acts(d, low)) {
         /* (k < rows set the least to 0, which nothing lowers) */
-        if (k == rows && may_lower(seen, low, out)) hold_smallest(s, rows, Lt, low, high, seen, out);
+        if (k == rows && may_lower(seen, low, out)) hold_smallest(s, rows, Lt, seen, out);
         for (int j = 0; j < k; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
         return 1;
     }

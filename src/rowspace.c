@@ -195,74 +195,130 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
 }
 
 /*
- * ||L^-1||_F >= ||L^-1||_2 = 1 / s_min, so 1 / ||L^-1||_F <= s_min, and
- * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it:
- * s_min <= sqrt(k) / ||L^-1||_F. A triangular L's eigenvalues are its
- * diagonal, and no eigenvalue is below s_min in modulus: s_min <= min_i
- * |L_ii| too (often the tighter one after pivoting, which leaves the
- * smallest pivot last). The columns of X = (L^T)^-1 (upper triangular) by
- * back substitution. Rounding: the computed X is within about k eps
- * cond(L) of the exact one (a triangular inverse, Higham, "Accuracy and
- * Stability of Numerical Algorithms", ch. 8), and L's singular values (and
- * the Jacobi's values of L) within about (k + n) eps ||W|| = (k + n) eps
- * cond(L) s_min of W's; delta = 4 (k + n) eps cond(L), with cond(L) <=
- * ||L||_F ||L^-1||_F, covers both, on either side.
+ * X = (L^T)^-1 (k x k, row-major, upper triangular: the inverse of L
+ * transposed, of the same norms) by back substitution, column by column;
+ * returns ||X||_F^2 and the longest column into *c, and ||L||_F^2 into
+ * *l2. 0, X undefined, at a zero pivot.
  */
-static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
-                                  sbik_real *high)
+static LQ_INLINE sbik_real inverse_of(int k, int ld, const sbik_real *Lt, sbik_real *X, int *c,
+                                      sbik_real *l2)
 {
-    sbik_real x[SBIK_MAX_TASK_ROWS], inv2 = 0, l2 = 0, pivot = SBIK_REAL_MAX;
-    *low = 0;
-    *high = SBIK_REAL_MAX; /* true of any matrix: no bound claimed */
+    sbik_real inv2 = 0, longest = 0;
+    *l2 = 0;
+    *c = 0;
     for (int j = 0; j < k; j++) {
-        if (Lt[j * ld + j] == 0) return;
-        sbik_real p = sbik_fabs(Lt[j * ld + j]);
-        if (p < pivot) pivot = p;
-        for (int i = 0; i <= j; i++) l2 += Lt[i * ld + j] * Lt[i * ld + j];
+        if (Lt[j * ld + j] == 0) return 0;
+        for (int i = 0; i <= j; i++) *l2 += Lt[i * ld + j] * Lt[i * ld + j];
     }
     for (int j = 0; j < k; j++) {
-        x[j] = 1 / Lt[j * ld + j];
-        inv2 += x[j] * x[j];
-        for (int i = j - 1; i >= 0; i--) {
-            sbik_real acc = 0;
-            for (int m = i + 1; m <= j; m++) acc += Lt[i * ld + m] * x[m];
-            x[i] = -acc / Lt[i * ld + i];
-            inv2 += x[i] * x[i];
+        sbik_real col2 = 0;
+        for (int i = j + 1; i < k; i++) X[i * k + j] = 0;
+        for (int i = j; i >= 0; i--) {
+            sbik_real acc = i == j ? 1 : 0;
+            for (int m = i + 1; m <= j; m++) acc -= Lt[i * ld + m] * X[m * k + j];
+            X[i * k + j] = acc / Lt[i * ld + i];
+            col2 += X[i * k + j] * X[i * k + j];
+        }
+        inv2 += col2;
+        if (col2 > longest) {
+            longest = col2;
+            *c = j;
         }
     }
+    return inv2;
+}
+
+/*
+ * A lower estimate of ||X||_2 for X (k x k, row-major, upper triangular,
+ * its squares finite) from its longest column c: ||X X^T z|| / ||X^T z||
+ * with z = X e_c / ||X e_c||, one step of the power iteration on X X^T.
+ * It is ||X u|| for a unit u, so never above ||X||_2, and close to it
+ * unless X's two largest singular values are close. The vectors are
+ * normalised so that no square overflows.
+ */
+static LQ_INLINE sbik_real norm2_estimate(int k, const sbik_real *X, int c)
+{
+    sbik_real z[SBIK_MAX_TASK_ROWS], w[SBIK_MAX_TASK_ROWS], z2 = 0, w2 = 0, v2 = 0;
+    for (int i = 0; i < k; i++) {
+        z[i] = X[i * k + c];
+        z2 += z[i] * z[i];
+    }
+    sbik_real zs = 1 / sbik_sqrt(z2);
+    for (int j = 0; j < k; j++) { /* w = X^T z */
+        sbik_real acc = 0;
+        for (int i = 0; i <= j; i++) acc += X[i * k + j] * (z[i] * zs);
+        w[j] = acc;
+        w2 += acc * acc;
+    }
+    sbik_real ws = 1 / sbik_sqrt(w2);
+    for (int i = 0; i < k; i++) { /* X w */
+        sbik_real acc = 0;
+        for (int j = i; j < k; j++) acc += X[i * k + j] * (w[j] * ws);
+        v2 += acc * acc;
+    }
+    return sbik_sqrt(v2);
+}
+
+/*
+ * ||L^-1||_F >= ||L^-1||_2 = 1 / s_min, so 1 / ||L^-1||_F <= s_min, and
+ * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it.
+ * Above (want_high): s_min = 1 / ||L^-1||_2 <= 1 / e for the estimate e
+ * of norm2_estimate, usually within a few per cent. Rounding: the computed
+ * X is within about k eps cond(L) of the exact one (a triangular inverse,
+ * Higham, "Accuracy and Stability of Numerical Algorithms", ch. 8), and
+ * L's singular values (and the Jacobi's values of L) within about (k + n)
+ * eps ||W|| = (k + n) eps cond(L) s_min of W's; delta = 4 (k + n) eps
+ * cond(L), with cond(L) <= ||L||_F ||L^-1||_F, covers both, on either side.
+ */
+static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, int want_high,
+                                  sbik_real *low, sbik_real *high)
+{
+    sbik_real X[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS], l2;
+    int c;
+    *low = 0;
+    *high = SBIK_REAL_MAX; /* true of any matrix: no bound claimed */
+    sbik_real inv2 = inverse_of(k, ld, Lt, X, &c, &l2);
     if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return;
     sbik_real inv = sbik_sqrt(inv2);
     sbik_real delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
     if (!(delta <= SBIK_R(0.25))) return;
-    sbik_real frobenius = sbik_sqrt((sbik_real)k) / inv;
     *low = (1 - delta) / inv;
-    *high = (frobenius < pivot ? frobenius : pivot) * (1 + delta);
+    if (want_high) *high = (1 + delta) / norm2_estimate(k, X, c);
 }
 
-/* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ. */
+/* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ: the
+ * bound alone (the fold of every candidate needs it), and the interval. */
+static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
+{
+    sbik_real low, high;
+    interval_of(3, 3, 7, Lt, 0, &low, &high);
+    return low;
+}
+
 static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_real *high)
 {
-    interval_of(3, 3, 7, Lt, low, high);
-}
-
-void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
-                               sbik_real *high)
-{
-    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) {
-        *low = 0;
-        *high = SBIK_REAL_MAX;
-    } else if (k == 3 && ld == 3 && n == 7) {
-        interval_3x7(Lt, low, high);
-    } else {
-        interval_of(k, ld, n, Lt, low, high);
-    }
+    interval_of(3, 3, 7, Lt, 1, low, high);
 }
 
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
 {
     sbik_real low, high;
-    sbik_lq_singular_interval(k, ld, n, Lt, &low, &high);
+    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
+    if (k == 3 && ld == 3 && n == 7) return bound_3x7(Lt);
+    interval_of(k, ld, n, Lt, 0, &low, &high);
     return low;
+}
+
+void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
+                               sbik_real *high)
+{
+    *low = 0;
+    *high = SBIK_REAL_MAX;
+    if (k == 3 && ld == 3 && n == 7) {
+        interval_3x7(Lt, low, high);
+    } else if (k >= 1 && k <= SBIK_MAX_TASK_ROWS && ld >= k) {
+        interval_of(k, ld, n, Lt, 1, low, high);
+    }
 }
 
 void sbik_lq_map(int k, int n, const sbik_real *Q, const sbik_real *u, sbik_real *v)

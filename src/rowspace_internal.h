@@ -39,8 +39,8 @@ sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt);
 /* An interval [*low, *high] that holds the smallest singular value of L Q
  * (as sbik_lq_min_singular_bound: *low is that bound) and the value the
  * Jacobi SVD of L finds for it, to the rounding delta covers: *high =
- * min(sqrt(k) / ||L^-1||_F, min_i |L_ii|) (1 + delta). With no bound
- * (a zero pivot, ...) [0, SBIK_REAL_MAX]. */
+ * (1 + delta) / e, e a lower estimate of ||L^-1||_2 by a step of the
+ * power iteration. With no bound (a zero pivot, ...) [0, SBIK_REAL_MAX]. */
 void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
                                sbik_real *high);
 
