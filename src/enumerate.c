@@ -488,14 +488,12 @@ typedef struct {
 
 /* What the walk knows of the step's smallest singular value beside
  * out->min_singular: the smallest square of the closed forms, and the
- * one factor L of a row-space fold whose SVD is put off (hold_smallest). */
+ * held factor (in the solver, off the stack). */
 typedef struct {
     sbik_real min_s2;
-    int held;            /* Lt, rows, low, high hold an L */
-    int rows;            /* L is rows x rows, full rank */
-    sbik_real low, high; /* its interval (sbik_lq_singular_interval) */
-    sbik_real Lt[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS];
+    sbik_held_factor *held;
 } smallest_seen;
+
 
 /* Within the input range (sbik_solver.h) the squares of the closed forms
  * need no scaling. Above: a projected row is at most its Jacobian row,
@@ -694,27 +692,27 @@ static void report_smallest_of(sbik_solver_impl *s, int rows, const sbik_real *L
 static void hold_smallest(sbik_solver_impl *s, int rows, const sbik_real *Lt, smallest_seen *seen,
                           sbik_outcome *out)
 {
+    sbik_held_factor *h = seen->held;
     sbik_real low, high;
     sbik_lq_singular_interval(rows, rows, s->n, Lt, &low, &high);
-    if (seen->held && low >= seen->high) return;
-    if (seen->held && seen->low < high) {
+    if (h->held && low >= h->high) return;
+    if (h->held && h->low < high) {
         report_smallest_of(s, rows, Lt, out);
-        seen->held = may_lower(seen, seen->low, out);
+        h->held = may_lower(seen, h->low, out);
         return;
     }
-    seen->held = 1;
-    seen->rows = rows;
-    seen->low = low;
-    seen->high = high;
-    memcpy(seen->Lt, Lt, (size_t)(rows * rows) * sizeof *Lt);
+    h->held = 1;
+    h->rows = rows;
+    h->low = low;
+    h->high = high;
+    memcpy(h->Lt, Lt, (size_t)(rows * rows) * sizeof *Lt);
 }
 
 /* The held L's SVD, where it may still lower the step's least value. */
 static void finish_smallest(sbik_solver_impl *s, const smallest_seen *seen, sbik_outcome *out)
 {
-    if (seen->held && may_lower(seen, seen->low, out)) {
-        report_smallest_of(s, seen->rows, seen->Lt, out);
-    }
+    const sbik_held_factor *h = seen->held;
+    if (h->held && may_lower(seen, h->low, out)) report_smallest_of(s, h->rows, h->Lt, out);
 }
 
 /*
@@ -975,7 +973,8 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
     w->lim.drop2 = w->lim.d.tol * w->lim.d.tol;
     w->lim.eps2 = w->lim.d.eps * w->lim.d.eps;
     w->seen.min_s2 = out->min_singular * out->min_singular;
-    w->seen.held = 0;
+    w->seen.held = &s->prefix.held;
+    w->seen.held->held = 0;
     w->fold = &s->prefix.folds[0];
     w->pending = &s->prefix.folds[1];
     w->pending_live = 0;

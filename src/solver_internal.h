@@ -102,12 +102,22 @@ typedef struct {
     int rank;
 } sbik_level_state;
 
+/* The one factor L of a row-space fold whose SVD, wanted for the step's
+ * smallest singular value only, is put off (enumerate.c, hold_smallest). */
+typedef struct {
+    int held;            /* Lt, rows, low, high hold an L */
+    int rows;            /* L is rows x rows, full rank */
+    sbik_real low, high; /* its interval (sbik_lq_singular_interval) */
+    sbik_real Lt[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS];
+} sbik_held_factor;
+
 /* The state saved at each enumerated level, where later candidates
- * restart, and the two folds in use. */
+ * restart, the two folds in use and a held factor. */
 typedef struct {
     sbik_prefix_plan plan;
     sbik_level_state saved[SBIK_MAX_TASKS + 1];
     sbik_fold folds[2];
+    sbik_held_factor held;
 } sbik_prefix_scratch;
 
 /* Issue 13's rules (motion.c): parameters and the previous period. Its
