@@ -1,7 +1,7 @@
 /*
  * solver_internal.h - what solver.c (configuration, validation, the step's
- * orchestration), enumerate.c (candidates and selection) and safety.c
- * (reference §6) share.
+ * orchestration), tree.c (the candidate tree), enumerate.c (candidates and
+ * selection), safety.c (reference §6) and motion.c share.
  */
 #ifndef SBIK_SOLVER_INTERNAL_H
 #define SBIK_SOLVER_INTERNAL_H
@@ -161,9 +161,11 @@ typedef struct {
     sbik_motion motion;             /* issue 13's rules: motion.c */
     /* Warm start of the tasks' own pseudoinverses (sbik_solver_set_warm_start):
      * per task the previous factor warm_q (warm_cols x warm_cols,
-     * column-major, as sbik_svd_work.v), warm_cols 0 when there is none. */
+     * column-major, as sbik_svd_work.v), warm_cols 0 when there is none,
+     * and the periods since it was last re-orthonormalised. */
     int warm_start;
     int warm_cols[SBIK_MAX_TASKS];
+    int warm_age[SBIK_MAX_TASKS];
     sbik_real warm_q[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS];
 } sbik_solver_impl;
 
@@ -189,6 +191,19 @@ typedef struct {
     int active_task[SBIK_MAX_TASKS];  /* A = (j_1 .. j_k), task indices */
     int nenumerated;                  /* min(k, K) */
 } sbik_tree;
+
+/* ---- tree.c: the candidate tree ---- */
+
+/* The tree of this step from the tasks' values: the activation sides into
+ * s->step_side (reference §3.2), then the levels and the active list. */
+void sbik_tree_build(sbik_solver_impl *s, sbik_tree *tree);
+
+/* The tree of the worst case: every set-based task active. */
+void sbik_tree_worst(const sbik_solver_impl *s, sbik_tree *tree);
+
+/* The tasks the candidate of mask includes (task bits): the enumerated
+ * ones its bits name and every active one past K. */
+uint32_t sbik_tree_chosen_tasks(const sbik_tree *tree, uint32_t mask);
 
 /* What the enumeration found, and what the step met on the way. */
 typedef struct {

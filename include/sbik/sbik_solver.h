@@ -147,11 +147,19 @@ typedef struct {
  * "unknown" for other values. */
 const char *sbik_limiter_str(sbik_limiter limiter);
 
-/* Worst-case work of a configuration: every set-based task active. */
+/* Worst-case work of a configuration: every set-based task active, every
+ * pseudoinverse on the general path (its Jacobi SVD, closed forms aside).
+ * Multiplied by the per-unit instruction costs of the README's table these
+ * bound a step's instructions (tools/bench/bound.h). */
 typedef struct {
     long candidates;       /* leaves of the candidate tree */
     long pinvs;            /* pseudoinverses (SVDs) of one step */
     long projector_rows;   /* task rows folded into projectors, summed over the tree */
+    long pinv_rows;        /* rows of every pseudoinverse (the tasks' own and the
+                            * projectors'), summed */
+    long svd_pairs;        /* column pairs one Jacobi sweep rotates, summed over the
+                            * pseudoinverses: r (r - 1) / 2 for r = min(rows, n); a
+                            * step's rotations are at most SBIK_SVD_MAX_SWEEPS times this */
 } sbik_work_bound;
 
 /* ---- the solver object ---- */
@@ -191,7 +199,7 @@ typedef struct {
      SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * SBIK_MAX_JOINTS * SBIK_MAX_JOINTS) + \
      SBIK_SZ_R_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS) + \
      SBIK_SZ_PREFIX_ + SBIK_PADDED(sizeof(sbik_svd_work)) + SBIK_SZ_MOTION_ + \
-     SBIK_SZ_I_(1 + SBIK_MAX_TASKS) + \
+     SBIK_SZ_I_(1 + 2 * SBIK_MAX_TASKS) + \
      SBIK_SZ_R_(SBIK_MAX_TASKS * SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS))
 
 /* The solver: SBIK_SOLVER_SIZE bytes of caller-owned storage, aligned for
@@ -251,12 +259,13 @@ sbik_status sbik_solver_set_safety(sbik_solver *solver, int enabled);
 /* Warm start of each multi-row task's own pseudoinverse J_t^+ (reference
  * §2's Jacobi SVD, on J_t^T): on (1), a task's factorisation starts from
  * the previous step's right factor of the transpose (one small matrix per
- * task, kept in the solver and re-orthonormalised after every step) and
+ * task, kept in the solver and re-orthonormalised every 4th step) and
  * so needs fewer sweeps while J_t moves little; the sweep cap and so the
  * worst case are unchanged, the result equals the cold start's to the
  * SVD's accuracy (not bit for bit; a choice at a near-tie may differ). Off
- * (0) by default: then a step depends only on its inputs and the
- * hysteresis and motion state. With it on a step depends on the history of
+ * (0) by default (reference §2 says why): then a step depends only on its
+ * inputs and the hysteresis and motion state, so one logged step replays
+ * alone (sbik-solve). With it on a step depends on the history of
  * factorisations since the last reset too: a logged run replays exactly
  * when the replay starts from sbik_solver_reset_warm_start (or init) at the
  * same period and steps through the same inputs. Candidates' projected

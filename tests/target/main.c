@@ -24,10 +24,12 @@ int main(void)
                                                : " (NOT under -icount shift=0: counts below are"
                                                  " nanoseconds, not instructions)");
 
+    suite_port();
     suite_linalg();
     suite_solver();
     suite_gym();
     suite_panda();
+    suite_bound();
     suite_shape67();
 
     printf("%d tests, %d failed\n", check_tests_run(), check_tests_failed());
