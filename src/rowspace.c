@@ -283,7 +283,11 @@ static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, int
     sbik_real delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
     if (!(delta <= SBIK_R(0.25))) return;
     *low = (1 - delta) / inv;
-    if (want_high) *high = (1 + delta) / norm2_estimate(k, X, c);
+    /* e >= ||X e_c|| >= ||X||_F / sqrt(k): normal and finite where inv2
+     * is; tested all the same, so that no NaN can reach the comparisons
+     * of the interval (a failed estimate claims no top) */
+    sbik_real e = want_high ? norm2_estimate(k, X, c) : 0;
+    if (e > 0 && e <= SBIK_REAL_MAX) *high = (1 + delta) / e;
 }
 
 /* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ: the
