@@ -289,8 +289,9 @@ typedef struct {
 
 /* The violations and norm of qdot (consider() with the rows classified by
  * the plan): the first two dense rows' rates share the pass of the norm. */
-static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s, int n, const sbik_prefix_plan *plan,
-                                    const sbik_real *restrict qdot)
+static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s, int n,
+                                                       const sbik_prefix_plan *plan,
+                                                       const sbik_real *restrict qdot)
 {
     int nd = plan->ndense;
     sbik_real vtol = s->params.vtol;
@@ -335,8 +336,9 @@ static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s
  * shape of y (not zero). A symmetric N (exact) makes N y a sum of N's rows
  * (independent per entry, no chain of additions per dot product). */
 static SBIK_ALWAYS_INLINE void add_velocity(int n, const sbik_real *restrict N, int nkind,
-                         const sbik_real *restrict y, sbik_vec_shape ys,
-                         const sbik_real *restrict q_in, sbik_real *restrict q_out)
+                                            const sbik_real *restrict y, sbik_vec_shape ys,
+                                            const sbik_real *restrict q_in,
+                                            sbik_real *restrict q_out)
 {
     if (nkind == SBIK_PROJ_COORDINATE) {
         for (int i = 0; i < n; i++) q_out[i] = q_in[i] + N[i] * y[i];
@@ -373,8 +375,9 @@ static SBIK_ALWAYS_INLINE void add_velocity(int n, const sbik_real *restrict N, 
 
 /* W (rows x n) = J N for N of kind nkind; row: the shape of a 1-row J
  * (dense for more rows). */
-static SBIK_ALWAYS_INLINE void project_rows(int n, int rows, const sbik_real *restrict J, sbik_vec_shape row,
-                         const sbik_real *restrict N, int nkind, sbik_real *restrict W)
+static SBIK_ALWAYS_INLINE void project_rows(int n, int rows, const sbik_real *restrict J,
+                                            sbik_vec_shape row, const sbik_real *restrict N,
+                                            int nkind, sbik_real *restrict W)
 {
     if (nkind == SBIK_PROJ_COORDINATE) {
         for (int r = 0; r < rows; r++) {
@@ -407,10 +410,9 @@ static SBIK_ALWAYS_INLINE void project_rows(int n, int rows, const sbik_real *re
  * inlined, so that the compiler keeps the 4 (R + 1) sums in registers:
  * the one definition of the 1-row and 2-row forms. */
 static SBIK_ALWAYS_INLINE void fused_pass(int n, int R, const sbik_real *restrict N,
-                                          const sbik_real *restrict y,
-                                          const sbik_real *restrict J,
-                                          const sbik_real *restrict q_in,
-                                          sbik_real *restrict q_out, sbik_real *restrict W)
+                                          const sbik_real *restrict y, const sbik_real *restrict J,
+                                          const sbik_real *restrict q_in, sbik_real *restrict q_out,
+                                          sbik_real *restrict W)
 {
     int i = 0;
     for (; i + 4 <= n; i += 4) { /* four columns at a time */
@@ -460,9 +462,10 @@ static SBIK_ALWAYS_INLINE void fused_pass(int n, int R, const sbik_real *restric
 /* The level's velocity and the rows of its fold in one pass over the
  * symmetric N: q_out = q_in + N y and W (rows x n) = J N. */
 static SBIK_ALWAYS_INLINE void velocity_and_rows(int n, int rows, const sbik_real *restrict N,
-                              const sbik_real *restrict y, const sbik_real *restrict J,
-                              const sbik_real *restrict q_in, sbik_real *restrict q_out,
-                              sbik_real *restrict W)
+                                                 const sbik_real *restrict y,
+                                                 const sbik_real *restrict J,
+                                                 const sbik_real *restrict q_in,
+                                                 sbik_real *restrict q_out, sbik_real *restrict W)
 {
     sbik_vec_shape dense = {SBIK_SHAPE_DENSE, 0};
     if (rows == 1) {
@@ -483,8 +486,17 @@ typedef enum { GAIN_DROPPED, GAIN_ONE, GAIN_DAMPED } gain_kind;
  * the closed forms compare with: found once per step. */
 typedef struct {
     sbik_damping d;
-    sbik_real drop2, eps2;  /* tol^2 (tol >= SBIK_SINGULAR_MIN), eps^2 */
+    sbik_real drop2, eps2; /* tol^2 (tol >= SBIK_SINGULAR_MIN), eps^2 */
 } fold_limits;
+
+/* What the walk knows of the step's smallest singular value beside
+ * out->min_singular: the smallest square of the closed forms, and the
+ * held factor (in the solver, off the stack). */
+typedef struct {
+    sbik_real min_s2;
+    sbik_held_factor *held;
+} smallest_seen;
+
 
 /* Within the input range (sbik_solver.h) the squares of the closed forms
  * need no scaling. Above: a projected row is at most its Jacobian row,
@@ -497,8 +509,8 @@ typedef struct {
  * and one (eps) in the same power: x = s with (tol, eps) for the general
  * SVD, x = s^2 with (tol^2, eps^2) for the closed forms, which need no
  * square root. Sets out's damped flag as sbik_apply_pinv does. */
-static SBIK_ALWAYS_INLINE gain_kind classify_gain(const sbik_damping *d, sbik_real x, sbik_real drop, sbik_real one,
-                               sbik_outcome *out)
+static SBIK_ALWAYS_INLINE gain_kind classify_gain(const sbik_damping *d, sbik_real x,
+                                                  sbik_real drop, sbik_real one, sbik_outcome *out)
 {
     if (!(x > drop)) {
         out->damped = 1;
@@ -515,7 +527,7 @@ static SBIK_ALWAYS_INLINE gain_kind classify_gain(const sbik_damping *d, sbik_re
  * the diagonal is computed once and stored at both places: Nout is exactly
  * symmetric too. One vector (the common fold) has its own loop. */
 static SBIK_ALWAYS_INLINE void update_exact(int n, const sbik_real *restrict Nin, int coordinate,
-                         const sbik_fold *f, sbik_real *restrict Nout)
+                                            const sbik_fold *f, sbik_real *restrict Nout)
 {
     if (f->nvec == 1) {
         const sbik_real *u = f->vec[0];
@@ -557,8 +569,8 @@ static SBIK_ALWAYS_INLINE void update_exact(int n, const sbik_real *restrict Nin
  * is diag(d) with d_at = 0 (unchanged when the row was dropped), again a
  * coordinate projector: no product, and exactly 0 where the product would
  * leave rounding. */
-static SBIK_ALWAYS_INLINE void update_coordinate(int n, const sbik_real *d, int at, const sbik_fold *f,
-                              sbik_real *dout)
+static SBIK_ALWAYS_INLINE void update_coordinate(int n, const sbik_real *d, int at,
+                                                 const sbik_fold *f, sbik_real *dout)
 {
     for (int i = 0; i < n; i++) dout[i] = d[i];
     if (f->nvec > 0) dout[at] = 0;
@@ -597,8 +609,9 @@ static void update_general(int n, const sbik_real *Nin, const sbik_fold *f, sbik
  * closed-form SVD of a 2-row matrix (one step of one-sided Jacobi, as in
  * svd.c, whose threshold it shares); their squared norms into a2, b2.
  * (No scaling: see classify_gain.) */
-static SBIK_ALWAYS_INLINE void orthogonalise_rows(int n, sbik_real *restrict a, sbik_real *restrict b,
-                              sbik_real *a2, sbik_real *b2)
+static SBIK_ALWAYS_INLINE void orthogonalise_rows(int n, sbik_real *restrict a,
+                                                  sbik_real *restrict b, sbik_real *a2,
+                                                  sbik_real *b2)
 {
     sbik_real alpha = 0, beta = 0, gamma = 0;
     for (int i = 0; i < n; i++) {
@@ -637,8 +650,8 @@ static SBIK_ALWAYS_INLINE void orthogonalise_rows(int n, sbik_real *restrict a, 
 }
 
 /* Adds vector u with its gain to the fold f (nothing for a dropped one). */
-static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind, sbik_real one_coef,
-                     sbik_real damped_coef)
+static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_kind kind,
+                                        sbik_real one_coef, sbik_real damped_coef)
 {
     if (kind == GAIN_DROPPED) return;
     f->vec[f->nvec] = u;
@@ -647,14 +660,74 @@ static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_k
     f->nvec++;
 }
 
+/* Whether a singular value of at least low may still lower what the step
+ * reports. */
+static int may_lower(const smallest_seen *seen, sbik_real low, const sbik_outcome *out)
+{
+    return low < out->min_singular && low * low < seen->min_s2;
+}
+
+/* The smallest singular value of the full-rank L (L^T in Lt, rows x rows)
+ * by the SVD of reference §2, into out: what the SVD of W reports, to its
+ * accuracy. */
+static void report_smallest_of(sbik_solver_impl *s, int rows, const sbik_real *Lt,
+                               sbik_outcome *out)
+{
+    sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);
+    if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
+    if (SBIK_FAILED(st)) return; /* cannot happen: L is finite and in range */
+    for (int j = 0; j < rows; j++) {
+        if (s->svd.s[j] < out->min_singular) out->min_singular = s->svd.s[j];
+    }
+}
+
+/*
+ * An undamped fold's full-rank L, whose smallest singular value lies in
+ * [low, high] (sbik_lq_singular_interval) and may be the step's least: only that value is wanted (the
+ * fold is Q's rows either way), and most such L are beaten by a later
+ * candidate's, which folds more rows above. So one L is held, its SVD put
+ * off: a new one whose interval lies above the held one's cannot be the
+ * least and is forgotten, one below replaces it, and where they overlap
+ * the new one's SVD runs now and the held one stays while it may still be
+ * the least. finish_smallest runs the held one's SVD at the step's end.
+ * The step reports the value it reported with every such SVD run at once:
+ * the least L is SVD'd, or beaten by one that is.
+ */
+static void hold_smallest(sbik_solver_impl *s, int rows, const sbik_real *Lt, smallest_seen *seen,
+                          sbik_outcome *out)
+{
+    sbik_held_factor *h = seen->held;
+    sbik_real low, high;
+    sbik_lq_singular_interval(rows, rows, s->n, Lt, &low, &high);
+    if (h->held && low >= h->high) return;
+    if (h->held && h->low < high) {
+        report_smallest_of(s, rows, Lt, out);
+        h->held = may_lower(seen, h->low, out);
+        return;
+    }
+    h->held = 1;
+    h->rows = rows;
+    h->low = low;
+    h->high = high;
+    memcpy(h->Lt, Lt, (size_t)(rows * rows) * sizeof *Lt);
+}
+
+/* The held L's SVD, where it may still lower the step's least value. */
+static void finish_smallest(sbik_solver_impl *s, const smallest_seen *seen, sbik_outcome *out)
+{
+    const sbik_held_factor *h = seen->held;
+    if (h->held && may_lower(seen, h->low, out)) report_smallest_of(s, h->rows, h->Lt, out);
+}
+
 /*
  * The fold of a wide W (3 <= rows < n, in s->stack) by its row space
  * (rowspace.c, reference §4): P W = L Q, Q's rows orthonormal, W's
  * singular values L's, the k rows found within rounding of the span of
  * the others zero singular values (dropped, when tol shows it). Where the
- * bound of L's smallest singular value shows the k others undamped, and
- * this fold cannot change the step's smallest singular value, the fold is
- * Q's k rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs; otherwise
+ * bound of L's smallest singular value shows the k others undamped, the
+ * fold is Q's k rows with coefficient 1 (W^+ W = Q^T Q) and no SVD runs
+ * (where the fold may lower the step's smallest singular value, L is
+ * held for that value: hold_smallest); otherwise
  * the SVD of the small L^T, its values classified as W's would be, and the
  * vectors Q^T u_j (Q's rows again when all are undamped). Returns 0 (f
  * untouched) where the LQ cannot be trusted at W's scale, the rounding
@@ -664,8 +737,9 @@ static SBIK_ALWAYS_INLINE void fold_add(sbik_fold *f, const sbik_real *u, gain_k
 #if defined(__GNUC__)
 __attribute__((noinline)) /* kept out of the walk it would crowd (registers, code) */
 #endif
-static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows,
-                            const sbik_real *min_s2, sbik_fold *f, sbik_outcome *out)
+static int
+fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, smallest_seen *seen,
+                 sbik_fold *f, sbik_outcome *out)
 {
     int n = s->n;
     sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
@@ -678,8 +752,9 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
         out->min_singular = 0;
         out->damped = 1;
     }
-    int may_lower = low < out->min_singular && low * low < *min_s2;
-    if (!sbik_damping_acts(d, low) && !may_lower) {
+    if (!sbik_damping_acts(d, low)) {
+        /* (k < rows set the least to 0, which nothing lowers) */
+        if (k == rows && may_lower(seen, low, out)) hold_smallest(s, rows, Lt, seen, out);
         for (int j = 0; j < k; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
         return 1;
     }
@@ -707,12 +782,14 @@ static int fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows
 
 /* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
  * s->stack unless have_W (velocity_and_rows made it), its singular values
- * (recorded in out; the smallest square of the closed forms in *min_s2)
+ * (recorded in out; the smallest square of the closed forms and a held L
+ * in *seen)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
  * fold. The closed forms for one and two rows are chosen here. */
-static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fold_limits *lim, int rows,
-                         const sbik_real *J, sbik_vec_shape row, const sbik_real *Nin, int nkind,
-                         int have_W, sbik_fold *f, sbik_real *min_s2, sbik_outcome *out)
+static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fold_limits *lim,
+                                            int rows, const sbik_real *J, sbik_vec_shape row,
+                                            const sbik_real *Nin, int nkind, int have_W,
+                                            sbik_fold *f, smallest_seen *seen, sbik_outcome *out)
 {
     const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
@@ -730,15 +807,16 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
         }
         for (int r = 0; r < rows; r++) {
             sbik_real s2 = norm2[r];
-            if (s2 < *min_s2) *min_s2 = s2;
+            if (s2 < seen->min_s2) seen->min_s2 = s2;
             gain_kind kind = classify_gain(d, s2, lim->drop2, lim->eps2, out);
-            sbik_real damped = kind == GAIN_DAMPED ? sbik_damping_fraction(d, sbik_sqrt(s2)) / s2 : 0;
+            sbik_real damped =
+                kind == GAIN_DAMPED ? sbik_damping_fraction(d, sbik_sqrt(s2)) / s2 : 0;
             fold_add(f, W + r * n, kind, 1 / s2, damped);
         }
         return;
     }
 
-    if (fold_by_rowspace(s, d, rows, min_s2, f, out)) return;
+    if (fold_by_rowspace(s, d, rows, seen, f, out)) return;
     sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
@@ -756,7 +834,7 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
  * fold exact, Nout is one too; scratch (n x n) holds a coordinate Nin
  * written out for the general form. */
 static SBIK_ALWAYS_INLINE int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
-                      const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
+                                         const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
 {
     if (f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT) {
         update_coordinate(n, Nin, row.at, f, Nout);
@@ -775,9 +853,10 @@ static SBIK_ALWAYS_INLINE int apply_fold(int n, const sbik_real *Nin, int nkind,
  * projector N of kind nkind (coordinate or exact) and an exact fold f of it
  * not applied yet: the last live level needs only this product, not the
  * projector. */
-static SBIK_ALWAYS_INLINE void add_velocity_folded(int n, const sbik_real *N, int nkind, const sbik_fold *f,
-                                const sbik_real *y, sbik_vec_shape ys, const sbik_real *q_in,
-                                sbik_real *q_out)
+static SBIK_ALWAYS_INLINE void add_velocity_folded(int n, const sbik_real *N, int nkind,
+                                                   const sbik_fold *f, const sbik_real *y,
+                                                   sbik_vec_shape ys, const sbik_real *q_in,
+                                                   sbik_real *q_out)
 {
     add_velocity(n, N, nkind, y, ys, q_in, q_out);
     for (int j = 0; j < f->nvec; j++) {
@@ -803,17 +882,17 @@ typedef struct {
     const sbik_tree *tree;
     const sbik_prefix_plan *plan;
     fold_limits lim;
-    sbik_real min_s2;       /* smallest squared singular value of the closed forms */
-    sbik_fold *fold;        /* the fold being built */
-    sbik_fold *pending;     /* the exact fold above the last live level, not applied */
-    int pending_live;       /* pending holds the fold the last live level needs */
+    smallest_seen seen; /* the closed forms' smallest square, a held L */
+    sbik_fold *fold;    /* the fold being built */
+    sbik_fold *pending; /* the exact fold above the last live level, not applied */
+    int pending_live;   /* pending holds the fold the last live level needs */
     sbik_outcome *out;
 } prefix_walk;
 
 /* The velocity form of level l for the state st: the plan's choice
  * (plan_form) where the state allows it. */
 static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk *w, int l,
-                                           const sbik_level_state *st)
+                                                              const sbik_level_state *st)
 {
     sbik_velocity_form form = w->plan->form[l];
     if (form == SBIK_VELOCITY_FOLDED && !w->pending_live) return SBIK_VELOCITY_PLAIN;
@@ -832,8 +911,7 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
     sbik_real *q_next = s->level_qdot[l + 1];
     int have_W = 0;
     switch (velocity_form_of(w, l, st)) {
-    case SBIK_VELOCITY_NONE:
-        return 0;
+    case SBIK_VELOCITY_NONE: return 0;
     case SBIK_VELOCITY_FOLDED:
         add_velocity_folded(n, st->N, st->kind, w->pending, s->y[t], ys, st->q, q_next);
         break;
@@ -841,9 +919,7 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
         have_W = 1;
         break;
-    case SBIK_VELOCITY_PLAIN:
-        add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next);
-        break;
+    case SBIK_VELOCITY_PLAIN: add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next); break;
     }
     st->q = q_next;
     return have_W;
@@ -864,7 +940,7 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     if (!builds) return; /* nothing below moves: no projector needed */
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
-                 &w->min_s2, w->out);
+                 &w->seen, w->out);
     int orthogonal = st->kind != SBIK_PROJ_GENERAL;
     if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
         st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
@@ -884,15 +960,15 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     }
     /* (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
      * builds none) */
-    st->kind = apply_fold(n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
-                          s->level_N[l + 1]);
+    st->kind =
+        apply_fold(n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS], s->level_N[l + 1]);
     st->N = s->level_N[l + 1];
     /* the rank is known while the projector is orthogonal; 0 only then */
     st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
 }
 
-static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n, sbik_outcome *out,
-                       prefix_walk *w)
+static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n,
+                                          sbik_outcome *out, prefix_walk *w)
 {
     make_plan(s, tree, &s->prefix.plan);
     w->s = s;
@@ -901,7 +977,9 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
     w->lim.d = sbik_solver_damping(s);
     w->lim.drop2 = w->lim.d.tol * w->lim.d.tol;
     w->lim.eps2 = w->lim.d.eps * w->lim.d.eps;
-    w->min_s2 = out->min_singular * out->min_singular;
+    w->seen.min_s2 = out->min_singular * out->min_singular;
+    w->seen.held = &s->prefix.held;
+    w->seen.held->held = 0;
     w->fold = &s->prefix.folds[0];
     w->pending = &s->prefix.folds[1];
     w->pending_live = 0;
@@ -944,7 +1022,7 @@ static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint3
  * is the previous candidate's, and so is its evaluation (only its mask
  * differs, which keep_if_best ranks). */
 static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_tree *tree, int n,
-                                              sbik_outcome *out)
+                                               sbik_outcome *out)
 {
     prefix_walk w;
     start_walk(s, tree, n, out, &w);
@@ -959,7 +1037,8 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
         }
         keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);
     }
-    sbik_real min_sv = sbik_sqrt(w.min_s2);
+    finish_smallest(s, &w.seen, out);
+    sbik_real min_sv = sbik_sqrt(w.seen.min_s2);
     if (min_sv < out->min_singular) out->min_singular = min_sv;
 }
 
@@ -993,11 +1072,11 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
 #define SBIK_NOINLINE
 #endif
 #define SBIK_SPECIALISES(N) ((N) <= SBIK_MAX_JOINTS && ((SBIK_SPECIALISED_JOINTS >> (N)) & 1))
-#define SBIK_WALK_FOR(N)                                                                      \
-    static SBIK_FLATTEN void walk_for_##N(sbik_solver_impl *s, const sbik_tree *tree,      \
-                                          sbik_outcome *out)                               \
-    {                                                                                      \
-        walk_candidates(s, tree, N, out);                                                  \
+#define SBIK_WALK_FOR(N)                                                              \
+    static SBIK_FLATTEN void walk_for_##N(sbik_solver_impl *s, const sbik_tree *tree, \
+                                          sbik_outcome *out)                          \
+    {                                                                                 \
+        walk_candidates(s, tree, N, out);                                             \
     }
 #if SBIK_SPECIALISES(2)
 SBIK_WALK_FOR(2)
@@ -1023,10 +1102,8 @@ SBIK_WALK_FOR(8)
 
 /* A count that is not specialised is not compiled at all (the preprocessor
  * drops it, at every optimisation level: -O0 and coverage builds too). */
-#define SBIK_WALK_CASE(N)           \
-    case N:                         \
-        walk_for_##N(s, tree, out); \
-        return;
+#define SBIK_WALK_CASE(N) \
+    case N: walk_for_##N(s, tree, out); return;
 
 static SBIK_NOINLINE void walk_generic(sbik_solver_impl *s, const sbik_tree *tree,
                                        sbik_outcome *out)
@@ -1058,8 +1135,7 @@ static void enumerate_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, 
 #if SBIK_SPECIALISES(8)
         SBIK_WALK_CASE(8)
 #endif
-    default:
-        break;
+    default: break;
     }
     walk_generic(s, tree, out);
 }
