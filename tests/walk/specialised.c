@@ -3,7 +3,7 @@
  * 2..8 specialised (SBIK_SPECIALISED_JOINTS), under its own name, for
  * tests/test_walk.c (which says why).
  */
-#undef SBIK_SPECIALISED_JOINTS /* whatever the build chose (make coverage: 0) */
+#undef SBIK_SPECIALISED_JOINTS        /* whatever the build chose (make coverage: 0) */
 #define SBIK_SPECIALISED_JOINTS 0x1FC /* bits 2 .. 8 */
 #define sbik_enumerate walk_test_specialised_enumerate
 #include "../../src/enumerate.c"
