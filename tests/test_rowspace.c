@@ -508,6 +508,7 @@ static void test_step_reports_the_least_value_of_every_candidate(void **state)
     test_rng rng;
     test_rng_seed(&rng, 31);
     static double Pd[3 * 7], Ld[3 * 7], Rd[4 * 7];
+    static sbik_real Rflat[4 * 7];
     static sbik_real P[3 * 7], L[3 * 7], R[4][MAXN],
         err[3] = {SBIK_R(0.02), SBIK_R(-0.01), SBIK_R(0.03)};
     static sbik_real Jp[7 * 3];
@@ -526,8 +527,8 @@ static void test_step_reports_the_least_value_of_every_candidate(void **state)
         for (int i = 0; i < k * n; i++) Rd[i] = near * Rd[i] + Pd[(i / n) % 3 * n + i % n];
         la_round(3 * n, Pd, P);
         la_round(3 * n, Ld, L);
-        la_round(k * n, Rd, R[0]);
-        for (int i = 1; i < k; i++) memcpy(R[i], R[0] + i * n, (size_t)n * sizeof R[0][0]);
+        la_round(k * n, Rd, Rflat); /* k rows of n, then one row of R each */
+        for (int i = 0; i < k; i++) memcpy(R[i], Rflat + i * n, (size_t)n * sizeof R[0][0]);
         assert_int_equal(sbik_solver_init(&solver, n, &p), SBIK_OK);
         assert_int_equal(sbik_solver_set_safety(&solver, 0), SBIK_OK);
         for (int t = 0; t < k; t++)
