@@ -49,6 +49,7 @@
 #include "panda_bench.h"
 #include "shape67_table.h"
 #include "sweep.h"
+#include "clock.h"
 #include "warm.h"
 
 #define MAX_REPS 20000
@@ -65,29 +66,14 @@ typedef struct {
     int candidates;
 } stats;
 
-static double now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static void summarise(long count, int candidates, stats *out)
 {
     double sum = 0;
     for (long i = 0; i < count; i++) sum += samples[i];
-    qsort(samples, (size_t)count, sizeof samples[0], cmp_double);
+    out->median = bench_median(samples, count);
     out->reps = count;
     out->min = samples[0];
     out->max = samples[count - 1];
-    out->median =
-        count % 2 ? samples[count / 2] : 0.5 * (samples[count / 2 - 1] + samples[count / 2]);
     out->mean = sum / (double)count;
     out->candidates = candidates;
 }
@@ -112,9 +98,9 @@ static int time_scene(bench_id id, sbik_method method, double budget_ns, stats *
     while (count < MAX_REPS && (count < MIN_REPS || spent < budget_ns)) {
         st = bench_feed(&scene, &solver);
         if (SBIK_FAILED(st)) return fail("feed", st);
-        double t0 = now_ns();
+        double t0 = bench_now_ns();
         st = sbik_solver_step(&solver, SBIK_R(0.001), qdot, report);
-        double t1 = now_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return fail("step", st);
         samples[count++] = t1 - t0;
         spent += t1 - t0;
@@ -162,9 +148,9 @@ static int time_gym_run(gym_mode mode, sbik_method method, stats *out, sbik_work
     for (long k = 0; k <= GYM_STEPS; k++) {
         st = gym_feed(&w, &solver, q, gym_time(k));
         if (SBIK_FAILED(st)) return fail("gym_feed", st);
-        double t0 = now_ns();
+        double t0 = bench_now_ns();
         st = sbik_solver_step(&solver, GYM_DT, qd, &rep);
-        double t1 = now_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return fail("step", st);
         samples[k] = t1 - t0;
         if (rep.candidates > most) most = rep.candidates;
@@ -201,9 +187,9 @@ static int time_pinv(int m, int n, double budget_ns, stats *out)
     double spent = 0;
     long count = 0;
     while (count < MAX_REPS && (count < MIN_REPS || spent < budget_ns)) {
-        double t0 = now_ns();
+        double t0 = bench_now_ns();
         sbik_status st = sbik_pinv(m, n, A, &d, Ap, NULL, &pinv_work);
-        double t1 = now_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return fail("pinv", st);
         samples[count++] = t1 - t0;
         spent += t1 - t0;

@@ -3,17 +3,11 @@
 #include <stdio.h>
 #include <time.h>
 #include "panda_bench.h"
+#include "clock.h"
 #include "panda_scene.h"
 
 static sbik_solver panda_solver;
 static panda_scene panda_sc;
-
-static double clock_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
 
 static int failed(const char *what, sbik_status st)
 {
@@ -31,9 +25,9 @@ int panda_bench_typical(double *samples, long cap, long *count, int *candidates)
     *candidates = 0;
     for (long k = 0; k <= PANDA_STEPS; k++) {
         panda_sc.t = panda_time(k);
-        double t0 = clock_ns();
+        double t0 = bench_now_ns();
         st = panda_scene_period(&panda_sc, &panda_solver, qd, &rep);
-        double t1 = clock_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return failed("panda-typical period", st);
         samples[k] = t1 - t0;
         if (rep.candidates > *candidates) *candidates = rep.candidates;
@@ -52,9 +46,9 @@ int panda_bench_worst(double budget_ns, double *samples, long cap, long *count, 
     sbik_status st = panda_scene_worst(&panda_sc, &panda_solver);
     if (SBIK_FAILED(st)) return failed("panda-worst", st);
     while (n < cap && (n < 5 || spent < budget_ns)) {
-        double t0 = clock_ns();
+        double t0 = bench_now_ns();
         st = panda_scene_period(&panda_sc, &panda_solver, qd, &rep);
-        double t1 = clock_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return failed("panda-worst period", st);
         samples[n++] = t1 - t0;
         spent += t1 - t0;

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 #include "shape67.h"
+#include "clock.h"
 #include "shape67_table.h"
 
 #define SHAPE67_REPS 4000
@@ -18,19 +19,6 @@
 static sbik_solver shape_solver;
 static shape67_scene shape_scene;
 static double shape_samples[SHAPE67_REPS];
-
-static double shape_now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int shape_cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Median ns of one step with k tasks by method, its report. */
 static int shape_time(int k, sbik_method method, double budget_ns, double *median, sbik_report *rep)
@@ -42,15 +30,14 @@ static int shape_time(int k, sbik_method method, double budget_ns, double *media
     int reps = 0;
     while (reps < SHAPE67_REPS && (reps < 3 || spent < budget_ns)) {
         if (SBIK_FAILED(shape67_feed(&shape_scene, &shape_solver))) return 1;
-        double t0 = shape_now_ns();
+        double t0 = bench_now_ns();
         sbik_status st = sbik_solver_step(&shape_solver, SBIK_R(0.001), qdot, rep);
-        double t1 = shape_now_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return 1;
         shape_samples[reps++] = t1 - t0;
         spent += t1 - t0;
     }
-    qsort(shape_samples, (size_t)reps, sizeof shape_samples[0], shape_cmp);
-    *median = shape_samples[reps / 2];
+    *median = bench_median(shape_samples, reps);
     return 0;
 }
 

@@ -16,6 +16,7 @@
 #include "sbik/sbik.h"
 #include "sweep.h"
 #include "sweep_scene.h"
+#include "clock.h"
 #include "bound.h"
 
 #define SWEEP_MAX_K 10
@@ -23,19 +24,6 @@
 
 static sbik_solver sweep_solver;
 static double sweep_samples[SWEEP_REPS];
-
-static double sweep_now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int cmp_samples(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Median ns of one step of cell (k, n) by method; its candidates. */
 static int sweep_time(int k, int n, sbik_method method, double budget_ns, double *median,
@@ -48,15 +36,14 @@ static int sweep_time(int k, int n, sbik_method method, double budget_ns, double
     int reps = 0;
     while (reps < SWEEP_REPS && (reps < 3 || spent < budget_ns)) {
         if (SBIK_FAILED(sweep_scene_feed(&sweep_solver, k, n))) return 1;
-        double t0 = sweep_now_ns();
+        double t0 = bench_now_ns();
         sbik_status st = sbik_solver_step(&sweep_solver, SBIK_R(0.001), qdot, &rep);
-        double t1 = sweep_now_ns();
+        double t1 = bench_now_ns();
         if (SBIK_FAILED(st)) return 1;
         sweep_samples[reps++] = t1 - t0;
         spent += t1 - t0;
     }
-    qsort(sweep_samples, (size_t)reps, sizeof sweep_samples[0], cmp_samples);
-    *median = sweep_samples[reps / 2];
+    *median = bench_median(sweep_samples, reps);
     *candidates = rep.candidates;
     return 0;
 }
