@@ -247,6 +247,19 @@ static void step_units_within_table(void)
     CHECK(cands <= 1.0);
 }
 
+/* The bound of the solver's configuration, checked against a step's
+ * measured instructions; the range of measured/bound kept in worst and
+ * loosest. */
+static double bound_checked(long measured, double *worst, double *loosest)
+{
+    double b = bound_of_solver(&bound_m4f, &solver);
+    double r = (double)measured / b;
+    if (r > *worst) *worst = r;
+    if (r < *loosest) *loosest = r;
+    CHECK((double)measured <= b);
+    return b;
+}
+
 /* The sweep's cells at k = 1..8 and n = 4, 7, 12 (where they fit). */
 static void bound_holds_on_sweep_cells(void)
 {
@@ -259,11 +272,7 @@ static void bound_holds_on_sweep_cells(void)
             CHECK_EQ(sweep_scene_setup(&solver, k, n, SBIK_METHOD_SHARED_PREFIX), SBIK_OK);
             CHECK_EQ(sweep_scene_feed(&solver, k, n), SBIK_OK);
             long measured = step_instructions();
-            double b = bound_of_solver(&bound_m4f, &solver);
-            double r = (double)measured / b;
-            if (r > worst) worst = r;
-            if (r < loosest) loosest = r;
-            CHECK((double)measured <= b);
+            double b = bound_checked(measured, &worst, &loosest);
             if (k == 2 || k == 6) {
                 printf("measure: bound: sweep cell k=%d n=%d: %ld instructions, bound %.0f "
                        "(bound/measured %.1f)\n",
@@ -285,12 +294,7 @@ static void bound_holds_on_shape67(void)
     for (int k = 1; k <= 8 && k + 2 <= SBIK_MAX_TASKS; k++) {
         CHECK_EQ(shape67_setup(&scene, &solver, k), SBIK_OK);
         CHECK_EQ(shape67_feed(&scene, &solver), SBIK_OK);
-        long measured = step_instructions();
-        double b = bound_of_solver(&bound_m4f, &solver);
-        double r = (double)measured / b;
-        if (r > worst) worst = r;
-        if (r < loosest) loosest = r;
-        CHECK((double)measured <= b);
+        (void)bound_checked(step_instructions(), &worst, &loosest);
     }
     printf("measure: bound: shape67 k=1..8: bound/measured from %.1f to %.1f\n", 1.0 / worst,
            1.0 / loosest);
