@@ -1,20 +1,31 @@
 /*
  * rowspace.c - the row space of a wide matrix W (rows x n, rows <= n) by
- * Householder LQ with row pivoting, P W = L Q (rowspace_internal.h): the
+ * Gram-Schmidt with row pivoting, P W = L Q (rowspace_internal.h): the
  * first step of the fold of a multi-row task (reference §4), which then
  * needs the SVD of the small L only, or none at all. The fold needs W's
  * right singular vectors and values only, which P does not change, so P
  * is not kept.
  *
- * Householder reflections are backward stable row by row: the computed L
- * and Q are the exact factors of W + E, each row of E of the order of
- * (rows + n) eps times that row of W, Q's rows orthonormal to the same
- * order, whatever W's rank or conditioning (no loss of orthogonality as in
- * Gram-Schmidt, no re-orthogonalisation). That is the accuracy of the
- * Jacobi SVD of W itself, so L's singular values are W's to the SVD's own
- * accuracy. Pivoting (the row with the longest tail first) puts rows that
- * are within that rounding of the span of the others last, where they are
- * recognised and taken as zero: the numerical rank.
+ * Row i of Q is what is left of a row of W once its components along Q's
+ * rows 0..i-1 are taken out, normalised; those components are row i of L.
+ * Each row is reconstructed to rounding of its own length (w = sum_a L_a
+ * q_a + the rest, every product bounded by ||w||), whatever W's rank or
+ * conditioning. Gram-Schmidt's one weakness is orthogonality: the rest
+ * carries the projections' rounding, about eps ||w||, so a rest much
+ * shorter than its row leans towards the rows before it. Where a pass
+ * took away more than half of a row's square, the row is therefore taken
+ * against Q's rows once more; after that second pass its rest is
+ * orthogonal to them to working precision (Kahan and Parlett's "twice is
+ * enough": Parlett, The Symmetric Eigenvalue Problem, §6.9; Giraud,
+ * Langou and Rozloznik, Comput. Math. Appl. 50, 2005). L and Q are then
+ * the factors of W + E, each row of E of the order of (rows + n) eps times
+ * that row of W, Q's rows orthonormal to the same order: the accuracy
+ * class of Householder reflections and of the Jacobi SVD of W itself, so
+ * L's singular values are W's to the SVD's own accuracy, at about half
+ * the work of reflections with Q formed from them. Pivoting (the row with
+ * the longest rest first) puts rows that are within that rounding of the
+ * span of the others last, where they are recognised and taken as zero:
+ * the numerical rank.
  */
 #include <string.h>
 #include "rowspace_internal.h"
@@ -29,19 +40,18 @@
 #define LQ_INLINE inline
 #endif
 
-/* x (len) -= c v */
-static LQ_INLINE void sub_scaled(int len, sbik_real c, const sbik_real *v, sbik_real *x)
+/* x (len) -= c v, for x and v apart (a rest and a row of Q) */
+static LQ_INLINE void sub_scaled(int len, sbik_real c, const sbik_real *restrict v,
+                                 sbik_real *restrict x)
 {
     for (int k = 0; k < len; k++) x[k] -= c * v[k];
 }
 
-static LQ_INLINE void swap_rows(int n, sbik_real *a, sbik_real *b)
+static LQ_INLINE void swap_entries(sbik_real *a, sbik_real *b)
 {
-    for (int k = 0; k < n; k++) {
-        sbik_real t = a[k];
-        a[k] = b[k];
-        b[k] = t;
-    }
+    sbik_real t = *a;
+    *a = *b;
+    *b = t;
 }
 
 /* Whether x (len) is exactly zero. */
@@ -55,116 +65,142 @@ static LQ_INLINE int all_zero(int len, const sbik_real *x)
 
 /* ||x||^2 of the len entries of x; -1 when x is not zero but its square
  * left the safe band. */
-static LQ_INLINE sbik_real tail_square(int len, const sbik_real *x)
+static LQ_INLINE sbik_real rest_square(int len, const sbik_real *x)
 {
     sbik_real x2 = sbik_vdot(len, x, x);
     return sbik_square_is_safe(x2) || all_zero(len, x) ? x2 : -1;
 }
 
-/*
- * Reflector i of the LQ: the tail x of row i (coordinates i..n-1 of H, x2
- * = ||x||^2 > 0 in the safe band) becomes v with (I - tau v v^T) x =
- * beta e_1, beta = -sign(x_0) ||x|| (the sign that avoids cancellation in
- * v_0 = x_0 - beta), and is applied to the tails of the rows below, whose
- * squares in tail2 lose their first entry's: tail2[j] - L_ji^2, measured
- * again where that cancels (below a quarter of what it was) or leaves the
- * safe band. Returns 0 when a tail's square does.
- */
-static LQ_INLINE int reflect_row(int rows, int n, int i, sbik_real *H, sbik_real *tail2,
-                                 sbik_real *tau, sbik_real *beta)
-{
-    sbik_real *v = H + i * n + i;
-    int len = n - i;
-    sbik_real norm = sbik_sqrt(tail2[i]);
-    *beta = v[0] < 0 ? norm : -norm;
-    v[0] -= *beta;                       /* |v_0| = |x_0| + ||x|| */
-    *tau = 1 / (norm * sbik_fabs(v[0])); /* 2 / (v . v) */
-    for (int j = i + 1; j < rows; j++) {
-        sbik_real *h = H + j * n + i;
-        sub_scaled(len, *tau * sbik_vdot(len, h, v), v, h);
-        sbik_real left = tail2[j] - h[0] * h[0];
-        if (!(left >= SBIK_R(0.25) * tail2[j]) || !sbik_square_is_safe(left)) {
-            left = tail_square(len - 1, h + 1);
-            if (left < 0) return 0;
-        }
-        tail2[j] = left;
-    }
-    return 1;
-}
+/* Where the LQ stands while it works: the rests of W's rows in H (row j
+ * of H is row j of P W less its components along Q's rows so far), their
+ * squares (rest2), their rows' squares (row2) and noise floors (floor2). */
+typedef struct {
+    int rows, n;
+    sbik_real *H, *Q, *Lt;
+    sbik_real row2[SBIK_MAX_TASK_ROWS], rest2[SBIK_MAX_TASK_ROWS];
+    sbik_real floor2[SBIK_MAX_TASK_ROWS];
+} lq_state;
 
-/* Step i's pivot: the row j >= i whose tail (squares in tail2) is longest
- * among those above their noise floor2[j]; -1 when none is (every tail
- * left is rounding). */
-static LQ_INLINE int pick_pivot(int rows, int i, const sbik_real *floor2, const sbik_real *tail2)
+/* Step i's pivot: the row j >= i whose rest is longest among those above
+ * their noise floor; -1 when none is (every rest left is rounding). */
+static LQ_INLINE int pick_pivot(const lq_state *st, int i)
 {
     int p = -1;
-    for (int j = i; j < rows; j++) {
-        if (tail2[j] > floor2[j] && (p < 0 || tail2[j] > tail2[p])) p = j;
+    for (int j = i; j < st->rows; j++) {
+        if (st->rest2[j] > st->floor2[j] && (p < 0 || st->rest2[j] > st->rest2[p])) p = j;
     }
     return p;
 }
 
-/* Q's first k rows: e_a reflected by H_(k-1) ... H_0 (W H_0 ... = [L 0],
- * so W = L Q). H_i touches coordinates i.. only, where e_a (a < i) is
- * still zero, so it reflects rows a >= i only, and row i is still e_i
- * when H_i meets it: e_i - tau v_0 v. */
-static LQ_INLINE void form_q(int k, int n, const sbik_real *H, const sbik_real *tau, sbik_real *Q)
+/* Rows i and p of P W exchange places: their rests, squares
+ * and the components L_ja, a < i, found so far (column j of Lt). */
+static LQ_INLINE void swap_rows(lq_state *st, int i, int p)
 {
-    for (int i = k - 1; i >= 0; i--) {
-        const sbik_real *v = H + i * n + i;
-        sbik_real *qi = Q + i * n;
-        sbik_real c = tau[i] * v[0];
-        for (int m = 0; m < i; m++) qi[m] = 0;
-        for (int m = 0; m < n - i; m++) qi[i + m] = -c * v[m];
-        qi[i] += 1;
-        for (int a = i + 1; a < k; a++) {
-            sbik_real *q = Q + a * n + i;
-            sub_scaled(n - i, tau[i] * sbik_vdot(n - i, q, v), v, q);
+    int rows = st->rows, n = st->n;
+    for (int k = 0; k < n; k++) swap_entries(&st->H[p * n + k], &st->H[i * n + k]);
+    for (int a = 0; a < i; a++) swap_entries(&st->Lt[a * rows + p], &st->Lt[a * rows + i]);
+    swap_entries(&st->row2[p], &st->row2[i]);
+    swap_entries(&st->rest2[p], &st->rest2[i]);
+    swap_entries(&st->floor2[p], &st->floor2[i]);
+}
+
+/* The pivot i's rest: taken against Q's rows 0..i-1 once more where the
+ * passes so far took away more than half of its row's square, then its
+ * square measured afresh (rest2[i]). Returns 1 when the rest is above its
+ * floor and becomes Q's row i (L_ii its length), 0 when it fell to
+ * rounding, -1 when its square left the safe band. */
+static LQ_INLINE int orthonormalise_pivot(lq_state *st, int i)
+{
+    int rows = st->rows, n = st->n;
+    sbik_real *restrict r = st->H + i * n, *restrict q = st->Q + i * n;
+    if (st->rest2[i] < SBIK_R(0.5) * st->row2[i]) {
+        for (int a = 0; a < i; a++) {
+            sbik_real c = sbik_vdot(n, r, st->Q + a * n);
+            sub_scaled(n, c, st->Q + a * n, r);
+            st->Lt[a * rows + i] += c;
         }
     }
+    sbik_real r2 = rest_square(n, r);
+    if (r2 < 0) return -1;
+    st->rest2[i] = r2;
+    if (!(r2 > st->floor2[i])) return 0;
+    sbik_real norm = sbik_sqrt(r2), inv = 1 / norm;
+    for (int k = 0; k < n; k++) q[k] = r[k] * inv;
+    st->Lt[i * rows + i] = norm;
+    return 1;
+}
+
+/* Q's row i from the longest rest above its floor, swapped to place i:
+ * 1, or 0 when every rest left is rounding, -1 as orthonormalise_pivot.
+ * A pivot whose second pass takes it down to rounding is one of those
+ * rows, and the next longest is tried. */
+static LQ_INLINE int take_pivot(lq_state *st, int i)
+{
+    for (;;) {
+        int p = pick_pivot(st, i);
+        if (p < 0) return 0;
+        if (p != i) swap_rows(st, i, p);
+        int taken = orthonormalise_pivot(st, i);
+        if (taken != 0) return taken;
+    }
+}
+
+/* The rows below i lose their components along Q's row i (L_ji), their
+ * squares the component's: rest2[j] - L_ji^2, measured again where that
+ * cancels (below a quarter of what it was) or leaves the safe band.
+ * Returns 0 when a measured square does. */
+static LQ_INLINE int project_rows_below(lq_state *st, int i)
+{
+    int rows = st->rows, n = st->n;
+    const sbik_real *q = st->Q + i * n;
+    for (int j = i + 1; j < rows; j++) {
+        sbik_real *h = st->H + j * n;
+        sbik_real c = sbik_vdot(n, h, q);
+        sub_scaled(n, c, q, h);
+        st->Lt[i * rows + j] = c;
+        sbik_real left = st->rest2[j] - c * c;
+        if (!(left >= SBIK_R(0.25) * st->rest2[j]) || !sbik_square_is_safe(left)) {
+            left = rest_square(n, h);
+            if (left < 0) return 0;
+        }
+        st->rest2[j] = left;
+    }
+    return 1;
 }
 
 static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
                            sbik_real *Lt, sbik_real *noise2)
 {
-    sbik_real tau[SBIK_MAX_TASK_ROWS], beta[SBIK_MAX_TASK_ROWS];
-    sbik_real floor2[SBIK_MAX_TASK_ROWS], tail2[SBIK_MAX_TASK_ROWS];
+    lq_state st;
     if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return -1;
+    st.rows = rows;
+    st.n = n;
+    st.H = H;
+    st.Q = Q;
+    st.Lt = Lt;
     /* Rows whose squares are in the safe band bound every product below
-     * (a tail times a reflector is at most twice a row's square); a row
-     * is rounding once its tail is within the LQ's own rounding of it. */
+     * (a component or a rest is at most its row); a rest is rounding once
+     * it is within the LQ's own rounding of its row's length. */
     sbik_real c = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON;
     for (int j = 0; j < rows; j++) {
-        tail2[j] = tail_square(n, W + j * n);
-        if (tail2[j] < 0) return -1;
-        floor2[j] = c * c * tail2[j];
+        st.row2[j] = rest_square(n, W + j * n);
+        if (st.row2[j] < 0) return -1;
+        st.rest2[j] = st.row2[j];
+        st.floor2[j] = c * c * st.row2[j];
     }
     memcpy(H, W, (size_t)(rows * n) * sizeof *W);
+    /* L's entries: its rows (the columns of Lt) fill as the rows are
+     * taken against Q's; the rows from k on (the rounding rests) stay zero */
+    for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
     int k = 0;
     for (; k < rows; k++) {
-        int p = pick_pivot(rows, k, floor2, tail2);
-        if (p < 0) break;
-        if (p != k) {
-            swap_rows(n, H + p * n, H + k * n);
-            sbik_real f = floor2[p], t = tail2[p];
-            floor2[p] = floor2[k];
-            tail2[p] = tail2[k];
-            floor2[k] = f;
-            tail2[k] = t;
-        }
-        if (!reflect_row(rows, n, k, H, tail2, &tau[k], &beta[k])) return -1;
+        int taken = take_pivot(&st, k);
+        if (taken < 0) return -1;
+        if (taken == 0) break;
+        if (!project_rows_below(&st, k)) return -1;
     }
     *noise2 = 0;
-    for (int j = k; j < rows; j++) *noise2 += tail2[j];
-    form_q(k, n, H, tau, Q);
-    /* L's column i < k: beta_i on the diagonal, below it what reflector i
-     * left at coordinate i of the rows below; the columns from k on (the
-     * rounding tails) are zero. */
-    for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
-    for (int i = 0; i < k; i++) {
-        Lt[i * rows + i] = beta[i];
-        for (int j = i + 1; j < rows; j++) Lt[i * rows + j] = H[j * n + i];
-    }
+    for (int j = k; j < rows; j++) *noise2 += st.rest2[j];
     return k;
 }
 

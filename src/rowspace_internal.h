@@ -1,6 +1,6 @@
 /*
- * rowspace_internal.h - the row space of a wide matrix by Householder LQ
- * with row pivoting (rowspace.c), for the folds of multi-row tasks
+ * rowspace_internal.h - the row space of a wide matrix by an LQ with row
+ * pivoting (rowspace.c: Gram-Schmidt, a second pass where one cancelled), for the folds of multi-row tasks
  * (enumerate.c, reference §4): P W = L Q with P a row permutation, L
  * lower triangular (rows x rows) and Q (rows x n) with orthonormal rows.
  * W's singular values are L's, W's right singular vectors are Q^T times
@@ -14,14 +14,14 @@
 /*
  * P W = L Q for W (rows x n, row-major, 1 <= rows <= n, rows <=
  * SBIK_MAX_TASK_ROWS), W left as it was, H (rows x n) scratch. Returns the
- * numerical rank k: after k reflections every row left has a tail within
- * the LQ's own rounding of zero (at most 4 (rows + n) eps times its
- * length); those tails are taken as zero (their squared sum into *noise2),
- * so that P W - E = L Q exactly factors a matrix of rank k with E the
- * tails. Lt = L^T (rows x rows, row-major, upper triangular, zero from row
+ * numerical rank k: once k rows are taken, every row left has a rest (what
+ * is left once its components along Q's k rows are taken out) within the
+ * LQ's own rounding of zero (at most 4 (rows + n) eps times its length);
+ * those rests are taken as zero (their squared sum into *noise2), so that
+ * P W - E = L Q exactly factors a matrix of rank k with E the rests. Lt = L^T (rows x rows, row-major, upper triangular, zero from row
  * k on) and Q's first k rows are written. Returns -1, the rest undefined,
  * where the plain formulas cannot be trusted at W's scale: a row or a
- * tail that is not zero but whose square is outside the safe band
+ * rest that is not zero but whose square is outside the safe band
  * (real_math.h; underflowed to zero included). The caller then takes the
  * SVD of W itself.
  */
