@@ -40,11 +40,20 @@
 #define LQ_INLINE inline
 #endif
 
-/* x (len) -= c v, for x and v apart (a rest and a row of Q) */
+/* The steps of the LQ, unrolled in an instance of known size (GCC's
+ * peel-loops stops at a body this long): each step's loops then have
+ * constant bounds and indices. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define LQ_UNROLL_STEPS _Pragma("GCC unroll 8")
+#else
+#define LQ_UNROLL_STEPS
+#endif
+
+/* x (len) = y - c v, for v apart from x and y (a row of Q; x may be y) */
 static LQ_INLINE void sub_scaled(int len, sbik_real c, const sbik_real *restrict v,
-                                 sbik_real *restrict x)
+                                 const sbik_real *y, sbik_real *x)
 {
-    for (int k = 0; k < len; k++) x[k] -= c * v[k];
+    for (int k = 0; k < len; k++) x[k] = y[k] - c * v[k];
 }
 
 static LQ_INLINE void swap_entries(sbik_real *a, sbik_real *b)
@@ -71,99 +80,123 @@ static LQ_INLINE sbik_real rest_square(int len, const sbik_real *x)
     return sbik_square_is_safe(x2) || all_zero(len, x) ? x2 : -1;
 }
 
-/* Where the LQ stands while it works: the rests of W's rows in H (row j
- * of H is row j of P W less its components along Q's rows so far), their
- * squares (rest2), their rows' squares (row2) and noise floors (floor2). */
+/* Where the LQ stands while it works. Row r of W is at place at[r] of
+ * P W (a place below the current step: not taken yet); the rows keep
+ * their own slots in H and in the arrays here, and only the places move.
+ * Row r's rest (row r of W less its components along Q's rows so far) is
+ * row r of H once a pass has touched it, W's own row before; its square
+ * rest2[r], its row's row2[r], its noise floor floor2[r]. The components
+ * found so far of the row at place j are L's row j (column j of Lt). */
 typedef struct {
     int rows, n;
+    const sbik_real *W;
     sbik_real *H, *Q, *Lt;
+    int row_at[SBIK_MAX_TASK_ROWS]; /* the row of W at place j */
     sbik_real row2[SBIK_MAX_TASK_ROWS], rest2[SBIK_MAX_TASK_ROWS];
     sbik_real floor2[SBIK_MAX_TASK_ROWS];
 } lq_state;
 
-/* Step i's pivot: the row j >= i whose rest is longest among those above
- * their noise floor; -1 when none is (every rest left is rounding). */
+/* The rest of the row at place j before step i's pass. */
+static LQ_INLINE const sbik_real *rest_before(const lq_state *st, int i, int j)
+{
+    return (i == 0 ? st->W : st->H) + st->row_at[j] * st->n;
+}
+
+/* Step i's pivot: the place j >= i whose row's rest is longest among
+ * those above their noise floor; -1 when none is (every rest left is
+ * rounding). */
 static LQ_INLINE int pick_pivot(const lq_state *st, int i)
 {
     int p = -1;
+    sbik_real longest = 0;
     for (int j = i; j < st->rows; j++) {
-        if (st->rest2[j] > st->floor2[j] && (p < 0 || st->rest2[j] > st->rest2[p])) p = j;
+        int r = st->row_at[j];
+        if (st->rest2[r] > st->floor2[r] && (p < 0 || st->rest2[r] > longest)) {
+            p = j;
+            longest = st->rest2[r];
+        }
     }
     return p;
 }
 
-/* Rows i and p of P W exchange places: their rests, squares
- * and the components L_ja, a < i, found so far (column j of Lt). */
-static LQ_INLINE void swap_rows(lq_state *st, int i, int p)
+/* Places i and p exchange their rows, with the components found so far
+ * (L_ia and L_pa, a < i). */
+static LQ_INLINE void swap_places(lq_state *st, int i, int p)
 {
-    int rows = st->rows, n = st->n;
-    for (int k = 0; k < n; k++) swap_entries(&st->H[p * n + k], &st->H[i * n + k]);
+    int rows = st->rows, r = st->row_at[p];
+    st->row_at[p] = st->row_at[i];
+    st->row_at[i] = r;
     for (int a = 0; a < i; a++) swap_entries(&st->Lt[a * rows + p], &st->Lt[a * rows + i]);
-    swap_entries(&st->row2[p], &st->row2[i]);
-    swap_entries(&st->rest2[p], &st->rest2[i]);
-    swap_entries(&st->floor2[p], &st->floor2[i]);
 }
 
-/* The pivot i's rest: taken against Q's rows 0..i-1 once more where the
+/* The rest at place i: taken against Q's rows 0..i-1 once more where the
  * passes so far took away more than half of its row's square, then its
- * square measured afresh (rest2[i]). Returns 1 when the rest is above its
- * floor and becomes Q's row i (L_ii its length), 0 when it fell to
- * rounding, -1 when its square left the safe band. */
+ * square measured afresh (W's own row at step 0 is measured already).
+ * Returns 1 when the rest is above its floor and becomes Q's row i (L_ii
+ * its length), 0 when it fell to rounding, -1 when its square left the
+ * safe band. */
 static LQ_INLINE int orthonormalise_pivot(lq_state *st, int i)
 {
-    int rows = st->rows, n = st->n;
-    sbik_real *restrict r = st->H + i * n, *restrict q = st->Q + i * n;
-    if (st->rest2[i] < SBIK_R(0.5) * st->row2[i]) {
-        for (int a = 0; a < i; a++) {
-            sbik_real c = sbik_vdot(n, r, st->Q + a * n);
-            sub_scaled(n, c, st->Q + a * n, r);
-            st->Lt[a * rows + i] += c;
+    int rows = st->rows, n = st->n, row = st->row_at[i];
+    const sbik_real *r = rest_before(st, i, i);
+    sbik_real *restrict q = st->Q + i * n;
+    sbik_real r2 = st->rest2[row];
+    if (i > 0) {
+        sbik_real *h = st->H + row * n;
+        if (r2 < SBIK_R(0.5) * st->row2[row]) {
+            for (int a = 0; a < i; a++) {
+                sbik_real c = sbik_vdot(n, h, st->Q + a * n);
+                sub_scaled(n, c, st->Q + a * n, h, h);
+                st->Lt[a * rows + i] += c;
+            }
         }
+        r2 = rest_square(n, h);
+        if (r2 < 0) return -1;
+        st->rest2[row] = r2;
+        if (!(r2 > st->floor2[row])) return 0;
     }
-    sbik_real r2 = rest_square(n, r);
-    if (r2 < 0) return -1;
-    st->rest2[i] = r2;
-    if (!(r2 > st->floor2[i])) return 0;
     sbik_real norm = sbik_sqrt(r2), inv = 1 / norm;
     for (int k = 0; k < n; k++) q[k] = r[k] * inv;
     st->Lt[i * rows + i] = norm;
     return 1;
 }
 
-/* Q's row i from the longest rest above its floor, swapped to place i:
- * 1, or 0 when every rest left is rounding, -1 as orthonormalise_pivot.
- * A pivot whose second pass takes it down to rounding is one of those
- * rows, and the next longest is tried. */
+/* Q's row i from the longest rest above its floor, its row moved to
+ * place i: 1, or 0 when every rest left is rounding, -1 as
+ * orthonormalise_pivot. A pivot whose second pass takes it down to
+ * rounding is one of those rows, and the next longest is tried. */
 static LQ_INLINE int take_pivot(lq_state *st, int i)
 {
     for (;;) {
         int p = pick_pivot(st, i);
         if (p < 0) return 0;
-        if (p != i) swap_rows(st, i, p);
+        if (p != i) swap_places(st, i, p);
         int taken = orthonormalise_pivot(st, i);
         if (taken != 0) return taken;
     }
 }
 
-/* The rows below i lose their components along Q's row i (L_ji), their
- * squares the component's: rest2[j] - L_ji^2, measured again where that
- * cancels (below a quarter of what it was) or leaves the safe band.
- * Returns 0 when a measured square does. */
+/* The rows at the places below i lose their components along Q's row i
+ * (L_ji), their squares the component's: rest2 - L_ji^2, measured again
+ * where that cancels (below a quarter of what it was) or leaves the safe
+ * band. Returns 0 when a measured square does. */
 static LQ_INLINE int project_rows_below(lq_state *st, int i)
 {
     int rows = st->rows, n = st->n;
     const sbik_real *q = st->Q + i * n;
     for (int j = i + 1; j < rows; j++) {
-        sbik_real *h = st->H + j * n;
-        sbik_real c = sbik_vdot(n, h, q);
-        sub_scaled(n, c, q, h);
+        int row = st->row_at[j];
+        sbik_real *h = st->H + row * n;
+        const sbik_real *before = rest_before(st, i, j);
+        sbik_real c = sbik_vdot(n, before, q);
+        sub_scaled(n, c, q, before, h);
         st->Lt[i * rows + j] = c;
-        sbik_real left = st->rest2[j] - c * c;
-        if (!(left >= SBIK_R(0.25) * st->rest2[j]) || !sbik_square_is_safe(left)) {
+        sbik_real left = st->rest2[row] - c * c;
+        if (!(left >= SBIK_R(0.25) * st->rest2[row]) || !sbik_square_is_safe(left)) {
             left = rest_square(n, h);
             if (left < 0) return 0;
         }
-        st->rest2[j] = left;
+        st->rest2[row] = left;
     }
     return 1;
 }
@@ -175,6 +208,7 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
     if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return -1;
     st.rows = rows;
     st.n = n;
+    st.W = W;
     st.H = H;
     st.Q = Q;
     st.Lt = Lt;
@@ -183,16 +217,17 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
      * it is within the LQ's own rounding of its row's length. */
     sbik_real c = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON;
     for (int j = 0; j < rows; j++) {
+        st.row_at[j] = j;
         st.row2[j] = rest_square(n, W + j * n);
         if (st.row2[j] < 0) return -1;
         st.rest2[j] = st.row2[j];
         st.floor2[j] = c * c * st.row2[j];
     }
-    memcpy(H, W, (size_t)(rows * n) * sizeof *W);
-    /* L's entries: its rows (the columns of Lt) fill as the rows are
-     * taken against Q's; the rows from k on (the rounding rests) stay zero */
+    /* L's rows (the columns of Lt) fill as the rows are taken against
+     * Q's; its columns from k on (past the rank) stay zero */
     for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
     int k = 0;
+    LQ_UNROLL_STEPS
     for (; k < rows; k++) {
         int taken = take_pivot(&st, k);
         if (taken < 0) return -1;
@@ -200,7 +235,7 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
         if (!project_rows_below(&st, k)) return -1;
     }
     *noise2 = 0;
-    for (int j = k; j < rows; j++) *noise2 += st.rest2[j];
+    for (int j = k; j < rows; j++) *noise2 += st.rest2[st.row_at[j]];
     return k;
 }
 
@@ -217,17 +252,31 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
 #else
 #define LQ_UNROLLED
 #endif
+/* The instance for every other size, out of line too, so that the
+ * dispatch that picks an instance is a test and a jump (inlined, the
+ * general instance's prologue would run on the 3x7 path as well). */
+#if defined(__GNUC__)
+#define LQ_OUT_OF_LINE __attribute__((noinline))
+#else
+#define LQ_OUT_OF_LINE
+#endif
 static LQ_UNROLLED int lq_3x7(const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
                               sbik_real *noise2)
 {
     return lq_of(3, 7, W, H, Q, Lt, noise2);
 }
 
+static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
+                                 sbik_real *Lt, sbik_real *noise2)
+{
+    return lq_of(rows, n, W, H, Q, Lt, noise2);
+}
+
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
             sbik_real *noise2)
 {
     if (rows == 3 && n == 7) return lq_3x7(W, H, Q, Lt, noise2);
-    return lq_of(rows, n, W, H, Q, Lt, noise2);
+    return lq_any(rows, n, W, H, Q, Lt, noise2);
 }
 
 /*
@@ -340,13 +389,18 @@ static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_r
     interval_of(3, 3, 7, Lt, 1, low, high);
 }
 
-sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
+static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real *Lt)
 {
     sbik_real low, high;
-    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
-    if (k == 3 && ld == 3 && n == 7) return bound_3x7(Lt);
     interval_of(k, ld, n, Lt, 0, &low, &high);
     return low;
+}
+
+sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
+{
+    if (k == 3 && ld == 3 && n == 7) return bound_3x7(Lt);
+    if (k < 1 || k > SBIK_MAX_TASK_ROWS || ld < k) return 0;
+    return bound_any(k, ld, n, Lt);
 }
 
 void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
