@@ -260,14 +260,16 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
 #else
 #define LQ_OUT_OF_LINE
 #endif
-static LQ_UNROLLED int lq_3x7(const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
-                              sbik_real *noise2)
+static LQ_UNROLLED int lq_3x7(const sbik_real *restrict W, sbik_real *restrict H,
+                              sbik_real *restrict Q, sbik_real *restrict Lt,
+                              sbik_real *restrict noise2)
 {
     return lq_of(3, 7, W, H, Q, Lt, noise2);
 }
 
-static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
-                                 sbik_real *Lt, sbik_real *noise2)
+static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
+                                 sbik_real *restrict H, sbik_real *restrict Q,
+                                 sbik_real *restrict Lt, sbik_real *restrict noise2)
 {
     return lq_of(rows, n, W, H, Q, Lt, noise2);
 }
