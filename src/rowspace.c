@@ -129,51 +129,39 @@ static LQ_INLINE void swap_places(lq_state *st, int i, int p)
     for (int a = 0; a < i; a++) swap_entries(&st->Lt[a * rows + p], &st->Lt[a * rows + i]);
 }
 
-/* The rest at place i: taken against Q's rows 0..i-1 once more where the
- * passes so far took away more than half of its row's square, then its
- * square measured afresh (W's own row at step 0 is measured already).
- * Returns 1 when the rest is above its floor and becomes Q's row i (L_ii
- * its length), 0 when it fell to rounding, -1 when its square left the
- * safe band. */
-static LQ_INLINE int orthonormalise_pivot(lq_state *st, int i)
+/* Q's row i from the longest rest above its floor, its row moved to
+ * place i: 1, or 0 when every rest left is rounding. Where the passes so
+ * far took away more than half of its row's square, the rest is taken
+ * against Q's rows 0..i-1 once more and its square measured afresh;
+ * otherwise rest2 is exact enough: with at least half the square left,
+ * each of its i updates was within a few eps of it. Returns -1 when the
+ * measured square left the safe band or fell to the floor: the first
+ * pass's rounding is well below the floor, so a rest above it is not
+ * rounding, and a second pass that finds it is leaves the rank in doubt
+ * (the caller takes the SVD of W). */
+static LQ_INLINE int take_pivot(lq_state *st, int i)
 {
+    int p = pick_pivot(st, i);
+    if (p < 0) return 0;
+    if (p != i) swap_places(st, i, p);
     int rows = st->rows, n = st->n, row = st->row_at[i];
     const sbik_real *r = rest_before(st, i, i);
     sbik_real *restrict q = st->Q + i * n;
     sbik_real r2 = st->rest2[row];
-    if (i > 0) {
+    if (r2 < SBIK_R(0.5) * st->row2[row]) { /* (never at step 0) */
         sbik_real *h = st->H + row * n;
-        if (r2 < SBIK_R(0.5) * st->row2[row]) {
-            for (int a = 0; a < i; a++) {
-                sbik_real c = sbik_vdot(n, h, st->Q + a * n);
-                sub_scaled(n, c, st->Q + a * n, h, h);
-                st->Lt[a * rows + i] += c;
-            }
+        for (int a = 0; a < i; a++) {
+            sbik_real c = sbik_vdot(n, h, st->Q + a * n);
+            sub_scaled(n, c, st->Q + a * n, h, h);
+            st->Lt[a * rows + i] += c;
         }
-        r2 = rest_square(n, h);
-        if (r2 < 0) return -1;
-        st->rest2[row] = r2;
-        if (!(r2 > st->floor2[row])) return 0;
+        r2 = sbik_vdot(n, h, h);
+        if (!(r2 > st->floor2[row]) || !sbik_square_is_safe(r2)) return -1;
     }
     sbik_real norm = sbik_sqrt(r2), inv = 1 / norm;
     for (int k = 0; k < n; k++) q[k] = r[k] * inv;
     st->Lt[i * rows + i] = norm;
     return 1;
-}
-
-/* Q's row i from the longest rest above its floor, its row moved to
- * place i: 1, or 0 when every rest left is rounding, -1 as
- * orthonormalise_pivot. A pivot whose second pass takes it down to
- * rounding is one of those rows, and the next longest is tried. */
-static LQ_INLINE int take_pivot(lq_state *st, int i)
-{
-    for (;;) {
-        int p = pick_pivot(st, i);
-        if (p < 0) return 0;
-        if (p != i) swap_places(st, i, p);
-        int taken = orthonormalise_pivot(st, i);
-        if (taken != 0) return taken;
-    }
 }
 
 /* The rows at the places below i lose their components along Q's row i
@@ -192,7 +180,8 @@ static LQ_INLINE int project_rows_below(lq_state *st, int i)
         sub_scaled(n, c, q, before, h);
         st->Lt[i * rows + j] = c;
         sbik_real left = st->rest2[row] - c * c;
-        if (!(left >= SBIK_R(0.25) * st->rest2[row]) || !sbik_square_is_safe(left)) {
+        /* (left <= rest2: only the band's bottom can be left) */
+        if (!(left >= SBIK_R(0.25) * st->rest2[row] && left >= SBIK_SQUARE_MIN)) {
             left = rest_square(n, h);
             if (left < 0) return 0;
         }

@@ -16,6 +16,7 @@
 #include <string.h>
 #include "la_check.h"
 #include "rowspace_internal.h"
+#include "real_math.h"
 
 #define MAXN SBIK_MAX_JOINTS
 #define MAXR SBIK_MAX_TASK_ROWS
@@ -560,6 +561,116 @@ static void test_step_reports_the_least_value_of_every_candidate(void **state)
     printf("    60 steps: worst |min_singular - plain SVDs'| at %.2g of the tolerance\n", worst);
 }
 
+/* Rows a random matrix cannot give: a zero matrix (rank 0, nothing left),
+ * an exact zero row and a row repeated exactly (rank rows - 1, the zero
+ * row leaving no rest, the copy one within the floor), in the 3x7
+ * instance and in the general one. The rows kept still factor W. */
+static void test_lq_of_zero_and_repeated_rows_finds_the_rank(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 90);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    const int sizes[][2] = {{3, 7}, {4, 9}, {3, 5}, {MAXR, MAXN}};
+    for (int t = 0; t < 4; t++) {
+        int m = sizes[t][0], n = sizes[t][1];
+        sbik_real noise2 = -1;
+        for (int i = 0; i < m * n; i++) W[i] = 0;
+        assert_int_equal(sbik_lq(m, n, W, H, Q, Lt, &noise2), 0);
+        assert_true(noise2 == 0);
+        for (int i = 0; i < m * m; i++) assert_true(Lt[i] == 0);
+        for (int kind = 0; kind < 2; kind++) {
+            for (int row = 0; row < m; row++) {
+                double s[MAXR];
+                for (int i = 0; i < m; i++) s[i] = 1.0 + (double)i;
+                make_matrix(&rng, m, n, m, s, 0, W);
+                int other = (row + 1) % m;
+                for (int c = 0; c < n; c++) W[row * n + c] = kind == 0 ? 0 : W[other * n + c];
+                int k = sbik_lq(m, n, W, H, Q, Lt, &noise2);
+                assert_int_equal(k, m - 1);
+                double w2 = 0;
+                for (int c = 0; c < n; c++) w2 += (double)W[row * n + c] * (double)W[row * n + c];
+                double floor2 = lq_allowance(m, n) * lq_allowance(m, n) * w2;
+                assert_true(noise2 >= 0 && (double)noise2 <= floor2);
+                if (kind == 0) assert_true(noise2 == 0);
+                assert_true(rows_orth_err(k, n, Q) <= lq_allowance(m, n));
+                assert_true(check_lq(m, n, k, W, Q, Lt) <= 4 * lq_allowance(m, n));
+            }
+        }
+    }
+}
+
+/* Where a square leaves the band in which sums of squares are exact
+ * enough (real_math.h) the LQ refuses (-1), and the fold takes the SVD of
+ * W: a row of squares below the band, a row of squares above it, and two
+ * rows in the band whose difference (the second one's rest) is below it.
+ * The same two rows at unit scale factor with rank 2. */
+static void test_lq_refuses_squares_outside_the_safe_band(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 91);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    const int sizes[][2] = {{3, 7}, {4, 9}};
+    const sbik_real tiny = sbik_sqrt(SBIK_REAL_MIN), huge = sbik_sqrt(SBIK_REAL_MAX) / 2;
+    for (int t = 0; t < 2; t++) {
+        int m = sizes[t][0], n = sizes[t][1];
+        sbik_real noise2;
+        for (int r = 0; r < m; r++) {
+            for (int kind = 0; kind < 2; kind++) {
+                for (int i = 0; i < m * n; i++) W[i] = (sbik_real)test_rng_range(&rng, -1, 1);
+                for (int c = 0; c < n; c++) W[r * n + c] = kind == 0 ? tiny : huge;
+                assert_int_equal(sbik_lq(m, n, W, H, Q, Lt, &noise2), -1);
+            }
+        }
+        /* rows a (e_0 + e_1 / 8) and a e_0 (then the rest of one of them
+         * is a/8 long), a^2 = 16 SBIK_SQUARE_MIN: every row in the band,
+         * the rest's square a quarter of its bottom */
+        for (int scaled = 0; scaled < 2; scaled++) {
+            sbik_real a = scaled ? 4 * sbik_sqrt(SBIK_SQUARE_MIN) : 1;
+            for (int i = 0; i < m * n; i++) W[i] = 0;
+            W[0] = a;
+            W[1] = a / 8;
+            W[n] = a;
+            int k = sbik_lq(2, n, W, H, Q, Lt, &noise2);
+            assert_int_equal(k, scaled ? -1 : 2);
+        }
+    }
+}
+
+/* Sizes outside the contract: refused (-1), no bound claimed (0, the
+ * interval [0, SBIK_REAL_MAX]); a zero pivot of the 3x7 instance's L
+ * likewise claims no bound. */
+static void test_lq_and_bounds_refuse_sizes_out_of_range(void **state)
+{
+    (void)state;
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    for (int i = 0; i < MAXR * MAXN; i++) W[i] = (sbik_real)(1 + i % 5);
+    sbik_real noise2, lo, hi;
+    assert_int_equal(sbik_lq(0, 4, W, H, Q, Lt, &noise2), -1);
+    assert_int_equal(sbik_lq(5, 4, W, H, Q, Lt, &noise2), -1);
+    assert_int_equal(sbik_lq(MAXR + 1, MAXN, W, H, Q, Lt, &noise2), -1);
+    for (int i = 0; i < MAXR * MAXR; i++) Lt[i] = i % (MAXR + 1) == 0 ? 1 : 0; /* I */
+    assert_true(sbik_lq_min_singular_bound(0, 3, 7, Lt) == 0);
+    assert_true(sbik_lq_min_singular_bound(MAXR + 1, MAXR + 1, 7, Lt) == 0);
+    assert_true(sbik_lq_min_singular_bound(3, 2, 7, Lt) == 0);
+    sbik_lq_singular_interval(0, 3, 7, Lt, &lo, &hi);
+    assert_true(lo == 0 && hi == SBIK_REAL_MAX);
+    sbik_lq_singular_interval(3, 2, 7, Lt, &lo, &hi);
+    assert_true(lo == 0 && hi == SBIK_REAL_MAX);
+    /* the identity: smallest singular value 1, the bound within sqrt(3)
+     * below it, the interval's top above it by the rounding delta covers */
+    sbik_real I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    sbik_real b = sbik_lq_min_singular_bound(3, 3, 7, I3);
+    assert_true(b <= 1 && b >= SBIK_R(0.99) / sbik_sqrt(3));
+    sbik_lq_singular_interval(3, 3, 7, I3, &lo, &hi);
+    assert_true(lo == b && hi >= 1 && hi <= 1 + 256 * SBIK_REAL_EPSILON);
+    sbik_real Z3[9] = {1, 2, 3, 0, 0, 4, 0, 0, 5}; /* L_11 = 0 */
+    assert_true(sbik_lq_min_singular_bound(3, 3, 7, Z3) == 0);
+    sbik_lq_singular_interval(3, 3, 7, Z3, &lo, &hi);
+    assert_true(lo == 0 && hi == SBIK_REAL_MAX);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -567,6 +678,9 @@ int main(void)
         cmocka_unit_test(test_full_rank_pinv_meets_moore_penrose),
         cmocka_unit_test(test_bound_is_below_the_smallest_singular_value),
         cmocka_unit_test(test_badly_scaled_is_accurate_or_refused),
+        cmocka_unit_test(test_lq_of_zero_and_repeated_rows_finds_the_rank),
+        cmocka_unit_test(test_lq_refuses_squares_outside_the_safe_band),
+        cmocka_unit_test(test_lq_and_bounds_refuse_sizes_out_of_range),
         cmocka_unit_test(test_steps_agree_with_the_plain_svd_fold),
         cmocka_unit_test(test_step_reports_the_least_value_of_every_candidate),
     };
