@@ -190,8 +190,38 @@ static LQ_INLINE int project_rows_below(lq_state *st, int i)
     return 1;
 }
 
-static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
-                           sbik_real *Lt, sbik_real *noise2)
+/* Step i: Q's row i and the rows below taken against it. 1, or 0 when
+ * every rest left is rounding, -1 when the LQ cannot go on (take_pivot,
+ * project_rows_below). */
+static LQ_INLINE int lq_step(lq_state *st, int i)
+{
+    int taken = take_pivot(st, i);
+    if (taken <= 0) return taken;
+    return project_rows_below(st, i) ? 1 : -1;
+}
+
+/* The steps, up to rows of them: their number (the rank), or -1. With
+ * unrolled (a constant) the loop is unrolled, for an instance whose rows
+ * is a constant too; the general instance keeps the loop (unrolled there
+ * it would be code for eight steps, of an unknown count). */
+static LQ_INLINE int lq_steps(lq_state *st, int unrolled)
+{
+    int k = 0, step = 1;
+    if (unrolled) {
+        LQ_UNROLL_STEPS
+        for (; k < st->rows; k++) {
+            if ((step = lq_step(st, k)) <= 0) break;
+        }
+    } else {
+        for (; k < st->rows; k++) {
+            if ((step = lq_step(st, k)) <= 0) break;
+        }
+    }
+    return step < 0 ? -1 : k;
+}
+
+static LQ_INLINE int lq_of(int rows, int n, int unrolled, const sbik_real *W, sbik_real *H,
+                           sbik_real *Q, sbik_real *Lt, sbik_real *noise2)
 {
     lq_state st;
     if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return -1;
@@ -215,14 +245,8 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
     /* L's rows (the columns of Lt) fill as the rows are taken against
      * Q's; its columns from k on (past the rank) stay zero */
     for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
-    int k = 0;
-    LQ_UNROLL_STEPS
-    for (; k < rows; k++) {
-        int taken = take_pivot(&st, k);
-        if (taken < 0) return -1;
-        if (taken == 0) break;
-        if (!project_rows_below(&st, k)) return -1;
-    }
+    int k = lq_steps(&st, unrolled);
+    if (k < 0) return -1;
     *noise2 = 0;
     for (int j = k; j < rows; j++) *noise2 += st.rest2[st.row_at[j]];
     return k;
@@ -233,8 +257,8 @@ static LQ_INLINE int lq_of(int rows, int n, const sbik_real *W, sbik_real *H, sb
  * the compiler, and every other size. */
 #if defined(__GNUC__) && !defined(__clang__)
 /* peel-loops: GCC's -O2 unrolls a loop of constant count only where that
- * does not grow the code; the 3-row LQ's loops (3 reflections, tails 7, 6
- * and 5 long) would stay loops with their counters and tests */
+ * does not grow the code; the 3-row LQ's loops (rows 7 long, 3 of them)
+ * would stay loops with their counters and tests */
 #define LQ_UNROLLED __attribute__((noinline, optimize("peel-loops")))
 #elif defined(__GNUC__)
 #define LQ_UNROLLED __attribute__((noinline))
@@ -253,14 +277,14 @@ static LQ_UNROLLED int lq_3x7(const sbik_real *restrict W, sbik_real *restrict H
                               sbik_real *restrict Q, sbik_real *restrict Lt,
                               sbik_real *restrict noise2)
 {
-    return lq_of(3, 7, W, H, Q, Lt, noise2);
+    return lq_of(3, 7, 1, W, H, Q, Lt, noise2);
 }
 
 static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
                                  sbik_real *restrict H, sbik_real *restrict Q,
                                  sbik_real *restrict Lt, sbik_real *restrict noise2)
 {
-    return lq_of(rows, n, W, H, Q, Lt, noise2);
+    return lq_of(rows, n, 0, W, H, Q, Lt, noise2);
 }
 
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,

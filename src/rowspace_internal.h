@@ -1,7 +1,8 @@
 /*
  * rowspace_internal.h - the row space of a wide matrix by an LQ with row
- * pivoting (rowspace.c: Gram-Schmidt, a second pass where one cancelled), for the folds of multi-row tasks
- * (enumerate.c, reference §4): P W = L Q with P a row permutation, L
+ * pivoting (rowspace.c: Gram-Schmidt, a second pass where one cancelled),
+ * for the folds of multi-row tasks (enumerate.c, reference §4): P W = L Q
+ * with P a row permutation, L
  * lower triangular (rows x rows) and Q (rows x n) with orthonormal rows.
  * W's singular values are L's, W's right singular vectors are Q^T times
  * L's, and where every singular value is undamped W^+ W is Q^T Q.
@@ -13,17 +14,20 @@
 
 /*
  * P W = L Q for W (rows x n, row-major, 1 <= rows <= n, rows <=
- * SBIK_MAX_TASK_ROWS), W left as it was, H (rows x n) scratch. Returns the
- * numerical rank k: once k rows are taken, every row left has a rest (what
- * is left once its components along Q's k rows are taken out) within the
- * LQ's own rounding of zero (at most 4 (rows + n) eps times its length);
- * those rests are taken as zero (their squared sum into *noise2), so that
- * P W - E = L Q exactly factors a matrix of rank k with E the rests. Lt = L^T (rows x rows, row-major, upper triangular, zero from row
- * k on) and Q's first k rows are written. Returns -1, the rest undefined,
+ * SBIK_MAX_TASK_ROWS), W left as it was, H (rows x n) scratch; W, H, Q,
+ * Lt and noise2 apart. Returns the numerical rank k: once k rows are
+ * taken, every row left has a rest (what is left once its components
+ * along Q's k rows are taken out) within the LQ's own rounding of zero (at
+ * most 4 (rows + n) eps times its length); those rests are taken as zero
+ * (their squared sum into *noise2), so that P W - E = L Q exactly factors
+ * a matrix of rank k with E the rests. Lt = L^T (rows x rows, row-major,
+ * upper triangular, zero from row k on) and Q's first k rows are
+ * written. Returns -1, the rest undefined,
  * where the plain formulas cannot be trusted at W's scale: a row or a
  * rest that is not zero but whose square is outside the safe band
- * (real_math.h; underflowed to zero included). The caller then takes the
- * SVD of W itself.
+ * (real_math.h; underflowed to zero included), or a pivot that its second
+ * pass finds rounding after all (the rank in doubt). The caller then
+ * takes the SVD of W itself.
  */
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
             sbik_real *noise2);

@@ -1,7 +1,7 @@
 /*
  * test_rowspace.c - the row-space fold of multi-row tasks (src/rowspace.c,
- * reference §4): the Householder LQ W = L Q, the interval of L's smallest
- * singular value, and steps whose folds go through them.
+ * reference §4): the pivoted Gram-Schmidt LQ P W = L Q, the interval of
+ * L's smallest singular value, and steps whose folds go through them.
  *
  * Expected values come from outside the code under test: matrices built
  * with known singular values from random orthogonal factors (la_check.c),
@@ -21,7 +21,8 @@
 #define MAXN SBIK_MAX_JOINTS
 #define MAXR SBIK_MAX_TASK_ROWS
 
-/* Householder LQ is backward stable row by row: c (rows + n) eps. */
+/* The LQ is backward stable row by row, its Q orthonormal to the same
+ * order (reference §4): c (rows + n) eps. */
 static double lq_allowance(int m, int n)
 {
     return 4.0 * (double)(m + n) * TEST_EPS;
