@@ -200,25 +200,22 @@ static LQ_INLINE int lq_step(lq_state *st, int i)
     return project_rows_below(st, i) ? 1 : -1;
 }
 
-/* The steps, up to rows of them: their number (the rank), or -1. With
- * unrolled (a constant) the loop is unrolled, for an instance whose rows
- * is a constant too; the general instance keeps the loop (unrolled there
- * it would be code for eight steps, of an unknown count). */
-static LQ_INLINE int lq_steps(lq_state *st, int unrolled)
-{
-    int k = 0, step = 1;
-    if (unrolled) {
-        LQ_UNROLL_STEPS
-        for (; k < st->rows; k++) {
-            if ((step = lq_step(st, k)) <= 0) break;
-        }
-    } else {
-        for (; k < st->rows; k++) {
-            if ((step = lq_step(st, k)) <= 0) break;
-        }
+/* The steps, up to rows of them: their number (the rank), or -1. One
+ * definition, two forms: unrolled (LQ_UNROLL_STEPS) for the instance
+ * whose rows is a constant, a loop for the general one (unrolled there,
+ * it would be code for eight steps of a count unknown until it runs). */
+#define LQ_DEFINE_STEPS(name, unroll)                                                       \
+    static LQ_INLINE int name(lq_state *st)                                                 \
+    {                                                                                       \
+        int k = 0, step = 1;                                                                \
+        unroll for (; k < st->rows; k++) /* NOLINT(bugprone-macro-parentheses): a pragma */ \
+        {                                                                                   \
+            if ((step = lq_step(st, k)) <= 0) break;                                        \
+        }                                                                                   \
+        return step < 0 ? -1 : k;                                                           \
     }
-    return step < 0 ? -1 : k;
-}
+LQ_DEFINE_STEPS(lq_steps_unrolled, LQ_UNROLL_STEPS)
+LQ_DEFINE_STEPS(lq_steps_looped, )
 
 static LQ_INLINE int lq_of(int rows, int n, int unrolled, const sbik_real *W, sbik_real *H,
                            sbik_real *Q, sbik_real *Lt, sbik_real *noise2)
@@ -245,7 +242,7 @@ static LQ_INLINE int lq_of(int rows, int n, int unrolled, const sbik_real *W, sb
     /* L's rows (the columns of Lt) fill as the rows are taken against
      * Q's; its columns from k on (past the rank) stay zero */
     for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
-    int k = lq_steps(&st, unrolled);
+    int k = unrolled ? lq_steps_unrolled(&st) : lq_steps_looped(&st);
     if (k < 0) return -1;
     *noise2 = 0;
     for (int j = k; j < rows; j++) *noise2 += st.rest2[st.row_at[j]];
