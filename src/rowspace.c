@@ -217,35 +217,42 @@ static LQ_INLINE int lq_step(lq_state *st, int i)
 LQ_DEFINE_STEPS(lq_steps_unrolled, LQ_UNROLL_STEPS)
 LQ_DEFINE_STEPS(lq_steps_looped, )
 
-static LQ_INLINE int lq_of(int rows, int n, int unrolled, const sbik_real *W, sbik_real *H,
-                           sbik_real *Q, sbik_real *Lt, sbik_real *noise2)
+/* The LQ's start: st set up for W (rows x n), every row measured (their
+ * squares in the safe band, else 0: refused) and L cleared (its rows, the
+ * columns of Lt, fill as the rows are taken against Q's; its columns from
+ * the rank on stay zero). */
+static LQ_INLINE int lq_begin(lq_state *st, int rows, int n, const sbik_real *W, sbik_real *H,
+                              sbik_real *Q, sbik_real *Lt)
 {
-    lq_state st;
-    if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return -1;
-    st.rows = rows;
-    st.n = n;
-    st.W = W;
-    st.H = H;
-    st.Q = Q;
-    st.Lt = Lt;
+    if (rows < 1 || rows > n || rows > SBIK_MAX_TASK_ROWS) return 0;
+    st->rows = rows;
+    st->n = n;
+    st->W = W;
+    st->H = H;
+    st->Q = Q;
+    st->Lt = Lt;
     /* Rows whose squares are in the safe band bound every product below
      * (a component or a rest is at most its row); a rest is rounding once
      * it is within the LQ's own rounding of its row's length. */
     sbik_real c = 4 * (sbik_real)(rows + n) * SBIK_REAL_EPSILON;
     for (int j = 0; j < rows; j++) {
-        st.row_at[j] = j;
-        st.row2[j] = rest_square(n, W + j * n);
-        if (st.row2[j] < 0) return -1;
-        st.rest2[j] = st.row2[j];
-        st.floor2[j] = c * c * st.row2[j];
+        st->row_at[j] = j;
+        st->row2[j] = rest_square(n, W + j * n);
+        if (st->row2[j] < 0) return 0;
+        st->rest2[j] = st->row2[j];
+        st->floor2[j] = c * c * st->row2[j];
     }
-    /* L's rows (the columns of Lt) fill as the rows are taken against
-     * Q's; its columns from k on (past the rank) stay zero */
     for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
-    int k = unrolled ? lq_steps_unrolled(&st) : lq_steps_looped(&st);
+    return 1;
+}
+
+/* The LQ's end after k steps (-1: refused): the rests left, rounding,
+ * into *noise2; returns k. */
+static LQ_INLINE int lq_end(const lq_state *st, int k, sbik_real *noise2)
+{
     if (k < 0) return -1;
     *noise2 = 0;
-    for (int j = k; j < rows; j++) *noise2 += st.rest2[st.row_at[j]];
+    for (int j = k; j < st->rows; j++) *noise2 += st->rest2[st->row_at[j]];
     return k;
 }
 
@@ -274,14 +281,18 @@ static LQ_UNROLLED int lq_3x7(const sbik_real *restrict W, sbik_real *restrict H
                               sbik_real *restrict Q, sbik_real *restrict Lt,
                               sbik_real *restrict noise2)
 {
-    return lq_of(3, 7, 1, W, H, Q, Lt, noise2);
+    lq_state st;
+    if (!lq_begin(&st, 3, 7, W, H, Q, Lt)) return -1;
+    return lq_end(&st, lq_steps_unrolled(&st), noise2);
 }
 
 static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
                                  sbik_real *restrict H, sbik_real *restrict Q,
                                  sbik_real *restrict Lt, sbik_real *restrict noise2)
 {
-    return lq_of(rows, n, 0, W, H, Q, Lt, noise2);
+    lq_state st;
+    if (!lq_begin(&st, rows, n, W, H, Q, Lt)) return -1;
+    return lq_end(&st, lq_steps_looped(&st), noise2);
 }
 
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
