@@ -370,7 +370,7 @@ static LQ_INLINE sbik_real norm2_estimate(int k, const sbik_real *X, int c)
 /*
  * ||L^-1||_F >= ||L^-1||_2 = 1 / s_min, so 1 / ||L^-1||_F <= s_min, and
  * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it.
- * Above (want_high): s_min = 1 / ||L^-1||_2 <= 1 / e for the estimate e
+ * Above (the interval's top): s_min = 1 / ||L^-1||_2 <= 1 / e for the estimate e
  * of norm2_estimate, usually within a few per cent. Rounding: the computed
  * X is within about k eps cond(L) of the exact one (a triangular inverse,
  * Higham, "Accuracy and Stability of Numerical Algorithms", ch. 8), and
@@ -378,45 +378,58 @@ static LQ_INLINE sbik_real norm2_estimate(int k, const sbik_real *X, int c)
  * eps ||W|| = (k + n) eps cond(L) s_min of W's; delta = 4 (k + n) eps
  * cond(L), with cond(L) <= ||L||_F ||L^-1||_F, covers both, on either side.
  */
-static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, int want_high,
-                                  sbik_real *low, sbik_real *high)
+typedef struct {
+    sbik_real X[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS]; /* (L^T)^-1, k x k */
+    int c;                                                /* its longest column */
+    sbik_real delta;                                      /* the rounding covered */
+} bound_work;
+
+/* The bound (1 - delta) / ||L^-1||_F, 0 where none is claimed; X, c and
+ * delta into bw for the interval's top. */
+static LQ_INLINE sbik_real bound_of(int k, int ld, int n, const sbik_real *Lt, bound_work *bw)
 {
-    sbik_real X[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS], l2;
-    int c;
-    *low = 0;
-    *high = SBIK_REAL_MAX; /* true of any matrix: no bound claimed */
-    sbik_real inv2 = inverse_of(k, ld, Lt, X, &c, &l2);
-    if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return;
+    sbik_real l2;
+    sbik_real inv2 = inverse_of(k, ld, Lt, bw->X, &bw->c, &l2);
+    if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return 0;
     sbik_real inv = sbik_sqrt(inv2);
-    sbik_real delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
-    if (!(delta <= SBIK_R(0.25))) return;
-    *low = (1 - delta) / inv;
-    /* e >= ||X e_c|| >= ||X||_F / sqrt(k): normal and finite where inv2
-     * is; tested all the same, so that no NaN can reach the comparisons
-     * of the interval (a failed estimate claims no top) */
-    sbik_real e = want_high ? norm2_estimate(k, X, c) : 0;
-    if (e > 0 && e <= SBIK_REAL_MAX) *high = (1 + delta) / e;
+    bw->delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
+    if (!(bw->delta <= SBIK_R(0.25))) return 0;
+    return (1 - bw->delta) / inv;
+}
+
+/* [*low, *high] from the bound and the estimate; [0, SBIK_REAL_MAX] (true
+ * of any matrix) where no bound is claimed. */
+static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
+                                  sbik_real *high)
+{
+    bound_work bw;
+    *low = bound_of(k, ld, n, Lt, &bw);
+    *high = SBIK_REAL_MAX;
+    if (!(*low > 0)) return;
+    /* e >= ||X e_c|| >= ||X||_F / sqrt(k): normal and finite where the
+     * bound is; tested all the same, so that no NaN can reach the
+     * comparisons of the interval (a failed estimate claims no top) */
+    sbik_real e = norm2_estimate(k, bw.X, bw.c);
+    if (e > 0 && e <= SBIK_REAL_MAX) *high = (1 + bw.delta) / e;
 }
 
 /* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ: the
  * bound alone (the fold of every candidate needs it), and the interval. */
 static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
 {
-    sbik_real low, high;
-    interval_of(3, 3, 7, Lt, 0, &low, &high);
-    return low;
+    bound_work bw;
+    return bound_of(3, 3, 7, Lt, &bw);
 }
 
 static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_real *high)
 {
-    interval_of(3, 3, 7, Lt, 1, low, high);
+    interval_of(3, 3, 7, Lt, low, high);
 }
 
 static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real *Lt)
 {
-    sbik_real low, high;
-    interval_of(k, ld, n, Lt, 0, &low, &high);
-    return low;
+    bound_work bw;
+    return bound_of(k, ld, n, Lt, &bw);
 }
 
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
@@ -434,7 +447,7 @@ void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_r
     if (k == 3 && ld == 3 && n == 7) {
         interval_3x7(Lt, low, high);
     } else if (k >= 1 && k <= SBIK_MAX_TASK_ROWS && ld >= k) {
-        interval_of(k, ld, n, Lt, 1, low, high);
+        interval_of(k, ld, n, Lt, low, high);
     }
 }
 

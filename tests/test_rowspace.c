@@ -620,21 +620,26 @@ static void test_lq_refuses_squares_outside_the_safe_band(void **state)
         for (int r = 0; r < m; r++) {
             for (int kind = 0; kind < 2; kind++) {
                 for (int i = 0; i < m * n; i++) W[i] = (sbik_real)test_rng_range(&rng, -1, 1);
-                for (int c = 0; c < n; c++) W[r * n + c] = kind == 0 ? tiny : huge;
+                /* the tiny row zero but for its last entry: not zero, all
+                 * the same */
+                for (int c = 0; c < n; c++) W[r * n + c] = kind == 0 ? 0 : huge;
+                if (kind == 0) W[r * n + n - 1] = tiny;
                 assert_int_equal(sbik_lq(m, n, W, H, Q, Lt, &noise2), -1);
             }
         }
         /* rows a (e_0 + e_1 / 8) and a e_0 (then the rest of one of them
-         * is a/8 long), a^2 = 16 SBIK_SQUARE_MIN: every row in the band,
-         * the rest's square a quarter of its bottom */
+         * is about a/8 long) and a e_j for the others, a^2 = 16
+         * SBIK_SQUARE_MIN: every row in the band, the rest's square a
+         * quarter of its bottom */
         for (int scaled = 0; scaled < 2; scaled++) {
             sbik_real a = scaled ? 4 * sbik_sqrt(SBIK_SQUARE_MIN) : 1;
             for (int i = 0; i < m * n; i++) W[i] = 0;
             W[0] = a;
             W[1] = a / 8;
             W[n] = a;
-            int k = sbik_lq(2, n, W, H, Q, Lt, &noise2);
-            assert_int_equal(k, scaled ? -1 : 2);
+            for (int j = 2; j < m; j++) W[j * n + j] = a;
+            int k = sbik_lq(m, n, W, H, Q, Lt, &noise2);
+            assert_int_equal(k, scaled ? -1 : m);
         }
     }
 }
@@ -666,10 +671,24 @@ static void test_lq_and_bounds_refuse_sizes_out_of_range(void **state)
     assert_true(b <= 1 && b >= SBIK_R(0.99) / sbik_sqrt(3));
     sbik_lq_singular_interval(3, 3, 7, I3, &lo, &hi);
     assert_true(lo == b && hi >= 1 && hi <= 1 + 256 * SBIK_REAL_EPSILON);
-    sbik_real Z3[9] = {1, 2, 3, 0, 0, 4, 0, 0, 5}; /* L_11 = 0 */
-    assert_true(sbik_lq_min_singular_bound(3, 3, 7, Z3) == 0);
-    sbik_lq_singular_interval(3, 3, 7, Z3, &lo, &hi);
-    assert_true(lo == 0 && hi == SBIK_REAL_MAX);
+    /* no bound where it cannot be had: a zero pivot; an inverse whose
+     * square overflows; an L whose square does; a condition number past
+     * 1 / (16 (k + n) eps) (delta above 1/4). In the 3x7 instance and the
+     * general one (k = 3 at n = 5), never NaN. */
+    const sbik_real d = 1 / sbik_sqrt(SBIK_REAL_MAX), big = sbik_sqrt(SBIK_REAL_MAX);
+    const sbik_real none[4][9] = {
+        {1, 2, 3, 0, 0, 4, 0, 0, 5},     /* L_11 = 0 */
+        {d, 1, 1, 0, d, 1, 0, 0, d},     /* (L^-1)_01 = -1 / d^2 overflows */
+        {big, big, 0, 0, 1, 0, 0, 0, 1}, /* ||L||_F^2 overflows */
+        {1, 0, 0, 0, 1, 0, 0, 0, SBIK_REAL_EPSILON},
+    };
+    for (int c = 0; c < 4; c++) {
+        for (int n = 5; n <= 7; n += 2) {
+            assert_true(sbik_lq_min_singular_bound(3, 3, n, none[c]) == 0);
+            sbik_lq_singular_interval(3, 3, n, none[c], &lo, &hi);
+            assert_true(lo == 0 && hi == SBIK_REAL_MAX);
+        }
+    }
 }
 
 int main(void)
