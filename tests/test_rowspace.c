@@ -664,6 +664,8 @@ static void test_lq_and_bounds_refuse_sizes_out_of_range(void **state)
     assert_true(lo == 0 && hi == SBIK_REAL_MAX);
     sbik_lq_singular_interval(3, 2, 7, Lt, &lo, &hi);
     assert_true(lo == 0 && hi == SBIK_REAL_MAX);
+    sbik_lq_singular_interval(MAXR + 1, MAXR + 1, 7, Lt, &lo, &hi);
+    assert_true(lo == 0 && hi == SBIK_REAL_MAX);
     /* the identity: smallest singular value 1, the bound within sqrt(3)
      * below it, the interval's top above it by the rounding delta covers */
     sbik_real I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
