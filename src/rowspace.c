@@ -384,17 +384,21 @@ typedef struct {
     sbik_real delta;                                      /* the rounding covered */
 } bound_work;
 
-/* The bound (1 - delta) / ||L^-1||_F, 0 where none is claimed; X, c and
- * delta into bw for the interval's top. */
-static LQ_INLINE sbik_real bound_of(int k, int ld, int n, const sbik_real *Lt, bound_work *bw)
+/* *low = the bound (1 - delta) / ||L^-1||_F; returns 1, or 0 (and *low =
+ * 0) where none is claimed. X, c and delta into bw for the interval's
+ * top. */
+static LQ_INLINE int bound_of(int k, int ld, int n, const sbik_real *Lt, bound_work *bw,
+                              sbik_real *low)
 {
     sbik_real l2;
+    *low = 0;
     sbik_real inv2 = inverse_of(k, ld, Lt, bw->X, &bw->c, &l2);
     if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return 0;
     sbik_real inv = sbik_sqrt(inv2);
     bw->delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
     if (!(bw->delta <= SBIK_R(0.25))) return 0;
-    return (1 - bw->delta) / inv;
+    *low = (1 - bw->delta) / inv;
+    return 1;
 }
 
 /* [*low, *high] from the bound and the estimate; [0, SBIK_REAL_MAX] (true
@@ -402,10 +406,9 @@ static LQ_INLINE sbik_real bound_of(int k, int ld, int n, const sbik_real *Lt, b
 static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
                                   sbik_real *high)
 {
-    bound_work bw;
-    *low = bound_of(k, ld, n, Lt, &bw);
+    bound_work bw = {{0}, 0, 0}; /* (all set where read; gcc -fanalyzer cannot tell) */
     *high = SBIK_REAL_MAX;
-    if (!(*low > 0)) return;
+    if (!bound_of(k, ld, n, Lt, &bw, low)) return;
     /* e >= ||X e_c|| >= ||X||_F / sqrt(k): normal and finite where the
      * bound is; tested all the same, so that no NaN can reach the
      * comparisons of the interval (a failed estimate claims no top) */
@@ -418,7 +421,9 @@ static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbi
 static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
 {
     bound_work bw;
-    return bound_of(3, 3, 7, Lt, &bw);
+    sbik_real low;
+    (void)bound_of(3, 3, 7, Lt, &bw, &low);
+    return low;
 }
 
 static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_real *high)
@@ -429,7 +434,9 @@ static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_r
 static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real *Lt)
 {
     bound_work bw;
-    return bound_of(k, ld, n, Lt, &bw);
+    sbik_real low;
+    (void)bound_of(k, ld, n, Lt, &bw, &low);
+    return low;
 }
 
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
