@@ -446,6 +446,12 @@ sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)
     return bound_any(k, ld, n, Lt);
 }
 
+static LQ_OUT_OF_LINE void interval_any(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
+                                        sbik_real *high)
+{
+    interval_of(k, ld, n, Lt, low, high);
+}
+
 void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
                                sbik_real *high)
 {
@@ -454,7 +460,7 @@ void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_r
     if (k == 3 && ld == 3 && n == 7) {
         interval_3x7(Lt, low, high);
     } else if (k >= 1 && k <= SBIK_MAX_TASK_ROWS && ld >= k) {
-        interval_of(k, ld, n, Lt, low, high);
+        interval_any(k, ld, n, Lt, low, high);
     }
 }
 
