@@ -130,8 +130,14 @@ ARM_AR ?= arm-none-eabi-ar
 ARM_SIZE ?= arm-none-eabi-size
 ARM_NM ?= arm-none-eabi-nm
 ARM_BUILD := build/cortex-m4
+# TARGET_K=N: the Cortex-M4F archive and image (cortex-m4, target-test) built
+# with K = SBIK_MAX_ENUMERATED = N, in their own folder build/cortex-m4-kN.
+ifdef TARGET_K
+ARM_BUILD := build/cortex-m4-k$(TARGET_K)
+ARM_LIMITS := -DSBIK_MAX_ENUMERATED=$(TARGET_K)
+endif
 ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
-ARM_CFLAGS := -std=c99 -O2 -g $(WARN) -Werror -DSBIK_USE_FLOAT $(ARM_FLAGS) \
+ARM_CFLAGS := -std=c99 -O2 -g $(WARN) -Werror -DSBIK_USE_FLOAT $(ARM_LIMITS) $(ARM_FLAGS) \
               -ffunction-sections -fdata-sections -fstack-usage -Iinclude -Isrc $(DEPFLAGS)
 ARM_OBJ := $(patsubst src/%.c,$(ARM_BUILD)/obj/src/%.o,$(LIB_SRC))
 

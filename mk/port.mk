@@ -56,3 +56,19 @@ target-test: $(TARGET_ELF) $(TEMPLATE_OBJ)
 	$(ARM_SIZE) $<
 	timeout $(TARGET_TIMEOUT) $(QEMU_RUN) $<
 TEST_EXTRA_test_abi := $(POSIX_PORT)
+
+# The image at a small K (README, "Arms": the K recommended for a 1 kHz loop
+# on a 168 MHz part): for each K of TARGET_KS the whole image built with
+# SBIK_MAX_ENUMERATED = K (build/cortex-m4-kK) and run, its log in
+# build/cortex-m4-kK/target.log; printed: the Panda periods (typical, the
+# all-active worst, and with fewer active) and the tests' tally. Checks that
+# need more enumerated tasks than K skip themselves and say so.
+TARGET_KS ?= 3
+.PHONY: target-panda-k
+target-panda-k:
+	@set -e; for k in $(TARGET_KS); do \
+	  mkdir -p build/cortex-m4-k$$k; log=build/cortex-m4-k$$k/target.log; \
+	  if ! $(MAKE) --no-print-directory target-test TARGET_K=$$k > $$log 2>&1; then \
+	    cat $$log; echo "target-panda-k: the image at K = $$k failed"; exit 1; fi; \
+	  grep -E '^(sbik .*target tests|skip |measure: panda|[0-9]+ tests,)' $$log; \
+	done

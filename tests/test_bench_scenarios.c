@@ -7,6 +7,8 @@
 #include "sbik_test.h"
 #include "../tools/bench/scenarios.h"
 
+/* gym-worst's 64 candidates: all six set-based tasks enumerated. */
+SBIK_STATIC_ASSERT(bench_gym_worst_enumerates_all, GYM_ENUMERATES_ALL);
 
 static sbik_solver solver;
 static bench_scene scene;

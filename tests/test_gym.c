@@ -24,6 +24,9 @@
 #include "../tools/gym/run.h"
 #include "../tools/gym/figures.h"
 
+/* docs/gym.md's figures need all six set-based tasks enumerated. */
+SBIK_STATIC_ASSERT(test_gym_enumerates_all_set_tasks, GYM_ENUMERATES_ALL);
+
 #define DEG (TEST_PI / 180.0)
 #define NCOL 17
 #define ROWS (GYM_STEPS + 1)

@@ -6,6 +6,7 @@
 static int current_failures;
 static int tests_run;
 static int tests_failed;
+static int tests_skipped;
 
 static void failed(void)
 {
@@ -73,6 +74,12 @@ void check_run(const char *name, check_fn fn)
     }
 }
 
+void check_skip(const char *name, const char *why)
+{
+    tests_skipped += 1;
+    printf("skip %s: %s\n", name, why);
+}
+
 int check_tests_run(void)
 {
     return tests_run;
@@ -81,4 +88,9 @@ int check_tests_run(void)
 int check_tests_failed(void)
 {
     return tests_failed;
+}
+
+int check_tests_skipped(void)
+{
+    return tests_skipped;
 }

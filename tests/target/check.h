@@ -32,9 +32,13 @@ typedef void (*check_fn)(void);
 
 /* Run one test: prints its name and PASS or FAIL with its failed checks. */
 void check_run(const char *name, check_fn fn);
-/* Tests run and failed so far. */
+/* Skip one test this image's configuration cannot run: prints its name and
+ * why (a skipped test is neither run nor failed). */
+void check_skip(const char *name, const char *why);
+/* Tests run, failed and skipped so far. */
 int check_tests_run(void);
 int check_tests_failed(void);
+int check_tests_skipped(void);
 
 /* Tolerance scale of the build's scalar (float on the target). */
 #define CHECK_EPS ((double)SBIK_REAL_EPSILON)

@@ -15,8 +15,8 @@ int main(void)
 {
     uint64_t calib;
 
-    printf("sbik %s target tests: Cortex-M4F (fpv4-sp-d16, hard float), sbik_real = %s\n",
-           SBIK_VERSION, sizeof(sbik_real) == 4 ? "float" : "double");
+    printf("sbik %s target tests: Cortex-M4F (fpv4-sp-d16, hard float), sbik_real = %s, K = %d\n",
+           SBIK_VERSION, sizeof(sbik_real) == 4 ? "float" : "double", SBIK_MAX_ENUMERATED);
     calib = measure_init();
     printf("measure: calibration loop of 100000 instructions: %lu ns on the port clock%s\n",
            (unsigned long)calib,
@@ -32,6 +32,7 @@ int main(void)
     suite_bound();
     suite_shape67();
 
-    printf("%d tests, %d failed\n", check_tests_run(), check_tests_failed());
+    printf("%d tests, %d failed, %d skipped\n", check_tests_run(), check_tests_failed(),
+           check_tests_skipped());
     return check_tests_failed() == 0 ? 0 : 1;
 }

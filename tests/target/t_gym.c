@@ -209,5 +209,12 @@ void suite_gym(void)
 {
     check_run("gym: short safe-mode run keeps its invariants", gym_short_run);
     check_run("gym: controller on the runner, Cortex-M port, 1 kHz", controller_on_the_port);
+#if GYM_ENUMERATES_ALL
     check_run("gym: worst step measured (gym-worst)", gym_worst_step_measured);
+#else
+    /* gym-worst is the step with all 2^6 candidates (issue 6's benchmark) */
+    check_skip("gym: worst step measured (gym-worst)",
+               "needs K >= 6 (SBIK_MAX_ENUMERATED) to enumerate the six set-based tasks");
+    (void)gym_worst_step_measured;
+#endif
 }

@@ -14,6 +14,12 @@
 #include "../../tools/bench/panda_scene.h"
 #include "../../tools/bench/bound.h"
 
+/* panda-worst's eleven set-based tasks: the first K are enumerated, the rest
+ * forced in, so its step has 2^min(11, K) candidates. */
+#define PANDA_WORST_ACTIVE 11
+#define PANDA_WORST_ENUMERATED \
+    (SBIK_MAX_ENUMERATED < PANDA_WORST_ACTIVE ? SBIK_MAX_ENUMERATED : PANDA_WORST_ACTIVE)
+
 static sbik_solver solver;
 static panda_scene scene;
 static uint32_t counts[PANDA_STEPS + 1];
@@ -120,10 +126,11 @@ static void panda_worst_measured(void)
     t1 = sbik_port_now_ns();
     CHECK(!SBIK_FAILED(st));
     CHECK_EQ(rep.active, PANDA_SET_MASK);
-    CHECK_EQ(rep.candidates, 256);
+    CHECK_EQ(rep.candidates, 1 << PANDA_WORST_ENUMERATED);
     CHECK(sbik_all_finite(PANDA_DOF, qd));
-    printf("measure: panda-worst period (11 active set tasks, 256 candidates): %lu "
+    printf("measure: panda-worst period (%d active set tasks, K = %d: %d candidates): %lu "
            "instructions\n",
+           PANDA_WORST_ACTIVE, SBIK_MAX_ENUMERATED, rep.candidates,
            (unsigned long)(t1 - t0 - overhead));
     {
         const double bound = bound_of_solver(&bound_m4f, &solver);

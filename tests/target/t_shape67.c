@@ -47,11 +47,14 @@ static void shape67_measured(void)
  * tasks: joints 0..m-1 moved to the middle of their range (their limits
  * inactive; the clearances, the table and the cone as that pose makes
  * them), m = 7 .. 0: the whole period's count against the number active,
- * and the largest number that fits the budget. */
+ * and the largest number a such that every period measured with at most a
+ * active fits the budget (below K = 8 the count is not monotone in the
+ * number active: beyond K, forced-in levels can fold to rank 0). */
 static void panda_by_active(void)
 {
     const uint64_t overhead = measure_overhead();
-    int fits = -1;
+    int fits = PANDA_TASKS, most = 0, largest_active = 0;
+    unsigned long largest = 0;
     for (int m = PANDA_DOF; m >= 0; --m) {
         sbik_real qd[PANDA_DOF];
         sbik_report rep;
@@ -67,13 +70,22 @@ static void panda_by_active(void)
         CHECK(sbik_all_finite(PANDA_DOF, qd));
         int active = 0;
         for (uint32_t a = rep.active; a; a &= a - 1) active++;
-        if (count <= SHAPE67_BUDGET && active > fits) fits = active;
+        if (count > SHAPE67_BUDGET && active - 1 < fits) fits = active - 1;
+        if (active > most) most = active;
+        if (count > largest) {
+            largest = count;
+            largest_active = active;
+        }
         printf("measure: panda period, %d joints centred: %d active set tasks, %d candidates,"
                " %lu instructions\n",
                m, active, rep.candidates, count);
     }
+    printf("measure: panda largest of these periods (K = %d): %lu instructions (%d active), "
+           "%.1f %% of %u\n",
+           SBIK_MAX_ENUMERATED, largest, largest_active, 100.0 * (double)largest / SHAPE67_BUDGET,
+           SHAPE67_BUDGET);
     printf("measure: panda largest number of active set tasks within %u instructions: %d\n",
-           SHAPE67_BUDGET, fits);
+           SHAPE67_BUDGET, fits < most ? fits : most);
 }
 
 void suite_shape67(void)

@@ -7,6 +7,9 @@
 #include "run.h"
 #include "csv.h"
 
+/* The runs reproduce docs/gym.md's figures: every combination enumerated. */
+SBIK_STATIC_ASSERT(gym_run_enumerates_all_set_tasks, GYM_ENUMERATES_ALL);
+
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
 sbik_status gym_run(gym_scenario sc, gym_mode mode, gym_trace *tr)
