@@ -309,8 +309,11 @@ static int parse_previous(parser *ps, sbik_solve_problem *pb)
     return SBIK_SOLVE_EXIT_OK;
 }
 
-/* The part of eq and set lines that is common: room, dof, gain and J. */
-static int start_task(const parser *ps, const sbik_solve_problem *pb, const char *kind)
+/* What eq and set lines share before their own checks: a 'dof' line before
+ * them, room for one more task, the keywords scanned into g[0..ng) and the
+ * three required ones (g[required[0..2]]) present. */
+static int scan_task(parser *ps, const sbik_solve_problem *pb, const char *kind, group *g, int ng,
+                     const int required[3])
 {
     if (pb->n == 0) {
         return malformed(ps, "'%s' task before 'dof'", kind);
@@ -318,7 +321,19 @@ static int start_task(const parser *ps, const sbik_solve_problem *pb, const char
     if (pb->ntasks >= SBIK_MAX_TASKS) {
         return malformed(ps, "more tasks than SBIK_MAX_TASKS = %d", SBIK_MAX_TASKS);
     }
-    return SBIK_SOLVE_EXIT_OK;
+    int rc = scan_groups(ps, 1, g, ng, kind);
+    return rc == SBIK_SOLVE_EXIT_OK ? need_all(ps, g, required, 3, kind) : rc;
+}
+
+/* The next task record, cleared, of this line, kind and rows. */
+static sbik_solve_task *add_task(const parser *ps, sbik_solve_problem *pb, int kind, int rows)
+{
+    sbik_solve_task *t = &pb->task[pb->ntasks++];
+    memset(t, 0, sizeof(*t));
+    t->line = ps->line;
+    t->kind = kind;
+    t->rows = rows;
+    return t;
 }
 
 static int check_J(const parser *ps, const group *J, int rows, int n)
@@ -340,13 +355,7 @@ static int parse_eq(parser *ps, sbik_solve_problem *pb)
     group g[NG] = {{"gain", 0, 0, 0}, {"error", 0, 0, 0}, {"ff", 0, 0, 0}, {"J", 0, 0, 0}};
     sbik_solve_task *t;
     int rows;
-    int rc = start_task(ps, pb, "eq");
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = scan_groups(ps, 1, g, NG, "eq");
-    }
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need_all(ps, g, required, 3, "eq");
-    }
+    int rc = scan_task(ps, pb, "eq", g, NG, required);
     if (rc == SBIK_SOLVE_EXIT_OK) {
         rc = need_count(ps, &g[GAIN], 1);
     }
@@ -368,11 +377,7 @@ static int parse_eq(parser *ps, sbik_solve_problem *pb)
     if (rc != SBIK_SOLVE_EXIT_OK) {
         return rc;
     }
-    t = &pb->task[pb->ntasks++];
-    memset(t, 0, sizeof(*t));
-    t->line = ps->line;
-    t->kind = SBIK_SOLVE_EQ;
-    t->rows = rows;
+    t = add_task(ps, pb, SBIK_SOLVE_EQ, rows);
     t->gain = ps->value[g[GAIN].first];
     copy_values(ps, &g[ERROR], t->error);
     t->has_ff = g[FF].present;
@@ -392,13 +397,7 @@ static int parse_set(parser *ps, sbik_solve_problem *pb)
                    {"hyst", 0, 0, 0}, {"prev", 0, 0, 0},  {"J", 0, 0, 0}};
     sbik_solve_task *t;
     sbik_real prev;
-    int rc = start_task(ps, pb, "set");
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = scan_groups(ps, 1, g, NG, "set");
-    }
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need_all(ps, g, required, 3, "set");
-    }
+    int rc = scan_task(ps, pb, "set", g, NG, required);
     for (int k = GAIN; k < JAC && rc == SBIK_SOLVE_EXIT_OK; k++) {
         rc = need_count(ps, &g[k], 1);
     }
@@ -412,11 +411,7 @@ static int parse_set(parser *ps, sbik_solve_problem *pb)
     if (!(prev == SBIK_R(-1.0) || prev == SBIK_R(0.0) || prev == SBIK_R(1.0))) {
         return malformed(ps, "'prev' must be -1, 0 or 1, got '%s'", ps->field[g[PREV].first]);
     }
-    t = &pb->task[pb->ntasks++];
-    memset(t, 0, sizeof(*t));
-    t->line = ps->line;
-    t->kind = SBIK_SOLVE_SET;
-    t->rows = 1;
+    t = add_task(ps, pb, SBIK_SOLVE_SET, 1);
     t->gain = ps->value[g[GAIN].first];
     t->sigma = ps->value[g[SIGMA].first];
     t->set.gain = t->gain;
