@@ -84,6 +84,13 @@ static int fail(const char *what, sbik_status st)
     return 1;
 }
 
+static int feed_scene(void *step)
+{
+    bench_step *b = (bench_step *)step;
+    b->status = bench_feed(&scene, b->solver);
+    return SBIK_FAILED(b->status);
+}
+
 /* Time the solve of scene id by method; its velocity and report of the last
  * solve into qdot, report. */
 static int time_scene(bench_id id, sbik_method method, double budget_ns, stats *out,
@@ -93,18 +100,11 @@ static int time_scene(bench_id id, sbik_method method, double budget_ns, stats *
     if (SBIK_FAILED(st)) return fail(bench_name(id), st);
     st = sbik_solver_set_method(&solver, method);
     if (SBIK_FAILED(st)) return fail("set_method", st);
-    double spent = 0;
-    long count = 0;
-    while (count < MAX_REPS && (count < MIN_REPS || spent < budget_ns)) {
-        st = bench_feed(&scene, &solver);
-        if (SBIK_FAILED(st)) return fail("feed", st);
-        double t0 = bench_now_ns();
-        st = sbik_solver_step(&solver, SBIK_R(0.001), qdot, report);
-        double t1 = bench_now_ns();
-        if (SBIK_FAILED(st)) return fail("step", st);
-        samples[count++] = t1 - t0;
-        spent += t1 - t0;
-    }
+    bench_step step = {&solver, qdot, report, SBIK_OK};
+    long count;
+    if (bench_repeat(feed_scene, bench_step_call, &step, budget_ns, MIN_REPS, MAX_REPS, samples,
+                     &count))
+        return fail("feed or step", step.status);
     summarise(count, report->candidates, out);
     return 0;
 }
@@ -177,23 +177,32 @@ static sbik_real lcg(unsigned long long *x)
 
 static sbik_svd_work pinv_work;
 
+typedef struct {
+    int m, n;
+    sbik_real A[6 * BENCH_ARM_MAX_DOF], Ap[6 * BENCH_ARM_MAX_DOF];
+    sbik_damping d;
+    sbik_status status;
+} pinv_call;
+
+static int pinv_once(void *ctx)
+{
+    pinv_call *c = (pinv_call *)ctx;
+    c->status = sbik_pinv(c->m, c->n, c->A, &c->d, c->Ap, NULL, &pinv_work);
+    return SBIK_FAILED(c->status);
+}
+
 /* The damped pseudoinverse of a seeded random m x n matrix. */
 static int time_pinv(int m, int n, double budget_ns, stats *out)
 {
-    static sbik_real A[6 * BENCH_ARM_MAX_DOF], Ap[6 * BENCH_ARM_MAX_DOF];
+    static pinv_call c;
     unsigned long long x = 12345u + (unsigned long long)(m * 100 + n);
-    for (int i = 0; i < m * n; i++) A[i] = lcg(&x);
-    sbik_damping d = {SBIK_R(1e-2), SBIK_R(5e-2), SBIK_R(1e-9)};
-    double spent = 0;
-    long count = 0;
-    while (count < MAX_REPS && (count < MIN_REPS || spent < budget_ns)) {
-        double t0 = bench_now_ns();
-        sbik_status st = sbik_pinv(m, n, A, &d, Ap, NULL, &pinv_work);
-        double t1 = bench_now_ns();
-        if (SBIK_FAILED(st)) return fail("pinv", st);
-        samples[count++] = t1 - t0;
-        spent += t1 - t0;
-    }
+    c.m = m;
+    c.n = n;
+    for (int i = 0; i < m * n; i++) c.A[i] = lcg(&x);
+    c.d = (sbik_damping){SBIK_R(1e-2), SBIK_R(5e-2), SBIK_R(1e-9)};
+    long count;
+    if (bench_repeat(NULL, pinv_once, &c, budget_ns, MIN_REPS, MAX_REPS, samples, &count))
+        return fail("pinv", c.status);
     summarise(count, 0, out);
     return 0;
 }

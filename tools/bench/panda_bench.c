@@ -37,22 +37,24 @@ int panda_bench_typical(double *samples, long cap, long *count, int *candidates)
     return 0;
 }
 
+/* One whole period (update, feeds, step) as a bench_call. */
+static int panda_period_call(void *step)
+{
+    bench_step *b = (bench_step *)step;
+    b->status = panda_scene_period(&panda_sc, b->solver, b->qdot, b->report);
+    return SBIK_FAILED(b->status);
+}
+
 int panda_bench_worst(double budget_ns, double *samples, long cap, long *count, int *candidates)
 {
     sbik_real qd[PANDA_DOF];
     sbik_report rep;
-    double spent = 0;
-    long n = 0;
     sbik_status st = panda_scene_worst(&panda_sc, &panda_solver);
     if (SBIK_FAILED(st)) return failed("panda-worst", st);
-    while (n < cap && (n < 5 || spent < budget_ns)) {
-        double t0 = bench_now_ns();
-        st = panda_scene_period(&panda_sc, &panda_solver, qd, &rep);
-        double t1 = bench_now_ns();
-        if (SBIK_FAILED(st)) return failed("panda-worst period", st);
-        samples[n++] = t1 - t0;
-        spent += t1 - t0;
-    }
+    bench_step step = {&panda_solver, qd, &rep, SBIK_OK};
+    long n;
+    if (bench_repeat(NULL, panda_period_call, &step, budget_ns, 5, cap, samples, &n))
+        return failed("panda-worst period", step.status);
     printf("# panda-worst: active 0x%x (%d set-based tasks), %d candidates%s\n",
            (unsigned)rep.active, __builtin_popcount(rep.active), rep.candidates,
            rep.saturated ? ", the rest forced in" : "");

@@ -20,23 +20,24 @@ static sbik_solver shape_solver;
 static shape67_scene shape_scene;
 static double shape_samples[SHAPE67_REPS];
 
+static int shape_feed(void *step)
+{
+    bench_step *b = (bench_step *)step;
+    b->status = shape67_feed(&shape_scene, b->solver);
+    return SBIK_FAILED(b->status);
+}
+
 /* Median ns of one step with k tasks by method, its report. */
 static int shape_time(int k, sbik_method method, double budget_ns, double *median, sbik_report *rep)
 {
     sbik_real qdot[SHAPE67_DOF];
     if (SBIK_FAILED(shape67_setup(&shape_scene, &shape_solver, k))) return 1;
     if (SBIK_FAILED(sbik_solver_set_method(&shape_solver, method))) return 1;
-    double spent = 0;
-    int reps = 0;
-    while (reps < SHAPE67_REPS && (reps < 3 || spent < budget_ns)) {
-        if (SBIK_FAILED(shape67_feed(&shape_scene, &shape_solver))) return 1;
-        double t0 = bench_now_ns();
-        sbik_status st = sbik_solver_step(&shape_solver, SBIK_R(0.001), qdot, rep);
-        double t1 = bench_now_ns();
-        if (SBIK_FAILED(st)) return 1;
-        shape_samples[reps++] = t1 - t0;
-        spent += t1 - t0;
-    }
+    bench_step step = {&shape_solver, qdot, rep, SBIK_OK};
+    long reps;
+    if (bench_repeat(shape_feed, bench_step_call, &step, budget_ns, 3, SHAPE67_REPS, shape_samples,
+                     &reps))
+        return 1;
     *median = bench_median(shape_samples, reps);
     return 0;
 }

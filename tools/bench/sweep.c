@@ -25,6 +25,19 @@
 static sbik_solver sweep_solver;
 static double sweep_samples[SWEEP_REPS];
 
+/* A cell's step (first, so that bench_step_call takes the cell) and shape. */
+typedef struct {
+    bench_step step;
+    int k, n;
+} sweep_cell;
+
+static int sweep_feed(void *ctx)
+{
+    sweep_cell *c = (sweep_cell *)ctx;
+    c->step.status = sweep_scene_feed(c->step.solver, c->k, c->n);
+    return SBIK_FAILED(c->step.status);
+}
+
 /* Median ns of one step of cell (k, n) by method; its candidates. */
 static int sweep_time(int k, int n, sbik_method method, double budget_ns, double *median,
                       int *candidates)
@@ -32,17 +45,11 @@ static int sweep_time(int k, int n, sbik_method method, double budget_ns, double
     sbik_real qdot[SBIK_MAX_JOINTS];
     sbik_report rep;
     if (SBIK_FAILED(sweep_scene_setup(&sweep_solver, k, n, method))) return 1;
-    double spent = 0;
-    int reps = 0;
-    while (reps < SWEEP_REPS && (reps < 3 || spent < budget_ns)) {
-        if (SBIK_FAILED(sweep_scene_feed(&sweep_solver, k, n))) return 1;
-        double t0 = bench_now_ns();
-        sbik_status st = sbik_solver_step(&sweep_solver, SBIK_R(0.001), qdot, &rep);
-        double t1 = bench_now_ns();
-        if (SBIK_FAILED(st)) return 1;
-        sweep_samples[reps++] = t1 - t0;
-        spent += t1 - t0;
-    }
+    sweep_cell cell = {{&sweep_solver, qdot, &rep, SBIK_OK}, k, n};
+    long reps;
+    if (bench_repeat(sweep_feed, bench_step_call, &cell, budget_ns, 3, SWEEP_REPS, sweep_samples,
+                     &reps))
+        return 1;
     *median = bench_median(sweep_samples, reps);
     *candidates = rep.candidates;
     return 0;

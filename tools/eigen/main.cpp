@@ -190,30 +190,41 @@ extern "C" __attribute__((noinline)) int eigen_once_call(int id, pinv_case *c)
 namespace
 {
 
+/* What one timed call of an Eigen or sbik_pinv case needs. */
+struct once_case {
+    int id;
+    pinv_case *c;
+};
+
 /* Median ns of one call of id; sbik's gym step (GYM_SBIK: the default
  * method, GYM_SBIK_NAIVE: SBIK_METHOD_REFERENCE, the same stacked-Jacobian
  * definition as the Eigen version) is fed outside the span. */
 double time_call(int id, pinv_case *c)
 {
-    double spent = 0;
     long count = 0;
+    int failed;
     const bool sbik_step = id == GYM_SBIK || id == GYM_SBIK_NAIVE;
-    if (sbik_step &&
-        SBIK_FAILED(sbik_solver_set_method(&solver, id == GYM_SBIK ? SBIK_METHOD_SHARED_PREFIX
-                                                                   : SBIK_METHOD_REFERENCE)))
-        return -1;
-    while (count < max_reps && (count < min_reps || spent < budget_ns)) {
-        if (sbik_step && SBIK_FAILED(bench_feed(&scene, &solver))) return -1;
-        const double t0 = bench_now_ns();
-        const int failed =
-            sbik_step ? SBIK_FAILED(sbik_solver_step(&solver, SBIK_R(0.001), sbik_qdot, &sbik_rep))
-                      : eigen_once_call(id, c);
-        const double t1 = bench_now_ns();
-        if (failed) return -1;
-        samples[(size_t)count++] = t1 - t0;
-        spent += t1 - t0;
+    if (sbik_step) {
+        if (SBIK_FAILED(sbik_solver_set_method(&solver, id == GYM_SBIK ? SBIK_METHOD_SHARED_PREFIX
+                                                                       : SBIK_METHOD_REFERENCE)))
+            return -1;
+        bench_step step = {&solver, sbik_qdot, &sbik_rep, SBIK_OK};
+        failed = bench_repeat(
+            [](void *b) {
+                return (int)SBIK_FAILED(bench_feed(&scene, static_cast<bench_step *>(b)->solver));
+            },
+            bench_step_call, &step, budget_ns, min_reps, max_reps, samples.data(), &count);
+    } else {
+        once_case o{id, c};
+        failed = bench_repeat(
+            nullptr,
+            [](void *ctx) {
+                const once_case *oc = static_cast<const once_case *>(ctx);
+                return eigen_once_call(oc->id, oc->c);
+            },
+            &o, budget_ns, min_reps, max_reps, samples.data(), &count);
     }
-    return bench_median(samples.data(), count);
+    return failed ? -1 : bench_median(samples.data(), count);
 }
 
 int setup_all()
