@@ -532,7 +532,7 @@ static void test_malformed_dof_not_integer(void **state)
 static void test_malformed_task_before_dof(void **state)
 {
     (void)state;
-    expect_malformed("eq gain 1 error 0 J 1\ndof 1\n", 1, "'eq' task before 'dof'");
+    expect_malformed("eq gain 1 error 0 J 1\ndof 1\n", 1, "'eq' before 'dof'");
 }
 
 static void test_malformed_step_before_dof(void **state)

@@ -205,17 +205,23 @@ static int parse_param(parser *ps, sbik_solve_problem *pb, int *seen)
     return SBIK_SOLVE_EXIT_OK;
 }
 
+/* What every line after 'dof' starts with: 'dof' given before it, its
+ * keywords scanned into g[0..ng), and g[required[0..nrequired)] present. */
+static int scan_after_dof(parser *ps, const sbik_solve_problem *pb, const char *kind, group *g,
+                          int ng, const int *required, int nrequired)
+{
+    if (pb->n == 0) {
+        return malformed(ps, "'%s' before 'dof'", kind);
+    }
+    int rc = scan_groups(ps, 1, g, ng, kind);
+    return rc == SBIK_SOLVE_EXIT_OK ? need_all(ps, g, required, nrequired, kind) : rc;
+}
+
 static int parse_step(parser *ps, sbik_solve_problem *pb)
 {
+    static const int required[1] = {0};
     group g[2] = {{"dt", 0, 0, 0}, {"qdmax", 0, 0, 0}};
-    int rc;
-    if (pb->n == 0) {
-        return malformed(ps, "'step' before 'dof'");
-    }
-    rc = scan_groups(ps, 1, g, 2, "step");
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[0], "step");
-    }
+    int rc = scan_after_dof(ps, pb, "step", g, 2, required, 1);
     if (rc == SBIK_SOLVE_EXIT_OK) {
         rc = need_count(ps, &g[0], 1);
     }
@@ -240,11 +246,7 @@ static int parse_step(parser *ps, sbik_solve_problem *pb)
 static int parse_motion(parser *ps, sbik_solve_problem *pb)
 {
     group g[3] = {{"continuity", 0, 0, 0}, {"qddmax", 0, 0, 0}, {"qdddmax", 0, 0, 0}};
-    int rc;
-    if (pb->n == 0) {
-        return malformed(ps, "'motion' before 'dof'");
-    }
-    rc = scan_groups(ps, 1, g, 3, "motion");
+    int rc = scan_after_dof(ps, pb, "motion", g, 3, NULL, 0);
     if (rc == SBIK_SOLVE_EXIT_OK) {
         rc = need_count(ps, &g[0], 1);
     }
@@ -272,16 +274,10 @@ static int parse_motion(parser *ps, sbik_solve_problem *pb)
 
 static int parse_previous(parser *ps, sbik_solve_problem *pb)
 {
+    static const int required[1] = {0};
     group g[3] = {{"qdot", 0, 0, 0}, {"before", 0, 0, 0}, {"included", 0, 0, 0}};
     sbik_motion_state *st = &pb->previous;
-    int rc;
-    if (pb->n == 0) {
-        return malformed(ps, "'previous' before 'dof'");
-    }
-    rc = scan_groups(ps, 1, g, 3, "previous");
-    if (rc == SBIK_SOLVE_EXIT_OK) {
-        rc = need(ps, &g[0], "previous");
-    }
+    int rc = scan_after_dof(ps, pb, "previous", g, 3, required, 1);
     for (int k = 0; k < 2 && rc == SBIK_SOLVE_EXIT_OK; k++) {
         rc = need_count(ps, &g[k], pb->n);
     }
@@ -309,20 +305,16 @@ static int parse_previous(parser *ps, sbik_solve_problem *pb)
     return SBIK_SOLVE_EXIT_OK;
 }
 
-/* What eq and set lines share before their own checks: a 'dof' line before
- * them, room for one more task, the keywords scanned into g[0..ng) and the
- * three required ones (g[required[0..2]]) present. */
+/* What eq and set lines share before their own checks: room for one more
+ * task (there is while 'dof' is missing: no task came before it), then
+ * scan_after_dof with the three required keywords g[required[0..2]]. */
 static int scan_task(parser *ps, const sbik_solve_problem *pb, const char *kind, group *g, int ng,
                      const int required[3])
 {
-    if (pb->n == 0) {
-        return malformed(ps, "'%s' task before 'dof'", kind);
-    }
     if (pb->ntasks >= SBIK_MAX_TASKS) {
         return malformed(ps, "more tasks than SBIK_MAX_TASKS = %d", SBIK_MAX_TASKS);
     }
-    int rc = scan_groups(ps, 1, g, ng, kind);
-    return rc == SBIK_SOLVE_EXIT_OK ? need_all(ps, g, required, 3, kind) : rc;
+    return scan_after_dof(ps, pb, kind, g, ng, required, 3);
 }
 
 /* The next task record, cleared, of this line, kind and rows. */
