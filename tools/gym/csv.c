@@ -17,3 +17,12 @@ int gym_csv_masks(FILE *f, uint32_t active, uint32_t included)
 {
     return fprintf(f, ",%lu,%lu\n", (unsigned long)active, (unsigned long)included) < 0 ? -1 : 0;
 }
+
+int gym_csv_write(FILE *f, const char *header, long rows, gym_csv_row_fn row, const void *trace)
+{
+    if (fprintf(f, "%s\n", header) < 0) return -1;
+    for (long k = 0; k < rows; k++) {
+        if (row(f, trace, k) < 0) return -1;
+    }
+    return ferror(f) ? -1 : 0;
+}

@@ -27,4 +27,12 @@ void gym_csv_values(FILE *f, int count, const sbik_real *v);
  * write error. */
 int gym_csv_masks(FILE *f, uint32_t active, uint32_t included);
 
+/* One whole row k of a trace (gym_csv_joints, values, gym_csv_masks): 0,
+ * or -1 on a write error. */
+typedef int (*gym_csv_row_fn)(FILE *f, const void *trace, long k);
+
+/* The whole CSV: the header line, then rows 0..rows-1 of trace; -1 on a
+ * write error. */
+int gym_csv_write(FILE *f, const char *header, long rows, gym_csv_row_fn row, const void *trace);
+
 #endif /* SBIK_GYM_CSV_H */

@@ -53,19 +53,20 @@ void panda_trace_free(panda_trace *tr)
     tr->rows = 0;
 }
 
+static int panda_csv_row(FILE *f, const void *trace, long k)
+{
+    const panda_row *r = &((const panda_trace *)trace)->row[k];
+    const sbik_real clearances[3] = {r->st.dist, r->st.table, r->st.cone};
+    gym_csv_joints(f, r->t, PANDA_DOF, r->q, r->qd);
+    gym_csv_values(f, 3, r->st.p);
+    gym_csv_values(f, 3, r->st.des.p);
+    gym_csv_values(f, 3, clearances);
+    return gym_csv_masks(f, r->active, r->included);
+}
+
 int panda_write_csv(FILE *f, const panda_trace *tr)
 {
-    if (fprintf(f, "%s\n", PANDA_CSV_HEADER) < 0) return -1;
-    for (long k = 0; k < tr->rows; k++) {
-        const panda_row *r = &tr->row[k];
-        const sbik_real clearances[3] = {r->st.dist, r->st.table, r->st.cone};
-        gym_csv_joints(f, r->t, PANDA_DOF, r->q, r->qd);
-        gym_csv_values(f, 3, r->st.p);
-        gym_csv_values(f, 3, r->st.des.p);
-        gym_csv_values(f, 3, clearances);
-        if (gym_csv_masks(f, r->active, r->included) < 0) return -1;
-    }
-    return ferror(f) ? -1 : 0;
+    return gym_csv_write(f, PANDA_CSV_HEADER, tr->rows, panda_csv_row, tr);
 }
 
 static void keep_min(double v, double t, double *min, double *at)

@@ -69,19 +69,19 @@ void gym_trace_free(gym_trace *tr)
     tr->rows = 0;
 }
 
+static int gym_csv_row(FILE *f, const void *trace, long k)
+{
+    const gym_row *r = &((const gym_trace *)trace)->row[k];
+    const sbik_real task[6] = {r->st.p[0],     r->st.p[1], r->st.p_des[0],
+                               r->st.p_des[1], r->st.dist, r->st.phi};
+    gym_csv_joints(f, r->t, GYM_DOF, r->q, r->qd);
+    gym_csv_values(f, 6, task);
+    return gym_csv_masks(f, r->active, r->included);
+}
+
 int gym_write_csv(FILE *f, const gym_trace *tr)
 {
-    long k;
-    if (fprintf(f, "%s\n", GYM_CSV_HEADER) < 0) return -1;
-    for (k = 0; k < tr->rows; k++) {
-        const gym_row *r = &tr->row[k];
-        const sbik_real task[6] = {r->st.p[0],     r->st.p[1], r->st.p_des[0],
-                                   r->st.p_des[1], r->st.dist, r->st.phi};
-        gym_csv_joints(f, r->t, GYM_DOF, r->q, r->qd);
-        gym_csv_values(f, 6, task);
-        if (gym_csv_masks(f, r->active, r->included) < 0) return -1;
-    }
-    return ferror(f) ? -1 : 0;
+    return gym_csv_write(f, GYM_CSV_HEADER, tr->rows, gym_csv_row, tr);
 }
 
 sbik_real gym_row_sigma(const gym_row *r, int task)
