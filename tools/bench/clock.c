@@ -28,6 +28,15 @@ int bench_repeat(bench_call prepare, bench_call call, void *ctx, double budget_n
     return 0;
 }
 
+int bench_repeat_median(bench_call prepare, bench_call call, void *ctx, double budget_ns,
+                        long min_reps, long cap, double *samples, double *median)
+{
+    long count;
+    if (bench_repeat(prepare, call, ctx, budget_ns, min_reps, cap, samples, &count)) return 1;
+    *median = bench_median(samples, count);
+    return 0;
+}
+
 int bench_step_call(void *step)
 {
     bench_step *b = (bench_step *)step;

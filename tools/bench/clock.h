@@ -20,6 +20,10 @@ typedef int (*bench_call)(void *ctx);
 int bench_repeat(bench_call prepare, bench_call call, void *ctx, double budget_ns, long min_reps,
                  long cap, double *samples, long *count);
 
+/* bench_repeat, then the median of its samples into *median (sorting them). */
+int bench_repeat_median(bench_call prepare, bench_call call, void *ctx, double budget_ns,
+                        long min_reps, long cap, double *samples, double *median);
+
 /* A solver step as a bench_call: bench_step_call steps solver (dt 1 ms)
  * into qdot and report; status holds the step's status, or the feed's
  * where a prepare function writes it there. */

@@ -34,12 +34,8 @@ static int shape_time(int k, sbik_method method, double budget_ns, double *media
     if (SBIK_FAILED(shape67_setup(&shape_scene, &shape_solver, k))) return 1;
     if (SBIK_FAILED(sbik_solver_set_method(&shape_solver, method))) return 1;
     bench_step step = {&shape_solver, qdot, rep, SBIK_OK};
-    long reps;
-    if (bench_repeat(shape_feed, bench_step_call, &step, budget_ns, 3, SHAPE67_REPS, shape_samples,
-                     &reps))
-        return 1;
-    *median = bench_median(shape_samples, reps);
-    return 0;
+    return bench_repeat_median(shape_feed, bench_step_call, &step, budget_ns, 3, SHAPE67_REPS,
+                               shape_samples, median);
 }
 
 int bench_shape67(double budget_ns)

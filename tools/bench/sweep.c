@@ -46,11 +46,9 @@ static int sweep_time(int k, int n, sbik_method method, double budget_ns, double
     sbik_report rep;
     if (SBIK_FAILED(sweep_scene_setup(&sweep_solver, k, n, method))) return 1;
     sweep_cell cell = {{&sweep_solver, qdot, &rep, SBIK_OK}, k, n};
-    long reps;
-    if (bench_repeat(sweep_feed, bench_step_call, &cell, budget_ns, 3, SWEEP_REPS, sweep_samples,
-                     &reps))
+    if (bench_repeat_median(sweep_feed, bench_step_call, &cell, budget_ns, 3, SWEEP_REPS,
+                            sweep_samples, median))
         return 1;
-    *median = bench_median(sweep_samples, reps);
     *candidates = rep.candidates;
     return 0;
 }

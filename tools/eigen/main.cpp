@@ -201,7 +201,7 @@ struct once_case {
  * definition as the Eigen version) is fed outside the span. */
 double time_call(int id, pinv_case *c)
 {
-    long count = 0;
+    double median = -1;
     int failed;
     const bool sbik_step = id == GYM_SBIK || id == GYM_SBIK_NAIVE;
     if (sbik_step) {
@@ -209,22 +209,22 @@ double time_call(int id, pinv_case *c)
                                                                        : SBIK_METHOD_REFERENCE)))
             return -1;
         bench_step step = {&solver, sbik_qdot, &sbik_rep, SBIK_OK};
-        failed = bench_repeat(
+        failed = bench_repeat_median(
             [](void *b) {
                 return (int)SBIK_FAILED(bench_feed(&scene, static_cast<bench_step *>(b)->solver));
             },
-            bench_step_call, &step, budget_ns, min_reps, max_reps, samples.data(), &count);
+            bench_step_call, &step, budget_ns, min_reps, max_reps, samples.data(), &median);
     } else {
         once_case o{id, c};
-        failed = bench_repeat(
+        failed = bench_repeat_median(
             nullptr,
             [](void *ctx) {
                 const once_case *oc = static_cast<const once_case *>(ctx);
                 return eigen_once_call(oc->id, oc->c);
             },
-            &o, budget_ns, min_reps, max_reps, samples.data(), &count);
+            &o, budget_ns, min_reps, max_reps, samples.data(), &median);
     }
-    return failed ? -1 : bench_median(samples.data(), count);
+    return failed ? -1 : median;
 }
 
 int setup_all()
