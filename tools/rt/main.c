@@ -136,6 +136,16 @@ static long long parse_count(const char *s, long long max)
     return *end == '\0' && v <= (unsigned long long)max ? (long long)v : -1;
 }
 
+/* The value of the name v among names[0..count) (values[i] for names[i]),
+ * or -1 when v is none of them. */
+static int parse_choice(const char *v, const char *const *names, const int *values, int count)
+{
+    for (int i = 0; i < count; ++i) {
+        if (strcmp(v, names[i]) == 0) return values[i];
+    }
+    return -1;
+}
+
 /* Fills cfg and opt from argv; returns -1 to go on, else the exit status. */
 static int parse_args(int argc, char **argv, sbik_rate_config *cfg, rt_options *opt)
 {
@@ -158,24 +168,22 @@ static int parse_args(int argc, char **argv, sbik_rate_config *cfg, rt_options *
                                  strcmp(a, "--watchdog") == 0 || strcmp(a, "--load-us") == 0)) {
             return bad_usage("a value must follow", a);
         } else if (strcmp(a, "--policy") == 0) {
-            if (strcmp(v, "skip") == 0) {
-                cfg->policy = SBIK_OVERRUN_SKIP;
-            } else if (strcmp(v, "catch-up") == 0) {
-                cfg->policy = SBIK_OVERRUN_CATCH_UP;
-            } else {
+            static const char *const names[] = {"skip", "catch-up"};
+            static const int values[] = {SBIK_OVERRUN_SKIP, SBIK_OVERRUN_CATCH_UP};
+            const int policy = parse_choice(v, names, values, 2);
+            if (policy < 0) {
                 return bad_usage("unknown policy", v);
             }
+            cfg->policy = (sbik_overrun_policy)policy;
             ++i;
         } else if (strcmp(a, "--mode") == 0) {
-            if (strcmp(v, "paper") == 0) {
-                opt->mode = GYM_MODE_PAPER;
-            } else if (strcmp(v, "safe") == 0) {
-                opt->mode = GYM_MODE_SAFE;
-            } else if (strcmp(v, "hyst") == 0) {
-                opt->mode = GYM_MODE_HYST;
-            } else {
+            static const char *const names[] = {"paper", "safe", "hyst"};
+            static const int values[] = {GYM_MODE_PAPER, GYM_MODE_SAFE, GYM_MODE_HYST};
+            const int mode = parse_choice(v, names, values, 3);
+            if (mode < 0) {
                 return bad_usage("unknown mode", v);
             }
+            opt->mode = (gym_mode)mode;
             ++i;
         } else if (strcmp(a, "--watchdog") == 0) {
             long long n = parse_count(v, 1000000);
