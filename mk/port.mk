@@ -70,5 +70,5 @@ target-panda-k:
 	  mkdir -p build/cortex-m4-k$$k; log=build/cortex-m4-k$$k/target.log; \
 	  if ! $(MAKE) --no-print-directory target-test TARGET_K=$$k > $$log 2>&1; then \
 	    cat $$log; echo "target-panda-k: the image at K = $$k failed"; exit 1; fi; \
-	  grep -E '^(sbik .*target tests|skip |measure: panda|[0-9]+ tests,)' $$log; \
+	  grep -E '^(sbik .*target tests|skip |measure: (panda|sizeof)|[0-9]+ tests,)' $$log; \
 	done

@@ -140,7 +140,9 @@ static void panda_worst_measured(void)
     }
     printf("measure: panda period stack (worst): %lu bytes\n",
            (unsigned long)measure_stack(worst_thunk, NULL));
-    printf("measure: sizeof(sbik_chain) = %lu bytes\n", (unsigned long)sizeof(sbik_chain));
+    printf("measure: sizeof(sbik_chain) = %lu bytes, sizeof(sbik_solver) = %lu bytes (K = %d)\n",
+           (unsigned long)sizeof(sbik_chain), (unsigned long)sizeof(sbik_solver),
+           SBIK_MAX_ENUMERATED);
 }
 
 void suite_panda(void)
