@@ -367,6 +367,27 @@ static LQ_INLINE sbik_real norm2_estimate(int k, const sbik_real *X, int c)
     return sbik_sqrt(v2);
 }
 
+/* rho = ||X^T X||_F / ||X||_F^2 for X (k x k, row-major, upper
+ * triangular, ||X||_F = norm > 0 finite): with X's singular values x_i,
+ * sqrt(sum x_i^4) / sum x_i^2, in [1 / sqrt(k), 1], and x_1^2 <= rho
+ * ||X||_F^2. X is scaled by 1 / ||X||_F first, so that no product over-
+ * or underflows but for terms far below eps of the sum. */
+static LQ_INLINE sbik_real gram_ratio(int k, const sbik_real *X, sbik_real norm)
+{
+    sbik_real Y[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS], scale = 1 / norm, sum = 0;
+    for (int i = 0; i < k; i++) {
+        for (int j = i; j < k; j++) Y[i * k + j] = X[i * k + j] * scale;
+    }
+    for (int a = 0; a < k; a++) {
+        for (int b = a; b < k; b++) { /* (Y^T Y)_ab: rows 0..a of Y */
+            sbik_real m = 0;
+            for (int i = 0; i <= a; i++) m += Y[i * k + a] * Y[i * k + b];
+            sum += (a == b ? 1 : 2) * (m * m);
+        }
+    }
+    return sbik_sqrt(sum);
+}
+
 /*
  * ||L^-1||_F >= ||L^-1||_2 = 1 / s_min, so 1 / ||L^-1||_F <= s_min, and
  * since ||L^-1||_F <= sqrt(k) ||L^-1||_2 it is within sqrt(k) of it.
@@ -382,6 +403,7 @@ typedef struct {
     sbik_real X[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS]; /* (L^T)^-1, k x k */
     int c;                                                /* its longest column */
     sbik_real delta;                                      /* the rounding covered */
+    sbik_real inv;                                        /* ||X||_F */
 } bound_work;
 
 /* *low = the bound (1 - delta) / ||L^-1||_F; returns 1, or 0 (and *low =
@@ -395,20 +417,28 @@ static LQ_INLINE int bound_of(int k, int ld, int n, const sbik_real *Lt, bound_w
     sbik_real inv2 = inverse_of(k, ld, Lt, bw->X, &bw->c, &l2);
     if (!(inv2 > 0 && inv2 <= SBIK_REAL_MAX && l2 <= SBIK_REAL_MAX)) return 0;
     sbik_real inv = sbik_sqrt(inv2);
+    bw->inv = inv;
     bw->delta = 4 * (sbik_real)(k + n) * SBIK_REAL_EPSILON * (sbik_sqrt(l2) * inv);
     if (!(bw->delta <= SBIK_R(0.25))) return 0;
     *low = (1 - bw->delta) / inv;
     return 1;
 }
 
-/* [*low, *high] from the bound and the estimate; [0, SBIK_REAL_MAX] (true
- * of any matrix) where no bound is claimed. */
+/* [*low, *high] from the Gram's norm and the estimate; [0,
+ * SBIK_REAL_MAX] (true of any matrix) where no bound is claimed. */
 static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
                                   sbik_real *high)
 {
-    bound_work bw = {{0}, 0, 0}; /* (all set where read; gcc -fanalyzer cannot tell) */
+    bound_work bw = {{0}, 0, 0, 0}; /* (all set where read; gcc -fanalyzer cannot tell) */
     *high = SBIK_REAL_MAX;
     if (!bound_of(k, ld, n, Lt, &bw, low)) return;
+    /* the bottom from the Gram's norm, within k^(1/4) of s_min (the bound
+     * is within sqrt(k)): fewer intervals overlap, so fewer L need their
+     * SVD (hold_smallest); rho's rounding, (k + 2) eps, is taken off */
+    sbik_real rho = gram_ratio(k, bw.X, bw.inv);
+    sbik_real gram =
+        (1 - bw.delta - (sbik_real)(k + 2) * SBIK_REAL_EPSILON) / (bw.inv * sbik_sqrt(rho));
+    if (gram > *low) *low = gram; /* (not where rho is 1 to rounding) */
     /* e >= ||X e_c|| >= ||X||_F / sqrt(k): normal and finite where the
      * bound is; tested all the same, so that no NaN can reach the
      * comparisons of the interval (a failed estimate claims no top) */

@@ -41,8 +41,10 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt);
 
 /* An interval [*low, *high] that holds the smallest singular value of L Q
- * (as sbik_lq_min_singular_bound: *low is that bound) and the value the
- * Jacobi SVD of L finds for it, to the rounding delta covers: *high =
+ * (as sbik_lq_min_singular_bound) and the value the Jacobi SVD of L finds
+ * for it, to the rounding delta covers: *low = (1 - delta') / (||L^-1||_F
+ * sqrt(rho)) with rho = ||L^-T L^-1||_F / ||L^-1||_F^2, at or above
+ * sbik_lq_min_singular_bound and within k^(1/4) of the value; *high =
  * (1 + delta) / e, e a lower estimate of ||L^-1||_2 by a step of the
  * power iteration. With no bound (a zero pivot, ...) [0, SBIK_REAL_MAX]. */
 void sbik_lq_singular_interval(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,

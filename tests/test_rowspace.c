@@ -250,15 +250,20 @@ static void test_bound_is_below_the_smallest_singular_value(void **state)
         /* against the SVD of W itself, to its accuracy */
         assert_true((double)b <= (double)sl[m - 1] * (1 + 8 * lq_allowance(m, n)) +
                                      8 * lq_allowance(m, n) * (double)sl[0]);
-        /* the interval's top: never below the smallest value, to the same
-         * accuracy, and within sqrt(rows) of it where L is well conditioned */
+        /* the interval: its bottom at or above the bound and never above
+         * the smallest value, its top never below it, to the same
+         * accuracy; where L is well conditioned the bound within sqrt(rows)
+         * of it, the bottom within rows^(1/4), the top within sqrt(rows) */
         sbik_real lo, hi;
         sbik_lq_singular_interval(m, m, n, Lt, &lo, &hi);
-        assert_true(lo == b && hi >= lo);
+        assert_true(lo >= b && hi >= lo);
+        assert_true((double)lo <= (double)sl[m - 1] * (1 + 8 * lq_allowance(m, n)) +
+                                      8 * lq_allowance(m, n) * (double)sl[0]);
         assert_true((double)hi >= (double)sl[m - 1] * (1 - 8 * lq_allowance(m, n)) -
                                       8 * lq_allowance(m, n) * (double)sl[0]);
         if (k < m) continue;
         if (spread < 100) assert_true((double)b >= (double)sl[m - 1] / sqrt((double)m) * 0.9);
+        if (spread < 100) assert_true((double)lo >= (double)sl[m - 1] / pow((double)m, 0.25) * 0.9);
         if (spread < 100) assert_true((double)hi <= (double)sl[m - 1] * sqrt((double)m) * 1.1);
     }
     /* a zero pivot, an inverse that overflows */
@@ -671,8 +676,9 @@ static void test_lq_and_bounds_refuse_sizes_out_of_range(void **state)
     sbik_real I3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     sbik_real b = sbik_lq_min_singular_bound(3, 3, 7, I3);
     assert_true(b <= 1 && b >= SBIK_R(0.99) / sbik_sqrt(3));
-    sbik_lq_singular_interval(3, 3, 7, I3, &lo, &hi);
-    assert_true(lo == b && hi >= 1 && hi <= 1 + 256 * SBIK_REAL_EPSILON);
+    sbik_lq_singular_interval(3, 3, 7, I3, &lo, &hi); /* the Gram's bottom: 3^(-1/4) */
+    assert_true(lo >= b && lo <= 1 && lo >= SBIK_R(0.99) / sbik_sqrt(sbik_sqrt(3)));
+    assert_true(hi >= 1 && hi <= 1 + 256 * SBIK_REAL_EPSILON);
     /* no bound where it cannot be had: a zero pivot; an inverse whose
      * square overflows; an L whose square does; a condition number past
      * 1 / (16 (k + n) eps) (delta above 1/4). In the 3x7 instance and the
