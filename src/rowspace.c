@@ -374,15 +374,12 @@ static LQ_INLINE sbik_real norm2_estimate(int k, const sbik_real *X, int c)
  * or underflows but for terms far below eps of the sum. */
 static LQ_INLINE sbik_real gram_ratio(int k, const sbik_real *X, sbik_real norm)
 {
-    sbik_real Y[SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS], scale = 1 / norm, sum = 0;
-    for (int i = 0; i < k; i++) {
-        for (int j = i; j < k; j++) Y[i * k + j] = X[i * k + j] * scale;
-    }
+    sbik_real scale = 1 / norm, sum = 0;
     for (int a = 0; a < k; a++) {
-        for (int b = a; b < k; b++) { /* (Y^T Y)_ab: rows 0..a of Y */
+        for (int b = a; b < k; b++) { /* (X^T X)_ab / ||X||_F^2: rows 0..a of X */
             sbik_real m = 0;
-            for (int i = 0; i <= a; i++) m += Y[i * k + a] * Y[i * k + b];
-            sum += (a == b ? 1 : 2) * (m * m);
+            for (int i = 0; i <= a; i++) m += (X[i * k + a] * scale) * (X[i * k + b] * scale);
+            sum += (a == b ? SBIK_R(1.0) : SBIK_R(2.0)) * (m * m);
         }
     }
     return sbik_sqrt(sum);
