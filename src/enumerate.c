@@ -101,6 +101,7 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
     for (int l = 0; l <= SBIK_MAX_TASKS; l++) {
         s->prefix.saved[l].q = s->level_qdot[0];
         s->prefix.saved[l].N = s->level_N[0];
+        s->prefix.saved[l].tracked = 0;
     }
 }
 
@@ -233,8 +234,26 @@ static sbik_velocity_form plan_form(const sbik_prefix_plan *plan, int l)
     return SBIK_VELOCITY_PLAIN;
 }
 
+/* The tracked head (see "the tracked head" below): the level after the
+ * last enumerated one, where it is live or some level after it moves;
+ * its rows are tracked when it folds, and the next level's velocity when
+ * that level is the last live one (under the head's pending fold). */
+static void plan_head(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
+{
+    int e = tree->nenumerated;
+    int head = e > 0 ? tree->branch_level[e - 1] + 1 : 0;
+    plan->track_head = e > 0 && head < plan->live_end;
+    plan->head = head;
+    plan->track_rows = 0;
+    if (plan->track_head && later_level_moves(plan, head))
+        plan->track_rows = s->task[tree->level_task[head]].rows;
+    plan->track_next = plan->track_head && is_last_live(plan, head + 1);
+    plan->tail_tracked = plan->track_head && plan->live_end <= head + 2;
+}
+
 /* The shapes of the levels' rows and velocities, their velocity forms,
- * and the active rows sorted by shape for the validity test. */
+ * the tracked head, and the active rows sorted by shape for the validity
+ * test. */
 static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
@@ -249,6 +268,7 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         if (plan->y_shape[l].kind != SBIK_SHAPE_ZERO) plan->live_end = l + 1;
     }
     for (int l = 0; l < tree->nlevels; l++) plan->form[l] = plan_form(plan, l);
+    plan_head(s, tree, plan);
     plan->nunit = 0;
     plan->ndense = 0;
     for (int j = 0; j < n; j++) {
@@ -829,51 +849,137 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
     }
 }
 
-/* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
- * shape; returns Nout's kind. Where Nin is an orthogonal projector and the
- * fold exact, Nout is one too; scratch (n x n) holds a coordinate Nin
- * written out for the general form. */
-static SBIK_ALWAYS_INLINE int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
-                                         const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
+/* Whether the exact fold f of a unit row on a coordinate projector keeps
+ * it one (apply_fold, track_fold). */
+static int folds_coordinate(const sbik_fold *f, int nkind, sbik_vec_shape row)
 {
-    if (f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT) {
-        update_coordinate(n, Nin, row.at, f, Nout);
-        return SBIK_PROJ_COORDINATE;
-    }
-    if (f->exact && nkind != SBIK_PROJ_GENERAL) {
-        update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout);
-        return SBIK_PROJ_EXACT;
-    }
-    if (nkind == SBIK_PROJ_COORDINATE) Nin = dense_of_coordinate(n, Nin, scratch);
-    update_general(n, Nin, f, Nout);
+    return f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT;
+}
+
+/* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
+ * shape, and Nout's kind (folded_kind). Where Nin is an orthogonal
+ * projector and the fold exact, Nout is one too; scratch (n x n) holds a
+ * coordinate Nin written out for the general form. */
+static SBIK_ALWAYS_INLINE int folded_kind(const sbik_fold *f, int nkind, sbik_vec_shape row)
+{
+    if (folds_coordinate(f, nkind, row)) return SBIK_PROJ_COORDINATE;
+    if (f->exact && nkind != SBIK_PROJ_GENERAL) return SBIK_PROJ_EXACT;
     return SBIK_PROJ_GENERAL;
 }
 
-/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the orthogonal
- * projector N of kind nkind (coordinate or exact) and an exact fold f of it
- * not applied yet: the last live level needs only this product, not the
- * projector. */
-static SBIK_ALWAYS_INLINE void add_velocity_folded(int n, const sbik_real *N, int nkind,
-                                                   const sbik_fold *f, const sbik_real *y,
-                                                   sbik_vec_shape ys, const sbik_real *q_in,
-                                                   sbik_real *q_out)
+static SBIK_ALWAYS_INLINE void apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
+                                          const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
 {
-    add_velocity(n, N, nkind, y, ys, q_in, q_out);
+    switch (folded_kind(f, nkind, row)) {
+    case SBIK_PROJ_COORDINATE: update_coordinate(n, Nin, row.at, f, Nout); return;
+    case SBIK_PROJ_EXACT: update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout); return;
+    default: break;
+    }
+    if (nkind == SBIK_PROJ_COORDINATE) Nin = dense_of_coordinate(n, Nin, scratch);
+    update_general(n, Nin, f, Nout);
+}
+
+/* x_out = x_in - coef (u . x_in) u given uy = u . x_in: one direction of a
+ * fold taken out of x (x_out may be x_in). */
+static SBIK_ALWAYS_INLINE void subtract_along(int n, sbik_real coef, const sbik_real *restrict u,
+                                              sbik_real uy, const sbik_real *x_in, sbik_real *x_out)
+{
+    sbik_real a = coef * uy;
+    /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
+     * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
+     * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not. In
+     * double the bound is 2e202 / 1e-100, finite, and the test
+     * compiles away. */
+    if (SBIK_REAL_IS_FLOAT && !isfinite(a)) {
+        for (int i = 0; i < n; i++) x_out[i] = x_in[i] - (coef * u[i]) * uy;
+        return;
+    }
+    for (int i = 0; i < n; i++) x_out[i] = x_in[i] - a * u[i];
+}
+
+/* q -= sum_j coef[j] u_j u_j^T y for a fold f of an orthogonal projector N
+ * (coordinate or exact) not applied yet, after q += N y: the last live
+ * level needs only (N - sum_j coef[j] u_j u_j^T) y, not the projector. */
+static SBIK_ALWAYS_INLINE void subtract_pending(int n, const sbik_fold *f, const sbik_real *y,
+                                                sbik_vec_shape ys, sbik_real *q)
+{
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
         sbik_real uy = ys.kind == SBIK_SHAPE_UNIT ? u[ys.at] * y[ys.at] : sbik_vdot(n, u, y);
-        sbik_real a = f->coef[j] * uy;
-        /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
-         * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
-         * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not. In
-         * double the bound is 2e202 / 1e-100, finite, and the test
-         * compiles away. */
-        if (SBIK_REAL_IS_FLOAT && !isfinite(a)) {
-            for (int i = 0; i < n; i++) q_out[i] -= (f->coef[j] * u[i]) * uy;
-            continue;
-        }
-        for (int i = 0; i < n; i++) q_out[i] -= a * u[i];
+        subtract_along(n, f->coef[j], u, uy, q, q);
     }
+}
+
+/*
+ * ---- the tracked head ----
+ *
+ * Every candidate walks the head (the level after the last enumerated
+ * one) and the levels after it, under a projector N that only the
+ * enumerated levels above changed; computing the head's rows J N (a full
+ * n x n product per row) and its velocity N y at every leaf costs more
+ * than keeping them up to date along the prefix. An exact fold of an
+ * orthogonal N, N' = N - sum_j c_j u_j u_j^T with N u_j = u_j, gives
+ * J N' = J N - sum_j c_j (J N u_j) u_j^T and N' y = N y - sum_j c_j
+ * (u_j . N y) u_j: each tracked vector x (a row of J N, or N y) becomes
+ * x - sum_j c_j (u_j . x) u_j, 2 n operations per vector and direction
+ * instead of n^2 per vector and leaf. The coordinate fold of a unit row
+ * (d_at = 0) zeroes entry at of each. The products are tracked while the
+ * projector stays orthogonal; below a damped fold (a general projector,
+ * where N u_j != u_j) the head forms them from N as before.
+ */
+
+/* Entries of the tracked products: the head's rows, its velocity and
+ * possibly the next level's. */
+static int track_len(const sbik_prefix_plan *plan, int n)
+{
+    return (plan->track_rows + 1 + plan->track_next) * n;
+}
+
+/* The tracked products from under level l's projector, of kind nkind,
+ * into the state st of level l + 1, after the fold f (row: the level's row
+ * shape) made st's projector: the tracking ends at the head, and below a
+ * general projector. */
+static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int nkind,
+                                          sbik_vec_shape row, const sbik_fold *f,
+                                          sbik_level_state *st)
+{
+    const sbik_prefix_plan *plan = &s->prefix.plan;
+    if (!st->tracked) return;
+    if (l >= plan->head || st->kind == SBIK_PROJ_GENERAL) {
+        st->tracked = 0;
+        return;
+    }
+    int len = track_len(plan, n);
+    sbik_real *to = s->prefix.track[l + 1];
+    const sbik_real *from = st->track;
+    st->track = to;
+    if (f->nvec == 0 || folds_coordinate(f, nkind, row)) {
+        memcpy(to, from, (size_t)len * sizeof *to);
+        if (f->nvec > 0) {
+            for (int i = row.at; i < len; i += n) to[i] = 0;
+        }
+        return;
+    }
+    /* the first direction from the level's products, the others in place */
+    for (int j = 0; j < f->nvec; j++) {
+        const sbik_real *u = f->vec[j];
+        const sbik_real *x = j == 0 ? from : to;
+        for (int i = 0; i < len; i += n)
+            subtract_along(n, f->coef[j], u, sbik_vdot(n, u, x + i), x + i, to + i);
+    }
+}
+
+/* Whether level l (under state st) takes its N y from the track. */
+static int takes_tracked_velocity(const sbik_prefix_plan *plan, int l, const sbik_level_state *st)
+{
+    return st->tracked && (l == plan->head || (l == plan->head + 1 && plan->track_next));
+}
+
+/* q_out = q_in + z. */
+static SBIK_ALWAYS_INLINE void add_vector(int n, const sbik_real *restrict z,
+                                          const sbik_real *restrict q_in, sbik_real *restrict q_out)
+{
+    for (int i = 0; i < n; i++) q_out[i] = q_in[i] + z[i];
 }
 
 /* The walk of one step over its candidates: what every level reads. */
@@ -910,10 +1016,19 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
     sbik_vec_shape ys = w->plan->y_shape[l];
     sbik_real *q_next = s->level_qdot[l + 1];
     int have_W = 0;
-    switch (velocity_form_of(w, l, st)) {
+    sbik_velocity_form form = velocity_form_of(w, l, st);
+    if (form != SBIK_VELOCITY_NONE && takes_tracked_velocity(w->plan, l, st)) {
+        int at = (w->plan->track_rows + l - w->plan->head) * n;
+        add_vector(n, st->track + at, st->q, q_next);
+        if (form == SBIK_VELOCITY_FOLDED) subtract_pending(n, w->pending, s->y[t], ys, q_next);
+        st->q = q_next;
+        return 0;
+    }
+    switch (form) {
     case SBIK_VELOCITY_NONE: return 0;
     case SBIK_VELOCITY_FOLDED:
-        add_velocity_folded(n, st->N, st->kind, w->pending, s->y[t], ys, st->q, q_next);
+        add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next);
+        subtract_pending(n, w->pending, s->y[t], ys, q_next);
         break;
     case SBIK_VELOCITY_AND_ROWS:
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
@@ -923,6 +1038,29 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
     }
     st->q = q_next;
     return have_W;
+}
+
+/* Whether the fold just found at level l, just above the last live level,
+ * stays pending (w->pending, w->pending_live) for that level to apply to
+ * its velocity alone, N y - sum_j coef_j (u_j . y) u_j: right wherever
+ * N u_j = u_j, as for every fold (damped too) of an orthogonal N, whose
+ * u_j lie in the row space of J N. An exact one always does; a damped one
+ * where that level takes N y from the track (the folded projector, the
+ * general kind, is then never needed). */
+static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_state *st)
+{
+    int orthogonal = st->kind != SBIK_PROJ_GENERAL;
+    int next_tracked = st->tracked && l == w->plan->head && w->plan->track_next;
+    w->pending_live = orthogonal && (w->fold->exact || next_tracked);
+    if (!w->pending_live) return 0;
+    sbik_fold *swap = w->pending;
+    w->pending = w->fold;
+    w->fold = swap;
+    /* the rank of N with an exact pending fold, which the last live level
+     * applies: 0 skips it as any rank-0 level (a damped fold leaves N
+     * nonzero) */
+    if (w->pending->exact) st->rank -= w->pending->nvec;
+    return 1;
 }
 
 /* An included level: its velocity, then (when a later level moves) its
@@ -938,6 +1076,10 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     int builds = later_level_moves(w->plan, l);
     int have_W = level_velocity(w, n, l, st);
     if (!builds) return; /* nothing below moves: no projector needed */
+    if (st->tracked && l == w->plan->head) {
+        memcpy(s->stack, st->track, (size_t)(task->rows * n) * sizeof *s->stack);
+        have_W = 1;
+    }
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->seen, w->out);
@@ -946,25 +1088,36 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
         st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
         return;
     }
-    if (is_above_last_live(w->plan, l)) {
-        w->pending_live = orthogonal && w->fold->exact;
-        if (w->pending_live) {
-            sbik_fold *swap = w->pending;
-            w->pending = w->fold;
-            w->fold = swap;
-            /* the rank of N with the pending fold, which the last live
-             * level applies: 0 skips it as any rank-0 level */
-            st->rank -= w->pending->nvec;
-            return;
-        }
+    if (is_above_last_live(w->plan, l) && keep_pending(w, l, st)) return;
+    int nkind = st->kind, kind = folded_kind(w->fold, nkind, row);
+    /* Above the head of a tracked tail the projector is built only for the
+     * levels that read it; the head and the next level read the track,
+     * which stays on below an orthogonal kind (st->N is then the projector
+     * above, which nothing reads). (level_N[SBIK_MAX_TASKS] holds no
+     * level's projector: the last level builds none.) */
+    if (!(w->plan->tail_tracked && st->tracked && l + 1 == w->plan->head &&
+          kind != SBIK_PROJ_GENERAL)) {
+        apply_fold(n, st->N, nkind, row, w->fold, s->level_N[SBIK_MAX_TASKS], s->level_N[l + 1]);
+        st->N = s->level_N[l + 1];
     }
-    /* (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
-     * builds none) */
-    st->kind =
-        apply_fold(n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS], s->level_N[l + 1]);
-    st->N = s->level_N[l + 1];
+    st->kind = kind;
     /* the rank is known while the projector is orthogonal; 0 only then */
-    st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
+    st->rank = kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
+    track_fold(s, n, l, nkind, row, w->fold, st);
+}
+
+/* The tracked products under the identity: the head's rows J, its y and
+ * the next level's. */
+static void start_track(sbik_solver_impl *s, const sbik_tree *tree, int n,
+                        const sbik_prefix_plan *plan)
+{
+    if (!plan->track_head) return;
+    int head = plan->head, rows = plan->track_rows;
+    sbik_real *track = s->prefix.track[0];
+    memcpy(track, s->task[tree->level_task[head]].J, (size_t)(rows * n) * sizeof *track);
+    memcpy(track + rows * n, s->y[tree->level_task[head]], (size_t)n * sizeof *track);
+    if (plan->track_next)
+        memcpy(track + (rows + 1) * n, s->y[tree->level_task[head + 1]], (size_t)n * sizeof *track);
 }
 
 static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n,
@@ -989,7 +1142,9 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
         s->level_qdot[0][i] = 0;
         s->level_N[0][i] = 1;
     }
-    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, n};
+    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, n,
+                            w->plan->track_head, s->prefix.track[0]};
+    start_track(s, tree, n, w->plan);
     s->prefix.saved[0] = top;
 }
 

@@ -81,6 +81,15 @@ typedef struct {
     const sbik_real *dense_J[SBIK_MAX_TASKS];
     sbik_real dense_side[SBIK_MAX_TASKS];
     uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
+    /* The head (enumerate.c, "the tracked head"): the level just below the
+     * last enumerated one, which every candidate walks. When track_head,
+     * the walk keeps the head's rows J N (track_rows of them: the task's
+     * rows if the head folds, else 0) and velocity N y, and the next
+     * level's velocity N y when track_next (it is the last live level),
+     * up to date along the prefix instead of forming them at every leaf.
+     * tail_tracked: no level after the head reads anything else (the
+     * level above the head need not build its projector). */
+    int track_head, head, track_rows, track_next, tail_tracked;
 } sbik_prefix_plan;
 
 /* What a level's projector N is (enumerate.c). */
@@ -94,13 +103,21 @@ typedef enum {
 /* What is in force before a level: the velocity sum q, the projector N of
  * kind `kind` (sbik_projector_kind), and its rank while it is an orthogonal
  * one (a coordinate or exact kind: n minus the directions folded; n again
- * once a fold was not exact, so 0 means N is zero). */
+ * once a fold was not exact, so 0 means N is zero). While tracked, track
+ * holds the head's products with this N (sbik_prefix_plan: the rows J N,
+ * then N y of the head, then N y of the next level). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
     int kind;
     int rank;
+    int tracked;
+    const sbik_real *track;
 } sbik_level_state;
+
+/* Room for one level's tracked products: the head's rows, its velocity
+ * and the next level's. */
+#define SBIK_TRACK_LEN ((SBIK_MAX_TASK_ROWS + 2) * SBIK_MAX_JOINTS)
 
 /* The one factor L of a row-space fold whose SVD, wanted for the step's
  * smallest singular value only, is put off (enumerate.c, hold_smallest). */
@@ -112,12 +129,14 @@ typedef struct {
 } sbik_held_factor;
 
 /* The state saved at each enumerated level, where later candidates
- * restart, the two folds in use and a held factor. */
+ * restart, the two folds in use, a held factor and the tracked products
+ * of each level. */
 typedef struct {
     sbik_prefix_plan plan;
     sbik_level_state saved[SBIK_MAX_TASKS + 1];
     sbik_fold folds[2];
     sbik_held_factor held;
+    sbik_real track[SBIK_MAX_TASKS + 1][SBIK_TRACK_LEN]; /* per level, as level_N */
 } sbik_prefix_scratch;
 
 /* Issue 13's rules (motion.c): parameters and the previous period. Its
