@@ -269,6 +269,7 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
     }
     for (int l = 0; l < tree->nlevels; l++) plan->form[l] = plan_form(plan, l);
     plan_head(s, tree, plan);
+    plan->njoint = 0;
     plan->nunit = 0;
     plan->ndense = 0;
     for (int j = 0; j < n; j++) {
@@ -283,6 +284,7 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         uint32_t key = sbik_violation_bit(tree->nactive, i), task = (uint32_t)1 << t;
         sbik_vec_shape shape = shape_of(n, J);
         if (shape.kind == SBIK_SHAPE_UNIT && plan->joint_task[shape.at] == 0) {
+            plan->njoint++;
             plan->joint_coef[shape.at] = side * J[shape.at];
             plan->joint_key[shape.at] = key;
             plan->joint_task[shape.at] = task;
@@ -324,7 +326,7 @@ static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s
         ev.norm2 += qj * qj;
         r0 += J0[j] * qj;
         r1 += J1[j] * qj;
-        if (!(plan->joint_coef[j] * qj <= vtol)) {
+        if (plan->njoint > 0 && !(plan->joint_coef[j] * qj <= vtol)) {
             ev.key |= plan->joint_key[j];
             ev.violated |= plan->joint_task[j];
         }
@@ -953,11 +955,9 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
     sbik_real *to = s->prefix.track[l + 1];
     const sbik_real *from = st->track;
     st->track = to;
-    if (f->nvec == 0 || folds_coordinate(f, nkind, row)) {
-        memcpy(to, from, (size_t)len * sizeof *to);
-        if (f->nvec > 0) {
-            for (int i = row.at; i < len; i += n) to[i] = 0;
-        }
+    if (folds_coordinate(f, nkind, row)) { /* (f has its one direction: walk_level) */
+        for (int i = 0; i < len; i++) to[i] = from[i];
+        for (int i = row.at; i < len; i += n) to[i] = 0;
         return;
     }
     /* the first direction from the level's products, the others in place */
@@ -1089,6 +1089,9 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
         return;
     }
     if (is_above_last_live(w->plan, l) && keep_pending(w, l, st)) return;
+    /* every direction dropped (a row within rounding of the span of those
+     * above): N (I - 0) = N, whatever its kind, and the track holds */
+    if (w->fold->nvec == 0) return;
     int nkind = st->kind, kind = folded_kind(w->fold, nkind, row);
     /* Above the head of a tracked tail the projector is built only for the
      * levels that read it; the head and the next level read the track,

@@ -71,10 +71,10 @@ typedef struct {
      * of 0 that is always valid) and any further one at the same joint in
      * unit_* (rate = unit_coef * qdot[unit_at]); ndense others (rate =
      * side * J . qdot); rows of zeros are always valid (0 <= vtol) and
-     * left out. */
+     * left out; njoint of them at some joint, 0: the test is skipped. */
     sbik_real joint_coef[SBIK_MAX_JOINTS];
     uint32_t joint_key[SBIK_MAX_JOINTS], joint_task[SBIK_MAX_JOINTS];
-    int nunit, ndense;
+    int njoint, nunit, ndense;
     int unit_at[SBIK_MAX_TASKS];
     sbik_real unit_coef[SBIK_MAX_TASKS];                          /* side * the nonzero entry */
     uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */

@@ -182,7 +182,7 @@ typedef struct {
     (SBIK_SZ_I_(5 * SBIK_MAX_TASKS + 3) + SBIK_SZ_I_(SBIK_MAX_TASKS) +                           \
      SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_P_(SBIK_MAX_TASKS) +  \
      SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
-     SBIK_SZ_U_(2 * SBIK_MAX_JOINTS) + SBIK_SZ_I_(5))
+     SBIK_SZ_U_(2 * SBIK_MAX_JOINTS) + SBIK_SZ_I_(6))
 #define SBIK_SZ_PREFIX_                                                                        \
     (SBIK_SZ_PLAN_ + 3 * SBIK_SZ_P_(SBIK_MAX_TASKS + 1) + 4 * SBIK_SZ_I_(SBIK_MAX_TASKS + 1) + \
      2 * (SBIK_SZ_I_(2) + SBIK_SZ_P_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_JOINTS)) +         \
