@@ -320,13 +320,14 @@ static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s
     const sbik_real *J0 = nd > 0 ? plan->dense_J[0] : qdot;
     const sbik_real *J1 = nd > 1 ? plan->dense_J[1] : qdot;
     sbik_real r0 = 0, r1 = 0;
+    int joints = plan->njoint > 0;
     candidate_eval ev = {0, 0, 0};
     for (int j = 0; j < n; j++) {
         sbik_real qj = qdot[j];
         ev.norm2 += qj * qj;
         r0 += J0[j] * qj;
         r1 += J1[j] * qj;
-        if (plan->njoint > 0 && !(plan->joint_coef[j] * qj <= vtol)) {
+        if (joints && !(plan->joint_coef[j] * qj <= vtol)) {
             ev.key |= plan->joint_key[j];
             ev.violated |= plan->joint_task[j];
         }
@@ -859,8 +860,8 @@ static int folds_coordinate(const sbik_fold *f, int nkind, sbik_vec_shape row)
 }
 
 /* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
- * shape, and Nout's kind (folded_kind). Where Nin is an orthogonal
- * projector and the fold exact, Nout is one too; scratch (n x n) holds a
+ * shape; kind is Nout's (folded_kind): where Nin is an orthogonal
+ * projector and the fold exact, Nout is one too. scratch (n x n) holds a
  * coordinate Nin written out for the general form. */
 static SBIK_ALWAYS_INLINE int folded_kind(const sbik_fold *f, int nkind, sbik_vec_shape row)
 {
@@ -869,10 +870,11 @@ static SBIK_ALWAYS_INLINE int folded_kind(const sbik_fold *f, int nkind, sbik_ve
     return SBIK_PROJ_GENERAL;
 }
 
-static SBIK_ALWAYS_INLINE void apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
-                                          const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
+static SBIK_ALWAYS_INLINE void apply_fold(int n, const sbik_real *Nin, int nkind, int kind,
+                                          sbik_vec_shape row, const sbik_fold *f,
+                                          sbik_real *scratch, sbik_real *Nout)
 {
-    switch (folded_kind(f, nkind, row)) {
+    switch (kind) {
     case SBIK_PROJ_COORDINATE: update_coordinate(n, Nin, row.at, f, Nout); return;
     case SBIK_PROJ_EXACT: update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout); return;
     default: break;
@@ -1006,6 +1008,26 @@ static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk 
     return form;
 }
 
+/* Level l's velocity (of the form `form`) from the track: N y is there,
+ * and for the head the rows J N of its fold, which are copied into
+ * s->stack where the fold reads them; returns whether they were. */
+static SBIK_ALWAYS_INLINE int tracked_velocity(prefix_walk *w, int n, int l,
+                                               sbik_velocity_form form, sbik_level_state *st)
+{
+    sbik_solver_impl *s = w->s;
+    const sbik_prefix_plan *plan = w->plan;
+    if (form != SBIK_VELOCITY_NONE) {
+        const sbik_real *y = s->y[w->tree->level_task[l]];
+        sbik_real *q_next = s->level_qdot[l + 1];
+        add_vector(n, st->track + (plan->track_rows + l - plan->head) * n, st->q, q_next);
+        if (form == SBIK_VELOCITY_FOLDED) subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
+        st->q = q_next;
+    }
+    if (l != plan->head || plan->track_rows == 0) return 0;
+    memcpy(s->stack, st->track, (size_t)(plan->track_rows * n) * sizeof *s->stack);
+    return 1;
+}
+
 /* Level l's velocity into st->q; returns whether the fold's rows J N are
  * in s->stack already. */
 static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
@@ -1017,13 +1039,7 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
     sbik_real *q_next = s->level_qdot[l + 1];
     int have_W = 0;
     sbik_velocity_form form = velocity_form_of(w, l, st);
-    if (form != SBIK_VELOCITY_NONE && takes_tracked_velocity(w->plan, l, st)) {
-        int at = (w->plan->track_rows + l - w->plan->head) * n;
-        add_vector(n, st->track + at, st->q, q_next);
-        if (form == SBIK_VELOCITY_FOLDED) subtract_pending(n, w->pending, s->y[t], ys, q_next);
-        st->q = q_next;
-        return 0;
-    }
+    if (takes_tracked_velocity(w->plan, l, st)) return tracked_velocity(w, n, l, form, st);
     switch (form) {
     case SBIK_VELOCITY_NONE: return 0;
     case SBIK_VELOCITY_FOLDED:
@@ -1049,9 +1065,8 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
  * general kind, is then never needed). */
 static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_state *st)
 {
-    int orthogonal = st->kind != SBIK_PROJ_GENERAL;
-    int next_tracked = st->tracked && l == w->plan->head && w->plan->track_next;
-    w->pending_live = orthogonal && (w->fold->exact || next_tracked);
+    w->pending_live = st->kind != SBIK_PROJ_GENERAL &&
+                      (w->fold->exact || (st->tracked && l == w->plan->head && w->plan->track_next));
     if (!w->pending_live) return 0;
     sbik_fold *swap = w->pending;
     w->pending = w->fold;
@@ -1076,10 +1091,6 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     int builds = later_level_moves(w->plan, l);
     int have_W = level_velocity(w, n, l, st);
     if (!builds) return; /* nothing below moves: no projector needed */
-    if (st->tracked && l == w->plan->head) {
-        memcpy(s->stack, st->track, (size_t)(task->rows * n) * sizeof *s->stack);
-        have_W = 1;
-    }
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->seen, w->out);
@@ -1098,9 +1109,10 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
      * which stays on below an orthogonal kind (st->N is then the projector
      * above, which nothing reads). (level_N[SBIK_MAX_TASKS] holds no
      * level's projector: the last level builds none.) */
-    if (!(w->plan->tail_tracked && st->tracked && l + 1 == w->plan->head &&
+    if (!(st->tracked && l + 1 == w->plan->head && w->plan->tail_tracked &&
           kind != SBIK_PROJ_GENERAL)) {
-        apply_fold(n, st->N, nkind, row, w->fold, s->level_N[SBIK_MAX_TASKS], s->level_N[l + 1]);
+        apply_fold(n, st->N, nkind, kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
+                   s->level_N[l + 1]);
         st->N = s->level_N[l + 1];
     }
     st->kind = kind;
