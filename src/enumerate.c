@@ -234,16 +234,22 @@ static sbik_velocity_form plan_form(const sbik_prefix_plan *plan, int l)
     return SBIK_VELOCITY_PLAIN;
 }
 
-/* The tracked head (see "the tracked head" below): the level after the
- * last enumerated one, where it is live or some level after it moves;
- * its rows are tracked when it folds, and the next level's velocity when
- * that level is the last live one (under the head's pending fold). */
+/* The tracked levels (see "the tracked head" below): the head, the level
+ * after the last enumerated one, where it is live or some level after it
+ * moves (its rows tracked when it folds), up to SBIK_TRACKED_SET_LEVELS
+ * one-row levels just above it, and the next level's velocity when that
+ * level is the last live one (under the head's pending fold). */
 static void plan_head(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int e = tree->nenumerated;
     int head = e > 0 ? tree->branch_level[e - 1] + 1 : 0;
     plan->track_head = e > 0 && head < plan->live_end;
     plan->head = head;
+    plan->track_from = head;
+    while (plan->track_head && plan->track_from > 0 &&
+           head - plan->track_from < SBIK_TRACKED_SET_LEVELS &&
+           s->task[tree->level_task[plan->track_from - 1]].rows == 1)
+        plan->track_from--;
     plan->track_rows = 0;
     if (plan->track_head && later_level_moves(plan, head))
         plan->track_rows = s->task[tree->level_task[head]].rows;
@@ -932,11 +938,28 @@ static SBIK_ALWAYS_INLINE void subtract_pending(int n, const sbik_fold *f, const
  * where N u_j != u_j) the head forms them from N as before.
  */
 
-/* Entries of the tracked products: the head's rows, its velocity and
- * possibly the next level's. */
+/* Where level l's tracked vectors start (its rows, then its velocity),
+ * in vectors: the one-row levels above the head hold two each, then the
+ * head's, then the next level's velocity (l = head + 1). 0 above the
+ * tracked levels, whose folds update them all. */
+static int track_vector(const sbik_prefix_plan *plan, int l)
+{
+    if (l <= plan->track_from) return 0;
+    if (l <= plan->head) return 2 * (l - plan->track_from);
+    return 2 * (plan->head - plan->track_from) + plan->track_rows + 1;
+}
+
+/* The tracked rows of level l: one above the head, the head's own. */
+static int tracked_rows(const sbik_prefix_plan *plan, int l)
+{
+    if (l < plan->head) return 1;
+    return l == plan->head ? plan->track_rows : 0;
+}
+
+/* Entries of the tracked products. */
 static int track_len(const sbik_prefix_plan *plan, int n)
 {
-    return (plan->track_rows + 1 + plan->track_next) * n;
+    return (track_vector(plan, plan->head + 1) + plan->track_next) * n;
 }
 
 /* The tracked products from under level l's projector, of kind nkind,
@@ -953,20 +976,21 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
         st->tracked = 0;
         return;
     }
-    int len = track_len(plan, n);
+    /* the vectors of the levels after l (those of l and above are read) */
+    int first = track_vector(plan, l + 1) * n, len = track_len(plan, n);
     sbik_real *to = s->prefix.track[l + 1];
     const sbik_real *from = st->track;
     st->track = to;
     if (folds_coordinate(f, nkind, row)) { /* (f has its one direction: walk_level) */
-        for (int i = 0; i < len; i++) to[i] = from[i];
-        for (int i = row.at; i < len; i += n) to[i] = 0;
+        for (int i = first; i < len; i++) to[i] = from[i];
+        for (int i = first + row.at; i < len; i += n) to[i] = 0;
         return;
     }
     /* the first direction from the level's products, the others in place */
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
         const sbik_real *x = j == 0 ? from : to;
-        for (int i = 0; i < len; i += n)
+        for (int i = first; i < len; i += n)
             subtract_along(n, f->coef[j], u, sbik_vdot(n, u, x + i), x + i, to + i);
     }
 }
@@ -974,7 +998,8 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
 /* Whether level l (under state st) takes its N y from the track. */
 static int takes_tracked_velocity(const sbik_prefix_plan *plan, int l, const sbik_level_state *st)
 {
-    return st->tracked && (l == plan->head || (l == plan->head + 1 && plan->track_next));
+    return st->tracked && l >= plan->track_from &&
+           (l <= plan->head || (l == plan->head + 1 && plan->track_next));
 }
 
 /* q_out = q_in + z. */
@@ -1009,22 +1034,24 @@ static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk 
 }
 
 /* Level l's velocity (of the form `form`) from the track: N y is there,
- * and for the head the rows J N of its fold, which are copied into
- * s->stack where the fold reads them; returns whether they were. */
+ * and but for the next level the rows J N of its fold, which are copied
+ * into s->stack where the fold reads them; returns whether they were. */
 static SBIK_ALWAYS_INLINE int tracked_velocity(prefix_walk *w, int n, int l,
                                                sbik_velocity_form form, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_prefix_plan *plan = w->plan;
+    int rows = tracked_rows(plan, l);
+    const sbik_real *track = st->track + track_vector(plan, l) * n;
     if (form != SBIK_VELOCITY_NONE) {
         const sbik_real *y = s->y[w->tree->level_task[l]];
         sbik_real *q_next = s->level_qdot[l + 1];
-        add_vector(n, st->track + (plan->track_rows + l - plan->head) * n, st->q, q_next);
+        add_vector(n, track + rows * n, st->q, q_next);
         if (form == SBIK_VELOCITY_FOLDED) subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
         st->q = q_next;
     }
-    if (l != plan->head || plan->track_rows == 0) return 0;
-    memcpy(s->stack, st->track, (size_t)(plan->track_rows * n) * sizeof *s->stack);
+    if (rows == 0) return 0;
+    memcpy(s->stack, track, (size_t)(rows * n) * sizeof *s->stack);
     return 1;
 }
 
@@ -1121,18 +1148,19 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     track_fold(s, n, l, nkind, row, w->fold, st);
 }
 
-/* The tracked products under the identity: the head's rows J, its y and
- * the next level's. */
+/* The tracked products under the identity: each tracked level's rows J
+ * and y, and the next level's y. */
 static void start_track(sbik_solver_impl *s, const sbik_tree *tree, int n,
                         const sbik_prefix_plan *plan)
 {
     if (!plan->track_head) return;
-    int head = plan->head, rows = plan->track_rows;
-    sbik_real *track = s->prefix.track[0];
-    memcpy(track, s->task[tree->level_task[head]].J, (size_t)(rows * n) * sizeof *track);
-    memcpy(track + rows * n, s->y[tree->level_task[head]], (size_t)n * sizeof *track);
-    if (plan->track_next)
-        memcpy(track + (rows + 1) * n, s->y[tree->level_task[head + 1]], (size_t)n * sizeof *track);
+    int last = plan->head + plan->track_next;
+    for (int l = plan->track_from; l <= last; l++) {
+        int t = tree->level_task[l], rows = tracked_rows(plan, l);
+        sbik_real *track = s->prefix.track[0] + track_vector(plan, l) * n;
+        memcpy(track, s->task[t].J, (size_t)(rows * n) * sizeof *track);
+        memcpy(track + rows * n, s->y[t], (size_t)n * sizeof *track);
+    }
 }
 
 static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n,

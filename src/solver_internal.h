@@ -83,13 +83,14 @@ typedef struct {
     uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
     /* The head (enumerate.c, "the tracked head"): the level just below the
      * last enumerated one, which every candidate walks. When track_head,
-     * the walk keeps the head's rows J N (track_rows of them: the task's
-     * rows if the head folds, else 0) and velocity N y, and the next
+     * the walk keeps the rows J N and velocities N y of the levels
+     * track_from .. head (one row each above the head; track_rows at the
+     * head: the task's rows if the head folds, else 0), and the next
      * level's velocity N y when track_next (it is the last live level),
-     * up to date along the prefix instead of forming them at every leaf.
+     * up to date along the prefix instead of forming them from N.
      * tail_tracked: no level after the head reads anything else (the
      * level above the head need not build its projector). */
-    int track_head, head, track_rows, track_next, tail_tracked;
+    int track_head, head, track_from, track_rows, track_next, tail_tracked;
 } sbik_prefix_plan;
 
 /* What a level's projector N is (enumerate.c). */
@@ -115,9 +116,14 @@ typedef struct {
     const sbik_real *track;
 } sbik_level_state;
 
-/* Room for one level's tracked products: the head's rows, its velocity
- * and the next level's. */
-#define SBIK_TRACK_LEN ((SBIK_MAX_TASK_ROWS + 2) * SBIK_MAX_JOINTS)
+/* The most one-row levels above the head whose products are tracked
+ * (enumerate.c): each saves its own pass over N at every visit and costs
+ * two more vectors in every fold above it, so the gain falls with height. */
+#define SBIK_TRACKED_SET_LEVELS 2
+
+/* Room for one level's tracked products: the tracked levels' rows and
+ * velocities, the next level's velocity (SBIK_SZ_PREFIX_ counts it). */
+#define SBIK_TRACK_LEN ((SBIK_MAX_TASK_ROWS + 2 + 2 * SBIK_TRACKED_SET_LEVELS) * SBIK_MAX_JOINTS)
 
 /* The one factor L of a row-space fold whose SVD, wanted for the step's
  * smallest singular value only, is put off (enumerate.c, hold_smallest). */

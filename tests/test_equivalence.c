@@ -479,6 +479,89 @@ static void test_damped_steps_follow_recursive_form(void **state)
     assert_true(damped_steps >= 45);
 }
 
+/*
+ * The damped folds where the walk tracks products (enumerate.c, "the
+ * tracked head"): pushed-back set-based tasks first, each later one a
+ * nudged copy of an earlier one (damped folds among the tracked one-row
+ * levels), then one or two equality tasks at the bottom, the first with a
+ * row that is a nudged copy of a set row on half the problems (a damped
+ * fold of the head, whose fold the last level applies to its velocity).
+ * Every candidate must be the recursive form, as above, to a wider bound:
+ * the damped gains of several chained near-copies amplify the rounding of
+ * either form past QD_TOL's 1/eps (the walk before the tracked head, which
+ * built every projector, was seen at 1.3 QD_TOL here; a wrong fold is off
+ * by far more than the bound).
+ */
+#define DAMPED_TAIL_TOL(scale) (4 * QD_TOL(scale))
+static void test_damped_tails_follow_recursive_form(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 67);
+    int damped_steps = 0;
+    double worst = 0;
+    for (int p = 0; p < 60; p++) {
+        int n = 5 + (int)(test_rng_uniform(&rng) * 3);
+        int ntasks = 0, nset = 2 + (int)(test_rng_uniform(&rng) * 3), rows[SBIK_MAX_TASKS];
+        static sbik_real J[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS * MAXN];
+        static sbik_real rv[SBIK_MAX_TASKS][SBIK_MAX_TASK_ROWS];
+        assert_int_equal(sbik_solver_init(&fast, n, NULL), SBIK_OK);
+        assert_int_equal(sbik_solver_set_safety(&fast, 0), SBIK_OK);
+        assert_int_equal(sbik_solver_set_trace(&fast, trace, &flog), SBIK_OK);
+        for (; ntasks < nset; ntasks++) {
+            int src = (int)(test_rng_uniform(&rng) * ntasks); /* (ntasks 0: random) */
+            double nudge = test_rng_range(&rng, 1e-3, 6e-3);
+            for (int j = 0; j < n; j++) {
+                double r = test_rng_normal(&rng);
+                J[ntasks][j] = (sbik_real)(ntasks > 0 ? (double)J[src][j] + nudge * r : r);
+            }
+            sbik_set_spec sp = {-1, 1, SBIK_R(-0.5), SBIK_R(0.5), 1, 0};
+            assert_int_equal(sbik_solver_add_set(&fast, &sp, NULL), SBIK_OK);
+            sbik_real sigma = (sbik_real)test_rng_range(&rng, 0.55, 0.9);
+            rv[ntasks][0] = SBIK_R(0.5) - sigma; /* gain 1, upper side */
+            assert_int_equal(sbik_solver_feed_set(&fast, ntasks, J[ntasks], sigma), SBIK_OK);
+            rows[ntasks] = 1;
+        }
+        int neq = 1 + (test_rng_uniform(&rng) < 0.5), copy = test_rng_uniform(&rng) < 0.5;
+        for (int e = 0; e < neq; e++, ntasks++) {
+            int m = 1 + (int)(test_rng_uniform(&rng) * 2);
+            sbik_real gain = 2, err[SBIK_MAX_TASK_ROWS];
+            for (int i = 0; i < m * n; i++) J[ntasks][i] = (sbik_real)test_rng_normal(&rng);
+            for (int j = 0; e == 0 && copy && j < n; j++) /* row 0 near set row 0 */
+                J[ntasks][j] = J[0][j] + (sbik_real)(2e-3 * test_rng_normal(&rng));
+            for (int i = 0; i < m; i++) {
+                err[i] = (sbik_real)test_rng_range(&rng, -0.1, 0.1);
+                rv[ntasks][i] = gain * err[i];
+            }
+            assert_int_equal(sbik_solver_add_equality(&fast, m, gain, NULL), SBIK_OK);
+            assert_int_equal(sbik_solver_feed_equality(&fast, ntasks, J[ntasks], err, NULL),
+                             SBIK_OK);
+            rows[ntasks] = m;
+        }
+        sbik_real qd[MAXN];
+        sbik_report rep;
+        flog.count = 0;
+        assert_false(SBIK_FAILED(sbik_solver_step(&fast, SBIK_R(0.001), qd, &rep)));
+        damped_steps += rep.damped;
+        assert_int_equal(flog.count, 1 << nset);
+        for (int c = 0; c < flog.count; c++) {
+            int included[SBIK_MAX_TASKS];
+            for (int t = 0; t < ntasks; t++)
+                included[t] = t >= nset || ((flog.mask[c] >> t) & 1u);
+            sbik_real q[MAXN];
+            recursive_candidate(n, ntasks, included, rows, J, rv, q);
+            double tol = DAMPED_TAIL_TOL(norm_inf(n, q));
+            for (int i = 0; i < n; i++) {
+                worst = fmax(worst, fabs((double)flog.qdot[c][i] - (double)q[i]) / tol);
+            }
+            assert_vec_near(n, flog.qdot[c], q, tol);
+        }
+    }
+    printf("damped tails: 60, damped steps %d, worst candidate diff %.3g of the tolerance\n",
+           damped_steps, worst);
+    assert_true(damped_steps >= 45);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -486,6 +569,7 @@ int main(void)
         cmocka_unit_test(test_every_joint_count_agrees),
         cmocka_unit_test(test_gym_run_agrees),
         cmocka_unit_test(test_damped_steps_follow_recursive_form),
+        cmocka_unit_test(test_damped_tails_follow_recursive_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
