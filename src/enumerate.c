@@ -986,9 +986,12 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
         for (int i = first + row.at; i < len; i += n) to[i] = 0;
         return;
     }
-    /* the first direction from the level's products, the others in place */
+    /* the first direction from the level's products, the others in place;
+     * u copied where the stores into the track cannot reach it, so that a
+     * walk for a constant n keeps it in registers over the vectors */
     for (int j = 0; j < f->nvec; j++) {
-        const sbik_real *u = f->vec[j];
+        sbik_real u[SBIK_MAX_JOINTS];
+        for (int i = 0; i < n; i++) u[i] = f->vec[j][i];
         const sbik_real *x = j == 0 ? from : to;
         for (int i = first; i < len; i += n)
             subtract_along(n, f->coef[j], u, sbik_vdot(n, u, x + i), x + i, to + i);
