@@ -255,6 +255,18 @@ static void plan_head(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         plan->track_rows = s->task[tree->level_task[head]].rows;
     plan->track_next = plan->track_head && is_last_live(plan, head + 1);
     plan->tail_tracked = plan->track_head && plan->live_end <= head + 2;
+    /* Level l writes the track buffer numbered by the enumerated levels
+     * at or above it. A state saved at an enumerated level E holds the
+     * buffer of a level above E, whose number is below E's, and every
+     * level a restart at E walks writes a number of E's or above: no walk
+     * overwrites a saved track, and the levels between two enumerated ones
+     * update one buffer in place (subtract_along allows it). So the
+     * buffers number SBIK_MAX_ENUMERATED + 1, not one per level. */
+    int buffer = 0;
+    for (int l = 0; l < tree->nlevels; l++) {
+        buffer += tree->level_branch[l] >= 0;
+        plan->track_buffer[l] = buffer;
+    }
 }
 
 /* The shapes of the levels' rows and velocities, their velocity forms,
@@ -978,7 +990,7 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
     }
     /* the vectors of the levels after l (those of l and above are read) */
     int first = track_vector(plan, l + 1) * n, len = track_len(plan, n);
-    sbik_real *to = s->prefix.track[l + 1];
+    sbik_real *to = s->prefix.track[plan->track_buffer[l]];
     const sbik_real *from = st->track;
     st->track = to;
     if (folds_coordinate(f, nkind, row)) { /* (f has its one direction: walk_level) */

@@ -91,6 +91,7 @@ typedef struct {
      * tail_tracked: no level after the head reads anything else (the
      * level above the head need not build its projector). */
     int track_head, head, track_from, track_rows, track_next, tail_tracked;
+    int track_buffer[SBIK_MAX_TASKS]; /* per level: the track buffer its fold writes */
 } sbik_prefix_plan;
 
 /* What a level's projector N is (enumerate.c). */
@@ -142,7 +143,9 @@ typedef struct {
     sbik_level_state saved[SBIK_MAX_TASKS + 1];
     sbik_fold folds[2];
     sbik_held_factor held;
-    sbik_real track[SBIK_MAX_TASKS + 1][SBIK_TRACK_LEN]; /* per level, as level_N */
+    /* the tracked products, in the buffers of plan.track_buffer (0: the
+     * top's) */
+    sbik_real track[SBIK_MAX_ENUMERATED + 1][SBIK_TRACK_LEN];
 } sbik_prefix_scratch;
 
 /* Issue 13's rules (motion.c): parameters and the previous period. Its

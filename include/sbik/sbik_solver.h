@@ -182,12 +182,12 @@ typedef struct {
     (SBIK_SZ_I_(5 * SBIK_MAX_TASKS + 3) + SBIK_SZ_I_(SBIK_MAX_TASKS) +                           \
      SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_P_(SBIK_MAX_TASKS) +  \
      SBIK_SZ_R_(SBIK_MAX_TASKS) + SBIK_SZ_U_(2 * SBIK_MAX_TASKS) + SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
-     SBIK_SZ_U_(2 * SBIK_MAX_JOINTS) + SBIK_SZ_I_(7))
+     SBIK_SZ_U_(2 * SBIK_MAX_JOINTS) + SBIK_SZ_I_(7) + SBIK_SZ_I_(SBIK_MAX_TASKS))
 #define SBIK_SZ_PREFIX_                                                                        \
     (SBIK_SZ_PLAN_ + 3 * SBIK_SZ_P_(SBIK_MAX_TASKS + 1) + 4 * SBIK_SZ_I_(SBIK_MAX_TASKS + 1) + \
      2 * (SBIK_SZ_I_(2) + SBIK_SZ_P_(SBIK_MAX_JOINTS) + SBIK_SZ_R_(SBIK_MAX_JOINTS)) +         \
      SBIK_SZ_I_(2) + SBIK_SZ_R_(2 + SBIK_MAX_TASK_ROWS * SBIK_MAX_TASK_ROWS) +                 \
-     SBIK_SZ_R_((SBIK_MAX_TASKS + 1) * (SBIK_MAX_TASK_ROWS + 6) * SBIK_MAX_JOINTS))
+     SBIK_SZ_R_((SBIK_MAX_ENUMERATED + 1) * (SBIK_MAX_TASK_ROWS + 6) * SBIK_MAX_JOINTS))
 #define SBIK_SZ_MOTION_                                                \
     (SBIK_SZ_R_(1) + SBIK_SZ_I_(2) + 3 * SBIK_SZ_R_(SBIK_MAX_JOINTS) + \
      SBIK_PADDED(sizeof(sbik_motion_state)))
