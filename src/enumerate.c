@@ -1157,7 +1157,7 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
                    s->level_N[l + 1]);
         st->N = s->level_N[l + 1];
     }
-    st->kind = kind;
+    st->kind = (signed char)kind;
     /* the rank is known while the projector is orthogonal; 0 only then */
     st->rank = kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
     track_fold(s, n, l, nkind, row, w->fold, st);
@@ -1200,8 +1200,8 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
         s->level_qdot[0][i] = 0;
         s->level_N[0][i] = 1;
     }
-    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, n,
-                            w->plan->track_head, s->prefix.track[0]};
+    sbik_level_state top = {s->level_qdot[0], s->level_N[0], s->prefix.track[0], n,
+                            SBIK_PROJ_COORDINATE, (signed char)w->plan->track_head};
     start_track(s, tree, n, w->plan);
     s->prefix.saved[0] = top;
 }

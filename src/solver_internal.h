@@ -111,10 +111,12 @@ typedef enum {
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
-    int kind;
-    int rank;
-    int tracked;
     const sbik_real *track;
+    int rank;
+    /* (chars: the state is copied at every level a candidate passes, and
+     * 32 bytes copy in two moves on x86-64) */
+    signed char kind;
+    signed char tracked;
 } sbik_level_state;
 
 /* The most one-row levels above the head whose products are tracked
