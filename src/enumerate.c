@@ -7,10 +7,10 @@
  *      sbik_enumeration_work;
  *   2. the choice (keep_if_best, with sbik_candidate_better of select.c);
  *   3. the shared-prefix method: the plan of the step (make_plan), the
- *      kernels, a level's velocity and fold (walk_level, whose
- *      specialisations by the data are chosen in velocity_form_of,
- *      analyse_fold and apply_fold only), the walk over the candidates
- *      (walk_candidates);
+ *      kernels, the tracked head (track_fold, tracked_velocity), a level's
+ *      velocity and fold (walk_level, whose specialisations by the data
+ *      are chosen in velocity_form_of, analyse_fold and apply_fold only),
+ *      the walk over the candidates (walk_candidates);
  *   then the specialisation layer: walk_candidates compiled for a constant
  *   joint count (walk_for_N, SBIK_SPECIALISED_JOINTS), chosen once per step
  *   in enumerate_shared_prefix;
@@ -186,6 +186,9 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
  * cover the projectors built); the level just above the last live one
  * keeps its exact fold pending instead of building the projector, and the
  * last live level applies it to its velocity directly (the lazy last fold).
+ * The levels every candidate walks below the enumerated ones take their
+ * rows J N and velocities N y from products kept up to date by the folds
+ * above them (the tracked head, below), not from N.
  */
 
 static sbik_vec_shape shape_of(int n, const sbik_real *x)
@@ -945,9 +948,15 @@ static SBIK_ALWAYS_INLINE void subtract_pending(int n, const sbik_fold *f, const
  * (u_j . N y) u_j: each tracked vector x (a row of J N, or N y) becomes
  * x - sum_j c_j (u_j . x) u_j, 2 n operations per vector and direction
  * instead of n^2 per vector and leaf. The coordinate fold of a unit row
- * (d_at = 0) zeroes entry at of each. The products are tracked while the
+ * (d_at = 0) zeroes entry at of each. The same holds for the one-row
+ * levels just above the head (visited half and a quarter as often): they
+ * skip their own pass over N. The level after the head, when it is the
+ * last live one, tracks its velocity and applies the head's fold pending
+ * (damped or not); then nothing below the last enumerated level reads N,
+ * which that level does not build. The products are tracked while the
  * projector stays orthogonal; below a damped fold (a general projector,
- * where N u_j != u_j) the head forms them from N as before.
+ * where N u_j != u_j) the levels form them from N as before (built: a
+ * damped fold is seen before the projector is skipped).
  */
 
 /* Where level l's tracked vectors start (its rows, then its velocity),

@@ -124,8 +124,10 @@ typedef struct {
  * two more vectors in every fold above it, so the gain falls with height. */
 #define SBIK_TRACKED_SET_LEVELS 2
 
-/* Room for one level's tracked products: the tracked levels' rows and
- * velocities, the next level's velocity (SBIK_SZ_PREFIX_ counts it). */
+/* Room for one buffer of tracked products: the tracked levels' rows and
+ * velocities, the next level's velocity. SBIK_SZ_PREFIX_ (sbik_solver.h)
+ * counts SBIK_MAX_TASK_ROWS + 6 vectors, 6 = 2 + 2 * SBIK_TRACKED_SET_LEVELS
+ * (solver.c's static assertion stops a larger value that it misses). */
 #define SBIK_TRACK_LEN ((SBIK_MAX_TASK_ROWS + 2 + 2 * SBIK_TRACKED_SET_LEVELS) * SBIK_MAX_JOINTS)
 
 /* The one factor L of a row-space fold whose SVD, wanted for the step's
