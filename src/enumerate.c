@@ -1071,7 +1071,8 @@ static SBIK_ALWAYS_INLINE int tracked_velocity(prefix_walk *w, int n, int l,
         const sbik_real *y = s->y[w->tree->level_task[l]];
         sbik_real *q_next = s->level_qdot[l + 1];
         add_vector(n, track + rows * n, st->q, q_next);
-        if (form == SBIK_VELOCITY_FOLDED) subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
+        if (form == SBIK_VELOCITY_FOLDED)
+            subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
         st->q = q_next;
     }
     if (rows == 0) return 0;
@@ -1116,8 +1117,9 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
  * general kind, is then never needed). */
 static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_state *st)
 {
-    w->pending_live = st->kind != SBIK_PROJ_GENERAL &&
-                      (w->fold->exact || (st->tracked && l == w->plan->head && w->plan->track_next));
+    w->pending_live =
+        st->kind != SBIK_PROJ_GENERAL &&
+        (w->fold->exact || (st->tracked && l == w->plan->head && w->plan->track_next));
     if (!w->pending_live) return 0;
     sbik_fold *swap = w->pending;
     w->pending = w->fold;
@@ -1209,7 +1211,8 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
         s->level_qdot[0][i] = 0;
         s->level_N[0][i] = 1;
     }
-    sbik_level_state top = {s->level_qdot[0], s->level_N[0], s->prefix.track[0], n,
+    sbik_level_state top = {s->level_qdot[0],     s->level_N[0],
+                            s->prefix.track[0],   n,
                             SBIK_PROJ_COORDINATE, (signed char)w->plan->track_head};
     start_track(s, tree, n, w->plan);
     s->prefix.saved[0] = top;

@@ -546,8 +546,7 @@ static void test_damped_tails_follow_recursive_form(void **state)
         assert_int_equal(flog.count, 1 << nset);
         for (int c = 0; c < flog.count; c++) {
             int included[SBIK_MAX_TASKS];
-            for (int t = 0; t < ntasks; t++)
-                included[t] = t >= nset || ((flog.mask[c] >> t) & 1u);
+            for (int t = 0; t < ntasks; t++) included[t] = t >= nset || ((flog.mask[c] >> t) & 1u);
             sbik_real q[MAXN];
             recursive_candidate(n, ntasks, included, rows, J, rv, q);
             double tol = DAMPED_TAIL_TOL(norm_inf(n, q));
