@@ -13,7 +13,7 @@
 # sbik::port_posix. The Makefile stays the reference build; this file
 # compiles the same sources.
 cmake_minimum_required(VERSION 3.13)
-project(sbik VERSION 0.3.0 LANGUAGES C)
+project(sbik VERSION 0.4.0 LANGUAGES C)
 
 option(SBIK_USE_FLOAT "float scalar instead of double" OFF)
 set(SBIK_LIMITS MAX_JOINTS MAX_TASKS MAX_TASK_ROWS MAX_ENUMERATED MAX_STACK_ROWS SVD_MAX_SWEEPS)
