@@ -102,6 +102,7 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
         s->prefix.saved[l].q = s->level_qdot[0];
         s->prefix.saved[l].N = s->level_N[0];
         s->prefix.saved[l].tracked = 0;
+        s->prefix.saved[l].built = 1;
     }
 }
 
@@ -952,11 +953,12 @@ static SBIK_ALWAYS_INLINE void subtract_pending(int n, const sbik_fold *f, const
  * levels just above the head (visited half and a quarter as often): they
  * skip their own pass over N. The level after the head, when it is the
  * last live one, tracks its velocity and applies the head's fold pending
- * (damped or not); then nothing below the last enumerated level reads N,
- * which that level does not build. The products are tracked while the
- * projector stays orthogonal; below a damped fold (a general projector,
- * where N u_j != u_j) the levels form them from N as before (built: a
- * damped fold is seen before the projector is skipped).
+ * (damped or not); then no tracked level reads N, and the levels from
+ * the one above the first tracked level on do not build it. The products
+ * are tracked while the projector stays orthogonal; below a damped fold
+ * (a general projector, where N u_j != u_j) the levels form them from N as
+ * before, and where that N was not built the candidate is walked again
+ * without the track (walk_candidate).
  */
 
 /* Where level l's tracked vectors start (its rows, then its velocity),
@@ -1131,47 +1133,63 @@ static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_sta
     return 1;
 }
 
+/* Level l's fold w->fold applied into the state st of level l + 1: its
+ * projector and the tracked products. Above the head of a tracked tail
+ * the projector is built only where a level reads it: the tracked levels
+ * read the track, which stays on below an orthogonal kind, and st->N is
+ * then a projector above (st->built 0). Returns 0, st as it was, where
+ * the fold is damped over such a projector, which it then needs
+ * (walk_candidate walks the candidate again without the track).
+ * (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
+ * builds none.) */
+static SBIK_ALWAYS_INLINE int fold_level(prefix_walk *w, int n, int l, sbik_vec_shape row,
+                                         sbik_level_state *st)
+{
+    sbik_solver_impl *s = w->s;
+    const sbik_prefix_plan *plan = w->plan;
+    int nkind = st->kind, kind = folded_kind(w->fold, nkind, row);
+    int read = !(st->tracked && plan->tail_tracked && l + 1 >= plan->track_from &&
+                 kind != SBIK_PROJ_GENERAL);
+    if (read && !st->built) return 0;
+    if (read) {
+        apply_fold(n, st->N, nkind, kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
+                   s->level_N[l + 1]);
+        st->N = s->level_N[l + 1];
+    }
+    st->built = (signed char)read;
+    st->kind = (signed char)kind;
+    /* the rank is known while the projector is orthogonal; 0 only then */
+    st->rank = kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
+    track_fold(s, n, l, nkind, row, w->fold, st);
+    return 1;
+}
+
 /* An included level: its velocity, then (when a later level moves) its
  * fold, applied into the projector of the next level or kept pending.
  * Under an exact projector of rank 0 (the rows above span every joint)
  * the level and all below it have nothing left to move: N is zero but for
  * rounding, so they add nothing and build nothing. */
-static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE int walk_level(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
-    if (st->rank == 0) return;
+    if (st->rank == 0) return 1;
     int builds = later_level_moves(w->plan, l);
     int have_W = level_velocity(w, n, l, st);
-    if (!builds) return; /* nothing below moves: no projector needed */
+    if (!builds) return 1; /* nothing below moves: no projector needed */
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->seen, w->out);
     int orthogonal = st->kind != SBIK_PROJ_GENERAL;
     if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
         st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
-        return;
+        return 1;
     }
-    if (is_above_last_live(w->plan, l) && keep_pending(w, l, st)) return;
+    if (is_above_last_live(w->plan, l) && keep_pending(w, l, st)) return 1;
     /* every direction dropped (a row within rounding of the span of those
      * above): N (I - 0) = N, whatever its kind, and the track holds */
-    if (w->fold->nvec == 0) return;
-    int nkind = st->kind, kind = folded_kind(w->fold, nkind, row);
-    /* Above the head of a tracked tail the projector is built only for the
-     * levels that read it; the head and the next level read the track,
-     * which stays on below an orthogonal kind (st->N is then the projector
-     * above, which nothing reads). (level_N[SBIK_MAX_TASKS] holds no
-     * level's projector: the last level builds none.) */
-    if (!(st->tracked && l + 1 == w->plan->head && w->plan->tail_tracked &&
-          kind != SBIK_PROJ_GENERAL)) {
-        apply_fold(n, st->N, nkind, kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
-                   s->level_N[l + 1]);
-        st->N = s->level_N[l + 1];
-    }
-    st->kind = (signed char)kind;
-    /* the rank is known while the projector is orthogonal; 0 only then */
-    st->rank = kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
-    track_fold(s, n, l, nkind, row, w->fold, st);
+    if (w->fold->nvec == 0) return 1;
+    return fold_level(w, n, l, row, st);
 }
 
 /* The tracked products under the identity: each tracked level's rows J
@@ -1211,9 +1229,13 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
         s->level_qdot[0][i] = 0;
         s->level_N[0][i] = 1;
     }
-    sbik_level_state top = {s->level_qdot[0],     s->level_N[0],
-                            s->prefix.track[0],   n,
-                            SBIK_PROJ_COORDINATE, (signed char)w->plan->track_head};
+    sbik_level_state top = {s->level_qdot[0],
+                            s->level_N[0],
+                            s->prefix.track[0],
+                            n,
+                            SBIK_PROJ_COORDINATE,
+                            (signed char)w->plan->track_head,
+                            1};
     start_track(s, tree, n, w->plan);
     s->prefix.saved[0] = top;
 }
@@ -1224,8 +1246,8 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
  * every enumerated level is excluded (the candidate order), so the
  * included ones are start itself, saved already, and the levels always
  * included. */
-static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint32_t mask,
-                                         sbik_level_state *st)
+static SBIK_ALWAYS_INLINE int walk_from(prefix_walk *w, int n, int start, uint32_t mask,
+                                        sbik_level_state *st)
 {
     const sbik_tree *tree = w->tree;
     sbik_level_state *saved = w->s->prefix.saved;
@@ -1236,7 +1258,25 @@ static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint3
             if (is_above_last_live(w->plan, l)) w->pending_live = 0;
             continue;
         }
-        walk_level(w, n, l, st);
+        if (!walk_level(w, n, l, st)) return 0;
+    }
+    return 1;
+}
+
+/* Candidate mask from start (state st), and where walk_from met a damped
+ * fold over a projector it had not built (fold_level), again from the top
+ * without the track: the second pass builds every projector, and so does
+ * every walk after it, whose saved states it wrote, so this happens once
+ * per step at most. What the first pass recorded (singular values,
+ * damping) the second records again, to the same least and flags. */
+static SBIK_ALWAYS_INLINE void walk_candidate(prefix_walk *w, int n, int start, uint32_t mask,
+                                              sbik_level_state *st)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        if (walk_from(w, n, start, mask, st)) return;
+        w->s->prefix.saved[0].tracked = 0;
+        *st = w->s->prefix.saved[0];
+        start = 0;
     }
 }
 
@@ -1257,7 +1297,7 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
         int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
         sbik_level_state st = s->prefix.saved[start];
         if (c == 0 || st.rank > 0) {
-            walk_from(&w, n, start, mask, &st);
+            walk_candidate(&w, n, start, mask, &st);
             ev = evaluate_fast(s, n, w.plan, st.q);
         }
         keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);

@@ -117,6 +117,7 @@ typedef struct {
      * 32 bytes copy in two moves on x86-64) */
     signed char kind;
     signed char tracked;
+    signed char built; /* N is this level's projector (0: one above, not read) */
 } sbik_level_state;
 
 /* The most one-row levels above the head whose products are tracked
