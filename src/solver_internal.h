@@ -269,7 +269,11 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
  * (reference §5) in s->best_qdot and out. */
 void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 
-/* Counts of the shared-prefix enumeration of tree without computing it. */
+/* Counts of the shared-prefix enumeration of tree without computing it.
+ * Not counted: the second walk of one candidate that a step may take
+ * after a damped fold where the walk tracks (enumerate.c, walk_candidate;
+ * at most one candidate's levels once per step), which the tracked levels'
+ * saving at every other candidate more than pays for. */
 void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows);
 
