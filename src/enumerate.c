@@ -101,8 +101,7 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
     for (int l = 0; l <= SBIK_MAX_TASKS; l++) {
         s->prefix.saved[l].q = s->level_qdot[0];
         s->prefix.saved[l].N = s->level_N[0];
-        s->prefix.saved[l].tracked = 0;
-        s->prefix.saved[l].built = 1;
+        s->prefix.saved[l].tracking = SBIK_UNTRACKED;
     }
 }
 
@@ -994,9 +993,9 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
                                           sbik_level_state *st)
 {
     const sbik_prefix_plan *plan = &s->prefix.plan;
-    if (!st->tracked) return;
+    if (st->tracking == SBIK_UNTRACKED) return;
     if (l >= plan->head || st->kind == SBIK_PROJ_GENERAL) {
-        st->tracked = 0;
+        st->tracking = SBIK_UNTRACKED;
         return;
     }
     /* the vectors of the levels after l (those of l and above are read) */
@@ -1024,7 +1023,7 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
 /* Whether level l (under state st) takes its N y from the track. */
 static int takes_tracked_velocity(const sbik_prefix_plan *plan, int l, const sbik_level_state *st)
 {
-    return st->tracked && l >= plan->track_from &&
+    return st->tracking != SBIK_UNTRACKED && l >= plan->track_from &&
            (l <= plan->head || (l == plan->head + 1 && plan->track_next));
 }
 
@@ -1119,9 +1118,9 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
  * general kind, is then never needed). */
 static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_state *st)
 {
-    w->pending_live =
-        st->kind != SBIK_PROJ_GENERAL &&
-        (w->fold->exact || (st->tracked && l == w->plan->head && w->plan->track_next));
+    w->pending_live = st->kind != SBIK_PROJ_GENERAL &&
+                      (w->fold->exact || (st->tracking != SBIK_UNTRACKED && l == w->plan->head &&
+                                          w->plan->track_next));
     if (!w->pending_live) return 0;
     sbik_fold *swap = w->pending;
     w->pending = w->fold;
@@ -1137,7 +1136,7 @@ static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_sta
  * projector and the tracked products. Above the head of a tracked tail
  * the projector is built only where a level reads it: the tracked levels
  * read the track, which stays on below an orthogonal kind, and st->N is
- * then a projector above (st->built 0). Returns 0, st as it was, where
+ * then a projector above (SBIK_TRACKED_ONLY). Returns 0, st as it was, where
  * the fold is damped over such a projector, which it then needs
  * (walk_candidate walks the candidate again without the track).
  * (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
@@ -1148,16 +1147,17 @@ static SBIK_ALWAYS_INLINE int fold_level(prefix_walk *w, int n, int l, sbik_vec_
     sbik_solver_impl *s = w->s;
     const sbik_prefix_plan *plan = w->plan;
     int nkind = st->kind, kind = folded_kind(w->fold, nkind, row);
-    int read = !(st->tracked && plan->tail_tracked && l + 1 >= plan->track_from &&
-                 kind != SBIK_PROJ_GENERAL);
-    if (read && !st->built) return 0;
+    int tracked = st->tracking != SBIK_UNTRACKED;
+    int read =
+        !(tracked && plan->tail_tracked && l + 1 >= plan->track_from && kind != SBIK_PROJ_GENERAL);
+    if (read && st->tracking == SBIK_TRACKED_ONLY) return 0;
     if (read) {
         apply_fold(n, st->N, nkind, kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
                    s->level_N[l + 1]);
         st->N = s->level_N[l + 1];
     }
-    st->built = (signed char)read;
-    st->kind = (signed char)kind;
+    if (tracked) st->tracking = read ? SBIK_TRACKED : SBIK_TRACKED_ONLY;
+    st->kind = kind;
     /* the rank is known while the projector is orthogonal; 0 only then */
     st->rank = kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
     track_fold(s, n, l, nkind, row, w->fold, st);
@@ -1232,10 +1232,9 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
     sbik_level_state top = {s->level_qdot[0],
                             s->level_N[0],
                             s->prefix.track[0],
-                            n,
                             SBIK_PROJ_COORDINATE,
-                            (signed char)w->plan->track_head,
-                            1};
+                            n,
+                            w->plan->track_head ? SBIK_TRACKED : SBIK_UNTRACKED};
     start_track(s, tree, n, w->plan);
     s->prefix.saved[0] = top;
 }
@@ -1274,7 +1273,7 @@ static SBIK_ALWAYS_INLINE void walk_candidate(prefix_walk *w, int n, int start, 
 {
     for (int pass = 0; pass < 2; pass++) {
         if (walk_from(w, n, start, mask, st)) return;
-        w->s->prefix.saved[0].tracked = 0;
+        w->s->prefix.saved[0].tracking = SBIK_UNTRACKED;
         *st = w->s->prefix.saved[0];
         start = 0;
     }

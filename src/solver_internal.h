@@ -102,22 +102,28 @@ typedef enum {
     SBIK_PROJ_GENERAL     /* N (I - W^+ W) as written after a damped fold, n x n */
 } sbik_projector_kind;
 
+/* Where a level state's rows J N and velocities N y come from
+ * (enumerate.c, "the tracked head"). */
+typedef enum {
+    SBIK_UNTRACKED,   /* from N */
+    SBIK_TRACKED,     /* from the tracked products; N is built too */
+    SBIK_TRACKED_ONLY /* from the tracked products; N is a projector above, not read */
+} sbik_tracking;
+
 /* What is in force before a level: the velocity sum q, the projector N of
  * kind `kind` (sbik_projector_kind), and its rank while it is an orthogonal
  * one (a coordinate or exact kind: n minus the directions folded; n again
- * once a fold was not exact, so 0 means N is zero). While tracked, track
- * holds the head's products with this N (sbik_prefix_plan: the rows J N,
- * then N y of the head, then N y of the next level). */
+ * once a fold was not exact, so 0 means N is zero). Unless tracking is
+ * SBIK_UNTRACKED, track holds the tracked products with this N
+ * (sbik_prefix_plan: the rows J N and N y of the tracked levels, then N y
+ * of the next level). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
     const sbik_real *track;
+    int kind;
     int rank;
-    /* (chars: the state is copied at every level a candidate passes, and
-     * 32 bytes copy in two moves on x86-64) */
-    signed char kind;
-    signed char tracked;
-    signed char built; /* N is this level's projector (0: one above, not read) */
+    int tracking; /* sbik_tracking */
 } sbik_level_state;
 
 /* The most one-row levels above the head whose products are tracked
