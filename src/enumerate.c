@@ -1008,15 +1008,23 @@ static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int
         for (int i = first + row.at; i < len; i += n) to[i] = 0;
         return;
     }
-    /* the first direction from the level's products, the others in place;
-     * u copied where the stores into the track cannot reach it, so that a
-     * walk for a constant n keeps it in registers over the vectors */
+    /* The first direction from the level's products, the others in place.
+     * u and coef u are copied where the stores into the track cannot reach
+     * them, so that a walk for a constant n keeps them in registers over
+     * the vectors; x - (coef u) (u . x) is subtract_along's safe grouping,
+     * here for every vector (|coef u_i| <= 1 / |u|, and u . x <= |u| |x|):
+     * no test per vector. */
     for (int j = 0; j < f->nvec; j++) {
-        sbik_real u[SBIK_MAX_JOINTS];
-        for (int i = 0; i < n; i++) u[i] = f->vec[j][i];
+        sbik_real u[SBIK_MAX_JOINTS], cu[SBIK_MAX_JOINTS];
+        for (int i = 0; i < n; i++) {
+            u[i] = f->vec[j][i];
+            cu[i] = f->coef[j] * u[i];
+        }
         const sbik_real *x = j == 0 ? from : to;
-        for (int i = first; i < len; i += n)
-            subtract_along(n, f->coef[j], u, sbik_vdot(n, u, x + i), x + i, to + i);
+        for (int i = first; i < len; i += n) {
+            sbik_real uy = sbik_vdot(n, u, x + i);
+            for (int k = 0; k < n; k++) to[i + k] = x[i + k] - cu[k] * uy;
+        }
     }
 }
 
