@@ -7,10 +7,10 @@
  *      sbik_enumeration_work;
  *   2. the choice (keep_if_best, with sbik_candidate_better of select.c);
  *   3. the shared-prefix method: the plan of the step (make_plan), the
- *      kernels, a level's velocity and fold (walk_level, whose
- *      specialisations by the data are chosen in velocity_form_of,
- *      analyse_fold and apply_fold only), the walk over the candidates
- *      (walk_candidates);
+ *      kernels, the tracked head (track_fold, tracked_velocity), a level's
+ *      velocity and fold (walk_level, whose specialisations by the data
+ *      are chosen in velocity_form_of, analyse_fold and apply_fold only),
+ *      the walk over the candidates (walk_candidates);
  *   then the specialisation layer: walk_candidates compiled for a constant
  *   joint count (walk_for_N, SBIK_SPECIALISED_JOINTS), chosen once per step
  *   in enumerate_shared_prefix;
@@ -101,6 +101,7 @@ static void abandon_step(sbik_solver_impl *s, sbik_outcome *out)
     for (int l = 0; l <= SBIK_MAX_TASKS; l++) {
         s->prefix.saved[l].q = s->level_qdot[0];
         s->prefix.saved[l].N = s->level_N[0];
+        s->prefix.saved[l].tracking = SBIK_UNTRACKED;
     }
 }
 
@@ -185,6 +186,9 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
  * cover the projectors built); the level just above the last live one
  * keeps its exact fold pending instead of building the projector, and the
  * last live level applies it to its velocity directly (the lazy last fold).
+ * The levels every candidate walks below the enumerated ones take their
+ * rows J N and velocities N y from products kept up to date by the folds
+ * above them (the tracked head, below), not from N.
  */
 
 static sbik_vec_shape shape_of(int n, const sbik_real *x)
@@ -233,8 +237,44 @@ static sbik_velocity_form plan_form(const sbik_prefix_plan *plan, int l)
     return SBIK_VELOCITY_PLAIN;
 }
 
+/* The tracked levels (see "the tracked head" below): the head, the level
+ * after the last enumerated one, where it is live or some level after it
+ * moves (its rows tracked when it folds), up to SBIK_TRACKED_SET_LEVELS
+ * one-row levels just above it, and the next level's velocity when that
+ * level is the last live one (under the head's pending fold). */
+static void plan_head(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
+{
+    int e = tree->nenumerated;
+    int head = e > 0 ? tree->branch_level[e - 1] + 1 : 0;
+    plan->track_head = e > 0 && head < plan->live_end;
+    plan->head = head;
+    plan->track_from = head;
+    while (plan->track_head && plan->track_from > 0 &&
+           head - plan->track_from < SBIK_TRACKED_SET_LEVELS &&
+           s->task[tree->level_task[plan->track_from - 1]].rows == 1)
+        plan->track_from--;
+    plan->track_rows = 0;
+    if (plan->track_head && later_level_moves(plan, head))
+        plan->track_rows = s->task[tree->level_task[head]].rows;
+    plan->track_next = plan->track_head && is_last_live(plan, head + 1);
+    plan->tail_tracked = plan->track_head && plan->live_end <= head + 2;
+    /* Level l writes the track buffer numbered by the enumerated levels
+     * at or above it. A state saved at an enumerated level E holds the
+     * buffer of a level above E, whose number is below E's, and every
+     * level a restart at E walks writes a number of E's or above: no walk
+     * overwrites a saved track, and the levels between two enumerated ones
+     * update one buffer in place (subtract_along allows it). So the
+     * buffers number SBIK_MAX_ENUMERATED + 1, not one per level. */
+    int buffer = 0;
+    for (int l = 0; l < tree->nlevels; l++) {
+        buffer += tree->level_branch[l] >= 0;
+        plan->track_buffer[l] = buffer;
+    }
+}
+
 /* The shapes of the levels' rows and velocities, their velocity forms,
- * and the active rows sorted by shape for the validity test. */
+ * the tracked head, and the active rows sorted by shape for the validity
+ * test. */
 static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_prefix_plan *plan)
 {
     int n = s->n;
@@ -249,6 +289,8 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         if (plan->y_shape[l].kind != SBIK_SHAPE_ZERO) plan->live_end = l + 1;
     }
     for (int l = 0; l < tree->nlevels; l++) plan->form[l] = plan_form(plan, l);
+    plan_head(s, tree, plan);
+    plan->njoint = 0;
     plan->nunit = 0;
     plan->ndense = 0;
     for (int j = 0; j < n; j++) {
@@ -263,6 +305,7 @@ static void make_plan(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
         uint32_t key = sbik_violation_bit(tree->nactive, i), task = (uint32_t)1 << t;
         sbik_vec_shape shape = shape_of(n, J);
         if (shape.kind == SBIK_SHAPE_UNIT && plan->joint_task[shape.at] == 0) {
+            plan->njoint++;
             plan->joint_coef[shape.at] = side * J[shape.at];
             plan->joint_key[shape.at] = key;
             plan->joint_task[shape.at] = task;
@@ -298,13 +341,14 @@ static SBIK_ALWAYS_INLINE candidate_eval evaluate_fast(const sbik_solver_impl *s
     const sbik_real *J0 = nd > 0 ? plan->dense_J[0] : qdot;
     const sbik_real *J1 = nd > 1 ? plan->dense_J[1] : qdot;
     sbik_real r0 = 0, r1 = 0;
+    int joints = plan->njoint > 0;
     candidate_eval ev = {0, 0, 0};
     for (int j = 0; j < n; j++) {
         sbik_real qj = qdot[j];
         ev.norm2 += qj * qj;
         r0 += J0[j] * qj;
         r1 += J1[j] * qj;
-        if (!(plan->joint_coef[j] * qj <= vtol)) {
+        if (joints && !(plan->joint_coef[j] * qj <= vtol)) {
             ev.key |= plan->joint_key[j];
             ev.violated |= plan->joint_task[j];
         }
@@ -829,51 +873,173 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
     }
 }
 
-/* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
- * shape; returns Nout's kind. Where Nin is an orthogonal projector and the
- * fold exact, Nout is one too; scratch (n x n) holds a coordinate Nin
- * written out for the general form. */
-static SBIK_ALWAYS_INLINE int apply_fold(int n, const sbik_real *Nin, int nkind, sbik_vec_shape row,
-                                         const sbik_fold *f, sbik_real *scratch, sbik_real *Nout)
+/* Whether the exact fold f of a unit row on a coordinate projector keeps
+ * it one (apply_fold, track_fold). */
+static int folds_coordinate(const sbik_fold *f, int nkind, sbik_vec_shape row)
 {
-    if (f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT) {
-        update_coordinate(n, Nin, row.at, f, Nout);
-        return SBIK_PROJ_COORDINATE;
-    }
-    if (f->exact && nkind != SBIK_PROJ_GENERAL) {
-        update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout);
-        return SBIK_PROJ_EXACT;
-    }
-    if (nkind == SBIK_PROJ_COORDINATE) Nin = dense_of_coordinate(n, Nin, scratch);
-    update_general(n, Nin, f, Nout);
+    return f->exact && nkind == SBIK_PROJ_COORDINATE && row.kind == SBIK_SHAPE_UNIT;
+}
+
+/* Nout = Nin (I - W^+ W) from f, for Nin of kind nkind and the level's row
+ * shape; kind is Nout's (folded_kind): where Nin is an orthogonal
+ * projector and the fold exact, Nout is one too. scratch (n x n) holds a
+ * coordinate Nin written out for the general form. */
+static SBIK_ALWAYS_INLINE int folded_kind(const sbik_fold *f, int nkind, sbik_vec_shape row)
+{
+    if (folds_coordinate(f, nkind, row)) return SBIK_PROJ_COORDINATE;
+    if (f->exact && nkind != SBIK_PROJ_GENERAL) return SBIK_PROJ_EXACT;
     return SBIK_PROJ_GENERAL;
 }
 
-/* q_out = q_in + (N - sum_j coef[j] u_j u_j^T) y for the orthogonal
- * projector N of kind nkind (coordinate or exact) and an exact fold f of it
- * not applied yet: the last live level needs only this product, not the
- * projector. */
-static SBIK_ALWAYS_INLINE void add_velocity_folded(int n, const sbik_real *N, int nkind,
-                                                   const sbik_fold *f, const sbik_real *y,
-                                                   sbik_vec_shape ys, const sbik_real *q_in,
-                                                   sbik_real *q_out)
+static SBIK_ALWAYS_INLINE void apply_fold(int n, const sbik_real *Nin, int nkind, int kind,
+                                          sbik_vec_shape row, const sbik_fold *f,
+                                          sbik_real *scratch, sbik_real *Nout)
 {
-    add_velocity(n, N, nkind, y, ys, q_in, q_out);
+    switch (kind) {
+    case SBIK_PROJ_COORDINATE: update_coordinate(n, Nin, row.at, f, Nout); return;
+    case SBIK_PROJ_EXACT: update_exact(n, Nin, nkind == SBIK_PROJ_COORDINATE, f, Nout); return;
+    default: break;
+    }
+    if (nkind == SBIK_PROJ_COORDINATE) Nin = dense_of_coordinate(n, Nin, scratch);
+    update_general(n, Nin, f, Nout);
+}
+
+/* x_out = x_in - coef (u . x_in) u given uy = u . x_in: one direction of a
+ * fold taken out of x (x_out may be x_in). */
+static SBIK_ALWAYS_INLINE void subtract_along(int n, sbik_real coef, const sbik_real *restrict u,
+                                              sbik_real uy, const sbik_real *x_in, sbik_real *x_out)
+{
+    sbik_real a = coef * uy;
+    /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
+     * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
+     * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not. In
+     * double the bound is 2e202 / 1e-100, finite, and the test
+     * compiles away. */
+    if (SBIK_REAL_IS_FLOAT && !isfinite(a)) {
+        for (int i = 0; i < n; i++) x_out[i] = x_in[i] - (coef * u[i]) * uy;
+        return;
+    }
+    for (int i = 0; i < n; i++) x_out[i] = x_in[i] - a * u[i];
+}
+
+/* q -= sum_j coef[j] u_j u_j^T y for a fold f of an orthogonal projector N
+ * (coordinate or exact) not applied yet, after q += N y: the last live
+ * level needs only (N - sum_j coef[j] u_j u_j^T) y, not the projector. */
+static SBIK_ALWAYS_INLINE void subtract_pending(int n, const sbik_fold *f, const sbik_real *y,
+                                                sbik_vec_shape ys, sbik_real *q)
+{
     for (int j = 0; j < f->nvec; j++) {
         const sbik_real *u = f->vec[j];
         sbik_real uy = ys.kind == SBIK_SHAPE_UNIT ? u[ys.at] * y[ys.at] : sbik_vdot(n, u, y);
-        sbik_real a = f->coef[j] * uy;
-        /* coef (u.y) ~ |y| / |u| can overflow in float inside the input range
-         * (|y| up to 2e35, |u| down to SBIK_SINGULAR_MIN): the other
-         * grouping, (coef u_i) ~ 1/|u| times (u.y) ~ |u| |y|, does not. In
-         * double the bound is 2e202 / 1e-100, finite, and the test
-         * compiles away. */
-        if (SBIK_REAL_IS_FLOAT && !isfinite(a)) {
-            for (int i = 0; i < n; i++) q_out[i] -= (f->coef[j] * u[i]) * uy;
-            continue;
-        }
-        for (int i = 0; i < n; i++) q_out[i] -= a * u[i];
+        subtract_along(n, f->coef[j], u, uy, q, q);
     }
+}
+
+/*
+ * ---- the tracked head ----
+ *
+ * Every candidate walks the head (the level after the last enumerated
+ * one) and the levels after it, under a projector N that only the
+ * enumerated levels above changed; computing the head's rows J N (a full
+ * n x n product per row) and its velocity N y at every leaf costs more
+ * than keeping them up to date along the prefix. An exact fold of an
+ * orthogonal N, N' = N - sum_j c_j u_j u_j^T with N u_j = u_j, gives
+ * J N' = J N - sum_j c_j (J N u_j) u_j^T and N' y = N y - sum_j c_j
+ * (u_j . N y) u_j: each tracked vector x (a row of J N, or N y) becomes
+ * x - sum_j c_j (u_j . x) u_j, 2 n operations per vector and direction
+ * instead of n^2 per vector and leaf. The coordinate fold of a unit row
+ * (d_at = 0) zeroes entry at of each. The same holds for the one-row
+ * levels just above the head (visited half and a quarter as often): they
+ * skip their own pass over N. The level after the head, when it is the
+ * last live one, tracks its velocity and applies the head's fold pending
+ * (damped or not); then no tracked level reads N, and the levels from
+ * the one above the first tracked level on do not build it. The products
+ * are tracked while the projector stays orthogonal; below a damped fold
+ * (a general projector, where N u_j != u_j) the levels form them from N as
+ * before, and where that N was not built the candidate is walked again
+ * without the track (walk_candidate).
+ */
+
+/* Where level l's tracked vectors start (its rows, then its velocity),
+ * in vectors: the one-row levels above the head hold two each, then the
+ * head's, then the next level's velocity (l = head + 1). 0 above the
+ * tracked levels, whose folds update them all. */
+static int track_vector(const sbik_prefix_plan *plan, int l)
+{
+    if (l <= plan->track_from) return 0;
+    if (l <= plan->head) return 2 * (l - plan->track_from);
+    return 2 * (plan->head - plan->track_from) + plan->track_rows + 1;
+}
+
+/* The tracked rows of level l: one above the head, the head's own. */
+static int tracked_rows(const sbik_prefix_plan *plan, int l)
+{
+    if (l < plan->head) return 1;
+    return l == plan->head ? plan->track_rows : 0;
+}
+
+/* Entries of the tracked products. */
+static int track_len(const sbik_prefix_plan *plan, int n)
+{
+    return (track_vector(plan, plan->head + 1) + plan->track_next) * n;
+}
+
+/* The tracked products from under level l's projector, of kind nkind,
+ * into the state st of level l + 1, after the fold f (row: the level's row
+ * shape) made st's projector: the tracking ends at the head, and below a
+ * general projector. */
+static SBIK_ALWAYS_INLINE void track_fold(sbik_solver_impl *s, int n, int l, int nkind,
+                                          sbik_vec_shape row, const sbik_fold *f,
+                                          sbik_level_state *st)
+{
+    const sbik_prefix_plan *plan = &s->prefix.plan;
+    if (st->tracking == SBIK_UNTRACKED) return;
+    if (l >= plan->head || st->kind == SBIK_PROJ_GENERAL) {
+        st->tracking = SBIK_UNTRACKED;
+        return;
+    }
+    /* the vectors of the levels after l (those of l and above are read) */
+    int first = track_vector(plan, l + 1) * n, len = track_len(plan, n);
+    sbik_real *to = s->prefix.track[plan->track_buffer[l]];
+    const sbik_real *from = st->track;
+    st->track = to;
+    if (folds_coordinate(f, nkind, row)) { /* (f has its one direction: walk_level) */
+        for (int i = first; i < len; i++) to[i] = from[i];
+        for (int i = first + row.at; i < len; i += n) to[i] = 0;
+        return;
+    }
+    /* The first direction from the level's products, the others in place.
+     * u and coef u are copied where the stores into the track cannot reach
+     * them, so that a walk for a constant n keeps them in registers over
+     * the vectors; x - (coef u) (u . x) is subtract_along's safe grouping,
+     * here for every vector (|coef u_i| <= 1 / |u|, and u . x <= |u| |x|):
+     * no test per vector. */
+    for (int j = 0; j < f->nvec; j++) {
+        sbik_real u[SBIK_MAX_JOINTS], cu[SBIK_MAX_JOINTS];
+        for (int i = 0; i < n; i++) {
+            u[i] = f->vec[j][i];
+            cu[i] = f->coef[j] * u[i];
+        }
+        const sbik_real *x = j == 0 ? from : to;
+        for (int i = first; i < len; i += n) {
+            sbik_real uy = sbik_vdot(n, u, x + i);
+            for (int k = 0; k < n; k++) to[i + k] = x[i + k] - cu[k] * uy;
+        }
+    }
+}
+
+/* Whether level l (under state st) takes its N y from the track. */
+static int takes_tracked_velocity(const sbik_prefix_plan *plan, int l, const sbik_level_state *st)
+{
+    return st->tracking != SBIK_UNTRACKED && l >= plan->track_from &&
+           (l <= plan->head || (l == plan->head + 1 && plan->track_next));
+}
+
+/* q_out = q_in + z. */
+static SBIK_ALWAYS_INLINE void add_vector(int n, const sbik_real *restrict z,
+                                          const sbik_real *restrict q_in, sbik_real *restrict q_out)
+{
+    for (int i = 0; i < n; i++) q_out[i] = q_in[i] + z[i];
 }
 
 /* The walk of one step over its candidates: what every level reads. */
@@ -900,6 +1066,29 @@ static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk 
     return form;
 }
 
+/* Level l's velocity (of the form `form`) from the track: N y is there,
+ * and but for the next level the rows J N of its fold, which are copied
+ * into s->stack where the fold reads them; returns whether they were. */
+static SBIK_ALWAYS_INLINE int tracked_velocity(prefix_walk *w, int n, int l,
+                                               sbik_velocity_form form, sbik_level_state *st)
+{
+    sbik_solver_impl *s = w->s;
+    const sbik_prefix_plan *plan = w->plan;
+    int rows = tracked_rows(plan, l);
+    const sbik_real *track = st->track + track_vector(plan, l) * n;
+    if (form != SBIK_VELOCITY_NONE) {
+        const sbik_real *y = s->y[w->tree->level_task[l]];
+        sbik_real *q_next = s->level_qdot[l + 1];
+        add_vector(n, track + rows * n, st->q, q_next);
+        if (form == SBIK_VELOCITY_FOLDED)
+            subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
+        st->q = q_next;
+    }
+    if (rows == 0) return 0;
+    memcpy(s->stack, track, (size_t)(rows * n) * sizeof *s->stack);
+    return 1;
+}
+
 /* Level l's velocity into st->q; returns whether the fold's rows J N are
  * in s->stack already. */
 static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
@@ -910,10 +1099,13 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
     sbik_vec_shape ys = w->plan->y_shape[l];
     sbik_real *q_next = s->level_qdot[l + 1];
     int have_W = 0;
-    switch (velocity_form_of(w, l, st)) {
+    sbik_velocity_form form = velocity_form_of(w, l, st);
+    if (takes_tracked_velocity(w->plan, l, st)) return tracked_velocity(w, n, l, form, st);
+    switch (form) {
     case SBIK_VELOCITY_NONE: return 0;
     case SBIK_VELOCITY_FOLDED:
-        add_velocity_folded(n, st->N, st->kind, w->pending, s->y[t], ys, st->q, q_next);
+        add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next);
+        subtract_pending(n, w->pending, s->y[t], ys, q_next);
         break;
     case SBIK_VELOCITY_AND_ROWS:
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
@@ -925,46 +1117,102 @@ static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_
     return have_W;
 }
 
+/* Whether the fold just found at level l, just above the last live level,
+ * stays pending (w->pending, w->pending_live) for that level to apply to
+ * its velocity alone, N y - sum_j coef_j (u_j . y) u_j: right wherever
+ * N u_j = u_j, as for every fold (damped too) of an orthogonal N, whose
+ * u_j lie in the row space of J N. An exact one always does; a damped one
+ * where that level takes N y from the track (the folded projector, the
+ * general kind, is then never needed). */
+static SBIK_ALWAYS_INLINE int keep_pending(prefix_walk *w, int l, sbik_level_state *st)
+{
+    w->pending_live = st->kind != SBIK_PROJ_GENERAL &&
+                      (w->fold->exact || (st->tracking != SBIK_UNTRACKED && l == w->plan->head &&
+                                          w->plan->track_next));
+    if (!w->pending_live) return 0;
+    sbik_fold *swap = w->pending;
+    w->pending = w->fold;
+    w->fold = swap;
+    /* the rank of N with an exact pending fold, which the last live level
+     * applies: 0 skips it as any rank-0 level (a damped fold leaves N
+     * nonzero) */
+    if (w->pending->exact) st->rank -= w->pending->nvec;
+    return 1;
+}
+
+/* Level l's fold w->fold applied into the state st of level l + 1: its
+ * projector and the tracked products. Above the head of a tracked tail
+ * the projector is built only where a level reads it: the tracked levels
+ * read the track, which stays on below an orthogonal kind, and st->N is
+ * then a projector above (SBIK_TRACKED_ONLY). Returns 0, st as it was, where
+ * the fold is damped over such a projector, which it then needs
+ * (walk_candidate walks the candidate again without the track).
+ * (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
+ * builds none.) */
+static SBIK_ALWAYS_INLINE int fold_level(prefix_walk *w, int n, int l, sbik_vec_shape row,
+                                         sbik_level_state *st)
+{
+    sbik_solver_impl *s = w->s;
+    const sbik_prefix_plan *plan = w->plan;
+    int nkind = st->kind, kind = folded_kind(w->fold, nkind, row);
+    int tracked = st->tracking != SBIK_UNTRACKED;
+    int read =
+        !(tracked && plan->tail_tracked && l + 1 >= plan->track_from && kind != SBIK_PROJ_GENERAL);
+    if (read && st->tracking == SBIK_TRACKED_ONLY) return 0;
+    if (read) {
+        apply_fold(n, st->N, nkind, kind, row, w->fold, s->level_N[SBIK_MAX_TASKS],
+                   s->level_N[l + 1]);
+        st->N = s->level_N[l + 1];
+    }
+    if (tracked) st->tracking = read ? SBIK_TRACKED : SBIK_TRACKED_ONLY;
+    st->kind = kind;
+    /* the rank is known while the projector is orthogonal; 0 only then */
+    st->rank = kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
+    track_fold(s, n, l, nkind, row, w->fold, st);
+    return 1;
+}
+
 /* An included level: its velocity, then (when a later level moves) its
  * fold, applied into the projector of the next level or kept pending.
  * Under an exact projector of rank 0 (the rows above span every joint)
  * the level and all below it have nothing left to move: N is zero but for
  * rounding, so they add nothing and build nothing. */
-static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE int walk_level(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
-    if (st->rank == 0) return;
+    if (st->rank == 0) return 1;
     int builds = later_level_moves(w->plan, l);
     int have_W = level_velocity(w, n, l, st);
-    if (!builds) return; /* nothing below moves: no projector needed */
+    if (!builds) return 1; /* nothing below moves: no projector needed */
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
                  &w->seen, w->out);
     int orthogonal = st->kind != SBIK_PROJ_GENERAL;
     if (orthogonal && w->fold->exact && w->fold->nvec == st->rank) {
         st->rank = 0; /* the fold leaves a zero projector, which no level below reads */
-        return;
+        return 1;
     }
-    if (is_above_last_live(w->plan, l)) {
-        w->pending_live = orthogonal && w->fold->exact;
-        if (w->pending_live) {
-            sbik_fold *swap = w->pending;
-            w->pending = w->fold;
-            w->fold = swap;
-            /* the rank of N with the pending fold, which the last live
-             * level applies: 0 skips it as any rank-0 level */
-            st->rank -= w->pending->nvec;
-            return;
-        }
+    if (is_above_last_live(w->plan, l) && keep_pending(w, l, st)) return 1;
+    /* every direction dropped (a row within rounding of the span of those
+     * above): N (I - 0) = N, whatever its kind, and the track holds */
+    if (w->fold->nvec == 0) return 1;
+    return fold_level(w, n, l, row, st);
+}
+
+/* The tracked products under the identity: each tracked level's rows J
+ * and y, and the next level's y. */
+static void start_track(sbik_solver_impl *s, const sbik_tree *tree, int n,
+                        const sbik_prefix_plan *plan)
+{
+    if (!plan->track_head) return;
+    int last = plan->head + plan->track_next;
+    for (int l = plan->track_from; l <= last; l++) {
+        int t = tree->level_task[l], rows = tracked_rows(plan, l);
+        sbik_real *track = s->prefix.track[0] + track_vector(plan, l) * n;
+        memcpy(track, s->task[t].J, (size_t)(rows * n) * sizeof *track);
+        memcpy(track + rows * n, s->y[t], (size_t)n * sizeof *track);
     }
-    /* (level_N[SBIK_MAX_TASKS] holds no level's projector: the last level
-     * builds none) */
-    st->kind =
-        apply_fold(n, st->N, st->kind, row, w->fold, s->level_N[SBIK_MAX_TASKS], s->level_N[l + 1]);
-    st->N = s->level_N[l + 1];
-    /* the rank is known while the projector is orthogonal; 0 only then */
-    st->rank = st->kind != SBIK_PROJ_GENERAL ? st->rank - w->fold->nvec : n;
 }
 
 static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *tree, int n,
@@ -989,7 +1237,13 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
         s->level_qdot[0][i] = 0;
         s->level_N[0][i] = 1;
     }
-    sbik_level_state top = {s->level_qdot[0], s->level_N[0], SBIK_PROJ_COORDINATE, n};
+    sbik_level_state top = {s->level_qdot[0],
+                            s->level_N[0],
+                            s->prefix.track[0],
+                            SBIK_PROJ_COORDINATE,
+                            n,
+                            w->plan->track_head ? SBIK_TRACKED : SBIK_UNTRACKED};
+    start_track(s, tree, n, w->plan);
     s->prefix.saved[0] = top;
 }
 
@@ -999,8 +1253,8 @@ static SBIK_ALWAYS_INLINE void start_walk(sbik_solver_impl *s, const sbik_tree *
  * every enumerated level is excluded (the candidate order), so the
  * included ones are start itself, saved already, and the levels always
  * included. */
-static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint32_t mask,
-                                         sbik_level_state *st)
+static SBIK_ALWAYS_INLINE int walk_from(prefix_walk *w, int n, int start, uint32_t mask,
+                                        sbik_level_state *st)
 {
     const sbik_tree *tree = w->tree;
     sbik_level_state *saved = w->s->prefix.saved;
@@ -1011,7 +1265,25 @@ static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint3
             if (is_above_last_live(w->plan, l)) w->pending_live = 0;
             continue;
         }
-        walk_level(w, n, l, st);
+        if (!walk_level(w, n, l, st)) return 0;
+    }
+    return 1;
+}
+
+/* Candidate mask from start (state st), and where walk_from met a damped
+ * fold over a projector it had not built (fold_level), again from the top
+ * without the track: the second pass builds every projector, and so does
+ * every walk after it, whose saved states it wrote, so this happens once
+ * per step at most. What the first pass recorded (singular values,
+ * damping) the second records again, to the same least and flags. */
+static SBIK_ALWAYS_INLINE void walk_candidate(prefix_walk *w, int n, int start, uint32_t mask,
+                                              sbik_level_state *st)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        if (walk_from(w, n, start, mask, st)) return;
+        w->s->prefix.saved[0].tracking = SBIK_UNTRACKED;
+        *st = w->s->prefix.saved[0];
+        start = 0;
     }
 }
 
@@ -1032,7 +1304,7 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
         int start = c > 0 ? next_candidate(tree, c, &mask) : 0;
         sbik_level_state st = s->prefix.saved[start];
         if (c == 0 || st.rank > 0) {
-            walk_from(&w, n, start, mask, &st);
+            walk_candidate(&w, n, start, mask, &st);
             ev = evaluate_fast(s, n, w.plan, st.q);
         }
         keep_if_best(s, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);

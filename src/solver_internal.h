@@ -71,16 +71,27 @@ typedef struct {
      * of 0 that is always valid) and any further one at the same joint in
      * unit_* (rate = unit_coef * qdot[unit_at]); ndense others (rate =
      * side * J . qdot); rows of zeros are always valid (0 <= vtol) and
-     * left out. */
+     * left out; njoint of them at some joint, 0: the test is skipped. */
     sbik_real joint_coef[SBIK_MAX_JOINTS];
     uint32_t joint_key[SBIK_MAX_JOINTS], joint_task[SBIK_MAX_JOINTS];
-    int nunit, ndense;
+    int njoint, nunit, ndense;
     int unit_at[SBIK_MAX_TASKS];
     sbik_real unit_coef[SBIK_MAX_TASKS];                          /* side * the nonzero entry */
     uint32_t unit_key[SBIK_MAX_TASKS], unit_task[SBIK_MAX_TASKS]; /* key bit, task bit */
     const sbik_real *dense_J[SBIK_MAX_TASKS];
     sbik_real dense_side[SBIK_MAX_TASKS];
     uint32_t dense_key[SBIK_MAX_TASKS], dense_task[SBIK_MAX_TASKS];
+    /* The head (enumerate.c, "the tracked head"): the level just below the
+     * last enumerated one, which every candidate walks. When track_head,
+     * the walk keeps the rows J N and velocities N y of the levels
+     * track_from .. head (one row each above the head; track_rows at the
+     * head: the task's rows if the head folds, else 0), and the next
+     * level's velocity N y when track_next (it is the last live level),
+     * up to date along the prefix instead of forming them from N.
+     * tail_tracked: no level after the head reads anything else (the
+     * level above the head need not build its projector). */
+    int track_head, head, track_from, track_rows, track_next, tail_tracked;
+    int track_buffer[SBIK_MAX_TASKS]; /* per level: the track buffer its fold writes */
 } sbik_prefix_plan;
 
 /* What a level's projector N is (enumerate.c). */
@@ -91,16 +102,40 @@ typedef enum {
     SBIK_PROJ_GENERAL     /* N (I - W^+ W) as written after a damped fold, n x n */
 } sbik_projector_kind;
 
+/* Where a level state's rows J N and velocities N y come from
+ * (enumerate.c, "the tracked head"). */
+typedef enum {
+    SBIK_UNTRACKED,   /* from N */
+    SBIK_TRACKED,     /* from the tracked products; N is built too */
+    SBIK_TRACKED_ONLY /* from the tracked products; N is a projector above, not read */
+} sbik_tracking;
+
 /* What is in force before a level: the velocity sum q, the projector N of
  * kind `kind` (sbik_projector_kind), and its rank while it is an orthogonal
  * one (a coordinate or exact kind: n minus the directions folded; n again
- * once a fold was not exact, so 0 means N is zero). */
+ * once a fold was not exact, so 0 means N is zero). Unless tracking is
+ * SBIK_UNTRACKED, track holds the tracked products with this N
+ * (sbik_prefix_plan: the rows J N and N y of the tracked levels, then N y
+ * of the next level). */
 typedef struct {
     const sbik_real *q;
     const sbik_real *N;
+    const sbik_real *track;
     int kind;
     int rank;
+    int tracking; /* sbik_tracking */
 } sbik_level_state;
+
+/* The most one-row levels above the head whose products are tracked
+ * (enumerate.c): each saves its own pass over N at every visit and costs
+ * two more vectors in every fold above it, so the gain falls with height. */
+#define SBIK_TRACKED_SET_LEVELS 2
+
+/* Room for one buffer of tracked products: the tracked levels' rows and
+ * velocities, the next level's velocity. SBIK_SZ_PREFIX_ (sbik_solver.h)
+ * counts SBIK_MAX_TASK_ROWS + 6 vectors, 6 = 2 + 2 * SBIK_TRACKED_SET_LEVELS
+ * (solver.c's static assertion stops a larger value that it misses). */
+#define SBIK_TRACK_LEN ((SBIK_MAX_TASK_ROWS + 2 + 2 * SBIK_TRACKED_SET_LEVELS) * SBIK_MAX_JOINTS)
 
 /* The one factor L of a row-space fold whose SVD, wanted for the step's
  * smallest singular value only, is put off (enumerate.c, hold_smallest). */
@@ -112,12 +147,16 @@ typedef struct {
 } sbik_held_factor;
 
 /* The state saved at each enumerated level, where later candidates
- * restart, the two folds in use and a held factor. */
+ * restart, the two folds in use, a held factor and the tracked products
+ * of each level. */
 typedef struct {
     sbik_prefix_plan plan;
     sbik_level_state saved[SBIK_MAX_TASKS + 1];
     sbik_fold folds[2];
     sbik_held_factor held;
+    /* the tracked products, in the buffers of plan.track_buffer (0: the
+     * top's) */
+    sbik_real track[SBIK_MAX_ENUMERATED + 1][SBIK_TRACK_LEN];
 } sbik_prefix_scratch;
 
 /* Issue 13's rules (motion.c): parameters and the previous period. Its
@@ -236,7 +275,11 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
  * (reference §5) in s->best_qdot and out. */
 void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 
-/* Counts of the shared-prefix enumeration of tree without computing it. */
+/* Counts of the shared-prefix enumeration of tree without computing it.
+ * Not counted: the second walk of one candidate that a step may take
+ * after a damped fold where the walk tracks (enumerate.c, walk_candidate;
+ * at most one candidate's levels once per step), which the tracked levels'
+ * saving at every other candidate more than pays for. */
 void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows);
 
