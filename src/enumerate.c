@@ -1475,6 +1475,12 @@ void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, lon
             }
         }
     }
+    /* and the one candidate a step may walk again from the top
+     * (walk_candidate): every level but the last once more */
+    for (int l = 0; l + 1 < tree->nlevels; l++) {
+        svds++;
+        rows += s->task[tree->level_task[l]].rows;
+    }
     *candidates = (long)count;
     *projector_svds = svds;
     *projector_rows = rows;

@@ -721,14 +721,16 @@ sbik_status sbik_solver_work_bound(const sbik_solver *handle, sbik_work_bound *b
     bound->pinv_rows = rows;
     bound->svd_pairs = 0;
     /* Level l's own pseudoinverse once; its projector (when a level follows)
-     * once per decision of the enumerated levels above it: 2^above times. */
+     * once per decision of the enumerated levels above it, 2^above times,
+     * and once more in the candidate a step may walk again
+     * (sbik_enumeration_work). */
     long above = 1;
     for (int l = 0; l < tree.nlevels; l++) {
         int r = solver->task[tree.level_task[l]].rows;
         int cols = r < solver->n ? r : solver->n;
         long pairs = (long)cols * (cols - 1) / 2;
         bound->pinv_rows += r;
-        bound->svd_pairs += (l + 1 < tree.nlevels ? 1 + above : 1) * pairs;
+        bound->svd_pairs += (l + 1 < tree.nlevels ? 2 + above : 1) * pairs;
         if (tree.level_branch[l] >= 0) above *= 2;
     }
     return SBIK_OK;

@@ -275,11 +275,12 @@ void sbik_apply_pinv(sbik_solver_impl *s, int rows, const sbik_real *J, const sb
  * (reference §5) in s->best_qdot and out. */
 void sbik_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
 
-/* Counts of the shared-prefix enumeration of tree without computing it.
- * Not counted: the second walk of one candidate that a step may take
- * after a damped fold where the walk tracks (enumerate.c, walk_candidate;
- * at most one candidate's levels once per step), which the tracked levels'
- * saving at every other candidate more than pays for. */
+/* Counts of the shared-prefix enumeration of tree without computing it,
+ * the second walk included that a step may take of one candidate after a
+ * damped fold where the walk tracks (enumerate.c, walk_candidate: once per
+ * step at most, from the top), counted as every level but the last: the
+ * work a step skips while it tracks is not subtracted, so the count is
+ * never below what a step does. */
 void sbik_enumeration_work(const sbik_solver_impl *s, const sbik_tree *tree, long *candidates,
                            long *projector_svds, long *projector_rows);
 
