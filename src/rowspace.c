@@ -262,8 +262,11 @@ static LQ_INLINE int lq_end(const lq_state *st, int k, sbik_real *noise2)
 #if defined(__GNUC__) && !defined(__clang__)
 /* peel-loops: GCC's -O2 unrolls a loop of constant count only where that
  * does not grow the code; the 3-row LQ's loops (rows 7 long, 3 of them)
- * would stay loops with their counters and tests */
-#define LQ_UNROLLED __attribute__((noinline, optimize("peel-loops")))
+ * would stay loops with their counters and tests; no-tree-loop-distribute-
+ * patterns: it would make the clearing of L (9 stores) a call of memset,
+ * 48 instructions on the Cortex-M4F */
+#define LQ_UNROLLED \
+    __attribute__((noinline, optimize("peel-loops", "no-tree-loop-distribute-patterns")))
 #elif defined(__GNUC__)
 #define LQ_UNROLLED __attribute__((noinline))
 #else

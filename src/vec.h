@@ -9,11 +9,19 @@
 #include "real_math.h"
 
 /* x . y over n, with two accumulators so that the additions of a short
- * dot product are not one chain of dependent latencies. */
+ * dot product are not one chain of dependent latencies. They start from
+ * the first two products, not from 0: GCC may not drop an added 0 (0 + -0
+ * is +0), which cost two instructions per dot on the Cortex-M4F. The one
+ * difference is the sign of an exactly zero dot (-0 where all products
+ * are -0), which nothing reads: comparisons take -0 as 0, no dot is a
+ * divisor unless tested nonzero first, and the one reader of a sign, the
+ * pointing angle's atan2 (chain_tasks.c), gets unit vectors whose dot and
+ * cross product are never both zero. */
 static inline sbik_real sbik_vdot(int n, const sbik_real *x, const sbik_real *y)
 {
-    sbik_real a0 = 0, a1 = 0;
-    int i = 0;
+    if (n < 2) return n == 1 ? x[0] * y[0] : 0;
+    sbik_real a0 = x[0] * y[0], a1 = x[1] * y[1];
+    int i = 2;
     for (; i + 1 < n; i += 2) {
         a0 += x[i] * y[i];
         a1 += x[i + 1] * y[i + 1];
