@@ -764,7 +764,8 @@ static void finish_smallest(sbik_solver_impl *s, const smallest_seen *seen, sbik
 }
 
 /*
- * The fold of a wide W (3 <= rows < n, in s->stack) by its row space
+ * The fold of a wide W (3 <= rows < n, row-major: the first rows x n of
+ * s->stack, or apart from s->stack, whose rest is the scratch) by its row space
  * (rowspace.c, reference §4): P W = L Q, Q's rows orthonormal, W's
  * singular values L's, the k rows found within rounding of the span of
  * the others zero singular values (dropped, when tol shows it). Where the
@@ -782,11 +783,11 @@ static void finish_smallest(sbik_solver_impl *s, const smallest_seen *seen, sbik
 __attribute__((noinline)) /* kept out of the walk it would crowd (registers, code) */
 #endif
 static int
-fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, smallest_seen *seen,
-                 sbik_fold *f, sbik_outcome *out)
+fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, const sbik_real *W,
+                 smallest_seen *seen, sbik_fold *f, sbik_outcome *out)
 {
     int n = s->n;
-    sbik_real *W = s->stack, *Q = W + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
+    sbik_real *Q = s->stack + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
     int fits = 3 * rows * n + rows * rows <= (int)(sizeof s->stack / sizeof s->stack[0]);
     if (!fits || rows >= n) return 0;
     int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
@@ -825,23 +826,30 @@ fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, smallest_
 }
 
 /* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
- * s->stack unless have_W (velocity_and_rows made it), its singular values
+ * s->stack unless have_W points to it (velocity_and_rows or the track made
+ * it; the closed forms, which turn their rows in place, copy it into
+ * s->stack, the row-space fold and the SVD read it there), its singular values
  * (recorded in out; the smallest square of the closed forms and a held L
  * in *seen)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
  * fold. The closed forms for one and two rows are chosen here. */
 static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fold_limits *lim,
                                             int rows, const sbik_real *J, sbik_vec_shape row,
-                                            const sbik_real *Nin, int nkind, int have_W,
-                                            sbik_fold *f, smallest_seen *seen, sbik_outcome *out)
+                                            const sbik_real *Nin, int nkind,
+                                            const sbik_real *have_W, sbik_fold *f,
+                                            smallest_seen *seen, sbik_outcome *out)
 {
     const sbik_damping *d = &lim->d;
     sbik_real *W = s->stack;
     f->nvec = 0;
     f->exact = 1;
     if (!have_W) project_rows(n, rows, J, row, Nin, nkind, W);
+    const sbik_real *rows_J_N = have_W ? have_W : W;
 
     if (rows <= 2 && rows < n) {
+        if (rows_J_N != W) {
+            for (int i = 0; i < rows * n; i++) W[i] = rows_J_N[i];
+        }
         /* Closed forms: the (rotated) rows are s_j v_j, coef c_j / s_j^2. */
         sbik_real norm2[2] = {0, 0}; /* (all set below; gcc -fanalyzer cannot tell) */
         if (rows == 2) {
@@ -860,8 +868,8 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
         return;
     }
 
-    if (fold_by_rowspace(s, d, rows, seen, f, out)) return;
-    sbik_status st = sbik_svd_factor(rows, n, W, 0, &s->svd, NULL);
+    if (fold_by_rowspace(s, d, rows, rows_J_N, seen, f, out)) return;
+    sbik_status st = sbik_svd_factor(rows, n, rows_J_N, 0, &s->svd, NULL);
     if (st == SBIK_WARN_NOT_CONVERGED) out->not_converged = 1;
     if (SBIK_FAILED(st)) return; /* cannot happen: sizes, finiteness and range are checked */
     for (int j = 0; j < s->svd.cols; j++) {
@@ -1067,9 +1075,9 @@ static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk 
 }
 
 /* Level l's velocity (of the form `form`) from the track: N y is there,
- * and but for the next level the rows J N of its fold, which are copied
- * into s->stack where the fold reads them; returns whether they were. */
-static SBIK_ALWAYS_INLINE int tracked_velocity(prefix_walk *w, int n, int l,
+ * and but for the next level the rows J N of its fold; returns where
+ * those rows are (in the track, which the fold reads in place), or NULL. */
+static SBIK_ALWAYS_INLINE const sbik_real *tracked_velocity(prefix_walk *w, int n, int l,
                                                sbik_velocity_form form, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
@@ -1084,32 +1092,30 @@ static SBIK_ALWAYS_INLINE int tracked_velocity(prefix_walk *w, int n, int l,
             subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
         st->q = q_next;
     }
-    if (rows == 0) return 0;
-    memcpy(s->stack, track, (size_t)(rows * n) * sizeof *s->stack);
-    return 1;
+    return rows > 0 ? track : NULL;
 }
 
-/* Level l's velocity into st->q; returns whether the fold's rows J N are
- * in s->stack already. */
-static SBIK_ALWAYS_INLINE int level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
+/* Level l's velocity into st->q; returns where the fold's rows J N are
+ * when it made them too (s->stack or the track), else NULL. */
+static SBIK_ALWAYS_INLINE const sbik_real *level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     int t = w->tree->level_task[l];
     const sbik_task_record *task = &s->task[t];
     sbik_vec_shape ys = w->plan->y_shape[l];
     sbik_real *q_next = s->level_qdot[l + 1];
-    int have_W = 0;
+    const sbik_real *have_W = NULL;
     sbik_velocity_form form = velocity_form_of(w, l, st);
     if (takes_tracked_velocity(w->plan, l, st)) return tracked_velocity(w, n, l, form, st);
     switch (form) {
-    case SBIK_VELOCITY_NONE: return 0;
+    case SBIK_VELOCITY_NONE: return NULL;
     case SBIK_VELOCITY_FOLDED:
         add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next);
         subtract_pending(n, w->pending, s->y[t], ys, q_next);
         break;
     case SBIK_VELOCITY_AND_ROWS:
         velocity_and_rows(n, task->rows, st->N, s->y[t], task->J, st->q, q_next, s->stack);
-        have_W = 1;
+        have_W = s->stack;
         break;
     case SBIK_VELOCITY_PLAIN: add_velocity(n, st->N, st->kind, s->y[t], ys, st->q, q_next); break;
     }
@@ -1183,7 +1189,7 @@ static SBIK_ALWAYS_INLINE int walk_level(prefix_walk *w, int n, int l, sbik_leve
     const sbik_task_record *task = &s->task[w->tree->level_task[l]];
     if (st->rank == 0) return 1;
     int builds = later_level_moves(w->plan, l);
-    int have_W = level_velocity(w, n, l, st);
+    const sbik_real *have_W = level_velocity(w, n, l, st);
     if (!builds) return 1; /* nothing below moves: no projector needed */
     sbik_vec_shape row = w->plan->row_shape[l];
     analyse_fold(s, n, &w->lim, task->rows, task->J, row, st->N, st->kind, have_W, w->fold,
