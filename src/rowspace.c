@@ -85,7 +85,8 @@ static LQ_INLINE sbik_real rest_square(int len, const sbik_real *x)
  * their own slots in H and in the arrays here, and only the places move.
  * Row r's rest (row r of W less its components along Q's rows so far) is
  * row r of H once a pass has touched it, W's own row before; its square
- * rest2[r], its row's row2[r], its noise floor floor2[r]. The components
+ * rest2[r], its row's row2[r], its noise floor floor2[r], and trust2[r],
+ * above which an updated square is trusted (project_rows_below). The components
  * found so far of the row at place j are L's row j (column j of Lt). */
 typedef struct {
     int rows, n;
@@ -93,7 +94,7 @@ typedef struct {
     sbik_real *H, *Q, *Lt;
     int row_at[SBIK_MAX_TASK_ROWS]; /* the row of W at place j */
     sbik_real row2[SBIK_MAX_TASK_ROWS], rest2[SBIK_MAX_TASK_ROWS];
-    sbik_real floor2[SBIK_MAX_TASK_ROWS];
+    sbik_real floor2[SBIK_MAX_TASK_ROWS], trust2[SBIK_MAX_TASK_ROWS];
 } lq_state;
 
 /* The rest of the row at place j before step i's pass. */
@@ -165,9 +166,16 @@ static LQ_INLINE int take_pivot(lq_state *st, int i)
 }
 
 /* The rows at the places below i lose their components along Q's row i
- * (L_ji), their squares the component's: rest2 - L_ji^2, measured again
- * where that cancels (below a quarter of what it was) or leaves the safe
- * band. Returns 0 when a measured square does. */
+ * (L_ji), their squares the component's: rest2 - L_ji^2. Each such update
+ * is off the square of the rest it stands for by at most about
+ * 4 (rows + n) eps ||w||^2 (the rounding of L_ji, of ||q_i|| and of the
+ * subtraction), so after the at most rows - 1 updates of a row by rows
+ * times that; above trust2, 16 times it, the square is within 1/16 of its
+ * rest's, as close as the pivot's choice needs. No root is taken of such a
+ * square: one that cancelled is below half its row's, so take_pivot's
+ * second pass measures it again. Below trust2, near the floor the rank
+ * hangs on, or out of the safe band it is measured again. Returns 0 when
+ * a measured square is not in the band. */
 static LQ_INLINE int project_rows_below(lq_state *st, int i)
 {
     int rows = st->rows, n = st->n;
@@ -181,7 +189,7 @@ static LQ_INLINE int project_rows_below(lq_state *st, int i)
         st->Lt[i * rows + j] = c;
         sbik_real left = st->rest2[row] - c * c;
         /* (left <= rest2: only the band's bottom can be left) */
-        if (!(left >= SBIK_R(0.25) * st->rest2[row] && left >= SBIK_SQUARE_MIN)) {
+        if (!(left >= st->trust2[row] && left >= SBIK_SQUARE_MIN)) {
             left = rest_square(n, h);
             if (left < 0) return 0;
         }
@@ -241,6 +249,7 @@ static LQ_INLINE int lq_begin(lq_state *st, int rows, int n, const sbik_real *W,
         if (st->row2[j] < 0) return 0;
         st->rest2[j] = st->row2[j];
         st->floor2[j] = c * c * st->row2[j];
+        st->trust2[j] = 16 * (sbik_real)rows * c * st->row2[j];
     }
     for (int i = 0; i < rows * rows; i++) Lt[i] = 0;
     return 1;
