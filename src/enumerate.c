@@ -763,6 +763,13 @@ static void finish_smallest(sbik_solver_impl *s, const smallest_seen *seen, sbik
     if (h->held && may_lower(seen, h->low, out)) report_smallest_of(s, h->rows, h->Lt, out);
 }
 
+/* Whether s->stack holds a row-space fold's scratch, 3 rows x n + rows^2
+ * (a constant for the largest sizes, which the limits usually allow). */
+static int rowspace_fits(int rows, int n)
+{
+    return 3 * rows * n + rows * rows <= SBIK_MAX_STACK_ROWS * SBIK_MAX_JOINTS;
+}
+
 /*
  * The fold of a wide W (3 <= rows < n, row-major: the first rows x n of
  * s->stack, or apart from s->stack, whose rest is the scratch) by its row space
@@ -787,20 +794,26 @@ fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, const sbi
                  smallest_seen *seen, sbik_fold *f, sbik_outcome *out)
 {
     int n = s->n;
-    sbik_real *Q = s->stack + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2;
-    int fits = 3 * rows * n + rows * rows <= (int)(sizeof s->stack / sizeof s->stack[0]);
-    if (!fits || rows >= n) return 0;
-    int k = sbik_lq(rows, n, W, H, Q, Lt, &noise2);
+    sbik_real *Q = s->stack + rows * n, *H = Q + rows * n, *Lt = H + rows * n, noise2, low;
+    if (!rowspace_fits(SBIK_MAX_TASK_ROWS, SBIK_MAX_JOINTS) && !rowspace_fits(rows, n)) return 0;
+    if (rows >= n) return 0;
+    int k = sbik_lq_bounded(rows, n, W, H, Q, Lt, &noise2, &low);
     if (k < 0 || !(noise2 <= d->tol * d->tol)) return 0;
-    sbik_real low = k > 0 ? sbik_lq_min_singular_bound(k, rows, n, Lt) : d->eps;
+    if (k == 0) low = d->eps; /* nothing to damp */
     if (k < rows) { /* the rounding rows: zero singular values, dropped */
         out->min_singular = 0;
         out->damped = 1;
     }
-    if (!sbik_damping_acts(d, low)) {
+    /* (low >= eps first: the common case, with no call) */
+    if (low >= d->eps || !sbik_damping_acts(d, low)) {
         /* (k < rows set the least to 0, which nothing lowers) */
         if (k == rows && may_lower(seen, low, out)) hold_smallest(s, rows, Lt, seen, out);
-        for (int j = 0; j < k; j++) fold_add(f, Q + j * n, GAIN_ONE, 1, 0);
+        /* (f is empty: analyse_fold) */
+        for (int j = 0; j < k; j++) {
+            f->vec[j] = Q + j * n;
+            f->coef[j] = 1;
+        }
+        f->nvec = k;
         return 1;
     }
     sbik_status st = sbik_svd_factor(rows, rows, Lt, 0, &s->svd, NULL);

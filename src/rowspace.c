@@ -289,31 +289,6 @@ static LQ_INLINE int lq_end(const lq_state *st, int k, sbik_real *noise2)
 #else
 #define LQ_OUT_OF_LINE
 #endif
-static LQ_UNROLLED int lq_3x7(const sbik_real *restrict W, sbik_real *restrict H,
-                              sbik_real *restrict Q, sbik_real *restrict Lt,
-                              sbik_real *restrict noise2)
-{
-    lq_state st;
-    if (!lq_begin(&st, 3, 7, W, H, Q, Lt)) return -1;
-    return lq_end(&st, lq_steps_unrolled(&st), noise2);
-}
-
-static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
-                                 sbik_real *restrict H, sbik_real *restrict Q,
-                                 sbik_real *restrict Lt, sbik_real *restrict noise2)
-{
-    lq_state st;
-    if (!lq_begin(&st, rows, n, W, H, Q, Lt)) return -1;
-    return lq_end(&st, lq_steps_looped(&st), noise2);
-}
-
-int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
-            sbik_real *noise2)
-{
-    if (rows == 3 && n == 7) return lq_3x7(W, H, Q, Lt, noise2);
-    return lq_any(rows, n, W, H, Q, Lt, noise2);
-}
-
 /*
  * X = (L^T)^-1 (k x k, row-major, upper triangular: the inverse of L
  * transposed, of the same norms) by back substitution, column by column;
@@ -438,7 +413,13 @@ static LQ_INLINE int bound_of(int k, int ld, int n, const sbik_real *Lt, bound_w
 static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbik_real *low,
                                   sbik_real *high)
 {
-    bound_work bw = {{0}, 0, 0, 0}; /* (all set where read; gcc -fanalyzer cannot tell) */
+    /* (all set where read; gcc -fanalyzer cannot tell. X's k x k only: an
+     * initialiser of the whole would be a call of memset, 100 Cortex-M4F
+     * instructions) */
+    bound_work bw;
+    for (int i = 0; i < k * k; i++) bw.X[i] = 0;
+    bw.c = 0;
+    bw.delta = bw.inv = 0;
     *high = SBIK_REAL_MAX;
     if (!bound_of(k, ld, n, Lt, &bw, low)) return;
     /* the bottom from the Gram's norm, within k^(1/4) of s_min (the bound
@@ -455,6 +436,66 @@ static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbi
     if (e > 0 && e <= SBIK_REAL_MAX) *high = (1 + bw.delta) / e;
 }
 
+/* The bound of sbik_lq_min_singular_bound for the rank-k L of lq_3x7
+ * (ld 3, n 7), an instance of known size for each k: every fold asks for
+ * it right after its LQ. */
+static LQ_INLINE sbik_real bound_of_rank_3x7(int k, const sbik_real *Lt)
+{
+    bound_work bw;
+    sbik_real low = 0;
+    switch (k) {
+    case 3: (void)bound_of(3, 3, 7, Lt, &bw, &low); break;
+    case 2: (void)bound_of(2, 3, 7, Lt, &bw, &low); break;
+    case 1: (void)bound_of(1, 3, 7, Lt, &bw, &low); break;
+    default: break;
+    }
+    return low;
+}
+
+static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real *Lt)
+{
+    bound_work bw;
+    sbik_real low;
+    (void)bound_of(k, ld, n, Lt, &bw, &low);
+    return low;
+}
+
+static LQ_UNROLLED int lq_3x7(const sbik_real *restrict W, sbik_real *restrict H,
+                              sbik_real *restrict Q, sbik_real *restrict Lt,
+                              sbik_real *restrict noise2, sbik_real *restrict low)
+{
+    lq_state st;
+    if (!lq_begin(&st, 3, 7, W, H, Q, Lt)) return -1;
+    int k = lq_end(&st, lq_steps_unrolled(&st), noise2);
+    if (low && k >= 0) *low = bound_of_rank_3x7(k, Lt);
+    return k;
+}
+
+static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
+                                 sbik_real *restrict H, sbik_real *restrict Q,
+                                 sbik_real *restrict Lt, sbik_real *restrict noise2,
+                                 sbik_real *restrict low)
+{
+    lq_state st;
+    if (!lq_begin(&st, rows, n, W, H, Q, Lt)) return -1;
+    int k = lq_end(&st, lq_steps_looped(&st), noise2);
+    if (low && k >= 0) *low = k > 0 ? bound_any(k, rows, n, Lt) : 0;
+    return k;
+}
+
+int sbik_lq_bounded(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
+                    sbik_real *Lt, sbik_real *noise2, sbik_real *low)
+{
+    if (rows == 3 && n == 7) return lq_3x7(W, H, Q, Lt, noise2, low);
+    return lq_any(rows, n, W, H, Q, Lt, noise2, low);
+}
+
+int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
+            sbik_real *noise2)
+{
+    return sbik_lq_bounded(rows, n, W, H, Q, Lt, noise2, NULL);
+}
+
 /* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ: the
  * bound alone (the fold of every candidate needs it), and the interval. */
 static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
@@ -468,14 +509,6 @@ static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
 static LQ_UNROLLED void interval_3x7(const sbik_real *Lt, sbik_real *low, sbik_real *high)
 {
     interval_of(3, 3, 7, Lt, low, high);
-}
-
-static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real *Lt)
-{
-    bound_work bw;
-    sbik_real low;
-    (void)bound_of(k, ld, n, Lt, &bw, &low);
-    return low;
 }
 
 sbik_real sbik_lq_min_singular_bound(int k, int ld, int n, const sbik_real *Lt)

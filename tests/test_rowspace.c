@@ -165,6 +165,37 @@ static void test_lq_reconstructs_and_keeps_the_singular_values(void **state)
            count, worst_recon / TEST_EPS, worst_orth / TEST_EPS, worst_s);
 }
 
+/* sbik_lq_bounded is sbik_lq and sbik_lq_min_singular_bound of its rank
+ * in one call: the same factors and the same bound, bit for bit, at the
+ * 3x7 size (its own instance, each rank) and others. */
+static void test_lq_bounded_is_the_lq_and_its_bound(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 21);
+    static sbik_real W[MAXR * MAXN], H[MAXR * MAXN], Q[MAXR * MAXN], Lt[MAXR * MAXR];
+    static sbik_real Q2[MAXR * MAXN], Lt2[MAXR * MAXR];
+    int ranks[MAXR + 1] = {0};
+    for (int trial = 0; trial < 400; trial++) {
+        int m = trial % 2 ? 3 : 1 + (int)(test_rng_uniform(&rng) * MAXR);
+        int n = trial % 2 ? 7 : m + (int)(test_rng_uniform(&rng) * (MAXN - m + 1));
+        if (n > MAXN) n = MAXN;
+        int k = (trial / 2) % (m + 1);
+        double s[MAXR];
+        for (int i = 0; i < m; i++) s[i] = test_rng_range(&rng, 0.5, 2.0);
+        make_matrix(&rng, m, n, k, s, 0, W);
+        sbik_real noise2, noise2b, low = -1;
+        int rank = sbik_lq(m, n, W, H, Q, Lt, &noise2);
+        assert_int_equal(sbik_lq_bounded(m, n, W, H, Q2, Lt2, &noise2b, &low), rank);
+        assert_true(rank >= 0 && noise2b == noise2);
+        assert_memory_equal(Lt2, Lt, (size_t)(m * m) * sizeof *Lt);
+        assert_memory_equal(Q2, Q, (size_t)(rank * n) * sizeof *Q);
+        assert_true(low == (rank > 0 ? sbik_lq_min_singular_bound(rank, m, n, Lt) : 0));
+        if (m == 3 && n == 7) ranks[rank]++;
+    }
+    for (int r = 0; r <= 3; r++) assert_true(ranks[r] > 0); /* every 3x7 instance ran */
+}
+
 /* W^+ = Q^T L^-1 (full row rank) satisfies the four Moore-Penrose
  * conditions, and W^+ W = Q^T Q: what the undamped fold is. */
 static void test_full_rank_pinv_meets_moore_penrose(void **state)
@@ -703,6 +734,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lq_reconstructs_and_keeps_the_singular_values),
+        cmocka_unit_test(test_lq_bounded_is_the_lq_and_its_bound),
         cmocka_unit_test(test_full_rank_pinv_meets_moore_penrose),
         cmocka_unit_test(test_bound_is_below_the_smallest_singular_value),
         cmocka_unit_test(test_badly_scaled_is_accurate_or_refused),
