@@ -436,7 +436,7 @@ static LQ_INLINE void interval_of(int k, int ld, int n, const sbik_real *Lt, sbi
     if (e > 0 && e <= SBIK_REAL_MAX) *high = (1 + bw.delta) / e;
 }
 
-/* The bound of sbik_lq_min_singular_bound for the rank-k L of lq_3x7
+/* The bound of sbik_lq_min_singular_bound for the rank-k L of the 3x7 LQ
  * (ld 3, n 7), an instance of known size for each k: every fold asks for
  * it right after its LQ. */
 static LQ_INLINE sbik_real bound_of_rank_3x7(int k, const sbik_real *Lt)
@@ -460,17 +460,6 @@ static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real 
     return low;
 }
 
-static LQ_UNROLLED int lq_3x7(const sbik_real *restrict W, sbik_real *restrict H,
-                              sbik_real *restrict Q, sbik_real *restrict Lt,
-                              sbik_real *restrict noise2, sbik_real *restrict low)
-{
-    lq_state st;
-    if (!lq_begin(&st, 3, 7, W, H, Q, Lt)) return -1;
-    int k = lq_end(&st, lq_steps_unrolled(&st), noise2);
-    if (low && k >= 0) *low = bound_of_rank_3x7(k, Lt);
-    return k;
-}
-
 static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
                                  sbik_real *restrict H, sbik_real *restrict Q,
                                  sbik_real *restrict Lt, sbik_real *restrict noise2,
@@ -483,11 +472,19 @@ static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
     return k;
 }
 
-int sbik_lq_bounded(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
-                    sbik_real *Lt, sbik_real *noise2, sbik_real *low)
+/* The dispatch, with the 3x7 instance in it: every other size is passed
+ * on (a test and a jump), the 3x7 costs no second call. */
+LQ_UNROLLED int sbik_lq_bounded(int rows, int n, const sbik_real *restrict W,
+                                sbik_real *restrict H, sbik_real *restrict Q,
+                                sbik_real *restrict Lt, sbik_real *restrict noise2,
+                                sbik_real *restrict low)
 {
-    if (rows == 3 && n == 7) return lq_3x7(W, H, Q, Lt, noise2, low);
-    return lq_any(rows, n, W, H, Q, Lt, noise2, low);
+    if (rows != 3 || n != 7) return lq_any(rows, n, W, H, Q, Lt, noise2, low);
+    lq_state st;
+    if (!lq_begin(&st, 3, 7, W, H, Q, Lt)) return -1;
+    int k = lq_end(&st, lq_steps_unrolled(&st), noise2);
+    if (low && k >= 0) *low = bound_of_rank_3x7(k, Lt);
+    return k;
 }
 
 int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
@@ -496,7 +493,7 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
     return sbik_lq_bounded(rows, n, W, H, Q, Lt, noise2, NULL);
 }
 
-/* The full-rank 3-row L of lq_3x7 with its sizes known, as the LQ: the
+/* The full-rank 3-row L of the 3x7 LQ with its sizes known, as the LQ: the
  * bound alone (the fold of every candidate needs it), and the interval. */
 static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
 {
