@@ -839,9 +839,8 @@ fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, const sbi
 }
 
 /* The fold of a level: W = J Nin (rows x n, Nin of kind nkind) into
- * s->stack unless have_W points to it (velocity_and_rows or the track made
- * it; the closed forms, which turn their rows in place, copy it into
- * s->stack, the row-space fold and the SVD read it there), its singular values
+ * s->stack unless have_W points to it (velocity_and_rows made it there, or
+ * for three rows or more it is in the track), its singular values
  * (recorded in out; the smallest square of the closed forms and a held L
  * in *seen)
  * and W^+ W into f. The vectors live in s->stack or s->svd until the next
@@ -860,9 +859,6 @@ static SBIK_ALWAYS_INLINE void analyse_fold(sbik_solver_impl *s, int n, const fo
     const sbik_real *rows_J_N = have_W ? have_W : W;
 
     if (rows <= 2 && rows < n) {
-        if (rows_J_N != W) {
-            for (int i = 0; i < rows * n; i++) W[i] = rows_J_N[i];
-        }
         /* Closed forms: the (rotated) rows are s_j v_j, coef c_j / s_j^2. */
         sbik_real norm2[2] = {0, 0}; /* (all set below; gcc -fanalyzer cannot tell) */
         if (rows == 2) {
@@ -1089,7 +1085,9 @@ static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk 
 
 /* Level l's velocity (of the form `form`) from the track: N y is there,
  * and but for the next level the rows J N of its fold; returns where
- * those rows are (in the track, which the fold reads in place), or NULL. */
+ * those rows are, or NULL: in the track, which the fold of three rows or
+ * more reads in place, or copied into s->stack for the closed forms of
+ * one or two rows (analyse_fold), which turn them in place. */
 static SBIK_ALWAYS_INLINE const sbik_real *tracked_velocity(prefix_walk *w, int n, int l,
                                                sbik_velocity_form form, sbik_level_state *st)
 {
@@ -1105,7 +1103,10 @@ static SBIK_ALWAYS_INLINE const sbik_real *tracked_velocity(prefix_walk *w, int 
             subtract_pending(n, w->pending, y, plan->y_shape[l], q_next);
         st->q = q_next;
     }
-    return rows > 0 ? track : NULL;
+    if (rows == 0) return NULL;
+    if (rows > 2) return track;
+    memcpy(s->stack, track, (size_t)(rows * n) * sizeof *s->stack);
+    return s->stack;
 }
 
 /* Level l's velocity into st->q; returns where the fold's rows J N are
