@@ -800,7 +800,7 @@ fold_by_rowspace(sbik_solver_impl *s, const sbik_damping *d, int rows, const sbi
     int k = sbik_lq_bounded(rows, n, W, H, Q, Lt, &noise2, &low);
     if (k < 0 || !(noise2 <= d->tol * d->tol)) return 0;
     if (k == 0) low = d->eps; /* nothing to damp */
-    if (k < rows) { /* the rounding rows: zero singular values, dropped */
+    if (k < rows) {           /* the rounding rows: zero singular values, dropped */
         out->min_singular = 0;
         out->damped = 1;
     }
@@ -1089,7 +1089,8 @@ static SBIK_ALWAYS_INLINE sbik_velocity_form velocity_form_of(const prefix_walk 
  * more reads in place, or copied into s->stack for the closed forms of
  * one or two rows (analyse_fold), which turn them in place. */
 static SBIK_ALWAYS_INLINE const sbik_real *tracked_velocity(prefix_walk *w, int n, int l,
-                                               sbik_velocity_form form, sbik_level_state *st)
+                                                            sbik_velocity_form form,
+                                                            sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     const sbik_prefix_plan *plan = w->plan;
@@ -1111,7 +1112,8 @@ static SBIK_ALWAYS_INLINE const sbik_real *tracked_velocity(prefix_walk *w, int 
 
 /* Level l's velocity into st->q; returns where the fold's rows J N are
  * when it made them too (s->stack or the track), else NULL. */
-static SBIK_ALWAYS_INLINE const sbik_real *level_velocity(prefix_walk *w, int n, int l, sbik_level_state *st)
+static SBIK_ALWAYS_INLINE const sbik_real *level_velocity(prefix_walk *w, int n, int l,
+                                                          sbik_level_state *st)
 {
     sbik_solver_impl *s = w->s;
     int t = w->tree->level_task[l];

@@ -12,12 +12,15 @@
  * q_a + the rest, every product bounded by ||w||), whatever W's rank or
  * conditioning. Gram-Schmidt's one weakness is orthogonality: the rest
  * carries the projections' rounding, about eps ||w||, so a rest much
- * shorter than its row leans towards the rows before it. Where a pass
- * took away more than half of a row's square, the row is therefore taken
- * against Q's rows once more; after that second pass its rest is
+ * shorter than its row leans towards the rows before it, by about
+ * eps ||w|| / ||rest||. Where the passes took away more than 7/8 of a
+ * row's square (SECOND_PASS_BELOW), the row is therefore taken against
+ * Q's rows once more; after that second pass its rest is
  * orthogonal to them to working precision (Kahan and Parlett's "twice is
  * enough": Parlett, The Symmetric Eigenvalue Problem, §6.9; Giraud,
- * Langou and Rozloznik, Comput. Math. Appl. 50, 2005). L and Q are then
+ * Langou and Rozloznik, Comput. Math. Appl. 50, 2005); a rest with at
+ * least an eighth of its row's square left leans by at most sqrt(8) times
+ * a pass's rounding, which one pass leaves. L and Q are then
  * the factors of W + E, each row of E of the order of (rows + n) eps times
  * that row of W, Q's rows orthonormal to the same order: the accuracy
  * class of Householder reflections and of the Jacobi SVD of W itself, so
@@ -130,12 +133,21 @@ static LQ_INLINE void swap_places(lq_state *st, int i, int p)
     for (int a = 0; a < i; a++) swap_entries(&st->Lt[a * rows + p], &st->Lt[a * rows + i]);
 }
 
+/* The share of its row's square below which a pivot's rest gets its
+ * second pass. 1/2 is the classic choice; 1/8 lets a rest lean by up to
+ * sqrt(8) pass roundings instead of sqrt(2): |Q Q^T - I| at most 11 eps
+ * over test_rowspace's 3,000 matrices in double and 12 in float (4 and 5
+ * with 1/2, 14 with Householder reflections), and about a third fewer
+ * second passes on a 7-joint arm's position rows (make bench-shape67). */
+#define SECOND_PASS_BELOW SBIK_R(0.125)
+
 /* Q's row i from the longest rest above its floor, its row moved to
  * place i: 1, or 0 when every rest left is rounding. Where the passes so
- * far took away more than half of its row's square, the rest is taken
+ * far took away more than 7/8 of its row's square, the rest is taken
  * against Q's rows 0..i-1 once more and its square measured afresh;
- * otherwise rest2 is exact enough: with at least half the square left,
- * each of its i updates was within a few eps of it. Returns -1 when the
+ * otherwise rest2 is exact enough: with at least an eighth of the square
+ * left, its i updates, each off by at most 4 (rows + n) eps ||w||^2
+ * (project_rows_below), leave it within 32 rows (rows + n) eps of it. Returns -1 when the
  * measured square left the safe band or fell to the floor: the first
  * pass's rounding is well below the floor, so a rest above it is not
  * rounding, and a second pass that finds it is leaves the rank in doubt
@@ -149,7 +161,7 @@ static LQ_INLINE int take_pivot(lq_state *st, int i)
     const sbik_real *r = rest_before(st, i, i);
     sbik_real *restrict q = st->Q + i * n;
     sbik_real r2 = st->rest2[row];
-    if (r2 < SBIK_R(0.5) * st->row2[row]) { /* (never at step 0) */
+    if (r2 < SECOND_PASS_BELOW * st->row2[row]) { /* (never at step 0) */
         sbik_real *h = st->H + row * n;
         for (int a = 0; a < i; a++) {
             sbik_real c = sbik_vdot(n, h, st->Q + a * n);
@@ -172,7 +184,7 @@ static LQ_INLINE int take_pivot(lq_state *st, int i)
  * subtraction), so after the at most rows - 1 updates of a row by rows
  * times that; above trust2, 16 times it, the square is within 1/16 of its
  * rest's, as close as the pivot's choice needs. No root is taken of such a
- * square: one that cancelled is below half its row's, so take_pivot's
+ * square: one that cancelled is below an eighth of its row's, so take_pivot's
  * second pass measures it again. Below trust2, near the floor the rank
  * hangs on, or out of the safe band it is measured again. Returns 0 when
  * a measured square is not in the band. */
@@ -474,10 +486,9 @@ static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
 
 /* The dispatch, with the 3x7 instance in it: every other size is passed
  * on (a test and a jump), the 3x7 costs no second call. */
-LQ_UNROLLED int sbik_lq_bounded(int rows, int n, const sbik_real *restrict W,
-                                sbik_real *restrict H, sbik_real *restrict Q,
-                                sbik_real *restrict Lt, sbik_real *restrict noise2,
-                                sbik_real *restrict low)
+LQ_UNROLLED int sbik_lq_bounded(int rows, int n, const sbik_real *restrict W, sbik_real *restrict H,
+                                sbik_real *restrict Q, sbik_real *restrict Lt,
+                                sbik_real *restrict noise2, sbik_real *restrict low)
 {
     if (rows != 3 || n != 7) return lq_any(rows, n, W, H, Q, Lt, noise2, low);
     lq_state st;

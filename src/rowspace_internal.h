@@ -35,8 +35,8 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
 /* sbik_lq and, where it returns a rank k >= 0, the bound of L's smallest
  * singular value into *low (low may be NULL): sbik_lq_min_singular_bound(k,
  * rows, n, Lt), 0 for k = 0. One call for a fold's two first steps. */
-int sbik_lq_bounded(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q,
-                    sbik_real *Lt, sbik_real *noise2, sbik_real *low);
+int sbik_lq_bounded(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbik_real *Lt,
+                    sbik_real *noise2, sbik_real *low);
 
 /* A lower bound of the smallest singular value of L Q, L k x k with
  * L^T in Lt (row-major, leading dimension ld), Q's rows n long:
