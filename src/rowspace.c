@@ -474,23 +474,26 @@ static LQ_OUT_OF_LINE sbik_real bound_any(int k, int ld, int n, const sbik_real 
 
 static LQ_OUT_OF_LINE int lq_any(int rows, int n, const sbik_real *restrict W,
                                  sbik_real *restrict H, sbik_real *restrict Q,
-                                 sbik_real *restrict Lt, sbik_real *restrict noise2,
-                                 sbik_real *restrict low)
+                                 sbik_real *restrict Lt, sbik_real *restrict noise2)
 {
     lq_state st;
     if (!lq_begin(&st, rows, n, W, H, Q, Lt)) return -1;
-    int k = lq_end(&st, lq_steps_looped(&st), noise2);
-    if (low && k >= 0) *low = k > 0 ? bound_any(k, rows, n, Lt) : 0;
-    return k;
+    return lq_end(&st, lq_steps_looped(&st), noise2);
 }
 
 /* The dispatch, with the 3x7 instance in it: every other size is passed
- * on (a test and a jump), the 3x7 costs no second call. */
+ * on (a test and a jump), the 3x7 costs no second call. The general LQ
+ * and its bound are called one after the other, so that their frames
+ * share the stack's depth (make stack). */
 LQ_UNROLLED int sbik_lq_bounded(int rows, int n, const sbik_real *restrict W, sbik_real *restrict H,
                                 sbik_real *restrict Q, sbik_real *restrict Lt,
                                 sbik_real *restrict noise2, sbik_real *restrict low)
 {
-    if (rows != 3 || n != 7) return lq_any(rows, n, W, H, Q, Lt, noise2, low);
+    if (rows != 3 || n != 7) {
+        int k = lq_any(rows, n, W, H, Q, Lt, noise2);
+        if (low && k >= 0) *low = k > 0 ? bound_any(k, rows, n, Lt) : 0;
+        return k;
+    }
     lq_state st;
     if (!lq_begin(&st, 3, 7, W, H, Q, Lt)) return -1;
     int k = lq_end(&st, lq_steps_unrolled(&st), noise2);
