@@ -246,7 +246,14 @@ static void plan_head(const sbik_solver_impl *s, const sbik_tree *tree, sbik_pre
 {
     int e = tree->nenumerated;
     int head = e > 0 ? tree->branch_level[e - 1] + 1 : 0;
-    plan->track_head = e > 0 && head < plan->live_end;
+    /* Only a dense row above makes the head's projector dense: under
+     * single-joint rows alone (joint limits) it stays a coordinate
+     * projector, J N costs rows x n products at the head, less than
+     * tracking them through every fold. */
+    int dense_above = 0;
+    for (int l = 0; l < head && l < tree->nlevels; l++)
+        dense_above |= plan->row_shape[l].kind == SBIK_SHAPE_DENSE;
+    plan->track_head = e > 0 && head < plan->live_end && dense_above;
     plan->head = head;
     plan->track_from = head;
     while (plan->track_head && plan->track_from > 0 &&
