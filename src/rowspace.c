@@ -507,8 +507,10 @@ int sbik_lq(int rows, int n, const sbik_real *W, sbik_real *H, sbik_real *Q, sbi
     return sbik_lq_bounded(rows, n, W, H, Q, Lt, noise2, NULL);
 }
 
-/* The full-rank 3-row L of the 3x7 LQ with its sizes known, as the LQ: the
- * bound alone (the fold of every candidate needs it), and the interval. */
+/* The full-rank 3-row L of the 3x7 LQ with its sizes known, as the LQ:
+ * the bound alone (the folds take it from sbik_lq_bounded; this one
+ * serves the callers of sbik_lq_min_singular_bound, the bound's cost
+ * table among them), and the interval of a held factor. */
 static LQ_UNROLLED sbik_real bound_3x7(const sbik_real *Lt)
 {
     bound_work bw;
