@@ -262,29 +262,39 @@ static candidate_eval reference_consider(sbik_solver_impl *s, const sbik_tree *t
  *
  * Every active task is a decision (tree.c); a candidate is a mask over
  * them. The search evaluates the candidate that includes every task, then
- * the previous period's choice mapped onto this period's tasks (a task
- * included iff it was), keeps the better as the current one, and then
- * evaluates its neighbours (one decision flipped) from the lowest-priority
- * decision up, moving to the first that ranks before it by the step's rule
- * (the best so far: the current is always the best), until none does (a
- * 1-flip local optimum) or the budget of candidates is spent. Every
- * candidate is a walk from the level of its first decision that differs
- * from the current's, under the state saved there: saved[] holds the
- * current's states at every decision down to valid_to (a neighbour's walk
- * overwrites those below its own level), so that a flip near the bottom
- * costs the levels below it only.
+ * a start: the previous period's choice mapped onto this period's tasks (a
+ * task included iff it was), or, cold, the candidates grown from none;
+ * then it moves from the current candidate (always the best so far) to the
+ * first of its neighbours that ranks before it by the step's rule, until
+ * none does (a local optimum of the moves) or the budget of candidates is
+ * spent. No mask is walked twice in a step. Every candidate is a walk from
+ * the level of its first decision that differs from the last one walked,
+ * under the state saved there: saved[] holds that one's states at every
+ * decision (a walk overwrites those below its own level), so that a flip
+ * near the bottom costs the levels below it only.
+ *
+ * Where a move includes a violated task, the one violated most goes first:
+ * the size of a violation is side J qdot beyond its validity limit over
+ * |J| (a rate along the row's unit direction, so that tasks of different
+ * units and gains compare), the candidate's own data. Including it changes
+ * the error vector the most, and the tasks it pulls back with it are the
+ * ones a smaller violation would have needed a candidate each for; on the
+ * cold random problems of docs/method.md it is what lets the grown start
+ * end within the budget (highest priority first instead: 72.7 % of them
+ * the tree's answer at the default budget, 88 % with it).
  */
 
 /* Where the search stands. */
 typedef struct {
-    uint32_t current;  /* the current candidate's mask: the best so far */
-    uint32_t previous; /* the one it moved from (never tried again straight away) */
-    uint32_t walked;   /* the last candidate walked: saved[] holds its states at every decision */
-    int walks;         /* candidates walked so far */
+    uint32_t current; /* the current candidate's mask: the best so far */
+    uint32_t walked;  /* the last candidate walked: saved[] holds its states at every decision */
+    int walks;        /* candidates walked so far */
     int budget;
     uint32_t all;      /* every decision included */
-    uint32_t key;      /* the violation key of the last candidate evaluated */
-    uint32_t violated; /* and the task bits it violates */
+    uint32_t key;      /* the violation key of the last candidate walked */
+    uint32_t violated; /* the task bits it violates */
+    int most_violated; /* its excluded decision violated the most (search_order), or -1 */
+    uint32_t seen[SBIK_SEARCH_BUDGET]; /* the masks walked (at most the budget) */
 } search_state;
 
 /* The highest-priority decision at which masks a and b differ (a != b). */
@@ -309,63 +319,144 @@ static int previous_mask(const sbik_solver_impl *s, const sbik_tree *tree, uint3
     return 1;
 }
 
+/* How far candidate qdot violates decision b's task: side J qdot beyond
+ * its validity limit, over |J| (the search's order of inclusions, above;
+ * a row of zeros keeps the plain excess). NaN compares as no violation. */
+static sbik_real violation_size(const sbik_solver_impl *s, const sbik_tree *tree, int n, int b,
+                                const sbik_real *qdot)
+{
+    int t = tree->active_task[b];
+    const sbik_real *J = s->task[t].J;
+    sbik_real over = (sbik_real)s->step_side[t] * sbik_vdot(n, J, qdot) - sbik_valid_limit(s, t);
+    sbik_real length = sbik_norm(n, J);
+    return length > 0 ? over / length : over;
+}
+
+/* The decisions of `decisions` in the order the search tries them:
+ * violated the most by qdot first (violation_size), then by priority;
+ * returns their count. */
+static int search_order(const sbik_solver_impl *s, const sbik_tree *tree, int n, uint32_t decisions,
+                        const sbik_real *qdot, int *order)
+{
+    sbik_real size[SBIK_MAX_TASKS];
+    int count = 0;
+    for (int b = 0; b < tree->nenumerated && b < SBIK_MAX_TASKS; b++) {
+        if (!((decisions >> b) & 1u)) continue;
+        sbik_real v = violation_size(s, tree, n, b, qdot);
+        int at = count++;
+        while (at > 0 && v > size[at - 1]) { /* (NaN moves nothing) */
+            size[at] = size[at - 1];
+            order[at] = order[at - 1];
+            at--;
+        }
+        size[at] = v;
+        order[at] = b;
+    }
+    return count;
+}
+
+/* The decision of `decisions` violated the most by qdot (search_order's
+ * first), or -1 when there is none. */
+static int most_violated(const sbik_solver_impl *s, const sbik_tree *tree, int n,
+                         uint32_t decisions, const sbik_real *qdot)
+{
+    int most = -1;
+    sbik_real largest = 0;
+    for (int b = 0; b < tree->nenumerated; b++) {
+        if (!((decisions >> b) & 1u)) continue;
+        sbik_real v = violation_size(s, tree, n, b, qdot);
+        if (most < 0 || v > largest) {
+            most = b;
+            largest = v;
+        }
+    }
+    return most;
+}
+
+/* The decisions excluded from mask whose task the last candidate walked
+ * violates (reference §3.2's validity: its violated bits). */
+static uint32_t walked_violations(const sbik_tree *tree, const search_state *ss, uint32_t mask)
+{
+    uint32_t decisions = 0;
+    for (int b = 0; b < tree->nenumerated; b++) {
+        if (!((mask >> b) & 1u) && ((ss->violated >> tree->active_task[b]) & 1u))
+            decisions |= (uint32_t)1 << b;
+    }
+    return decisions;
+}
+
+/* The decisions excluded from the current candidate whose task it
+ * violates, by the step's rule (a cell above 0 of the set task's error, or
+ * reference §3.2's validity). */
+static uint32_t current_violations(const sbik_solver_impl *s, const sbik_tree *tree,
+                                   const search_state *ss, const sbik_outcome *out, int errors)
+{
+    uint32_t decisions = 0;
+    for (int b = 0; b < tree->nenumerated; b++) {
+        if ((ss->current >> b) & 1u) continue;
+        int l = tree->branch_level[b];
+        int violated = errors ? s->stage.best_cell[l] > 0
+                              : (int)((out->best_violated >> tree->level_task[l]) & 1u);
+        if (violated) decisions |= (uint32_t)1 << b;
+    }
+    return decisions;
+}
+
 /* One candidate of the search by the shared-prefix walk, from the state
- * saved at level start. */
+ * saved at level start; *qdot its velocity (valid until the next walk). */
 static SBIK_ALWAYS_INLINE candidate_eval search_candidate(prefix_walk *w, int n, int start,
                                                           uint32_t mask, int lexicographic,
-                                                          int errors)
+                                                          int errors, const sbik_real **qdot)
 {
     sbik_solver_impl *s = w->s;
     sbik_level_state st = s->scratch.prefix.saved[start];
     walk_from(w, n, start, mask, &st, lexicographic, 1);
     candidate_eval ev = evaluate_fast(s, n, w->plan, st.q);
     consider_candidate(s, w->tree, 1, n, mask, ev, st.q, errors, 0, w->out);
+    *qdot = st.q;
     return ev;
 }
 
-/* Evaluate mask, walked from the first decision at which it differs from
- * the last candidate walked (whose states saved[] holds), and move to it
- * if it is the new best; returns 1 when it moved. reference: the stacked
- * method. */
+/* Whether mask was walked in this step already. */
+static int search_seen(const search_state *ss, uint32_t mask)
+{
+    for (int i = 0; i < ss->walks; i++)
+        if (ss->seen[i] == mask) return 1;
+    return 0;
+}
+
+/* Evaluate mask unless it was walked already or the budget is spent (0),
+ * walked from the first decision at which it differs from the last
+ * candidate walked (whose states saved[] holds), and move to it if it is
+ * the new best; returns 1 when it moved. reference: the stacked method. */
 static SBIK_ALWAYS_INLINE int search_try(prefix_walk *w, int n, search_state *ss, uint32_t mask,
                                          int lexicographic, int errors, int reference)
 {
     const sbik_tree *tree = w->tree;
     sbik_outcome *out = w->out;
+    if (out->candidates >= ss->budget || out->aborted || ss->walks >= SBIK_SEARCH_BUDGET ||
+        search_seen(ss, mask))
+        return 0;
     int start = 0;
     if (ss->walks > 0 && mask != ss->walked)
         start = tree->branch_level[first_difference(mask, ss->walked)];
     candidate_eval ev;
+    const sbik_real *qdot;
     if (reference) {
+        qdot = w->s->level_qdot[0];
         reference_candidate(w->s, tree, mask, w->s->level_qdot[0], out);
-        ev = reference_consider(w->s, tree, mask, w->s->level_qdot[0], out);
+        ev = reference_consider(w->s, tree, mask, qdot, out);
     } else {
-        ev = search_candidate(w, n, start, mask, lexicographic, errors);
+        ev = search_candidate(w, n, start, mask, lexicographic, errors, &qdot);
     }
     ss->walked = mask;
-    ss->walks++;
+    ss->seen[ss->walks++] = mask;
     ss->key = ev.key;
     ss->violated = ev.violated;
+    ss->most_violated = most_violated(w->s, tree, n, walked_violations(tree, ss, mask), qdot);
     if (out->best.mask != mask) return 0;
-    ss->previous = ss->current;
     ss->current = mask;
     return 1;
-}
-
-/* The highest-priority decision from `from` on excluded from the current
- * candidate whose task it violates (by the step's rule: a cell above 0 of
- * the set task's error, or reference §3.2's validity), or -1. */
-static int violated_excluded(const sbik_solver_impl *s, const sbik_tree *tree,
-                             const search_state *ss, const sbik_outcome *out, int errors, int from)
-{
-    for (int b = from; b < tree->nenumerated; b++) {
-        if ((ss->current >> b) & 1u) continue;
-        int l = tree->branch_level[b];
-        int violated = errors ? s->stage.best_cell[l] > 0
-                              : (int)((out->best_violated >> tree->level_task[l]) & 1u);
-        if (violated) return b;
-    }
-    return -1;
 }
 
 /* The decision of the set task whose violation made the last candidate
@@ -387,21 +478,69 @@ static int blocking_decision(const sbik_solver_impl *s, const sbik_tree *tree,
     return tree->nactive - 1 - top; /* (sbik_violation_bit: decision b is active task b) */
 }
 
+/* One round of moves from the current candidate (search_walk); returns 1
+ * when one moved. */
+static SBIK_ALWAYS_INLINE int search_move(prefix_walk *w, int n, search_state *ss,
+                                          int lexicographic, int errors, int reference)
+{
+    sbik_solver_impl *s = w->s;
+    const sbik_tree *tree = w->tree;
+    sbik_outcome *out = w->out;
+    int e = tree->nenumerated;
+    uint32_t current = ss->current;
+    /* include an excluded task the current candidate violates, the one
+     * violated the most first (a primal step) */
+    int order[SBIK_MAX_TASKS];
+    int count = search_order(s, tree, n, current_violations(s, tree, ss, out, errors),
+                             out->best_qdot, order);
+    for (int i = 0; i < count; i++) {
+        if (search_try(w, n, ss, current | ((uint32_t)1 << order[i]), lexicographic, errors,
+                       reference))
+            return 1;
+    }
+    /* release an included task, the highest-priority one first (the
+     * earliest constraint, the likeliest one the later inclusions made
+     * needless); where the release loses by a lower task it makes
+     * violated, release it and include that one instead (a dual step and
+     * its blocking constraint) */
+    for (int b = 0; b < e; b++) {
+        if (!((current >> b) & 1u)) continue;
+        uint32_t released = current & ~((uint32_t)1 << b);
+        int walked = ss->walks;
+        if (search_try(w, n, ss, released, lexicographic, errors, reference)) return 1;
+        if (ss->walks == walked) continue; /* (seen before, or no budget: nothing learnt) */
+        int c = blocking_decision(s, tree, ss, out, errors);
+        if (c <= b || ((released >> c) & 1u)) continue;
+        if (search_try(w, n, ss, released | ((uint32_t)1 << c), lexicographic, errors, reference))
+            return 1;
+    }
+    /* exchange an included task for an excluded one: the lowest-priority
+     * included first, with the highest-priority excluded first */
+    for (int b = e - 1; b >= 0; b--) {
+        if (!((current >> b) & 1u)) continue;
+        for (int c = 0; c < e; c++) {
+            if ((current >> c) & 1u) continue;
+            uint32_t swapped = (current & ~((uint32_t)1 << b)) | ((uint32_t)1 << c);
+            if (search_try(w, n, ss, swapped, lexicographic, errors, reference)) return 1;
+        }
+    }
+    return 0;
+}
+
 /*
  * The search of reference §5.2 (tree: every active task decided). Its
  * starts: the candidate that includes every task, then the previous
  * period's choice, or (cold) the candidates grown from none, each with the
- * highest-priority task it violates included next. Its moves, an
- * active-set method's, in this order: include an excluded task that the
- * current candidate violates, the highest-priority one first (a primal
- * step); else release an included task, the lowest-priority one first,
- * and where the release makes a lower task violated that the current one
- * kept, release it and include that one instead (a dual step and its
- * blocking constraint); else exchange an included task for an excluded one
- * (the lowest-priority included first, with the highest-priority excluded
- * first). The first move to a better candidate is taken and the search
- * goes on from there; it stops where no move is better (an optimum of
- * these moves) or at the budget.
+ * task it violates the most included next. Its moves, an active-set
+ * method's, in this order: include an excluded task that the current
+ * candidate violates, the one violated the most first (a primal step);
+ * else release an included task, the highest-priority one first, and
+ * where the release makes a lower task violated that the current one kept,
+ * release it and include that one instead (a dual step and its blocking
+ * constraint); else exchange an included task for an excluded one. The
+ * first move to a better candidate is taken and the search goes on from
+ * there; it stops where no move is better (an optimum of these moves) or
+ * at the budget.
  */
 static SBIK_ALWAYS_INLINE void search_walk(sbik_solver_impl *s, const sbik_tree *tree, int n,
                                            sbik_outcome *out, int reference)
@@ -424,69 +563,27 @@ static SBIK_ALWAYS_INLINE void search_walk(sbik_solver_impl *s, const sbik_tree 
     search_state ss;
     memset(&ss, 0, sizeof ss);
     ss.all = e >= 32 ? 0xFFFFFFFFu : ((uint32_t)1 << e) - 1;
-    ss.current = ss.previous = ss.all;
+    ss.current = ss.all;
     ss.budget = s->rules.budget;
-#define SEARCH_ROOM() (out->candidates < ss.budget && !out->aborted)
     /* the candidate that includes every task first: a step always has an
      * answer (ranked as any other: it need not be valid) */
     (void)search_try(&w, n, &ss, ss.all, lexicographic, errors, reference);
     uint32_t warm;
     if (previous_mask(s, tree, &warm)) {
-        if (warm != ss.all && SEARCH_ROOM())
-            (void)search_try(&w, n, &ss, warm, lexicographic, errors, reference);
+        (void)search_try(&w, n, &ss, warm, lexicographic, errors, reference);
     } else {
-        /* cold: grow from no task included, the highest-priority task each
-         * candidate violates included next (primal steps) */
+        /* cold: grow from no task included, the task each candidate
+         * violates the most included next (primal steps) */
         uint32_t grown = 0;
-        while (grown != ss.all && SEARCH_ROOM()) {
+        while (grown != ss.all) {
+            int walked = ss.walks;
             (void)search_try(&w, n, &ss, grown, lexicographic, errors, reference);
-            int v = -1;
-            for (int b = 0; b < e && v < 0; b++) {
-                if (!((grown >> b) & 1u) && ((ss.violated >> tree->active_task[b]) & 1u)) v = b;
-            }
-            if (v < 0) break;
-            grown |= (uint32_t)1 << v;
+            if (ss.walks == walked || ss.most_violated < 0) break;
+            grown |= (uint32_t)1 << ss.most_violated;
         }
     }
-    ss.previous = ss.current;
-    while (!out->aborted) {
-        int moved = 0;
-        for (int v = violated_excluded(s, tree, &ss, out, errors, 0); v >= 0 && !moved;
-             v = violated_excluded(s, tree, &ss, out, errors, v + 1)) {
-            uint32_t mask = ss.current | ((uint32_t)1 << v);
-            if (mask == ss.previous) continue;
-            if (!SEARCH_ROOM()) break;
-            moved = search_try(&w, n, &ss, mask, lexicographic, errors, reference);
-        }
-        if (moved) continue;
-        for (int b = e - 1; b >= 0 && !moved && !out->aborted; b--) {
-            if (!((ss.current >> b) & 1u)) continue;
-            uint32_t released = ss.current & ~((uint32_t)1 << b);
-            if (released == ss.previous) continue;
-            if (!SEARCH_ROOM()) break;
-            moved = search_try(&w, n, &ss, released, lexicographic, errors, reference);
-            if (moved) break;
-            int c = blocking_decision(s, tree, &ss, out, errors);
-            if (c <= b || ((released >> c) & 1u)) continue;
-            uint32_t swapped = released | ((uint32_t)1 << c);
-            if (swapped == ss.previous) continue;
-            if (!SEARCH_ROOM()) break;
-            moved = search_try(&w, n, &ss, swapped, lexicographic, errors, reference);
-        }
-        /* swaps: release an included task and include an excluded one */
-        for (int b = e - 1; b >= 0 && !moved && !out->aborted; b--) {
-            if (!((ss.current >> b) & 1u)) continue;
-            for (int c = 0; c < e && !moved; c++) {
-                if ((ss.current >> c) & 1u) continue;
-                uint32_t swapped = (ss.current & ~((uint32_t)1 << b)) | ((uint32_t)1 << c);
-                if (swapped == ss.previous) continue;
-                if (!SEARCH_ROOM()) break;
-                moved = search_try(&w, n, &ss, swapped, lexicographic, errors, reference);
-            }
-        }
-        if (!moved) break;
+    while (search_move(&w, n, &ss, lexicographic, errors, reference)) {
     }
-#undef SEARCH_ROOM
     out->budget_hit = out->candidates >= ss.budget;
     if (!reference) {
         finish_smallest(s, &w.seen, out);
