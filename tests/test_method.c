@@ -350,9 +350,28 @@ static void random_with_sets(test_rng *rng, mp_problem *p, int sets, int max_set
     }
 }
 
-/* One step of p by rules (the search's budget in them). */
+/* The masks of the candidates a step walked, in order (a trace). */
+typedef struct {
+    int count;
+    uint32_t mask[SBIK_SEARCH_BUDGET];
+} walked_masks;
+
+static void record_mask(void *user, uint32_t mask, int n, const sbik_real *qdot, sbik_real norm,
+                        uint32_t violated)
+{
+    (void)n;
+    (void)qdot;
+    (void)norm;
+    (void)violated;
+    walked_masks *w = (walked_masks *)user;
+    if (w->count < SBIK_SEARCH_BUDGET) w->mask[w->count] = mask;
+    w->count++;
+}
+
+/* One step of p by rules (the search's budget in them); walked, when
+ * given, records the candidates the step walked. */
 static void step_with(const mp_problem *p, const sbik_method_rules *r, int method, sbik_real *qdot,
-                      sbik_report *rep)
+                      sbik_report *rep, walked_masks *walked)
 {
     sbik_settings params;
     sbik_settings_default(&params);
@@ -360,7 +379,12 @@ static void step_with(const mp_problem *p, const sbik_method_rules *r, int metho
     sbik_method_rules rules = *r;
     rules.method = method;
     assert_int_equal(sbik_method_apply(sbik_solver_impl_of(&solver), &rules), SBIK_OK);
+    if (walked) {
+        walked->count = 0;
+        assert_int_equal(sbik_solver_set_trace(&solver, record_mask, walked), SBIK_OK);
+    }
     assert_false(SBIK_FAILED(sbik_solver_step(&solver, SBIK_R(0.001), qdot, rep)));
+    if (walked) assert_int_equal(sbik_solver_set_trace(&solver, NULL, NULL), SBIK_OK);
 }
 
 typedef struct {
@@ -405,14 +429,22 @@ static void test_search_finds_the_tree_answer_cold(void **state)
             search.search_above = SBIK_SEARCH_ABOVE;
             sbik_real qt[SBIK_MAX_JOINTS], qs[SBIK_MAX_JOINTS];
             sbik_report rt, rs;
-            step_with(&p, &tree, method, qt, &rt);
-            step_with(&p, &search, method, qs, &rs);
+            walked_masks walked;
+            step_with(&p, &tree, method, qt, &rt, NULL);
+            step_with(&p, &search, method, qs, &rs, &walked);
             assert_int_equal(rt.searched, 0);
             assert_int_equal(rs.searched, 1);
             assert_int_equal(rs.saturated, 0);
             assert_int_equal(rs.enumerated, rt.enumerated);
             assert_true(rs.candidates >= 1 && rs.candidates <= SBIK_SEARCH_BUDGET);
             assert_int_equal(rs.budget_hit, rs.candidates == SBIK_SEARCH_BUDGET);
+            /* the candidates walked are the report's, the one that includes
+             * every task first, and no mask twice */
+            assert_int_equal(walked.count, rs.candidates);
+            uint32_t all = rs.enumerated >= 32 ? 0xFFFFFFFFu : ((uint32_t)1 << rs.enumerated) - 1;
+            assert_int_equal(walked.mask[0], all);
+            for (int i = 0; i < walked.count; i++)
+                for (int j = 0; j < i; j++) assert_int_not_equal(walked.mask[i], walked.mask[j]);
             /* the search's answer is the tree's candidate of its mask */
             mask_probe probe = {rs.mask, 0, {0}};
             assert_int_equal(sbik_solver_set_trace(&solver, probe_mask, &probe), SBIK_OK);
