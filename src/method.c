@@ -294,7 +294,9 @@ typedef struct {
     uint32_t key;      /* the violation key of the last candidate walked */
     uint32_t violated; /* the task bits it violates */
     int most_violated; /* its excluded decision violated the most (search_order), or -1 */
-    uint32_t seen[SBIK_SEARCH_BUDGET]; /* the masks walked (at most the budget) */
+    uint32_t seen[SBIK_SEARCH_BUDGET];    /* the masks walked (at most the budget) */
+    uint32_t decides[SBIK_SEARCH_BUDGET]; /* of each, the decisions its velocity depends on */
+    int free_moves; /* moves to a smaller mask of the best's velocity, without a walk */
 } search_state;
 
 /* The highest-priority decision at which masks a and b differ (a != b). */
@@ -417,12 +419,30 @@ static SBIK_ALWAYS_INLINE candidate_eval search_candidate(prefix_walk *w, int n,
     return ev;
 }
 
-/* Whether mask was walked in this step already. */
+/* The candidate walked in this step whose velocity is mask's, or -1: a
+ * mask walked, or one that differs from it only in decisions below a
+ * level where its projector was zero (those levels add nothing: the tree
+ * shares such a candidate's velocity without a walk, search_decides). */
 static int search_seen(const search_state *ss, uint32_t mask)
 {
     for (int i = 0; i < ss->walks; i++)
-        if (ss->seen[i] == mask) return 1;
-    return 0;
+        if (((ss->seen[i] ^ mask) & ss->decides[i]) == 0) return i;
+    return -1;
+}
+
+/* The decisions the velocity of the candidate just walked depends on:
+ * those above the first decision whose level starts under a projector of
+ * rank 0 (saved[] holds that candidate's states at every decision), or
+ * every one by the stacked method (reference), which keeps no states. */
+static uint32_t search_decides(const sbik_solver_impl *s, const sbik_tree *tree, uint32_t all,
+                               int reference)
+{
+    if (reference) return all;
+    for (int b = 0; b < tree->nenumerated; b++) {
+        if (s->scratch.prefix.saved[tree->branch_level[b]].rank == 0)
+            return b == 0 ? 0 : ((uint32_t)1 << b) - 1;
+    }
+    return all;
 }
 
 /* Evaluate mask unless it was walked already or the budget is spent (0),
@@ -434,9 +454,22 @@ static SBIK_ALWAYS_INLINE int search_try(prefix_walk *w, int n, search_state *ss
 {
     const sbik_tree *tree = w->tree;
     sbik_outcome *out = w->out;
-    if (out->candidates >= ss->budget || out->aborted || ss->walks >= SBIK_SEARCH_BUDGET ||
-        search_seen(ss, mask))
-        return 0;
+    if (out->candidates >= ss->budget || out->aborted || ss->walks >= SBIK_SEARCH_BUDGET) return 0;
+    int same = search_seen(ss, mask);
+    if (same >= 0 && (ss->seen[same] == mask || !out->keep_wanted || mask != out->keep_mask)) {
+        /* its velocity, errors and norm are a walked one's: it ranks
+         * before the best only where that one is the best and its mask is
+         * larger (reference §5.1's last rule), and then it is the best
+         * without a walk (the previous choice is walked all the same: the
+         * continuity of reference §11 keeps it by its mask) */
+        if (ss->seen[same] != ss->current || mask > ss->current ||
+            ss->free_moves >= SBIK_SEARCH_BUDGET)
+            return 0;
+        ss->free_moves++;
+        out->best.mask = mask;
+        ss->current = mask;
+        return 1;
+    }
     int start = 0;
     if (ss->walks > 0 && mask != ss->walked)
         start = tree->branch_level[first_difference(mask, ss->walked)];
@@ -450,10 +483,14 @@ static SBIK_ALWAYS_INLINE int search_try(prefix_walk *w, int n, search_state *ss
         ev = search_candidate(w, n, start, mask, lexicographic, errors, &qdot);
     }
     ss->walked = mask;
+    ss->decides[ss->walks] = search_decides(w->s, tree, ss->all, reference);
     ss->seen[ss->walks++] = mask;
     ss->key = ev.key;
     ss->violated = ev.violated;
-    ss->most_violated = most_violated(w->s, tree, n, walked_violations(tree, ss, mask), qdot);
+    /* (a task at or below a level of projector zero is not helped by its
+     * inclusion: not a candidate) */
+    ss->most_violated = most_violated(
+        w->s, tree, n, walked_violations(tree, ss, mask) & ss->decides[ss->walks - 1], qdot);
     if (out->best.mask != mask) return 0;
     ss->current = mask;
     return 1;
