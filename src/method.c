@@ -297,6 +297,7 @@ typedef struct {
     uint32_t seen[SBIK_SEARCH_BUDGET];    /* the masks walked (at most the budget) */
     uint32_t decides[SBIK_SEARCH_BUDGET]; /* of each, the decisions its velocity depends on */
     int free_moves; /* moves to a smaller mask of the best's velocity, without a walk */
+    int growing;    /* the cold start: most_violated wanted */
 } search_state;
 
 /* The highest-priority decision at which masks a and b differ (a != b). */
@@ -322,16 +323,35 @@ static int previous_mask(const sbik_solver_impl *s, const sbik_tree *tree, uint3
 }
 
 /* How far candidate qdot violates decision b's task: side J qdot beyond
- * its validity limit, over |J| (the search's order of inclusions, above;
- * a row of zeros keeps the plain excess). NaN compares as no violation. */
+ * its validity limit, over `length` (search_order, most_violated). NaN
+ * compares as no violation. */
 static sbik_real violation_size(const sbik_solver_impl *s, const sbik_tree *tree, int n, int b,
-                                const sbik_real *qdot)
+                                const sbik_real *qdot, sbik_real length)
 {
     int t = tree->active_task[b];
-    const sbik_real *J = s->task[t].J;
-    sbik_real over = (sbik_real)s->step_side[t] * sbik_vdot(n, J, qdot) - sbik_valid_limit(s, t);
-    sbik_real length = sbik_norm(n, J);
+    sbik_real over =
+        (sbik_real)s->step_side[t] * sbik_vdot(n, s->task[t].J, qdot) - sbik_valid_limit(s, t);
     return length > 0 ? over / length : over;
+}
+
+/* |J| of decision b's task. */
+static sbik_real row_length(const sbik_solver_impl *s, const sbik_tree *tree, int n, int b)
+{
+    return sbik_norm(n, s->task[tree->active_task[b]].J);
+}
+
+/* |J N| of decision b's task, N the projector of the levels above it in
+ * the candidate just walked (saved[] holds its states at every decision):
+ * how far the levels above leave the task free to move. */
+static sbik_real free_length(const sbik_solver_impl *s, const sbik_tree *tree, int n, int b)
+{
+    const sbik_real *J = s->task[tree->active_task[b]].J;
+    sbik_vec_shape shape = shape_of(n, J);
+    if (shape.kind == SBIK_SHAPE_ZERO) return 0;
+    sbik_real JN[SBIK_MAX_JOINTS];
+    const sbik_prefix_scratch *fs = &s->scratch.prefix;
+    times_projector(n, fs, &fs->saved[tree->branch_level[b]], 0, J, shape, JN);
+    return sbik_norm(n, JN);
 }
 
 /* The decisions of `decisions` in the order the search tries them:
@@ -344,7 +364,7 @@ static int search_order(const sbik_solver_impl *s, const sbik_tree *tree, int n,
     int count = 0;
     for (int b = 0; b < tree->nenumerated && b < SBIK_MAX_TASKS; b++) {
         if (!((decisions >> b) & 1u)) continue;
-        sbik_real v = violation_size(s, tree, n, b, qdot);
+        sbik_real v = violation_size(s, tree, n, b, qdot, row_length(s, tree, n, b));
         int at = count++;
         while (at > 0 && v > size[at - 1]) { /* (NaN moves nothing) */
             size[at] = size[at - 1];
@@ -357,18 +377,27 @@ static int search_order(const sbik_solver_impl *s, const sbik_tree *tree, int n,
     return count;
 }
 
-/* The decision of `decisions` violated the most by qdot (search_order's
- * first), or -1 when there is none. */
+/* The decision of `decisions` that the candidate just walked (qdot)
+ * violates the most, or -1 when there is none: by the shared-prefix
+ * method, the violation over |J N| (free_length: the distance the levels
+ * above leave the task to be pulled back, the one an inclusion has to
+ * cover), a task they leave no freedom (|J N| <= 1e-6 |J|) only where no
+ * other is violated; by the stacked method (reference), which keeps no
+ * projectors, over |J|. */
 static int most_violated(const sbik_solver_impl *s, const sbik_tree *tree, int n,
-                         uint32_t decisions, const sbik_real *qdot)
+                         uint32_t decisions, const sbik_real *qdot, int reference)
 {
-    int most = -1;
+    int most = -1, most_free = 0;
     sbik_real largest = 0;
     for (int b = 0; b < tree->nenumerated; b++) {
         if (!((decisions >> b) & 1u)) continue;
-        sbik_real v = violation_size(s, tree, n, b, qdot);
-        if (most < 0 || v > largest) {
+        sbik_real length = row_length(s, tree, n, b), free = length;
+        if (!reference) free = free_length(s, tree, n, b);
+        int is_free = free > SBIK_R(1e-6) * length;
+        sbik_real v = violation_size(s, tree, n, b, qdot, is_free ? free : length);
+        if (most < 0 || is_free > most_free || (is_free == most_free && v > largest)) {
             most = b;
+            most_free = is_free;
             largest = v;
         }
     }
@@ -489,8 +518,11 @@ static SBIK_ALWAYS_INLINE int search_try(prefix_walk *w, int n, search_state *ss
     ss->violated = ev.violated;
     /* (a task at or below a level of projector zero is not helped by its
      * inclusion: not a candidate) */
-    ss->most_violated = most_violated(
-        w->s, tree, n, walked_violations(tree, ss, mask) & ss->decides[ss->walks - 1], qdot);
+    ss->most_violated = -1;
+    if (ss->growing) {
+        uint32_t helped = walked_violations(tree, ss, mask) & ss->decides[ss->walks - 1];
+        ss->most_violated = most_violated(w->s, tree, n, helped, qdot, reference);
+    }
     if (out->best.mask != mask) return 0;
     ss->current = mask;
     return 1;
@@ -612,12 +644,14 @@ static SBIK_ALWAYS_INLINE void search_walk(sbik_solver_impl *s, const sbik_tree 
         /* cold: grow from no task included, the task each candidate
          * violates the most included next (primal steps) */
         uint32_t grown = 0;
+        ss.growing = 1;
         while (grown != ss.all) {
             int walked = ss.walks;
             (void)search_try(&w, n, &ss, grown, lexicographic, errors, reference);
             if (ss.walks == walked || ss.most_violated < 0) break;
             grown |= (uint32_t)1 << ss.most_violated;
         }
+        ss.growing = 0;
     }
     while (search_move(&w, n, &ss, lexicographic, errors, reference)) {
     }
