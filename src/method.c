@@ -273,15 +273,19 @@ static candidate_eval reference_consider(sbik_solver_impl *s, const sbik_tree *t
  * decision (a walk overwrites those below its own level), so that a flip
  * near the bottom costs the levels below it only.
  *
- * Where a move includes a violated task, the one violated most goes first:
- * the size of a violation is side J qdot beyond its validity limit over
- * |J| (a rate along the row's unit direction, so that tasks of different
- * units and gains compare), the candidate's own data. Including it changes
- * the error vector the most, and the tasks it pulls back with it are the
- * ones a smaller violation would have needed a candidate each for; on the
- * cold random problems of docs/method.md it is what lets the grown start
- * end within the budget (highest priority first instead: 72.7 % of them
- * the tree's answer at the default budget, 88 % with it).
+ * Where a move includes a violated task, the one violated the most goes
+ * first: side J qdot beyond its validity limit over |J| (a rate along the
+ * row's unit direction, so that tasks of different units and gains
+ * compare), and in the grown start over |J N| (N the projector of the
+ * levels above the task in the candidate just walked: the part of the row
+ * those levels leave free, the distance an inclusion has to cover), the
+ * candidate's own data. Including that task changes the error vector the
+ * most, and the tasks it pulls back with it are the ones a smaller
+ * violation would have needed a candidate each for. A candidate whose
+ * velocity the search knows (it differs from one walked only below a level
+ * of projector zero) is not walked. On docs/method.md's cold random
+ * problems these take the default budget of 8 from 72.7 % to 92.5 % the
+ * tree's answer.
  */
 
 /* Where the search stands. */
@@ -567,12 +571,15 @@ static SBIK_ALWAYS_INLINE int search_move(prefix_walk *w, int n, search_state *s
                        reference))
             return 1;
     }
-    /* release an included task, the highest-priority one first (the
-     * earliest constraint, the likeliest one the later inclusions made
-     * needless); where the release loses by a lower task it makes
+    /* release an included task, the lowest-priority one first (each walk
+     * then starts at the released level: the highest-priority one first
+     * met the tree's answer as often at budget 8 on docs/method.md's cold
+     * problems, with fewer more violations, but each failed release was a
+     * walk from the top, and the Panda's worst period no longer fitted its
+     * 1 kHz period); where the release loses by a lower task it makes
      * violated, release it and include that one instead (a dual step and
      * its blocking constraint) */
-    for (int b = 0; b < e; b++) {
+    for (int b = e - 1; b >= 0; b--) {
         if (!((current >> b) & 1u)) continue;
         uint32_t released = current & ~((uint32_t)1 << b);
         int walked = ss->walks;
@@ -603,7 +610,7 @@ static SBIK_ALWAYS_INLINE int search_move(prefix_walk *w, int n, search_state *s
  * task it violates the most included next. Its moves, an active-set
  * method's, in this order: include an excluded task that the current
  * candidate violates, the one violated the most first (a primal step);
- * else release an included task, the highest-priority one first, and
+ * else release an included task, the lowest-priority one first, and
  * where the release makes a lower task violated that the current one kept,
  * release it and include that one instead (a dual step and its blocking
  * constraint); else exchange an included task for an excluded one. The

@@ -306,7 +306,7 @@ static void print_agreement(const char *what, const bench_search_agreement *a)
 
 int bench_search_table(void)
 {
-    static const int budgets[] = {8, 12, 16, 24};
+    static const int budgets[] = {8, 10, 12, 16, 24};
     for (int rules = 0; rules < 2; rules++) {
         sbik_method_settings tree;
         sbik_method_settings_default(&tree);
