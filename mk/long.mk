@@ -12,7 +12,8 @@
 #                    change of the walk's rounding moves the random runs
 #                    (seed 2 met a joint carried past its limit at period
 #                    37,015 in float, where the default seed passed)
-LONG_SRC := tests/long/panda_long.c tools/gym/panda.c $(GYM_ARM) tests/support/sbik_test_common.c
+LONG_SRC := tests/long/panda_long.c tools/gym/panda.c $(GYM_ARM) tests/support/sbik_test_common.c \
+            port/virtual/sbik_port_virtual.c
 LONG_BIN := $(BUILD)/tests-long/panda_long
 LONG_PERIODS ?= 1000000
 LONG_SWEEP_SEEDS ?= 2 3 4 5

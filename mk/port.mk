@@ -4,6 +4,11 @@
 #   make target-test   the test image on QEMU mps2-an386 (Cortex-M4F, hard FP)
 
 POSIX_PORT := port/posix/sbik_port_posix.c
+# The simulated clock (port/virtual/): the tests that drive the runner
+VIRTUAL_PORT := port/virtual/sbik_port_virtual.c
+TEST_EXTRA_test_reentry := $(VIRTUAL_PORT)
+TEST_EXTRA_test_status_table := $(VIRTUAL_PORT)
+TEST_EXTRA_test_virtual_port := $(VIRTUAL_PORT)
 
 TEST_EXTRA_test_posix_port := $(POSIX_PORT)
 TOOL_EXTRA_rt := $(POSIX_PORT) $(GYM_ARM)

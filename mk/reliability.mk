@@ -44,13 +44,16 @@ FUZZ_S ?= 60
 FUZZ_REALS ?= double float
 FUZZ_FLAGS := -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
-# the library without the runner (its port functions are the platform's)
-FUZZ_LIB_SRC := $(filter-out src/rate.c src/controller.c,$(LIB_SRC))
+# The library is compiled once per scalar type (build/fuzz-REAL/obj/, with
+# the coverage instrumentation but not libFuzzer's main) into one archive
+# that every harness links: a harness pulls only the members it calls, so
+# the runner's rate.o and controller.o (which need a port) go only into the
+# API harness, which links the virtual-time port.
+FUZZ_OBJ_FLAGS := $(subst -fsanitize=fuzzer,-fsanitize=fuzzer-no-link,$(FUZZ_FLAGS))
 # the framework-free test helpers (tests/support/sbik_test_common.h)
 FUZZ_SUPPORT := tests/support/sbik_test_common.c
 FUZZ_EXTRA_solve = $(SOLVE_SRC)
-# the API harness defines the port itself (virtual time) and drives the runner
-FUZZ_EXTRA_api := src/rate.c src/controller.c
+FUZZ_EXTRA_api := port/virtual/sbik_port_virtual.c
 FUZZ_EXTRA_urdf = $(URDF_SRC)
 # Seconds of each harness per scalar type: FUZZ_S, but the chain text
 # parser (kin: sbik_chain_parse) and sbik-urdf's reader (urdf) split one
@@ -60,12 +63,18 @@ FUZZ_S_kin = $(shell s=$$(( $(FUZZ_S) / 2 )); echo $$(( s > 0 ? s : 1 )))
 FUZZ_S_urdf = $(shell s=$$(( $(FUZZ_S) - $(FUZZ_S) / 2 )); echo $$(( s > 0 ? s : 1 )))
 
 define fuzz_build
-build/fuzz-$(1)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h $(FUZZ_LIB_SRC) $(FUZZ_SUPPORT) $$$$(FUZZ_EXTRA_$$$$*) \
-                       $(wildcard include/sbik/*.h src/*.h tools/*/*.h)
+build/fuzz-$(1)/obj/src/%.o: src/%.c $(wildcard include/sbik/*.h src/*.h)
+	@mkdir -p $$(dir $$@)
+	$$(FUZZ_CC) $$(FUZZ_OBJ_FLAGS) $(if $(filter float,$(1)),-DSBIK_USE_FLOAT) -Iinclude -Isrc -c $$< -o $$@
+build/fuzz-$(1)/libsbik.a: $(patsubst src/%.c,build/fuzz-$(1)/obj/src/%.o,$(LIB_SRC))
+	rm -f $$@
+	$$(AR) rcs $$@ $$^
+build/fuzz-$(1)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_check.h build/fuzz-$(1)/libsbik.a $(FUZZ_SUPPORT) \
+                       $$$$(FUZZ_EXTRA_$$$$*) $(wildcard include/sbik/*.h src/*.h tools/*/*.h port/*/*.h)
 	@mkdir -p $$(dir $$@)
 	$$(FUZZ_CC) $$(FUZZ_FLAGS) $(if $(filter float,$(1)),-DSBIK_USE_FLOAT) -Iinclude -Isrc \
 	  -Itests/fuzz $$(addprefix -I,$$(sort $$(dir $$(FUZZ_EXTRA_$$*)))) -o $$@ $$< \
-	  $(FUZZ_LIB_SRC) $(FUZZ_SUPPORT) $$(FUZZ_EXTRA_$$*) -lm
+	  $(FUZZ_SUPPORT) $$(FUZZ_EXTRA_$$*) build/fuzz-$(1)/libsbik.a -lm
 endef
 $(foreach r,double float,$(eval $(call fuzz_build,$(r))))
 
@@ -108,7 +117,7 @@ $(addprefix fuzz-,$(FUZZ_REALS)): fuzz-%: fuzz-build
 # (row * n index products, bounded by the compile-time caps). Every false
 # positive left is suppressed inline with its reason. Both scalar types;
 # port/cortex-m with the ARM compiler and target. Any finding fails.
-ANALYZE_HOST_SRC := $(LIB_SRC) $(wildcard port/posix/*.c port/template/*.c)
+ANALYZE_HOST_SRC := $(LIB_SRC) $(wildcard port/posix/*.c port/template/*.c port/virtual/*.c)
 # gcc -fanalyzer does not finish src/method.c (issue 20's method stage: the
 # search's loops over the inlined shared-prefix walk, walk.h) in 15 minutes
 # (150 s with one instance of the walk, and then reports the walk's

@@ -19,7 +19,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "support/sbik_test.h"
-#include "../port/sbik_port.h"
+#include "../port/virtual/sbik_port_virtual.h"
 
 /* ---- the headers' functions ---- */
 
@@ -52,35 +52,10 @@ static int takes(const char *signature, const char *type, int want_const)
     return 0;
 }
 
-/* ---- a virtual-time port (the runner's watchdog trips on a budget) ---- */
+/* ---- the virtual-time port (port/virtual/): the runner's watchdog trips on a budget ---- */
 
-static uint64_t now_ns, compute_ns;
+static uint64_t compute_ns;
 
-int sbik_port_init(void)
-{
-    return 0;
-}
-uint64_t sbik_port_now_ns(void)
-{
-    return now_ns;
-}
-void sbik_port_wait_until_ns(uint64_t deadline_ns)
-{
-    if (now_ns < deadline_ns) now_ns = deadline_ns;
-}
-int sbik_port_cycles(uint32_t *cycles)
-{
-    (void)cycles;
-    return 0;
-}
-sbik_port_state sbik_port_critical_enter(void)
-{
-    return 0;
-}
-void sbik_port_critical_exit(sbik_port_state state)
-{
-    (void)state;
-}
 
 /* ---- the objects and valid arguments for every call ---- */
 
@@ -604,7 +579,7 @@ static int cycle_reenters(void *user, const sbik_rate_tick *tick)
     (void)tick;
     cycle_calls++;
     call_all_from_inside(RATE);
-    now_ns += compute_ns; /* an overrun trips the watchdog */
+    sbik_port_virtual_advance_ns(compute_ns); /* an overrun trips the watchdog */
     return 0;
 }
 
@@ -622,7 +597,7 @@ static void test_runner_writers_refused_from_its_callbacks(void **state)
     assert_int_equal(sbik_controller_init(&other_ctl, &other_solver, q0, SBIK_R(0.001), feed_all,
                                           actuate_nothing, NULL),
                      SBIK_OK);
-    now_ns = 1000;
+    sbik_port_virtual_set_ns(1000);
     compute_ns = 0;
     assert_int_equal(sbik_rate_init(&rate, &rate_cfg), SBIK_OK);
     failures = tried = cycle_calls = stop_calls = 0;
@@ -716,7 +691,7 @@ static void test_init_from_inside_ends_the_running_call(void **state)
     assert_int_equal(sbik_controller_run(&ctl, &other_rate, 5), SBIK_ERR_STATE);
     assert_int_equal(update_calls, 1);
     /* the runner: the run ends with SBIK_ERR_STATE, its statistics fresh */
-    now_ns = 1000;
+    sbik_port_virtual_set_ns(1000);
     assert_int_equal(sbik_rate_init(&rate, &rate_cfg), SBIK_OK);
     cycle_calls = 0;
     assert_int_equal(sbik_rate_run(&rate, 5, cycle_inits, NULL, NULL), SBIK_ERR_STATE);

@@ -22,36 +22,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include "support/sbik_test.h"
-#include "../port/sbik_port.h"
+#include "../port/virtual/sbik_port_virtual.h"
 
-/* ---- a virtual-time port for the runner ---- */
-
-static uint64_t now_ns;
-int sbik_port_init(void)
-{
-    return 0;
-}
-uint64_t sbik_port_now_ns(void)
-{
-    return now_ns;
-}
-void sbik_port_wait_until_ns(uint64_t deadline_ns)
-{
-    if (now_ns < deadline_ns) now_ns = deadline_ns;
-}
-int sbik_port_cycles(uint32_t *cycles)
-{
-    (void)cycles;
-    return 0;
-}
-sbik_port_state sbik_port_critical_enter(void)
-{
-    return 0;
-}
-void sbik_port_critical_exit(sbik_port_state state)
-{
-    (void)state;
-}
 
 /* ---- the objects, fresh for every case ---- */
 

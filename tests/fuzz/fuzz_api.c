@@ -6,8 +6,8 @@
  * (continuity, acceleration and jerk limits, the motion state, the brake),
  * the chain (descriptions, updates, readers, evaluations and feeds into
  * the same solver) and the controller and runner on a virtual-time port
- * (this file defines port/sbik_port.h: a clock that moves only when a wait
- * or a cycle moves it). Promises checked after every call:
+ * (port/virtual/: a clock that moves only when a wait or a cycle moves
+ * it). Promises checked after every call:
  *   - a step returns a finite qdot with a non-error status, or an error
  *     with qdot = 0, and writes nothing past n;
  *   - a refused call changes nothing (a refused step: nothing but the fed
@@ -24,36 +24,9 @@
  */
 #include <limits.h>
 #include "fuzz_check.h"
-#include "solver_internal.h" /* the state a refused call must not change */
-#include "../../port/sbik_port.h"
+#include "solver_internal.h"                      /* the state a refused call must not change */
+#include "../../port/virtual/sbik_port_virtual.h" /* virtual time */
 
-/* ---- the virtual-time port ---- */
-static uint64_t vnow;
-int sbik_port_init(void)
-{
-    return 0;
-}
-uint64_t sbik_port_now_ns(void)
-{
-    return vnow;
-}
-void sbik_port_wait_until_ns(uint64_t deadline_ns)
-{
-    if (vnow < deadline_ns) vnow = deadline_ns;
-}
-int sbik_port_cycles(uint32_t *cycles)
-{
-    (void)cycles;
-    return 0;
-}
-sbik_port_state sbik_port_critical_enter(void)
-{
-    return 0;
-}
-void sbik_port_critical_exit(sbik_port_state state)
-{
-    (void)state;
-}
 
 static sbik_solver solver, before;
 static fuzz_input *g_in;
@@ -512,7 +485,7 @@ static sbik_status ctl_update(void *user, sbik_solver *s, const sbik_real *q,
     (void)q;
     (void)tick;
     FUZZ_CHECK(s == &solver);
-    vnow += compute_ns * (uint64_t)(fuzz_byte(ctl_in) % 4);
+    sbik_port_virtual_advance_ns(compute_ns * (uint64_t)(fuzz_byte(ctl_in) % 4));
     if (fuzz_byte(ctl_in) == 7) return SBIK_ERR_MISSING_DATA;
     feed_all(ctl_in);
     return SBIK_OK;
@@ -587,7 +560,8 @@ static void controller_call(fuzz_input *in)
         sbik_rate_config cfg = {(uint64_t)(fuzz_byte(in) % 4 + 1) * 500000u,
                                 (sbik_overrun_policy)(fuzz_byte(in) % 2),
                                 (uint32_t)(fuzz_byte(in) % 4)};
-        if (fuzz_byte(in) == 9) vnow = UINT64_MAX - (uint64_t)fuzz_byte(in) * cfg.period_ns;
+        if (fuzz_byte(in) == 9)
+            sbik_port_virtual_set_ns(UINT64_MAX - (uint64_t)fuzz_byte(in) * cfg.period_ns);
         if (sbik_rate_init(&rate, &cfg) != SBIK_OK) return;
         stops_before = test_controller_info(&ctl).safe_stops;
         actuations = 0;
@@ -699,7 +673,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_input in = {data, size, 0};
     g_in = &in;
     trace_mode = 0;
-    vnow = 1000000u;
+    sbik_port_virtual_set_ns(1000000u);
     memset(&solver, 0, sizeof solver);
     memset(&chain, 0, sizeof chain);
     memset(&ctl, 0, sizeof ctl);

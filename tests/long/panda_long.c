@@ -31,7 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sbik/sbik.h"
-#include "../../port/sbik_port.h"
+#include "../../port/virtual/sbik_port_virtual.h"
 #include "../../tools/gym/panda.h"
 #include "../support/sbik_test_common.h"
 
@@ -46,33 +46,6 @@
 /* m or rad: the second-order term above, with a factor of ten to spare */
 #define CURVE_TOL 1e-4
 
-/* ---- the virtual-time port ---- */
-static uint64_t vnow = 1000000u;
-int sbik_port_init(void)
-{
-    return 0;
-}
-uint64_t sbik_port_now_ns(void)
-{
-    return vnow;
-}
-void sbik_port_wait_until_ns(uint64_t deadline_ns)
-{
-    if (vnow < deadline_ns) vnow = deadline_ns;
-}
-int sbik_port_cycles(uint32_t *cycles)
-{
-    (void)cycles;
-    return 0;
-}
-sbik_port_state sbik_port_critical_enter(void)
-{
-    return 0;
-}
-void sbik_port_critical_exit(sbik_port_state state)
-{
-    (void)state;
-}
 
 /* ---- the run ---- */
 static panda_world world;
@@ -162,7 +135,7 @@ static sbik_status update(void *user, sbik_solver *s, const sbik_real *q,
     if (periods >= next_target) new_target();
     if (periods >= next_jump) new_obstacle();
     if (stall_left > 0) { /* an overrunning cycle: the watchdog counts it */
-        vnow += 1500000u;
+        sbik_port_virtual_advance_ns(1500000u);
         stall_left--;
     } else if (test_rng_uniform(&rng) < 2e-5) {
         stall_left = 3;
@@ -276,6 +249,7 @@ int main(int argc, char **argv)
     sbik_rate_config cfg = {1000000u, SBIK_OVERRUN_SKIP, 3};
     sbik_real q0[PANDA_DOF];
     test_rng_seed(&rng, seed);
+    sbik_port_virtual_set_ns(1000000u);
     if (panda_setup(&world, &chain, &solver, GYM_MODE_SMOOTH) != SBIK_OK) broken("setup", -1);
     sbik_joint_spec joints[PANDA_DOF];
     memcpy(joints, world.joint, sizeof joints);
