@@ -560,6 +560,8 @@ static SBIK_ALWAYS_INLINE int search_move(prefix_walk *w, int n, search_state *s
     const sbik_tree *tree = w->tree;
     sbik_outcome *out = w->out;
     int e = tree->nenumerated;
+    /* (at most SBIK_MAX_TASKS <= 32 decisions: the analyzers do not see it) */
+    if (e < 0 || e > SBIK_MAX_TASKS) return 0;
     uint32_t current = ss->current;
     /* include an excluded task the current candidate violates, the one
      * violated the most first (a primal step) */
