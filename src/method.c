@@ -297,7 +297,7 @@ typedef struct {
     uint32_t all;      /* every decision included */
     uint32_t key;      /* the violation key of the last candidate walked */
     uint32_t violated; /* the task bits it violates */
-    int most_violated; /* its excluded decision violated the most (search_order), or -1 */
+    int most_violated; /* its excluded decision violated the most (most_violated), or -1 */
     uint32_t seen[SBIK_SEARCH_BUDGET];    /* the masks walked (at most the budget) */
     uint32_t decides[SBIK_SEARCH_BUDGET]; /* of each, the decisions its velocity depends on */
     int free_moves; /* moves to a smaller mask of the best's velocity, without a walk */
@@ -327,7 +327,7 @@ static int previous_mask(const sbik_solver_impl *s, const sbik_tree *tree, uint3
 }
 
 /* How far candidate qdot violates decision b's task: side J qdot beyond
- * its validity limit, over `length` (search_order, most_violated). NaN
+ * its validity limit, over `length` (most_violated). NaN
  * compares as no violation. */
 static sbik_real violation_size(const sbik_solver_impl *s, const sbik_tree *tree, int n, int b,
                                 const sbik_real *qdot, sbik_real length)
@@ -358,47 +358,24 @@ static sbik_real free_length(const sbik_solver_impl *s, const sbik_tree *tree, i
     return sbik_norm(n, JN);
 }
 
-/* The decisions of `decisions` in the order the search tries them:
- * violated the most by qdot first (violation_size), then by priority;
- * returns their count. */
-static int search_order(const sbik_solver_impl *s, const sbik_tree *tree, int n, uint32_t decisions,
-                        const sbik_real *qdot, int *order)
-{
-    sbik_real size[SBIK_MAX_TASKS];
-    int count = 0;
-    for (int b = 0; b < tree->nenumerated && b < SBIK_MAX_TASKS; b++) {
-        if (!((decisions >> b) & 1u)) continue;
-        sbik_real v = violation_size(s, tree, n, b, qdot, row_length(s, tree, n, b));
-        int at = count++;
-        while (at > 0 && v > size[at - 1]) { /* (NaN moves nothing) */
-            size[at] = size[at - 1];
-            order[at] = order[at - 1];
-            at--;
-        }
-        size[at] = v;
-        order[at] = b;
-    }
-    return count;
-}
-
-/* The decision of `decisions` that the candidate just walked (qdot)
- * violates the most, or -1 when there is none: by the shared-prefix
- * method, the violation over |J N| (free_length: the distance the levels
- * above leave the task to be pulled back, the one an inclusion has to
- * cover), a task they leave no freedom (|J N| <= 1e-6 |J|) only where no
- * other is violated; by the stacked method (reference), which keeps no
- * projectors, over |J|. */
+/* The decision of `decisions` that candidate qdot violates the most, or
+ * -1 when there is none: the violation over |J N| where free (the grown
+ * start: free_length, the distance the levels above the task leave it to
+ * be pulled back, the one an inclusion has to cover, in the candidate just
+ * walked; a task they leave no freedom, |J N| <= 1e-6 |J|, only where no
+ * other is violated), else over |J| (the moves, and the stacked method,
+ * which keeps no projectors). */
 static int most_violated(const sbik_solver_impl *s, const sbik_tree *tree, int n,
-                         uint32_t decisions, const sbik_real *qdot, int reference)
+                         uint32_t decisions, const sbik_real *qdot, int free)
 {
     int most = -1, most_free = 0;
     sbik_real largest = 0;
     for (int b = 0; b < tree->nenumerated; b++) {
         if (!((decisions >> b) & 1u)) continue;
-        sbik_real length = row_length(s, tree, n, b), free = length;
-        if (!reference) free = free_length(s, tree, n, b);
-        int is_free = free > SBIK_R(1e-6) * length;
-        sbik_real v = violation_size(s, tree, n, b, qdot, is_free ? free : length);
+        sbik_real length = row_length(s, tree, n, b), part = length;
+        if (free) part = free_length(s, tree, n, b);
+        int is_free = part > SBIK_R(1e-6) * length;
+        sbik_real v = violation_size(s, tree, n, b, qdot, is_free ? part : length);
         if (most < 0 || is_free > most_free || (is_free == most_free && v > largest)) {
             most = b;
             most_free = is_free;
@@ -525,7 +502,7 @@ static SBIK_ALWAYS_INLINE int search_try(prefix_walk *w, int n, search_state *ss
     ss->most_violated = -1;
     if (ss->growing) {
         uint32_t helped = walked_violations(tree, ss, mask) & ss->decides[ss->walks - 1];
-        ss->most_violated = most_violated(w->s, tree, n, helped, qdot, reference);
+        ss->most_violated = most_violated(w->s, tree, n, helped, qdot, !reference);
     }
     if (out->best.mask != mask) return 0;
     ss->current = mask;
@@ -565,12 +542,11 @@ static SBIK_ALWAYS_INLINE int search_move(prefix_walk *w, int n, search_state *s
     uint32_t current = ss->current;
     /* include an excluded task the current candidate violates, the one
      * violated the most first (a primal step) */
-    int order[SBIK_MAX_TASKS];
-    int count = search_order(s, tree, n, current_violations(s, tree, ss, out, errors),
-                             out->best_qdot, order);
-    for (int i = 0; i < count; i++) {
-        if (search_try(w, n, ss, current | ((uint32_t)1 << order[i]), lexicographic, errors,
-                       reference))
+    for (uint32_t left = current_violations(s, tree, ss, out, errors); left;) {
+        int b = most_violated(s, tree, n, left, out->best_qdot, 0);
+        if (b < 0) break;
+        left &= ~((uint32_t)1 << b);
+        if (search_try(w, n, ss, current | ((uint32_t)1 << b), lexicographic, errors, reference))
             return 1;
     }
     /* release an included task, the lowest-priority one first (each walk
