@@ -28,8 +28,11 @@
  *
  * The shared-prefix method builds projectors by reference §4's recursive form
  * (walk.h's "the shared-prefix method" says how it is made cheap), and a
- * candidate that restarts under a projector of rank 0 takes the previous
- * candidate's velocity and evaluation, which it shares; where a
+ * candidate whose decisions from its restart on cannot change its
+ * velocity (a projector of rank 0 there, or no level from there on with a
+ * velocity: walk.h's restart_shares) takes the previous candidate's
+ * velocity and evaluation, which it shares (report.walked counts the
+ * others; the trace and the choice still see every candidate); where a
  * singular value lies in the damped band (tol < s < eps) it is that form as
  * written, which differs from the stacked reference near singularities, as
  * reference §4 allows. The reference method (reference.c) is reference §4's
@@ -40,10 +43,10 @@
 /* Every candidate in order, each restarting from the state saved at the
  * level of its first changed decision: a candidate that restarts at l
  * agrees with the previous one above l, and the stack's entries below the
- * saved depth are those of its levels above l. One that restarts under a
- * projector of rank 0 adds nothing to the velocity there, so its velocity
- * is the previous candidate's, and so is its evaluation (only its mask
- * differs, which keep_if_best ranks). */
+ * saved depth are those of its levels above l. One whose levels from its
+ * restart on add nothing (restart_shares) has the previous candidate's
+ * velocity and evaluation (only its mask differs, which keep_if_best
+ * ranks). */
 static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_tree *tree, int n,
                                                sbik_outcome *out)
 {
@@ -54,8 +57,9 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
     for (uint32_t c = 0; c < count; c++) {
         int start = c > 0 ? sbik_tree_next(tree, c, &mask) : 0;
         sbik_level_state st = s->scratch.prefix.saved[start];
-        if (c == 0 || st.rank > 0) {
+        if (c == 0 || !restart_shares(&w, start, &st)) {
             walk_from(&w, n, start, mask, &st, 0, 0);
+            out->walked++;
             ev = evaluate_fast(s, n, w.plan, st.q);
         }
         keep_if_best(s, 1, n, mask, ev.key, ev.violated, st.q, ev.norm2, out);

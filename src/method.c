@@ -209,9 +209,10 @@ static SBIK_ALWAYS_INLINE void walk_tree(sbik_solver_impl *s, const sbik_tree *t
     for (uint32_t c = 0; c < count; c++) {
         int start = c > 0 ? sbik_tree_next(tree, c, &mask) : 0;
         sbik_level_state st = s->scratch.prefix.saved[start];
-        int shared = c > 0 && st.rank == 0;
+        int shared = c > 0 && restart_shares(&w, start, &st);
         if (!shared) {
             walk_from(&w, n, start, mask, &st, lexicographic, 0);
+            out->walked++;
             ev = evaluate_fast(s, n, w.plan, st.q);
         }
         consider_candidate(s, tree, 1, n, mask, ev, st.q, errors, shared, out);
@@ -318,6 +319,7 @@ static SBIK_ALWAYS_INLINE candidate_eval search_candidate(prefix_walk *w, int n,
     sbik_solver_impl *s = w->s;
     sbik_level_state st = s->scratch.prefix.saved[start];
     walk_from(w, n, start, mask, &st, lexicographic, 1);
+    w->out->walked++;
     candidate_eval ev = evaluate_fast(s, n, w->plan, st.q);
     consider_candidate(s, w->tree, 1, n, mask, ev, st.q, errors, 0, w->out);
     return ev;
@@ -517,6 +519,7 @@ static void reference_candidate(sbik_solver_impl *s, const sbik_tree *tree, uint
     sbik_real *N = s->scratch.reference.N, *stack = s->scratch.reference.stack;
     sbik_real *y = s->level_qdot[1], *W = s->scratch.reference.rows;
     int stacked = 0;
+    out->walked++;
     for (int i = 0; i < n; i++) qdot[i] = 0;
     for (int l = 0; l < tree->nlevels; l++) {
         if (!sbik_tree_includes(tree, l, mask)) continue;

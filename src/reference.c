@@ -19,6 +19,7 @@ static void consider(sbik_solver_impl *s, const sbik_tree *tree, uint32_t mask,
                      const sbik_real *qdot, sbik_outcome *out)
 {
     uint32_t key = 0, violated = 0;
+    out->walked++; /* (every candidate from scratch) */
     for (int i = 0; i < tree->nactive; i++) {
         int t = tree->active_task[i];
         sbik_real rate = (sbik_real)s->step_side[t] * sbik_vdot(s->n, s->task[t].J, qdot);

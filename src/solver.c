@@ -410,6 +410,7 @@ static void write_report(const sbik_solver_impl *s, const sbik_tree *tree, const
     report->mask = out->best.mask;
     report->enumerated = tree->nenumerated;
     report->candidates = out->candidates;
+    report->walked = out->walked;
     report->saturated = tree->nactive > tree->nenumerated;
     report->alpha = shaped->alpha;
     report->limiter = limit->kind;

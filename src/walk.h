@@ -1159,6 +1159,22 @@ static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint3
     }
 }
 
+/* Whether candidate c > 0, restarting at level start from the state st
+ * saved there, is the previous candidate's velocity and evaluation, which
+ * it then shares without a walk (only its mask differs): when no level
+ * from start on can add to the velocity, whatever is decided there. Under
+ * an orthogonal projector of rank 0 (the rows above span every joint)
+ * nothing below moves; at or below the last level with a velocity of its
+ * own (plan->live_end) no level moves and none needs a fold. The candidate
+ * before it agrees with it above start and met the same: its velocity is
+ * st's too. Of a run of candidates that share, the first (walked) has the
+ * smallest mask, so a tie goes as if every one were walked. */
+static SBIK_ALWAYS_INLINE int restart_shares(const prefix_walk *w, int start,
+                                             const sbik_level_state *st)
+{
+    return st->rank == 0 || start >= w->plan->live_end;
+}
+
 /* The counts 2..8 that the configuration specialises, as one list: X(N)
  * for each. A count that is not specialised is not compiled at all (the
  * preprocessor drops it, at every optimisation level: -O0 and coverage

@@ -123,6 +123,7 @@ static void compare_steps(int n, sbik_real qd[2][MAXN], const sbik_report rep[2]
     assert_int_equal(rep[0].included, rep[1].included);
     assert_int_equal(rep[0].violated, rep[1].violated);
     assert_int_equal(rep[0].candidates, rep[1].candidates);
+    assert_int_equal(rep[0].walked, rep[1].walked);
     assert_int_equal(rep[0].damped, rep[1].damped);
     assert_int_equal(rep[0].singular_met, rep[1].singular_met);
     assert_same_reals(1, &rep[0].min_singular, &rep[1].min_singular);
@@ -246,12 +247,14 @@ static void random_problem(test_rng *rng, int n, coverage *cov)
     compare_steps(n, qd, rep, log);
     cov->steps++;
     cov->damped += rep[0].damped;
+    /* a candidate whose velocity is not its predecessor's to the bit was
+     * walked: the walks are at least those, and at most every candidate */
+    int differs = log[0].count > 0;
     for (int c = 1; c < log[0].count; c++) {
-        if (!memcmp(log[0].qdot[c], log[0].qdot[c - 1], (size_t)n * sizeof(sbik_real))) {
-            cov->shared++;
-            break;
-        }
+        differs += memcmp(log[0].qdot[c], log[0].qdot[c - 1], (size_t)n * sizeof(sbik_real)) != 0;
     }
+    assert_true(rep[0].walked >= differs && rep[0].walked <= rep[0].candidates);
+    if (rep[0].walked < rep[0].candidates) cov->shared++;
 }
 
 static void test_specialised_walks_equal_the_generic_walk(void **state)
@@ -275,10 +278,85 @@ static void test_specialised_walks_equal_the_generic_walk(void **state)
 #endif
 }
 
+/*
+ * Candidates that differ only at and below the last level with a velocity
+ * of its own: a one-row equality task above two set-based tasks frozen in
+ * their bands (their velocities are zero, reference §3). Nothing below the
+ * equality task moves, so the four candidates are one velocity, the
+ * equality task's; the walk computes it once (report.walked 1 of 4), the
+ * trace still sees all four, and the choice is the reference method's,
+ * which builds each candidate from scratch: of four equal candidates the
+ * smallest mask, none.
+ */
+static void test_candidates_below_the_last_moving_level_share(void **state)
+{
+    (void)state;
+    const int n = 3;
+    static const sbik_real J_eq[3] = {1, 2, -1}, err = SBIK_R(0.05);
+    static const sbik_real rows[2][3] = {{0, 1, 0}, {1, 0, 1}};
+    sbik_real qd[2][MAXN];
+    sbik_report rep[2];
+    trace_log log[2];
+    for (int k = 0; k < 2; k++) {
+        sbik_settings p;
+        sbik_settings_default(&p);
+        p.safety = 0;
+        assert_int_equal(sbik_solver_init(&solvers[k], n, &p), SBIK_OK);
+        int id;
+        assert_int_equal(sbik_solver_add_task(&solvers[k],
+                                              &(sbik_task_spec){.kind = SBIK_TASK_EQUALITY,
+                                                                .rows = 1,
+                                                                .gain = 2},
+                                              &id),
+                         SBIK_OK);
+        assert_int_equal(sbik_solver_feed(&solvers[k], id, J_eq, &err, NULL), SBIK_OK);
+        for (int t = 0; t < 2; t++) {
+            sbik_task_spec sp = {.kind = SBIK_TASK_SET,
+                                 .rows = 1,
+                                 .gain = 1,
+                                 .min = -1,
+                                 .max = 1,
+                                 .amin = SBIK_R(-0.5),
+                                 .amax = SBIK_R(0.5),
+                                 .hyst = SBIK_R(0.2)};
+            assert_int_equal(sbik_solver_add_task(&solvers[k], &sp, &id), SBIK_OK);
+            /* in the band above amax, its side kept: frozen */
+            assert_int_equal(test_set_side(&solvers[k], id, 1), SBIK_OK);
+            assert_int_equal(sbik_solver_feed(&solvers[k], id, rows[t], &(sbik_real){SBIK_R(0.4)},
+                                              NULL),
+                             SBIK_OK);
+        }
+        if (k == 1) {
+            sbik_method_settings m;
+            sbik_method_settings_default(&m);
+            m.method = SBIK_METHOD_REFERENCE;
+            assert_int_equal(sbik_solver_enable_method(&solvers[k], &m), SBIK_OK);
+        }
+        log[k].count = 0;
+        assert_int_equal(sbik_solver_set_trace(&solvers[k], trace, &log[k]), SBIK_OK);
+        use_generic = 0;
+        assert_false(SBIK_FAILED(sbik_solver_step(&solvers[k], SBIK_R(0.001), qd[k], &rep[k])));
+    }
+    assert_int_equal(rep[0].enumerated, 2);
+    assert_int_equal(rep[0].candidates, 4);
+    assert_int_equal(log[0].count, 4);
+    assert_int_equal(rep[0].walked, 1);
+    assert_int_equal(rep[1].walked, 4); /* the reference method: every one from scratch */
+    for (int c = 1; c < 4; c++)
+        assert_memory_equal(log[0].qdot[c], log[0].qdot[0], (size_t)n * sizeof(sbik_real));
+    /* the equality task's own velocity, J^+ (gain err) */
+    double scale = 2 * (double)err / 6.0;
+    for (int j = 0; j < n; j++) assert_near((double)qd[0][j], scale * (double)J_eq[j], 1e3 * TEST_EPS);
+    assert_int_equal(rep[0].mask, rep[1].mask);
+    assert_int_equal(rep[0].mask, 0);
+    assert_vec_near(n, qd[0], qd[1], 1e3 * TEST_EPS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_specialised_walks_equal_the_generic_walk),
+        cmocka_unit_test(test_candidates_below_the_last_moving_level_share),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

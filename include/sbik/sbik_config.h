@@ -87,14 +87,25 @@
  * with the count as a constant, which unrolls its loops over the joints:
  * bit n set for n joints (2 <= n <= 8 and n <= SBIK_MAX_JOINTS are used).
  * Other counts take the generic walk; the results are the same to the bit.
- * Each count costs flash (docs/figures.md: about 7-9 KB on a Cortex-M4F;
- * 7 also brings the 3x7 instance of the row-space LQ, src/rowspace.c);
- * 0 keeps only the generic walk,
- * (1 << 6) only a 6-joint arm's. The default: the gym's planar arm (4) and
- * the Panda (7).
+ * Each count costs flash (docs/flash.md: about 7 KB on a Cortex-M4F for 4
+ * joints, 13 KB for 7, which also brings the 3x7 instance of the row-space
+ * LQ, src/rowspace.c); 0 keeps only the generic walk, (1 << 6) only a
+ * 6-joint arm's.
+ *
+ * The default is the count the configuration names: SBIK_MAX_JOINTS itself
+ * where it is 2..8 (a firmware sizes its limits to its robot, since they
+ * are its whole memory budget, and then carries that arm's walk and no
+ * other). A larger maximum names no count the walk can take as a constant
+ * (the default 12 is a host's general build: the tools, the gym and the
+ * benches, whose arms are the gym's planar 4 and the Panda's 7), so it
+ * keeps those two.
  */
 #ifndef SBIK_SPECIALISED_JOINTS
+#if SBIK_MAX_JOINTS >= 2 && SBIK_MAX_JOINTS <= 8
+#define SBIK_SPECIALISED_JOINTS (1 << SBIK_MAX_JOINTS)
+#else
 #define SBIK_SPECIALISED_JOINTS ((1 << 4) | (1 << 7))
+#endif
 #endif
 
 /* C99 compile-time assertion. */

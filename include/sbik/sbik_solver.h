@@ -204,6 +204,8 @@ typedef struct {
     uint32_t mask;          /* chosen candidate over the enumerated tasks */
     int enumerated;         /* min(k, K): active tasks enumerated */
     int candidates;         /* candidates evaluated: 2^enumerated, or those the search walked */
+    int walked;             /* of those, the ones whose velocity was computed; the others
+                             * were found identical to one computed before and share it */
     int saturated;          /* 1: more than K active tasks; the extras were included */
     sbik_real alpha;        /* reference §6 scale applied (1 when off) */
     sbik_limiter limiter;   /* what set alpha (SBIK_LIMIT_NONE when alpha = 1) */
