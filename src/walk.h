@@ -1040,6 +1040,39 @@ static SBIK_ALWAYS_INLINE void walk_level_lexicographic(prefix_walk *w, int n, i
     push_fold(s, n, l, row, f, st);
 }
 
+/* The fold of a one-row level whose row has one nonzero entry (a joint
+ * limit's, at row.at) under N = D, without forming its row: W = d_at J_at
+ * e_at and |W|^2 = (d_at J_at)^2, what level_rows and analyse_fold's closed
+ * form find (the row's other products are zeros, which add nothing to
+ * the sum); dropped, it folds nothing; with a gain of one, the exact fold
+ * zeroes d_at (push_fold's D). Returns 0, having done nothing, for a
+ * damped value: the general path takes it. */
+static SBIK_ALWAYS_INLINE int fold_joint_row(prefix_walk *w, int n, int l, sbik_real J_at,
+                                             sbik_vec_shape row, sbik_level_state *st)
+{
+    sbik_real x = st->d[row.at] * J_at, s2 = x * x;
+    const fold_limits *lim = &w->lim;
+    int dropped = !(s2 > lim->drop2);
+    if (!dropped && !(s2 >= lim->eps2 || lim->d.lambda_max == 0)) return 0;
+    if (s2 < w->seen.min_s2) w->seen.min_s2 = s2;
+    if (dropped) { /* (classify_gain) */
+        w->out->met.damped = 1;
+        return 1;
+    }
+    if (st->orthogonal && st->rank == 1) {
+        st->rank = 0; /* (walk_level) */
+        return 1;
+    }
+    sbik_prefix_scratch *fs = &w->s->scratch.prefix;
+    sbik_real *d = fs->diag[l + 1];
+    for (int i = 0; i < n; i++) d[i] = st->d[i];
+    d[row.at] = 0;
+    st->d = d;
+    st->rank -= 1;
+    update_cache(n, fs, l, 0, st);
+    return 1;
+}
+
 /* An included level: its velocity q + N y, then (when a later level
  * moves) its fold pushed. Under an orthogonal projector of rank 0 (the
  * rows above span every joint) the level and all below it have nothing
@@ -1072,6 +1105,9 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     if (!folds) return; /* nothing below moves: no fold needed */
     sbik_vec_shape row = plan->row_shape[l];
     int rows = task->rows;
+    if (rows == 1 && row.kind == SBIK_SHAPE_UNIT && st->depth == 0 && closed_form(1, n) &&
+        fold_joint_row(w, n, l, task->J[row.at], row, st))
+        return;
     sbik_real *slots = s->scratch.prefix.entry_u + st->depth * n;
     const sbik_real *W = level_rows(s, n, st, task, row, cached, slots);
     sbik_fold *f = &s->scratch.prefix.fold;
