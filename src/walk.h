@@ -1040,18 +1040,32 @@ static SBIK_ALWAYS_INLINE void walk_level_lexicographic(prefix_walk *w, int n, i
     push_fold(s, n, l, row, f, st);
 }
 
-/* The fold of a one-row level whose row has one nonzero entry (a joint
- * limit's, at row.at) under N = D, without forming its row: W = d_at J_at
- * e_at and |W|^2 = (d_at J_at)^2, what level_rows and analyse_fold's closed
- * form find (the row's other products are zeros, which add nothing to
- * the sum); dropped, it folds nothing; with a gain of one, the exact fold
- * zeroes d_at (push_fold's D). Returns 0, having done nothing, for a
- * damped value: the general path takes it. */
-static SBIK_ALWAYS_INLINE int fold_joint_row(prefix_walk *w, int n, int l, sbik_real J_at,
-                                             sbik_vec_shape row, sbik_level_state *st)
+/* The fold of a one-row level (the closed form: 1 < n) pushed straight
+ * onto st's stack, as analyse_fold and push_fold would push it but without
+ * the fold's record: W = J N into the stack's free entry (level_rows),
+ * |W|^2 = W . W, and where its gain is one the entry (W, 1 / |W|^2), or
+ * (rank 1 before it) the projector of rank 0 that walk_level would make.
+ * A row with one nonzero entry (a joint limit's, at row.at) under N = D
+ * is not formed: W = d_at J_at e_at, |W|^2 = (d_at J_at)^2 to the bit (the
+ * row's other products are zeros, which add nothing to the sum), and its
+ * exact fold zeroes d_at (push_fold's D). Dropped, the fold is empty.
+ * Returns 0 for a damped value, having changed nothing but the free
+ * entry: the general path then takes the level. */
+static SBIK_ALWAYS_INLINE int fold_one_row(prefix_walk *w, int n, int l,
+                                           const sbik_task_record *task, sbik_vec_shape row,
+                                           const sbik_real *cached, sbik_level_state *st)
 {
-    sbik_real x = st->d[row.at] * J_at, s2 = x * x;
+    sbik_prefix_scratch *fs = &w->s->scratch.prefix;
     const fold_limits *lim = &w->lim;
+    int joint = row.kind == SBIK_SHAPE_UNIT && st->depth == 0;
+    sbik_real *slot = fs->entry_u + st->depth * n, s2;
+    if (joint) {
+        sbik_real x = st->d[row.at] * task->J[row.at];
+        s2 = x * x;
+    } else {
+        level_rows(w->s, n, st, task, row, cached, slot);
+        s2 = sbik_vdot(n, slot, slot);
+    }
     int dropped = !(s2 > lim->drop2);
     if (!dropped && !(s2 >= lim->eps2 || lim->d.lambda_max == 0)) return 0;
     if (s2 < w->seen.min_s2) w->seen.min_s2 = s2;
@@ -1063,13 +1077,18 @@ static SBIK_ALWAYS_INLINE int fold_joint_row(prefix_walk *w, int n, int l, sbik_
         st->rank = 0; /* (walk_level) */
         return 1;
     }
-    sbik_prefix_scratch *fs = &w->s->scratch.prefix;
-    sbik_real *d = fs->diag[l + 1];
-    for (int i = 0; i < n; i++) d[i] = st->d[i];
-    d[row.at] = 0;
-    st->d = d;
-    st->rank -= 1;
-    update_cache(n, fs, l, 0, st);
+    int m0 = st->depth;
+    if (joint) {
+        sbik_real *d = fs->diag[l + 1];
+        for (int i = 0; i < n; i++) d[i] = st->d[i];
+        d[row.at] = 0;
+        st->d = d;
+    } else {
+        fs->entry_c[m0] = 1 / s2;
+        st->depth++;
+    }
+    if (st->orthogonal) st->rank -= 1;
+    update_cache(n, fs, l, m0, st);
     return 1;
 }
 
@@ -1105,9 +1124,7 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     if (!folds) return; /* nothing below moves: no fold needed */
     sbik_vec_shape row = plan->row_shape[l];
     int rows = task->rows;
-    if (rows == 1 && row.kind == SBIK_SHAPE_UNIT && st->depth == 0 && closed_form(1, n) &&
-        fold_joint_row(w, n, l, task->J[row.at], row, st))
-        return;
+    if (rows == 1 && closed_form(1, n) && fold_one_row(w, n, l, task, row, cached, st)) return;
     sbik_real *slots = s->scratch.prefix.entry_u + st->depth * n;
     const sbik_real *W = level_rows(s, n, st, task, row, cached, slots);
     sbik_fold *f = &s->scratch.prefix.fold;
