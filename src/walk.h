@@ -1092,6 +1092,47 @@ static SBIK_ALWAYS_INLINE int fold_one_row(prefix_walk *w, int n, int l,
     return 1;
 }
 
+/* The fold of a two-row level (the closed form: 2 < n) pushed straight
+ * onto st's stack where both of its values have a gain of one, as
+ * analyse_fold and push_fold would push it: the rows W = J N into the
+ * stack's two free entries, turned orthogonal there (orthogonalise_rows),
+ * the entries (u_j, 1 / |u_j|^2) of the rows not dropped, or (as many as
+ * the rank before it) the projector of rank 0 that walk_level would make.
+ * Returns 0 where a value is damped, having changed nothing but the free
+ * entries: the general path then takes the level. */
+static SBIK_ALWAYS_INLINE int fold_two_rows(prefix_walk *w, int n, int l,
+                                            const sbik_task_record *task, sbik_vec_shape row,
+                                            const sbik_real *cached, sbik_level_state *st)
+{
+    sbik_prefix_scratch *fs = &w->s->scratch.prefix;
+    const fold_limits *lim = &w->lim;
+    int m0 = st->depth;
+    sbik_real *slots = fs->entry_u + m0 * n, a2, b2;
+    level_rows(w->s, n, st, task, row, cached, slots);
+    orthogonalise_rows(n, slots, slots + n, &a2, &b2, NULL);
+    int one = lim->d.lambda_max == 0, keep_a = a2 > lim->drop2, keep_b = b2 > lim->drop2;
+    if ((keep_a && !(one || a2 >= lim->eps2)) || (keep_b && !(one || b2 >= lim->eps2))) return 0;
+    if (a2 < w->seen.min_s2) w->seen.min_s2 = a2;
+    if (b2 < w->seen.min_s2) w->seen.min_s2 = b2;
+    int kept = keep_a + keep_b;
+    if (kept < 2) w->out->met.damped = 1; /* (classify_gain) */
+    if (st->orthogonal && kept == st->rank) {
+        st->rank = 0; /* (walk_level) */
+        return 1;
+    }
+    if (kept == 0) return 1;
+    if (!keep_a) { /* (push_fold: the direction into the first free entry) */
+        SBIK_UNROLL
+        for (int i = 0; i < n; i++) slots[i] = slots[n + i];
+    }
+    fs->entry_c[m0] = 1 / (keep_a ? a2 : b2);
+    if (kept == 2) fs->entry_c[m0 + 1] = 1 / b2;
+    st->depth += kept;
+    if (st->orthogonal) st->rank -= kept;
+    update_cache(n, fs, l, m0, st);
+    return 1;
+}
+
 /* An included level: its velocity q + N y, then (when a later level
  * moves) its fold pushed. Under an orthogonal projector of rank 0 (the
  * rows above span every joint) the level and all below it have nothing
@@ -1125,6 +1166,7 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     sbik_vec_shape row = plan->row_shape[l];
     int rows = task->rows;
     if (rows == 1 && closed_form(1, n) && fold_one_row(w, n, l, task, row, cached, st)) return;
+    if (rows == 2 && closed_form(2, n) && fold_two_rows(w, n, l, task, row, cached, st)) return;
     sbik_real *slots = s->scratch.prefix.entry_u + st->depth * n;
     const sbik_real *W = level_rows(s, n, st, task, row, cached, slots);
     sbik_fold *f = &s->scratch.prefix.fold;
