@@ -570,7 +570,7 @@ typedef struct sbik_outcome_s {
     uint32_t keep_violated;
     const sbik_real *keep_qdot;
     int candidates;
-    int walked; /* candidates whose velocity was computed, not shared */
+    int walked;   /* candidates whose velocity was computed, not shared */
     sbik_met met; /* the singular values met, with the tasks' own (solver.c) */
     int aborted;  /* the trace re-initialised the solver: stop */
     /* the bounded search stopped at its budget (method.c) */

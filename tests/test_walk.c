@@ -303,11 +303,10 @@ static void test_candidates_below_the_last_moving_level_share(void **state)
         p.safety = 0;
         assert_int_equal(sbik_solver_init(&solvers[k], n, &p), SBIK_OK);
         int id;
-        assert_int_equal(sbik_solver_add_task(&solvers[k],
-                                              &(sbik_task_spec){.kind = SBIK_TASK_EQUALITY,
-                                                                .rows = 1,
-                                                                .gain = 2},
-                                              &id),
+        assert_int_equal(sbik_solver_add_task(
+                             &solvers[k],
+                             &(sbik_task_spec){.kind = SBIK_TASK_EQUALITY, .rows = 1, .gain = 2},
+                             &id),
                          SBIK_OK);
         assert_int_equal(sbik_solver_feed(&solvers[k], id, J_eq, &err, NULL), SBIK_OK);
         for (int t = 0; t < 2; t++) {
@@ -322,9 +321,9 @@ static void test_candidates_below_the_last_moving_level_share(void **state)
             assert_int_equal(sbik_solver_add_task(&solvers[k], &sp, &id), SBIK_OK);
             /* in the band above amax, its side kept: frozen */
             assert_int_equal(test_set_side(&solvers[k], id, 1), SBIK_OK);
-            assert_int_equal(sbik_solver_feed(&solvers[k], id, rows[t], &(sbik_real){SBIK_R(0.4)},
-                                              NULL),
-                             SBIK_OK);
+            assert_int_equal(
+                sbik_solver_feed(&solvers[k], id, rows[t], &(sbik_real){SBIK_R(0.4)}, NULL),
+                SBIK_OK);
         }
         if (k == 1) {
             sbik_method_settings m;
@@ -346,7 +345,8 @@ static void test_candidates_below_the_last_moving_level_share(void **state)
         assert_memory_equal(log[0].qdot[c], log[0].qdot[0], (size_t)n * sizeof(sbik_real));
     /* the equality task's own velocity, J^+ (gain err) */
     double scale = 2 * (double)err / 6.0;
-    for (int j = 0; j < n; j++) assert_near((double)qd[0][j], scale * (double)J_eq[j], 1e3 * TEST_EPS);
+    for (int j = 0; j < n; j++)
+        assert_near((double)qd[0][j], scale * (double)J_eq[j], 1e3 * TEST_EPS);
     assert_int_equal(rep[0].mask, rep[1].mask);
     assert_int_equal(rep[0].mask, 0);
     assert_vec_near(n, qd[0], qd[1], 1e3 * TEST_EPS);
