@@ -11,6 +11,8 @@
  *   SBIK_FLATTEN        every call inside inlined into it, the function
  *                       itself out of line: an instance of the walk for a
  *                       constant joint count (enumerate.c)
+ *   SBIK_IS_CONSTANT    whether a value is a constant once inlined: the
+ *                       fast paths of a walk for a constant joint count
  *   SBIK_UNROLL         the next loop unrolled completely where its count
  *                       is a small constant (the joint count of such an
  *                       instance, a 3x7 LQ's rows): GCC's -O2 unrolls a
@@ -48,6 +50,15 @@
 #define SBIK_UNROLL _Pragma("GCC unroll 8")
 #else
 #define SBIK_UNROLL
+#endif
+
+/* Whether n is a constant where the compiler sees it (inside a walk for a
+ * constant joint count, once inlined): code worth its flash only there.
+ * 0 without GCC's builtin, and at -O0. */
+#if defined(__GNUC__)
+#define SBIK_IS_CONSTANT(n) __builtin_constant_p(n)
+#else
+#define SBIK_IS_CONSTANT(n) 0
 #endif
 
 #define SBIK_SPECIALISES(N) ((N) <= SBIK_MAX_JOINTS && ((SBIK_SPECIALISED_JOINTS >> (N)) & 1))

@@ -77,7 +77,10 @@ static SBIK_ALWAYS_INLINE void walk_candidates(sbik_solver_impl *s, const sbik_t
  * SBIK_SPECIALISED_JOINTS (sbik_config.h), with every helper it calls
  * inlined into it (flatten): the loops over the joints unroll and their
  * counters, tests and index arithmetic go away, which on a small arm is
- * most of what a step costs beside its arithmetic. The arithmetic, and so
+ * most of what a step costs beside its arithmetic; and a one- or two-row
+ * level's fold is pushed without its record (walk.h's fold_one_row,
+ * fold_two_rows: SBIK_IS_CONSTANT), which the generic walk leaves to the
+ * general path, to keep its flash. The arithmetic, and so
  * every result, is the same to the bit (tests/test_walk.c). Each count
  * costs flash (docs/figures.md); other counts take walk_candidates with n read at
  * run time. Chosen here, once per step. The loops marked SBIK_UNROLL are

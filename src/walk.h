@@ -1165,8 +1165,13 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     if (!folds) return; /* nothing below moves: no fold needed */
     sbik_vec_shape row = plan->row_shape[l];
     int rows = task->rows;
-    if (rows == 1 && closed_form(1, n) && fold_one_row(w, n, l, task, row, cached, st)) return;
-    if (rows == 2 && closed_form(2, n) && fold_two_rows(w, n, l, task, row, cached, st)) return;
+    /* (in a walk for a constant joint count: the generic walk keeps to
+     * the general path, which is smaller, and tests/test_walk.c checks
+     * the two against each other to the bit) */
+    if (SBIK_IS_CONSTANT(n)) {
+        if (rows == 1 && closed_form(1, n) && fold_one_row(w, n, l, task, row, cached, st)) return;
+        if (rows == 2 && closed_form(2, n) && fold_two_rows(w, n, l, task, row, cached, st)) return;
+    }
     sbik_real *slots = s->scratch.prefix.entry_u + st->depth * n;
     const sbik_real *W = level_rows(s, n, st, task, row, cached, slots);
     sbik_fold *f = &s->scratch.prefix.fold;

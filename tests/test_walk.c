@@ -5,7 +5,11 @@
  * path of the walk: joint-limit rows (coordinate projectors), dense rows,
  * near-parallel rows (damped folds, general projectors), more rows than
  * joints (rank-0 projectors, whose candidates share a velocity), frozen
- * and pushed-back tasks.
+ * and pushed-back tasks. The walk for a constant count also takes the
+ * one- and two-row closed forms by their fast paths (walk.h's fold_one_row
+ * and fold_two_rows, which push a fold without its record), the generic
+ * walk by the general path: the comparison checks the one against the
+ * other.
  *
  * (Bit for bit in a build that does not contract a * b + c across
  * statements; see SBIK_FP_CONTRACT below for one that does.)
