@@ -12,7 +12,7 @@ BENCH_WIDE_BUILD ?= $(BUILD)/bench-wide
 BENCH_WIDE_FLAGS := -DSBIK_MAX_JOINTS=30 -DSBIK_MAX_TASKS=24
 BENCH_ARGS ?=
 
-TOOL_EXTRA_bench = $(GYM_ARM) tools/gym/panda.c tools/gym/clutter.c $(CAPSULES) tools/gym/run.c tools/gym/panda_run.c tools/gym/csv.c
+TOOL_EXTRA_bench = $(GYM_ARM) tools/gym/panda.c tools/gym/clutter.c tools/gym/clutter_run.c $(CAPSULES) tools/gym/run.c tools/gym/panda_run.c tools/gym/csv.c
 TEST_EXTRA_test_bench_scenarios = tools/bench/scenarios.c $(GYM_ARM)
 TEST_EXTRA_test_equivalence = $(GYM_ARM)
 TEST_EXTRA_test_warm = tools/bench/panda_pinv.c tools/gym/panda.c $(GYM_ARM)

@@ -6,6 +6,7 @@
 #include "search_rows.h"
 #include "../gym/run.h"
 #include "../gym/panda_run.h"
+#include "../gym/clutter_run.h"
 #include "shape67.h"
 
 static sbik_solver tree_solver, search_solver;
@@ -49,7 +50,17 @@ static int compare_row(int n, bench_search_agreement *out)
     out->more_violations += bits(rs.violated) > bits(rt.violated);
     out->budget_hit += rs.budget_hit;
     out->candidates += rs.candidates;
-    if (bits(rt.active) > out->most_active) out->most_active = bits(rt.active);
+    out->tree_candidates += rt.candidates;
+    int active = bits(rt.active);
+    if (active > out->most_active) {
+        out->most_active = active;
+        out->worst_rows = out->worst_candidates = out->worst_tree_candidates = 0;
+    }
+    if (active == out->most_active) {
+        out->worst_rows++;
+        out->worst_candidates += rs.candidates;
+        out->worst_tree_candidates += rt.candidates;
+    }
     return 0;
 }
 
@@ -161,12 +172,15 @@ int bench_search_random(int count, int max_set, const sbik_method_settings *tree
     return 0;
 }
 
-/* ---- the gym's and the Panda's recorded runs ---- */
+/* ---- the gym's, the Panda's and the clutter scenario's recorded runs ---- */
+
+typedef enum { RECORDED_GYM, RECORDED_PANDA, RECORDED_CLUTTER } recorded_kind;
 
 typedef struct {
-    int panda;
+    recorded_kind kind;
     gym_trace gym;
     panda_trace arm;
+    clutter_trace clutter;
     sbik_chain chain;
 } recorded;
 
@@ -196,6 +210,19 @@ static sbik_status panda_rows_feed(void *ctx, sbik_solver *s, long k)
     return panda_feed(&r->arm.world, &r->chain, s, r->arm.row[k].q, r->arm.row[k].t);
 }
 
+static sbik_status clutter_rows_setup(void *ctx, sbik_solver *s)
+{
+    recorded *r = (recorded *)ctx;
+    clutter_world w;
+    return clutter_setup(&w, &r->chain, s, r->clutter.world.mode);
+}
+
+static sbik_status clutter_rows_feed(void *ctx, sbik_solver *s, long k)
+{
+    recorded *r = (recorded *)ctx;
+    return clutter_prepare(&r->clutter.world, &r->chain, s, r->clutter.row[k].q, k);
+}
+
 int bench_gym_rows(int mode, int block, const sbik_method_settings *tree, bench_rows *rows)
 {
     recorded *r = calloc(1, sizeof *r);
@@ -219,7 +246,7 @@ int bench_panda_rows(int mode, const sbik_method_settings *tree, bench_rows *row
 {
     recorded *r = calloc(1, sizeof *r);
     if (!r) return 1;
-    r->panda = 1;
+    r->kind = RECORDED_PANDA;
     sbik_status st = panda_run_with((gym_mode)mode, PANDA_STEPS, tree, &r->arm);
     if (SBIK_FAILED(st)) {
         free(r);
@@ -234,12 +261,33 @@ int bench_panda_rows(int mode, const sbik_method_settings *tree, bench_rows *row
     return 0;
 }
 
+int bench_clutter_rows(int mode, const sbik_method_settings *tree, bench_rows *rows)
+{
+    recorded *r = calloc(1, sizeof *r);
+    if (!r) return 1;
+    r->kind = RECORDED_CLUTTER;
+    sbik_status st = clutter_run_with((gym_mode)mode, CLUTTER_STEPS, tree, &r->clutter);
+    if (SBIK_FAILED(st)) {
+        free(r);
+        fprintf(stderr, "sbik-bench: clutter run: %s\n", sbik_status_str(st));
+        return 1;
+    }
+    rows->name = "clutter";
+    rows->rows = r->clutter.rows;
+    rows->ctx = r;
+    rows->setup = clutter_rows_setup;
+    rows->feed = clutter_rows_feed;
+    return 0;
+}
+
 void bench_rows_free(bench_rows *rows)
 {
     recorded *r = (recorded *)rows->ctx;
     if (!r) return;
-    if (r->panda) {
+    if (r->kind == RECORDED_PANDA) {
         panda_trace_free(&r->arm);
+    } else if (r->kind == RECORDED_CLUTTER) {
+        clutter_trace_free(&r->clutter);
     } else {
         gym_trace_free(&r->gym);
     }
@@ -295,13 +343,20 @@ int bench_shape67_rows(int k, long periods, bench_rows *rows)
 
 /* ---- the table ---- */
 
+static double per_row(long total, long rows)
+{
+    return rows ? (double)total / (double)rows : 0.0;
+}
+
 static void print_agreement(const char *what, const bench_search_agreement *a)
 {
     printf("  %-26s %6ld rows, %6ld searched (at most %2d active), %6.2f %% the tree's, %5ld "
-           "more violations, %5ld at the budget, %.1f candidates/row\n",
-           what, a->rows, a->searched, a->most_active,
-           a->rows ? 100.0 * (double)a->agree / (double)a->rows : 0.0, a->more_violations,
-           a->budget_hit, a->rows ? (double)a->candidates / (double)a->rows : 0.0);
+           "more violations, %5ld at the budget, %.1f candidates/row (the tree %.1f; %.1f and "
+           "%.1f over the %ld rows with %d)\n",
+           what, a->rows, a->searched, a->most_active, 100.0 * per_row(a->agree, a->rows),
+           a->more_violations, a->budget_hit, per_row(a->candidates, a->rows),
+           per_row(a->tree_candidates, a->rows), per_row(a->worst_candidates, a->worst_rows),
+           per_row(a->worst_tree_candidates, a->worst_rows), a->worst_rows, a->most_active);
 }
 
 int bench_search_table(void)
@@ -316,9 +371,10 @@ int bench_search_table(void)
         }
         printf("# bounded search against the tree, %s rules\n",
                rules == 0 ? "lexicographic (lexicographic, errors)" : "the paper's (nsb, norm)");
-        bench_rows gym, block, panda, shape;
+        bench_rows gym, block, panda, shape, clutter;
         if (bench_gym_rows(1, 0, &tree, &gym) || bench_gym_rows(1, 1, &tree, &block) ||
-            bench_panda_rows(1, &tree, &panda) || bench_shape67_rows(8, 2000, &shape))
+            bench_panda_rows(1, &tree, &panda) || bench_shape67_rows(8, 2000, &shape) ||
+            bench_clutter_rows(1, &tree, &clutter))
             return 1;
         for (size_t b = 0;
              b < sizeof budgets / sizeof budgets[0] && budgets[b] <= SBIK_SEARCH_BUDGET; b++) {
@@ -340,10 +396,14 @@ int bench_search_table(void)
             search.search_above = tree.search_above;
             if (bench_search_rows(&shape, &tree, &search, &a)) return 1;
             print_agreement("shape67 k = 8 path, warm", &a);
+            /* clutter: 3 to 8 active, above the default threshold from 5 */
+            if (bench_search_rows(&clutter, &tree, &search, &a)) return 1;
+            print_agreement("clutter safe, warm", &a);
         }
         bench_rows_free(&gym);
         bench_rows_free(&block);
         bench_rows_free(&panda);
+        bench_rows_free(&clutter);
         free(shape.ctx);
     }
     return 0;

@@ -8,9 +8,8 @@
  * A scenario is given by its rows: a setup of a solver (its tasks and
  * settings, the method stage's taken after it) and a feed of row k (the
  * tasks' data at that row: the state of a recorded run). The gym's and
- * the Panda's runs are given here (bench_gym_rows, bench_panda_rows); the
- * clutter scenario of issue 21 is one bench_rows and one call of
- * bench_search_rows when it lands.
+ * the Panda's and the clutter scenario's runs are given here
+ * (bench_gym_rows, bench_panda_rows, bench_clutter_rows).
  */
 #ifndef SBIK_BENCH_SEARCH_ROWS_H
 #define SBIK_BENCH_SEARCH_ROWS_H
@@ -32,7 +31,10 @@ typedef struct {
     long more_violations; /* rows where it violated more tasks than the tree's answer */
     long budget_hit;      /* rows where it stopped at its budget */
     long candidates;      /* candidates the search walked, all rows */
+    long tree_candidates; /* and the tree */
     int most_active;      /* the most active set tasks of a row */
+    long worst_rows;      /* rows with that many */
+    long worst_candidates, worst_tree_candidates; /* the search's and the tree's over them */
 } bench_search_agreement;
 
 /* The rows of rows by tree (the method stage's settings, an exhaustive
@@ -52,6 +54,11 @@ int bench_search_random(int count, int max_set, const sbik_method_settings *tree
  * bench_rows_free. */
 int bench_gym_rows(int mode, int block, const sbik_method_settings *tree, bench_rows *rows);
 int bench_panda_rows(int mode, const sbik_method_settings *tree, bench_rows *rows);
+/* The clutter scenario's (docs/clutter.md; mode safe or smooth): row k's
+ * feed is clutter_prepare's at the recorded q, so the schedule's switches
+ * (orientation off and on, the cone tightened) act on each solver at their
+ * period: the rows must be fed in order from 0, as bench_search_rows does. */
+int bench_clutter_rows(int mode, const sbik_method_settings *tree, bench_rows *rows);
 /* The 7-joint shape with k active set tasks along a smooth path of
  * periods rows (free its ctx). */
 int bench_shape67_rows(int k, long periods, bench_rows *rows);

@@ -19,7 +19,8 @@ static int write_figures(const void *tr, const char *dir)
     return clutter_write_figures(tr, dir);
 }
 
-int clutter_main(gym_mode mode, const char *csv, const char *summary, const char *svg)
+int clutter_main(gym_mode mode, const sbik_method_settings *method, const char *csv,
+                 const char *summary, const char *svg)
 {
     static const gym_output_writers writers = {write_csv, print_summary, write_figures};
     clutter_trace tr;
@@ -28,7 +29,7 @@ int clutter_main(gym_mode mode, const char *csv, const char *summary, const char
         fprintf(stderr, "sbik-gym: the clutter scenario runs in --mode safe or smooth\n");
         return 2;
     }
-    sbik_status st = clutter_run(mode, CLUTTER_STEPS, &tr);
+    sbik_status st = clutter_run_with(mode, CLUTTER_STEPS, method, &tr);
     if (SBIK_FAILED(st)) {
         fprintf(stderr, "sbik-gym: setup failed: %s\n", sbik_status_str(st));
         return 1;

@@ -9,12 +9,23 @@
 
 sbik_status clutter_run(gym_mode mode, long steps, clutter_trace *tr)
 {
+    return clutter_run_with(mode, steps, NULL, tr);
+}
+
+sbik_status clutter_run_with(gym_mode mode, long steps, const sbik_method_settings *method,
+                             clutter_trace *tr)
+{
     sbik_solver *s = malloc(sizeof *s);
     sbik_chain *c = malloc(sizeof *c);
     sbik_real q[CLUTTER_DOF];
     memset(tr, 0, sizeof *tr);
     tr->row = calloc((size_t)(steps + 1), sizeof *tr->row);
     sbik_status st = s && c && tr->row ? clutter_setup(&tr->world, c, s, mode) : SBIK_ERR_SIZE;
+    if (!SBIK_FAILED(st) && method) {
+        st = sbik_solver_enable_method(s, method);
+        tr->has_method = 1;
+        tr->method = *method;
+    }
     if (SBIK_FAILED(st)) {
         free(tr->row);
         tr->row = NULL;
@@ -34,8 +45,11 @@ sbik_status clutter_run(gym_mode mode, long steps, clutter_trace *tr)
         r->status = clutter_period(&tr->world, c, s, q, k, r->qd, &rep);
         r->active = rep.active;
         r->included = SBIK_FAILED(r->status) ? 0 : rep.included;
+        r->violated = SBIK_FAILED(r->status) ? 0 : rep.violated;
         r->candidates = rep.candidates;
         r->saturated = rep.saturated;
+        r->searched = rep.searched;
+        r->budget_hit = rep.budget_hit;
         r->alpha = SBIK_FAILED(r->status) ? 0 : rep.alpha;
         sbik_integrate(CLUTTER_DOF, CLUTTER_DT, r->qd, q);
     }
@@ -152,6 +166,8 @@ void clutter_summarize(const clutter_trace *tr, clutter_summary *sum)
         if ((double)r->alpha < sum->alpha_min) sum->alpha_min = (double)r->alpha;
         cand += r->candidates;
         if (r->candidates > sum->candidates_max) sum->candidates_max = r->candidates;
+        sum->searched_rows += r->searched;
+        sum->budget_rows += r->searched && r->budget_hit;
         if (SBIK_FAILED(r->status))
             sum->bad_steps++;
         else if (r->status != SBIK_OK)
@@ -172,6 +188,7 @@ int clutter_print_summary(FILE *f, const clutter_trace *tr, const clutter_summar
     fprintf(f, "sbik-gym: scenario clutter, mode %s, %ld rows (%.3f s, dt %g s), K = %d\n",
             gym_mode_name(w->mode), tr->rows, tr->rows > 0 ? (double)tr->row[tr->rows - 1].t : 0.0,
             (double)CLUTTER_DT, SBIK_MAX_ENUMERATED);
+    if (tr->has_method) gym_print_method(f, &tr->method);
     fprintf(f,
             "  active set-based    max %d (%ld rows, the first at t = %.3f s); %ld rows with 5 or"
             " more, longest stretch %.3f-%.3f s\n",
@@ -193,6 +210,11 @@ int clutter_print_summary(FILE *f, const clutter_trace *tr, const clutter_summar
     fprintf(f, "  step safety         alpha min %.4f\n", sum->alpha_min);
     fprintf(f, "  candidates/step     mean %.3f, max %d\n", sum->candidates_mean,
             sum->candidates_max);
+    if (tr->has_method && tr->method.search == SBIK_SEARCH_BOUNDED)
+        fprintf(f,
+                "  bounded search      %ld rows searched (more than %d active), %ld of them"
+                " stopped at the budget\n",
+                sum->searched_rows, tr->method.search_above, sum->budget_rows);
     fprintf(f, "  set-based tasks     %-12s %8s %8s %10s %9s %10s\n", "task", "active", "chosen",
             "margin", "at (s)", "violated");
     for (int i = 0; i < CLUTTER_SET_TASKS; i++)

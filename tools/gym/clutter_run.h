@@ -23,13 +23,17 @@ typedef struct {
     sbik_real qd[CLUTTER_DOF];
     clutter_state st; /* at (q_k, t_k) */
     uint32_t active, included;
+    uint32_t violated; /* active tasks the chosen candidate does not keep valid */
     int candidates, saturated;
+    int searched, budget_hit; /* the bounded search decided the row; stopped at its budget */
     sbik_real alpha;
     sbik_status status;
 } clutter_row;
 
 typedef struct {
     clutter_world world;
+    int has_method;              /* the run took method (clutter_run_with) */
+    sbik_method_settings method; /* the method stage's settings */
     long rows;
     clutter_row *row; /* owned: clutter_trace_free */
 } clutter_trace;
@@ -37,6 +41,10 @@ typedef struct {
 /* Run rows 0..steps (CLUTTER_STEPS: the whole run). SBIK_ERR_SIZE when out
  * of memory; a failed step is recorded and the run goes on. */
 sbik_status clutter_run(gym_mode mode, long steps, clutter_trace *tr);
+/* The same with the method stage's settings (NULL: the paper's method),
+ * enabled after the scenario's setup (docs/method.md's clutter section). */
+sbik_status clutter_run_with(gym_mode mode, long steps, const sbik_method_settings *method,
+                             clutter_trace *tr);
 void clutter_trace_free(clutter_trace *tr);
 
 int clutter_write_csv(FILE *f, const clutter_trace *tr);
@@ -66,6 +74,7 @@ typedef struct {
     double alpha_min;
     int candidates_max;
     double candidates_mean;
+    long searched_rows, budget_rows; /* rows the search decided; of them, stopped at the budget */
     long bad_steps, warn_steps;
     int all_ok;
 } clutter_summary;

@@ -157,11 +157,7 @@ int main(int argc, char **argv)
     }
 
     if (panda) return panda_main(mode, has_method ? &method : NULL, csv, summary, svg);
-    if (clutter && has_method) {
-        fprintf(stderr, "sbik-gym: the clutter scenario runs the paper's method only\n");
-        return 2;
-    }
-    if (clutter) return clutter_main(mode, csv, summary, svg);
+    if (clutter) return clutter_main(mode, has_method ? &method : NULL, csv, summary, svg);
     st = gym_run_with(sc, mode, has_method ? &method : NULL, &tr);
     if (SBIK_FAILED(st)) {
         fprintf(stderr, "sbik-gym: setup failed: %s\n", sbik_status_str(st));

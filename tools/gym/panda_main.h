@@ -11,6 +11,7 @@ int panda_main(gym_mode mode, const sbik_method_settings *method, const char *cs
 
 /* The same for the clutter scenario (clutter_main.c, docs/clutter.md):
  * modes safe and smooth; any other mode exits 2. */
-int clutter_main(gym_mode mode, const char *csv, const char *summary, const char *svg);
+int clutter_main(gym_mode mode, const sbik_method_settings *method, const char *csv,
+                 const char *summary, const char *svg);
 
 #endif /* SBIK_GYM_PANDA_MAIN_H */
