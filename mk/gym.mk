@@ -54,3 +54,5 @@ TEST_EXTRA_test_figures = $(GYM_SRC) $(PANDA_SRC) tools/gym/panda_figures.c
 CLUTTER_SRC = tools/gym/clutter.c tools/gym/clutter_run.c $(CAPSULES) $(PANDA_SRC)
 TEST_EXTRA_test_clutter = $(CLUTTER_SRC) tools/gym/clutter_figures.c tools/gym/svg.c \
                           tools/gym/figures.c tools/gym/run.c
+# ... and under issue 20's method stage (docs/method.md's clutter section).
+TEST_EXTRA_test_clutter_method = $(CLUTTER_SRC)

@@ -4,7 +4,10 @@
  * every row (the cone's old bound while the tightened one settles), and
  * the instruction count of every period (its switch, the chain update,
  * every feed, the step): the median over the run and over the periods
- * with the most set-based tasks active, and the largest.
+ * with the most set-based tasks active, and the largest. And the run's
+ * worst period under issue 20's bounded search (default budget) against
+ * the whole tree, both rule sets, from the state the run has there (no
+ * run before it, so that the cycles mode times it too: docs/method.md).
  */
 #include <math.h>
 #include <stdio.h>
@@ -99,9 +102,90 @@ static void clutter_run_measured(void)
            SBIK_MAX_ENUMERATED, (unsigned long)worst_median);
 }
 
+/*
+ * The safe run's first period with eight set-based tasks active (row 5065,
+ * t = 5.065 s: joint 6, table, board, wall, self, forearm, hand, cone) and
+ * the one before it, as the double build's run has them (the CSV of
+ * `build/sbik-gym --scenario clutter --mode safe`): the arm's q, inputs of
+ * the measurement. Period 5064 warms the solver (the search starts from
+ * the previous period's choice), period 5065 is counted.
+ */
+#define WORST_K 5065L
+static const double worst_q[2][CLUTTER_DOF] = {
+    {-0.11631328928522404, 0.47042529190713445, 0.10645420273004086, -1.557535203214331,
+     -0.058317314540225137, 3.4525029575839907, 0.789554068478447},
+    {-0.11622736112930644, 0.46968445278647275, 0.10634585636036156, -1.5585634117947547,
+     -0.057934664133089897, 3.4525029280081507, 0.78944252117889757}};
+
+#define PERIOD_BUDGET 168000u
+
+static sbik_method_settings worst_rules(int lexicographic, int budget)
+{
+    sbik_method_settings set;
+    sbik_method_settings_default(&set);
+    if (lexicographic) {
+        set.composition = SBIK_COMPOSITION_LEXICOGRAPHIC;
+        set.selection = SBIK_SELECTION_ERRORS;
+    }
+    if (budget > 0) {
+        set.search = SBIK_SEARCH_BOUNDED;
+        set.budget = budget;
+    }
+    return set;
+}
+
+/* Period WORST_K by the rules (budget 0: the whole tree), warm from period
+ * WORST_K - 1; its instructions under window. */
+static unsigned long worst_period(const char *window, int lexicographic, int budget)
+{
+    sbik_real q[CLUTTER_DOF], qd[CLUTTER_DOF];
+    sbik_report rep;
+    period_call call = {qd, &rep, SBIK_OK};
+    for (int i = 0; i < CLUTTER_DOF; i++) q[i] = (sbik_real)worst_q[0][i];
+    CHECK_EQ(clutter_scene_at(&scene, solver, GYM_MODE_SAFE, WORST_K - 1, q), SBIK_OK);
+    sbik_method_settings set = worst_rules(lexicographic, budget);
+    CHECK_EQ(sbik_solver_enable_method(solver, &set), SBIK_OK);
+    CHECK(!SBIK_FAILED(clutter_scene_next(&scene, solver, qd, &rep)));
+    for (int i = 0; i < CLUTTER_DOF; i++) scene.q[i] = (sbik_real)worst_q[1][i];
+    const measure_count c = measure_run(window, period_thunk, &call);
+    CHECK(!SBIK_FAILED(call.status));
+    CHECK(sbik_all_finite(CLUTTER_DOF, qd));
+    CHECK_EQ(__builtin_popcount(rep.active), 8);
+    CHECK_EQ(rep.searched, budget > 0);
+    if (budget > 0) CHECK(rep.candidates <= budget);
+    printf("measure: clutter %s (%s, %d candidates%s): %lu instructions%s\n", window,
+           budget > 0 ? "search" : "tree", rep.candidates, rep.budget_hit ? ", budget hit" : "",
+           (unsigned long)c.instructions, c.instructions <= PERIOD_BUDGET ? "" : " (over 168000)");
+    return (unsigned long)c.instructions;
+}
+
+/* The worst period at the default budget and by the tree, both rule sets. */
+static void clutter_worst_periods(void)
+{
+    static const char *const rule_name[2] = {"nsb", "lex"};
+    sbik_method_settings def;
+    sbik_method_settings_default(&def);
+    for (int lex = 0; lex < 2; lex++) {
+        char window[2][48];
+        snprintf(window[0], sizeof window[0], "method-search-clutter-worst-%s", rule_name[lex]);
+        snprintf(window[1], sizeof window[1], "method-tree-clutter-worst-%s", rule_name[lex]);
+        unsigned long search = worst_period(window[0], lex, def.budget);
+        unsigned long tree = worst_period(window[1], lex, 0);
+        printf("measure: method clutter-worst %s: search / tree %.3f (budget %d)\n", rule_name[lex],
+               (double)search / (double)tree, def.budget);
+    }
+}
+
 void suite_clutter(void)
 {
-    /* it has no window of the cycles mode (make target-cycles): not run there */
+#if SBIK_MAX_ENUMERATED >= 8
+    check_run("clutter: the worst period, the bounded search against the tree",
+              clutter_worst_periods);
+#else
+    check_skip("clutter: the worst period, the bounded search against the tree", "needs K >= 8");
+#endif
+    /* the whole run has no window of the cycles mode (make target-cycles):
+     * not run there */
     if (measure_cycles_mode()) {
         check_skip("clutter", "no window of the cycles mode");
         return;

@@ -414,6 +414,21 @@ sbik_status clutter_scene_start(clutter_scene *sc, sbik_solver *s, gym_mode mode
     return st;
 }
 
+sbik_status clutter_scene_at(clutter_scene *sc, sbik_solver *s, gym_mode mode, long k,
+                             const sbik_real q[CLUTTER_DOF])
+{
+    static const long switches[3] = {CLUTTER_K_ORIENT_OFF, CLUTTER_K_ORIENT_ON, CLUTTER_K_TIGHTEN};
+    if (k < 0 || k > CLUTTER_STEPS) return SBIK_ERR_PARAM;
+    sbik_status st = clutter_scene_start(sc, s, mode);
+    /* each switch acts in clutter_prepare at its own period (its feeds are
+     * replaced by period k's) */
+    for (int i = 0; i < 3 && st == SBIK_OK; i++)
+        if (switches[i] < k) st = clutter_prepare(&sc->world, &sc->chain, s, sc->q, switches[i]);
+    memcpy(sc->q, q, sizeof sc->q);
+    sc->k = k;
+    return st;
+}
+
 sbik_status clutter_scene_next(clutter_scene *sc, sbik_solver *s, sbik_real qdot[CLUTTER_DOF],
                                sbik_report *report)
 {

@@ -170,6 +170,13 @@ typedef struct {
 } clutter_scene;
 
 sbik_status clutter_scene_start(clutter_scene *sc, sbik_solver *s, gym_mode mode);
+/* The scene set up in mode as a run has it at period k with the arm at q
+ * (a state recorded from a run): the schedule's switches of the periods
+ * before k applied to s, sc->q = q, sc->k = k; next runs period k. For a
+ * measurement of one period without the run before it (the target's
+ * cycles mode). SBIK_ERR_PARAM for k outside 0..CLUTTER_STEPS. */
+sbik_status clutter_scene_at(clutter_scene *sc, sbik_solver *s, gym_mode mode, long k,
+                             const sbik_real q[CLUTTER_DOF]);
 sbik_status clutter_scene_next(clutter_scene *sc, sbik_solver *s, sbik_real qdot[CLUTTER_DOF],
                                sbik_report *report);
 

@@ -46,6 +46,7 @@ sbik_status clutter_run_with(gym_mode mode, long steps, const sbik_method_settin
         r->active = rep.active;
         r->included = SBIK_FAILED(r->status) ? 0 : rep.included;
         r->violated = SBIK_FAILED(r->status) ? 0 : rep.violated;
+        r->lost = SBIK_FAILED(r->status) ? 0 : rep.lost;
         r->candidates = rep.candidates;
         r->saturated = rep.saturated;
         r->searched = rep.searched;

@@ -24,6 +24,7 @@ typedef struct {
     clutter_state st; /* at (q_k, t_k) */
     uint32_t active, included;
     uint32_t violated; /* active tasks the chosen candidate does not keep valid */
+    uint32_t lost;     /* tasks whose bound the command was predicted to cross (sbik_report) */
     int candidates, saturated;
     int searched, budget_hit; /* the bounded search decided the row; stopped at its budget */
     sbik_real alpha;
