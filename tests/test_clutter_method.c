@@ -211,7 +211,9 @@ static void print_agreement(const char *what, const agreement *a)
            a->optimum_rows);
 }
 
-/* The lexicographic tree's own run: every row, every bound kept. */
+/* The lexicographic tree's own run: every row stepped and finite, a bound
+ * crossed only where a step let its task go; in the double build every
+ * bound kept (the float build lets the cone go: docs/method.md). */
 static void test_tree_run_keeps_every_bound(void **state)
 {
     (void)state;
@@ -221,16 +223,19 @@ static void test_tree_run_keeps_every_bound(void **state)
     long steps = TEST_COUNT(CLUTTER_STEPS, 3000);
     assert_int_equal(clutter_run_with(GYM_MODE_SAFE, steps, &set, &tr), SBIK_OK);
     check_rows(&tr);
+    long broken = check_let_go(&tr);
     clutter_summarize(&tr, &sum);
-    for (int t = 0; t < CLUTTER_SET_TASKS; t++)
-        if (sum.violations[t])
-            fail_msg("the tree's run left %s's bound in %ld rows", clutter_task_name(t),
-                     sum.violations[t]);
-    assert_true(sum.all_ok);
     for (long k = 0; k < tr.rows; k++) assert_int_equal(tr.row[k].searched, 0);
-    printf("clutter, lexicographic tree, own run: %ld rows, most active %d (%ld rows), every "
-           "bound kept\n",
-           tr.rows, sum.active_max, sum.active_max_rows);
+    printf("clutter, lexicographic tree, own run: %ld rows, most active %d (%ld rows), %ld rows "
+           "outside a bound (cone %ld), each after a step that let its task go\n",
+           tr.rows, sum.active_max, sum.active_max_rows, broken, sum.violations[CLUTTER_TASK_CONE]);
+    if (TEST_EPS < 1e-10) {
+        for (int t = 0; t < CLUTTER_SET_TASKS; t++)
+            if (sum.violations[t])
+                fail_msg("the tree's run left %s's bound in %ld rows", clutter_task_name(t),
+                         sum.violations[t]);
+        assert_true(sum.all_ok);
+    }
     clutter_trace_free(&tr);
 }
 
