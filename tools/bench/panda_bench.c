@@ -97,6 +97,7 @@ int clutter_bench_run(int worst, double *samples, long cap, long *count, int *ca
      * active: one pass to count them, the timed pass keeps those */
     for (int pass = worst ? 0 : 1; pass < 2; pass++) {
         sbik_status st = clutter_scene_start(&clutter_sc, &clutter_solver, GYM_MODE_SAFE);
+        if (!SBIK_FAILED(st)) st = bench_method_apply(&clutter_solver, SBIK_METHOD_SHARED_PREFIX);
         if (SBIK_FAILED(st)) return failed(name, st);
         *count = 0;
         *candidates = 0;

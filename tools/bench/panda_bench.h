@@ -18,8 +18,9 @@ int panda_bench_once(void);
 /* The clutter scenario's whole periods (tools/gym/clutter.h, safe mode):
  * clutter-typical (worst 0) every period of the run, clutter-worst (1) the
  * periods of the same run with the most set-based tasks active (a first,
- * untimed pass finds how many). Samples in ns (cap >= CLUTTER_STEPS + 1),
- * their count, the most candidates met. */
+ * untimed pass finds how many), with the command line's method stage
+ * (--composition, --select, --search). Samples in ns (cap >= CLUTTER_STEPS
+ * + 1), their count, the most candidates met. */
 int clutter_bench_run(int worst, double *samples, long cap, long *count, int *candidates);
 
 #endif /* SBIK_BENCH_PANDA_BENCH_H */
