@@ -178,18 +178,18 @@ static void clutter_worst_periods(void)
 
 void suite_clutter(void)
 {
+    /* the whole run has no window of the cycles mode (make target-cycles):
+     * not run there */
+    if (measure_cycles_mode()) {
+        check_skip("clutter", "no window of the cycles mode");
+    } else {
+        check_run("clutter: the whole safe run keeps its bounds, every period counted",
+                  clutter_run_measured);
+    }
 #if SBIK_MAX_ENUMERATED >= 8
     check_run("clutter: the worst period, the bounded search against the tree",
               clutter_worst_periods);
 #else
     check_skip("clutter: the worst period, the bounded search against the tree", "needs K >= 8");
 #endif
-    /* the whole run has no window of the cycles mode (make target-cycles):
-     * not run there */
-    if (measure_cycles_mode()) {
-        check_skip("clutter", "no window of the cycles mode");
-        return;
-    }
-    check_run("clutter: the whole safe run keeps its bounds, every period counted",
-              clutter_run_measured);
 }
