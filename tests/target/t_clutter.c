@@ -102,6 +102,7 @@ static void clutter_run_measured(void)
            SBIK_MAX_ENUMERATED, (unsigned long)worst_median);
 }
 
+#if SBIK_MAX_ENUMERATED >= 8
 /*
  * The safe run's first period with eight set-based tasks active (row 5065,
  * t = 5.065 s: joint 6, table, board, wall, self, forearm, hand, cone) and
@@ -175,6 +176,8 @@ static void clutter_worst_periods(void)
                (double)search / (double)tree, def.budget);
     }
 }
+
+#endif /* SBIK_MAX_ENUMERATED >= 8: the tree of the eight */
 
 void suite_clutter(void)
 {

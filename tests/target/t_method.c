@@ -21,6 +21,8 @@
 #include "../../tools/bench/panda_scene.h"
 #include "../../tools/bench/scenarios.h"
 
+/* (the image at a K below 6 runs none of it: make target-panda-k) */
+#if SBIK_MAX_ENUMERATED >= 6 && SBIK_MAX_TASKS >= 14
 static sbik_solver *const solver = &target_solvers[0];
 static shape67_scene shape;
 static panda_scene panda;
@@ -154,6 +156,8 @@ static void search_periods(void)
         }
     }
 }
+
+#endif
 
 void suite_method(void)
 {
