@@ -3,7 +3,8 @@
  * exits 0 and names every option and scenario (every tool of tools/, and
  * every "--option" its own sources spell); an unknown option or
  * scenario exits 2 with a message naming it; sbik-rt exits 3 when its
- * watchdog stopped the loop and its replay line says so. Runs the built
+ * watchdog stopped the loop and its replay line says so; sbik-gym runs
+ * the clutter scenario under the method stage's options. Runs the built
  * binaries of $SBIK_BUILD (make check sets it; skipped without it).
  */
 #define _POSIX_C_SOURCE 200809L
@@ -192,6 +193,29 @@ static void test_unknown_options_and_scenarios_exit_2_naming_them(void **state)
     }
 }
 
+/* The clutter scenario takes --composition, --select and --search N like
+ * the other scenarios (docs/method.md's clutter section): the summary names
+ * the method, and a search the rows it decided; its modes stay safe and
+ * smooth. (Two whole runs of 6,001 periods: about 0.5 s natively.) */
+static void test_gym_clutter_runs_under_the_method_stage(void **state)
+{
+    (void)state;
+    need_build();
+    int rc = run_tool("sbik-gym", "--scenario clutter --mode safe --composition lexicographic "
+                                  "--select errors --search 8 --summary - --no-csv");
+    if (rc != 0) fail_msg("exit %d:\n%s", rc, out);
+    assert_non_null(strstr(out, "composition lexicographic, select errors, search 8"));
+    assert_non_null(strstr(out, "bounded search"));
+    rc = run_tool("sbik-gym", "--scenario clutter --mode safe --composition lexicographic "
+                              "--select errors --search 0 --summary - --no-csv");
+    if (rc != 0) fail_msg("exit %d:\n%s", rc, out);
+    assert_non_null(strstr(out, "composition lexicographic, select errors, search 0"));
+    assert_null(strstr(out, "bounded search"));
+    rc = run_tool("sbik-gym", "--scenario clutter --mode paper --composition lexicographic "
+                              "--no-csv");
+    if (rc != 2 || !strstr(out, "smooth")) fail_msg("--mode paper: exit %d:\n%s", rc, out);
+}
+
 /* Every cycle busy for 2 ms against a 1 ms period: two overruns in a row
  * trip a watchdog of 2 at the second cycle. */
 static void test_rt_watchdog_stop_exits_3_and_replay_says_why(void **state)
@@ -218,6 +242,7 @@ int main(void)
         cmocka_unit_test(test_every_tool_help_lists_every_option_of_its_sources),
         cmocka_unit_test(test_unknown_options_and_scenarios_exit_2_naming_them),
         cmocka_unit_test(test_rt_watchdog_stop_exits_3_and_replay_says_why),
+        cmocka_unit_test(test_gym_clutter_runs_under_the_method_stage),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
