@@ -12,242 +12,9 @@
  * composition at run time, one test per level, where enumerate.c's is
  * compiled for the paper's composition alone.
  */
-#include "walk.h"
+#include "method_walk.h"
 #include "method_internal.h"
 #include "check.h"
-
-/* ---- selection by task errors (reference §5.1) ---- */
-
-/* Each level's kind, target and width on the grid, once per step: an
- * equality task's target is ||sigma_dot_ref||, an active set task's is
- * side sigma_dot_ref (0 for a held one, whose reference is 0). */
-static void plan_errors(sbik_solver_impl *s, const sbik_tree *tree)
-{
-    sbik_method_scratch *m = &s->stage;
-    m->levels = tree->nlevels;
-    for (int l = 0; l < tree->nlevels; l++) {
-        int t = tree->level_task[l];
-        const sbik_task_record *task = &s->task[t];
-        sbik_real target;
-        m->inequality[l] = task->kind == SBIK_KIND_SET;
-        m->unit[l] = -1;
-        if (m->inequality[l]) {
-            target = (sbik_real)s->step_side[t] * s->sigma_ref[t][0];
-            int nonzero = 0;
-            for (int i = 0; i < s->n; i++) {
-                if (task->J[i] == 0) continue;
-                nonzero++;
-                m->unit[l] = i;
-            }
-            if (nonzero != 1) m->unit[l] = -1;
-        } else {
-            target = sbik_norm(task->rows, s->sigma_ref[t]);
-        }
-        m->target[l] = target;
-        m->width[l] = sbik_error_width(target, s->rules.grid);
-        m->inv_width[l] = 1 / m->width[l];
-    }
-}
-
-/* ||x|| of rows values, scaled where the plain sum of squares would
- * overflow (a residual of an extreme input: reference §7.1). */
-static sbik_real residual_norm(int rows, const sbik_real *x)
-{
-    sbik_real sum = 0;
-    for (int i = 0; i < rows; i++) sum += x[i] * x[i];
-    return sum <= SBIK_REAL_MAX ? sbik_sqrt(sum) : sbik_norm(rows, x);
-}
-
-/* Level l's error for candidate qdot (reference §5.1): an active set
- * task's violation of its target, an equality task's residual (a set
- * task's row of one nonzero, a joint limit's, in one product: m->unit). */
-static SBIK_ALWAYS_INLINE sbik_real level_error(const sbik_solver_impl *s, const sbik_tree *tree,
-                                                int n, int l, const sbik_real *qdot)
-{
-    const sbik_method_scratch *m = &s->stage;
-    int t = tree->level_task[l];
-    const sbik_task_record *task = &s->task[t];
-    if (m->inequality[l]) {
-        int u = m->unit[l];
-        sbik_real rate = u >= 0 ? task->J[u] * qdot[u] : sbik_vdot(n, task->J, qdot);
-        sbik_real over = (sbik_real)s->step_side[t] * rate - m->target[l];
-        return over > 0 ? over : (over <= 0 ? 0 : over); /* (a NaN stays) */
-    }
-    sbik_real r[SBIK_MAX_TASK_ROWS];
-    for (int i = 0; i < task->rows; i++)
-        r[i] = sbik_vdot(n, task->J + i * n, qdot) - s->sigma_ref[t][i];
-    return residual_norm(task->rows, r);
-}
-
-/* The errors of candidate qdot from level `from` on, into s->stage.error. */
-static SBIK_ALWAYS_INLINE void errors_from(sbik_solver_impl *s, const sbik_tree *tree, int n,
-                                           int from, const sbik_real *qdot)
-{
-    for (int l = from; l < tree->nlevels; l++) s->stage.error[l] = level_error(s, tree, n, l, qdot);
-}
-
-/* Whether the candidate qdot (norm2, mask) ranks before the best by
- * reference §5.1 (sbik_errors_better's order), its errors computed level
- * by level until the first cell that differs from the best's: *computed
- * the levels whose errors are in s->stage.error. */
-static SBIK_ALWAYS_INLINE int errors_before_best(sbik_solver_impl *s, const sbik_tree *tree, int n,
-                                                 const sbik_real *qdot, sbik_real norm2,
-                                                 uint32_t mask, const sbik_outcome *out,
-                                                 int *computed)
-{
-    sbik_method_scratch *m = &s->stage;
-    for (int l = 0; l < m->levels; l++) {
-        sbik_real e = level_error(s, tree, n, l, qdot);
-        m->error[l] = e;
-        *computed = l + 1;
-        sbik_real c = sbik_cell_at(e, m->inv_width[l]);
-        if (c != m->best_cell[l]) {
-            if (c > m->best_cell[l]) m->lost_at = l;
-            return c < m->best_cell[l];
-        }
-    }
-    return sbik_errors_tie_before(norm2, mask, out->best.norm2, out->best.mask);
-}
-
-/* reference §5.1: keep_if_best by the errors rule for candidate qdot. */
-/* shared: the velocity is the previous candidate's (a restart under a
- * projector of rank 0), whose mask is smaller: it cannot rank before the
- * best, and its errors are the previous candidate's. */
-static SBIK_ALWAYS_INLINE void keep_by_errors(sbik_solver_impl *s, const sbik_tree *tree,
-                                              int walking, int n, uint32_t mask, uint32_t key,
-                                              uint32_t violated, const sbik_real *qdot,
-                                              sbik_real norm2, int shared, sbik_outcome *out)
-{
-    sbik_method_scratch *m = &s->stage;
-    out->candidates++;
-    if (s->trace) {
-        s->trace(s->trace_user, mask, n, qdot, sbik_sqrt(norm2), violated);
-        if (!s->stepping) {
-            out->aborted = 1;
-            if (walking) abandon_step(s);
-        }
-    }
-    int keep = out->keep_wanted && mask == out->keep_mask; /* the previous choice */
-    m->lost_at = -1;
-    if (shared && !keep) return;
-    int computed = 0, before = !shared;
-    if (out->have_best && before)
-        before = errors_before_best(s, tree, n, qdot, norm2, mask, out, &computed);
-    if (!before && !keep) return;
-    errors_from(s, tree, n, computed, qdot);
-    if (keep) {
-        out->have_keep = 1;
-        out->keep.key = key;
-        out->keep.norm2 = norm2;
-        out->keep.mask = mask;
-        out->keep_violated = violated;
-        memcpy(s->kept_qdot, qdot, (size_t)n * sizeof *qdot);
-        memcpy(m->keep_error, m->error, (size_t)m->levels * sizeof *m->error);
-        out->keep_qdot = s->kept_qdot;
-    }
-    if (!before) return;
-    out->have_best = 1;
-    out->best.key = key;
-    out->best.norm2 = norm2;
-    out->best.mask = mask;
-    out->best_violated = violated;
-    for (int l = 0; l < m->levels; l++) {
-        m->best_error[l] = m->error[l];
-        m->best_cell[l] = sbik_cell_at(m->error[l], m->inv_width[l]);
-    }
-    memcpy(s->best_qdot, qdot, (size_t)n * sizeof *qdot);
-    out->best_qdot = s->best_qdot;
-}
-
-/*
- * Selection continuity under the errors rule (reference §11.2): the
- * previous choice is kept while no set task is worse on the grid and each
- * equality task's error is within c of its reference's norm (plus a cell)
- * of the best's.
- */
-static int errors_keep_close(const sbik_solver_impl *s, const sbik_outcome *out, sbik_real c)
-{
-    const sbik_method_scratch *m = &s->stage;
-    (void)out;
-    for (int l = 0; l < m->levels; l++) {
-        if (m->inequality[l]) {
-            if (sbik_cell_at(m->keep_error[l], m->inv_width[l]) > m->best_cell[l]) return 0;
-        } else if (!(m->keep_error[l] <= m->best_error[l] + c * m->target[l] + m->width[l])) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
-/* The candidate qdot (its violations and norm in ev) ranked by the step's
- * rule; errors: by reference §5.1, else §5. */
-static SBIK_ALWAYS_INLINE void consider_candidate(sbik_solver_impl *s, const sbik_tree *tree,
-                                                  int walking, int n, uint32_t mask,
-                                                  candidate_eval ev, const sbik_real *qdot,
-                                                  int errors, int shared, sbik_outcome *out)
-{
-    if (errors) {
-        keep_by_errors(s, tree, walking, n, mask, ev.key, ev.violated, qdot, ev.norm2, shared, out);
-    } else {
-        keep_if_best(s, walking, n, mask, ev.key, ev.violated, qdot, ev.norm2, out);
-    }
-}
-
-/* ---- the shared-prefix method ---- */
-
-/* Every candidate of the tree in order (enumerate.c's walk_candidates),
- * by the step's composition. */
-static SBIK_ALWAYS_INLINE void walk_tree(sbik_solver_impl *s, const sbik_tree *tree, int n,
-                                         sbik_outcome *out)
-{
-    int lexicographic = s->rules.composition == SBIK_COMPOSE_LEXICOGRAPHIC;
-    int errors = s->rules.selection == SBIK_SELECT_BY_ERRORS;
-    prefix_walk w;
-    start_walk(s, tree, n, out, &w, lexicographic);
-    uint32_t count = (uint32_t)1 << tree->nenumerated, mask = 0;
-    candidate_eval ev = {0, 0, 0};
-    for (uint32_t c = 0; c < count; c++) {
-        int start = c > 0 ? sbik_tree_next(tree, c, &mask) : 0;
-        sbik_level_state st = s->scratch.prefix.saved[start];
-        int shared = c > 0 && st.rank == 0;
-        if (!shared) {
-            walk_from(&w, n, start, mask, &st, lexicographic, 0);
-            ev = evaluate_fast(s, n, w.plan, st.q);
-        }
-        consider_candidate(s, tree, 1, n, mask, ev, st.q, errors, shared, out);
-    }
-    finish_smallest(s, &w.seen, out);
-    sbik_real min_sv = sbik_sqrt(w.seen.min_s2);
-    if (min_sv < out->met.min_singular) out->met.min_singular = min_sv;
-}
-
-/* The instances for the joint counts of SBIK_SPECIALISED_JOINTS (walk.h,
- * as enumerate.c's), and the generic one in a frame of its own. */
-#define SBIK_METHOD_WALK_FOR(N)                                                          \
-    static SBIK_FLATTEN void method_walk_##N(sbik_solver_impl *s, const sbik_tree *tree, \
-                                             sbik_outcome *out)                          \
-    {                                                                                    \
-        walk_tree(s, tree, N, out);                                                      \
-    }
-SBIK_EACH_SPECIALISED(SBIK_METHOD_WALK_FOR)
-
-static SBIK_NOINLINE void method_walk_generic(sbik_solver_impl *s, const sbik_tree *tree,
-                                              sbik_outcome *out)
-{
-    walk_tree(s, tree, s->n, out);
-}
-
-#define SBIK_METHOD_WALK_CASE(N) \
-    case N: method_walk_##N(s, tree, out); return;
-
-static void walk_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
-{
-    switch (s->n) {
-        SBIK_EACH_SPECIALISED(SBIK_METHOD_WALK_CASE)
-    default: break;
-    }
-    method_walk_generic(s, tree, out);
-}
 
 /* (the search's instances, after its definition below) */
 static void search_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
@@ -315,12 +82,11 @@ static SBIK_ALWAYS_INLINE candidate_eval search_candidate(prefix_walk *w, int n,
                                                           uint32_t mask, int lexicographic,
                                                           int errors)
 {
-    sbik_solver_impl *s = w->s;
-    sbik_level_state st = s->scratch.prefix.saved[start];
-    walk_from(w, n, start, mask, &st, lexicographic, 1);
-    candidate_eval ev = evaluate_fast(s, n, w->plan, st.q);
-    consider_candidate(s, w->tree, 1, n, mask, ev, st.q, errors, 0, w->out);
-    return ev;
+    /* (method_walk.c's instance for the step's joint count and rules) */
+    (void)n;
+    (void)lexicographic;
+    (void)errors;
+    return sbik_method_walk_one(w, start, mask);
 }
 
 /* Evaluate mask, walked from the first decision at which it differs from
@@ -569,8 +335,7 @@ static candidate_eval reference_consider(sbik_solver_impl *s, const sbik_tree *t
             ev.violated |= (uint32_t)1 << t;
         }
     }
-    int errors = s->rules.selection == SBIK_SELECT_BY_ERRORS;
-    consider_candidate(s, tree, 0, s->n, mask, ev, qdot, errors, 0, out);
+    sbik_method_consider(s, tree, mask, ev, qdot, out);
     return ev;
 }
 
@@ -586,30 +351,12 @@ static SBIK_NOINLINE void walk_reference(sbik_solver_impl *s, const sbik_tree *t
     }
 }
 
-#define SBIK_SEARCH_FOR(N)                                                          \
-    static SBIK_FLATTEN void search_##N(sbik_solver_impl *s, const sbik_tree *tree, \
-                                        sbik_outcome *out)                          \
-    {                                                                               \
-        search_walk(s, tree, N, out, 0);                                            \
-    }
-SBIK_EACH_SPECIALISED(SBIK_SEARCH_FOR)
-
-static SBIK_NOINLINE void search_generic(sbik_solver_impl *s, const sbik_tree *tree,
-                                         sbik_outcome *out)
+/* The search's instances: its moves once, each candidate's walk
+ * method_walk.c's for the step's joint count. */
+static SBIK_NOINLINE void search_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree,
+                                               sbik_outcome *out)
 {
     search_walk(s, tree, s->n, out, 0);
-}
-
-#define SBIK_SEARCH_CASE(N) \
-    case N: search_##N(s, tree, out); return;
-
-static void search_shared_prefix(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
-{
-    switch (s->n) {
-        SBIK_EACH_SPECIALISED(SBIK_SEARCH_CASE)
-    default: break;
-    }
-    search_generic(s, tree, out);
 }
 
 static SBIK_NOINLINE void search_reference(sbik_solver_impl *s, const sbik_tree *tree,
@@ -623,8 +370,7 @@ static SBIK_NOINLINE void search_reference(sbik_solver_impl *s, const sbik_tree 
 static void method_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out)
 {
     if (s->rules.selection == SBIK_SELECT_BY_ERRORS) {
-        plan_errors(s, tree);
-        out->keep_close = errors_keep_close;
+        sbik_method_plan_errors(s, tree, out);
     }
     int reference = s->rules.method == SBIK_METHOD_REFERENCE;
     if (tree->searched) {
@@ -636,7 +382,7 @@ static void method_enumerate(sbik_solver_impl *s, const sbik_tree *tree, sbik_ou
     } else if (reference) {
         walk_reference(s, tree, out);
     } else {
-        walk_shared_prefix(s, tree, out);
+        sbik_method_walk_tree(s, tree, out);
     }
 }
 

@@ -15,6 +15,12 @@
 /* method_internal.h */
 #define sbik_method_apply SBIK_SCALAR_NAME(method_apply)
 
+/* method_walk.h */
+#define sbik_method_plan_errors SBIK_SCALAR_NAME(method_plan_errors)
+#define sbik_method_walk_tree SBIK_SCALAR_NAME(method_walk_tree)
+#define sbik_method_walk_one SBIK_SCALAR_NAME(method_walk_one)
+#define sbik_method_consider SBIK_SCALAR_NAME(method_consider)
+
 /* solver_internal.h */
 #define sbik_enumerate SBIK_SCALAR_NAME(enumerate)
 #define sbik_reference_install SBIK_SCALAR_NAME(reference_install)
