@@ -6,12 +6,14 @@
 #                  limits, one set task, one 2-row equality task, step
 #   planar+STAGE   the same with one optional stage enabled (motion, warm,
 #                  method, blocked): the difference is what enabling it costs
+#                  (method: issue 20's stage, lexicographic with the search)
 #   panda          tools/flash/panda.c, SBIK_MAX_JOINTS=7: the chain from
 #                  its emitted table, joint limits, a clearance, position
 #                  and orientation, step
+#   panda+method   the same with issue 20's method stage (7 joints)
 # It fails when a program that never enables a stage links any byte of it
-# (motion.o, warm.o, reference.o, blocked.o), or the planar user any of the
-# chain.
+# (motion.o, warm.o, reference.o, method.o, method_walk.o, blocked.o), or
+# the planar user any of the chain.
 FLASH_DIR := build/flash
 FLASH_LINK := $(ARM_FLAGS) -specs=nosys.specs -Wl,--gc-sections
 FLASH_CFLAGS = -std=c99 -O2 $(WARN) -Werror $(ARM_REAL) $(ARM_FLAGS) -ffunction-sections \
@@ -19,8 +21,8 @@ FLASH_CFLAGS = -std=c99 -O2 $(WARN) -Werror $(ARM_REAL) $(ARM_FLAGS) -ffunction-
 FLASH_LIMITS_planar = $(GYM_LIMITS)
 FLASH_LIMITS_panda := -DSBIK_MAX_JOINTS=7
 FLASH_STAGES := motion warm method blocked
-FLASH_NEVER_planar := motion.o warm.o reference.o blocked.o chain.o chain_tasks.o chain_text.o decimal.o
-FLASH_NEVER_panda := motion.o warm.o reference.o blocked.o chain_text.o decimal.o
+FLASH_NEVER_planar := motion.o warm.o reference.o method.o method_walk.o blocked.o chain.o chain_tasks.o chain_text.o decimal.o
+FLASH_NEVER_panda := motion.o warm.o reference.o method.o method_walk.o blocked.o chain_text.o decimal.o
 
 .PHONY: flash
 flash: build/sbik-kin
@@ -40,11 +42,14 @@ flash: build/sbik-kin
 	for s in $(FLASH_STAGES); do S=$$(echo $$s | tr a-z A-Z); \
 	  link planar+$$s tools/flash/planar.c "$(FLASH_LIMITS_planar) -DFLASH_STAGE_$$S" planar; done; \
 	link panda "tools/flash/panda.c $(FLASH_DIR)/panda/panda_table.c" '$(FLASH_LIMITS_panda)' panda; \
+	link panda+method "tools/flash/panda.c $(FLASH_DIR)/panda/panda_table.c" \
+	  "$(FLASH_LIMITS_panda) -DFLASH_STAGE_METHOD" panda; \
+	pbase=$$(awk '$$1 == "total" { print $$2 }' $(FLASH_DIR)/panda.bytes); \
 	base=$$(awk '$$1 == "total" { print $$2 }' $(FLASH_DIR)/planar.bytes); \
 	printf '%-16s %8s %8s  %s\n' profile bytes added 'largest members'; \
-	for p in planar $(addprefix planar+,$(FLASH_STAGES)) panda; do \
+	for p in planar $(addprefix planar+,$(FLASH_STAGES)) panda panda+method; do \
 	  t=$$(awk '$$1 == "total" { print $$2 }' $(FLASH_DIR)/$$p.bytes); \
-	  case $$p in planar+*) add=$$((t - base));; *) add=-;; esac; \
+	  case $$p in planar+*) add=$$((t - base));; panda+*) add=$$((t - pbase));; *) add=-;; esac; \
 	  top=$$(grep -v '^total' $(FLASH_DIR)/$$p.bytes | sort -k2 -n -r | head -4 | awk '{ printf "%s %s, ", $$1, $$2 }'); \
 	  printf '%-16s %8s %8s  %s\n' $$p $$t $$add "$${top%, }"; \
 	done; \

@@ -3,6 +3,9 @@
  * (sbik-kin --emit-c, no parser), its joint limits, the hand's position and
  * orientation, a clearance from one obstacle, stepped once per period.
  * Built for the Cortex-M4F with 7 joints and linked with --gc-sections.
+ * FLASH_STAGE_METHOD enables issue 20's method stage on top (the
+ * lexicographic mode with the bounded search), whose walk is specialised
+ * for 7 joints here (and for 4, which the configuration specialises too).
  */
 #include <math.h>
 
@@ -40,6 +43,14 @@ int main(void)
     failed |= sbik_solver_add_task(&solver, &clearance, &away) != SBIK_OK;
     failed |= sbik_solver_add_task(&solver, &position, &at) != SBIK_OK;
     failed |= sbik_solver_add_task(&solver, &orientation, &facing) != SBIK_OK;
+#if defined(FLASH_STAGE_METHOD)
+    sbik_method_settings method;
+    sbik_method_settings_default(&method);
+    method.composition = SBIK_COMPOSITION_LEXICOGRAPHIC;
+    method.selection = SBIK_SELECTION_ERRORS;
+    method.search = SBIK_SEARCH_BOUNDED;
+    failed |= sbik_solver_enable_method(&solver, &method) != SBIK_OK;
+#endif
     for (;;) {
         sbik_real q[N], qdot[N], p_des[3], R_des[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
         sbik_sphere obstacle = {{0, 0, 0}, SBIK_R(0.1), {0, 0, 0}};

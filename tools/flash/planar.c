@@ -32,8 +32,14 @@ static void enable_stage(void)
     sbik_warm_settings_default(&warm);
     failed |= sbik_solver_enable_warm_start(&solver, &warm) != SBIK_OK;
 #elif defined(FLASH_STAGE_METHOD)
-    const sbik_method_settings reference = {.method = SBIK_METHOD_REFERENCE};
-    failed |= sbik_solver_enable_method(&solver, &reference) != SBIK_OK;
+    /* issue 20's lexicographic mode with the bounded search (any settings
+     * link the same: one call installs every rule the settings may name) */
+    sbik_method_settings method;
+    sbik_method_settings_default(&method);
+    method.composition = SBIK_COMPOSITION_LEXICOGRAPHIC;
+    method.selection = SBIK_SELECTION_ERRORS;
+    method.search = SBIK_SEARCH_BOUNDED;
+    failed |= sbik_solver_enable_method(&solver, &method) != SBIK_OK;
 #elif defined(FLASH_STAGE_BLOCKED)
     sbik_blocked_settings blocked;
     sbik_blocked_settings_default(&blocked);
