@@ -1,9 +1,9 @@
 /*
- * method_walk.h - the method stage's shared-prefix walk (method_walk.c)
- * as method.c's search and entries call it: one instance of walk.h's walk
- * per joint count the configuration specialises (and the generic one),
- * each taking the composition, the selection and the walk's kind (the
- * whole tree, or one candidate of the bounded search) at run time.
+ * method_walk.h - the method stage's shared-prefix walk (method_walk.c,
+ * method_walk_any.c) as method.c's search and entries call it: the walk
+ * of the tree or of one candidate of the bounded search, compiled for each
+ * joint count the configuration specialises and for a run-time count, by
+ * the composition and the selection the step's rules name.
  */
 #ifndef SBIK_METHOD_WALK_H
 #define SBIK_METHOD_WALK_H
@@ -22,6 +22,11 @@ void sbik_method_walk_tree(sbik_solver_impl *s, const sbik_tree *tree, sbik_outc
  * levels from start under the state saved there, its state saved at
  * every decision; evaluated and ranked by the step's rules. */
 candidate_eval sbik_method_walk_one(prefix_walk *w, int start, uint32_t mask);
+
+/* The same by the generic instance (method_walk_any.c), for the joint
+ * counts that method_walk.c has no instance of. */
+void sbik_method_tree_any(sbik_solver_impl *s, const sbik_tree *tree, sbik_outcome *out);
+candidate_eval sbik_method_one_any(prefix_walk *w, int start, uint32_t mask);
 
 /* A candidate of the reference method (qdot, its violations and norm in
  * ev) ranked by the step's rules. */

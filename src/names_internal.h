@@ -19,6 +19,8 @@
 #define sbik_method_plan_errors SBIK_SCALAR_NAME(method_plan_errors)
 #define sbik_method_walk_tree SBIK_SCALAR_NAME(method_walk_tree)
 #define sbik_method_walk_one SBIK_SCALAR_NAME(method_walk_one)
+#define sbik_method_tree_any SBIK_SCALAR_NAME(method_tree_any)
+#define sbik_method_one_any SBIK_SCALAR_NAME(method_one_any)
 #define sbik_method_consider SBIK_SCALAR_NAME(method_consider)
 
 /* solver_internal.h */
