@@ -12,7 +12,7 @@
 #                  and orientation, step
 #   panda+method   the same with issue 20's method stage (7 joints)
 # It fails when a program that never enables a stage links any byte of it
-# (motion.o, warm.o, reference.o, method.o, method_walk.o, blocked.o), or
+# (motion.o, warm.o, reference.o, the method stage's method*.o, blocked.o), or
 # the planar user any of the chain.
 FLASH_DIR := build/flash
 FLASH_LINK := $(ARM_FLAGS) -specs=nosys.specs -Wl,--gc-sections
@@ -21,8 +21,8 @@ FLASH_CFLAGS = -std=c99 -O2 $(WARN) -Werror $(ARM_REAL) $(ARM_FLAGS) -ffunction-
 FLASH_LIMITS_planar = $(GYM_LIMITS)
 FLASH_LIMITS_panda := -DSBIK_MAX_JOINTS=7
 FLASH_STAGES := motion warm method blocked
-FLASH_NEVER_planar := motion.o warm.o reference.o method.o method_walk.o blocked.o chain.o chain_tasks.o chain_text.o decimal.o
-FLASH_NEVER_panda := motion.o warm.o reference.o method.o method_walk.o blocked.o chain_text.o decimal.o
+FLASH_NEVER_planar := motion.o warm.o reference.o method.o method_walk.o method_walk_any.o blocked.o chain.o chain_tasks.o chain_text.o decimal.o
+FLASH_NEVER_panda := motion.o warm.o reference.o method.o method_walk.o method_walk_any.o blocked.o chain_text.o decimal.o
 
 .PHONY: flash
 flash: build/sbik-kin

@@ -109,13 +109,12 @@ $(addprefix fuzz-,$(FUZZ_REALS)): fuzz-%: fuzz-build
 # positive left is suppressed inline with its reason. Both scalar types;
 # port/cortex-m with the ARM compiler and target. Any finding fails.
 ANALYZE_HOST_SRC := $(LIB_SRC) $(wildcard port/posix/*.c port/template/*.c)
-# gcc -fanalyzer does not finish src/method.c (issue 20's method stage: the
-# search's loops over the inlined shared-prefix walk, walk.h) in 15 minutes
-# (150 s with one instance of the walk, and then reports the walk's
-# residual and apply as read before they are written, which they are not:
-# fold_by_rowspace fills them before any use); cppcheck and clang-tidy's
-# analyzer below still take it. Open: the walk's structure for the analyzer.
-ANALYZE_GCC_SRC := $(filter-out src/method.c,$(ANALYZE_HOST_SRC))
+# gcc -fanalyzer takes every file of src/ (issue 20's method stage in its
+# three files, method.c about 3 s a type on this machine, method_walk_any.c
+# 11 s, method_walk.c with its flattened walks for 4 and 7 joints 50 s; as
+# one file with the walk inlined at each call of the search it did not
+# finish in 15 minutes).
+ANALYZE_GCC_SRC := $(ANALYZE_HOST_SRC)
 ANALYZE_ARM_SRC := $(wildcard port/cortex-m/*.c)
 TIDY_CHECKS := -*,bugprone-*,cert-*,clang-analyzer-*,misc-*,performance-*,portability-*,$\
 -bugprone-easily-swappable-parameters,-bugprone-implicit-widening-of-multiplication-result

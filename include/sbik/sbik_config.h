@@ -88,7 +88,9 @@
  * bit n set for n joints (2 <= n <= 8 and n <= SBIK_MAX_JOINTS are used).
  * Other counts take the generic walk; the results are the same to the bit.
  * Each count costs flash (docs/figures.md: about 7-9 KB on a Cortex-M4F;
- * 7 also brings the 3x7 instance of the row-space LQ, src/rowspace.c);
+ * 7 also brings the 3x7 instance of the row-space LQ, src/rowspace.c; and
+ * where the method stage is enabled its two walks, src/method_walk.c,
+ * about 22 KB more: docs/flash.md);
  * 0 keeps only the generic walk,
  * (1 << 6) only a 6-joint arm's. The default: the gym's planar arm (4) and
  * the Panda (7).
