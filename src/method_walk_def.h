@@ -162,11 +162,11 @@ static SBIK_ALWAYS_INLINE candidate_eval method_walk(sbik_solver_impl *s, const 
     uint32_t count = search ? 1 : (uint32_t)1 << tree->nenumerated;
     candidate_eval ev = {0, 0, 0};
     for (uint32_t c = 0; c < count; c++) {
-        if (c > 0) start = sbik_tree_next(tree, c, &mask);
-        sbik_level_state st = s->scratch.prefix.saved[start];
+        int at = c > 0 ? sbik_tree_next(tree, c, &mask) : start;
+        sbik_level_state st = s->scratch.prefix.saved[at];
         int shared = c > 0 && st.rank == 0;
         if (!shared) {
-            walk_from(w, n, start, mask, &st, lexicographic, every_decision);
+            walk_from(w, n, at, mask, &st, lexicographic, every_decision);
             ev = evaluate_fast(s, n, w->plan, st.q);
         }
         consider_candidate(s, tree, 1, n, mask, ev, st.q, errors, shared, out);
