@@ -157,8 +157,8 @@ COV_BUILD := build/coverage
 # Headers that hold a definition of their own (not the inline helpers of
 # one file), as header:unit, measured in the unit that compiles them: the
 # LQ's one definition, whose every-size instance is the one a coverage
-# build compiles.
-COV_HEADERS := src/rowspace_lq.h:src/rowspace_any.c
+# build compiles, and the method stage's walk (method_walk_any.c's).
+COV_HEADERS := src/rowspace_lq.h:src/rowspace_any.c src/method_walk_def.h:src/method_walk_any.c
 coverage:
 	@mkdir -p $(COV_BUILD)
 	@find $(COV_BUILD) -name '*.gcda' -delete
