@@ -157,7 +157,10 @@ static SBIK_ALWAYS_INLINE candidate_eval method_walk(sbik_solver_impl *s, const 
 {
     int lexicographic = s->rules.composition == SBIK_COMPOSE_LEXICOGRAPHIC;
     int errors = s->rules.selection == SBIK_SELECT_BY_ERRORS;
-    prefix_walk walk, *w = search ? search : &walk;
+    prefix_walk walk;
+    /* cppcheck-suppress uninitvar ; false positive: its address is taken,
+     * and start_walk sets it before any read (the tree's walk) */
+    prefix_walk *w = search ? search : &walk;
     if (!search) start_walk(s, tree, n, out, w, lexicographic);
     uint32_t count = search ? 1 : (uint32_t)1 << tree->nenumerated;
     candidate_eval ev = {0, 0, 0};
