@@ -87,10 +87,11 @@
  * with the count as a constant, which unrolls its loops over the joints:
  * bit n set for n joints (2 <= n <= 8 and n <= SBIK_MAX_JOINTS are used).
  * Other counts take the generic walk; the results are the same to the bit.
- * Each count costs flash (docs/flash.md: about 7 KB on a Cortex-M4F for 4
- * joints, 13 KB for 7, which also brings the 3x7 instance of the row-space
- * LQ, src/rowspace.c); 0 keeps only the generic walk, (1 << 6) only a
- * 6-joint arm's.
+ * Each count costs flash (docs/flash.md: about 9 KB on a Cortex-M4F for 4
+ * joints, more for 7, which also brings the 3x7 instance of the row-space
+ * LQ, src/rowspace.c; and where the method stage is enabled its two walks,
+ * src/method_walk.c, about 22 KB more); 0 keeps only the generic walk,
+ * (1 << 6) only a 6-joint arm's.
  *
  * The default is the count the configuration names: SBIK_MAX_JOINTS itself
  * where it is 2..8 (a firmware sizes its limits to its robot, since they
