@@ -283,6 +283,7 @@ static void reference_candidate(sbik_solver_impl *s, const sbik_tree *tree, uint
     sbik_real *N = s->scratch.reference.N, *stack = s->scratch.reference.stack;
     sbik_real *y = s->level_qdot[1], *W = s->scratch.reference.rows;
     int stacked = 0;
+    out->walked++;
     for (int i = 0; i < n; i++) qdot[i] = 0;
     for (int l = 0; l < tree->nlevels; l++) {
         if (!sbik_tree_includes(tree, l, mask)) continue;

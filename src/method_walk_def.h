@@ -77,9 +77,10 @@ static SBIK_ALWAYS_INLINE int errors_before_best(sbik_solver_impl *s, const sbik
 }
 
 /* reference §5.1: keep_if_best by the errors rule for candidate qdot. */
-/* shared: the velocity is the previous candidate's (a restart under a
- * projector of rank 0), whose mask is smaller: it cannot rank before the
- * best, and its errors are the previous candidate's. */
+/* shared: the velocity is the previous candidate's (walk.h's
+ * restart_shares), and of such a run the walked candidate's mask is the
+ * smallest: it cannot rank before the best, and its errors are the
+ * previous candidate's. */
 static SBIK_ALWAYS_INLINE void keep_by_errors(sbik_solver_impl *s, const sbik_tree *tree,
                                               int walking, int n, uint32_t mask, uint32_t key,
                                               uint32_t violated, const sbik_real *qdot,
@@ -167,9 +168,10 @@ static SBIK_ALWAYS_INLINE candidate_eval method_walk(sbik_solver_impl *s, const 
     for (uint32_t c = 0; c < count; c++) {
         int at = c > 0 ? sbik_tree_next(tree, c, &mask) : start;
         sbik_level_state st = s->scratch.prefix.saved[at];
-        int shared = c > 0 && st.rank == 0;
+        int shared = c > 0 && restart_shares(w, at, &st);
         if (!shared) {
             walk_from(w, n, at, mask, &st, lexicographic, every_decision);
+            out->walked++;
             ev = evaluate_fast(s, n, w->plan, st.q);
         }
         consider_candidate(s, tree, 1, n, mask, ev, st.q, errors, shared, out);

@@ -1040,6 +1040,99 @@ static SBIK_ALWAYS_INLINE void walk_level_lexicographic(prefix_walk *w, int n, i
     push_fold(s, n, l, row, f, st);
 }
 
+/* The fold of a one-row level (the closed form: 1 < n) pushed straight
+ * onto st's stack, as analyse_fold and push_fold would push it but without
+ * the fold's record: W = J N into the stack's free entry (level_rows),
+ * |W|^2 = W . W, and where its gain is one the entry (W, 1 / |W|^2), or
+ * (rank 1 before it) the projector of rank 0 that walk_level would make.
+ * A row with one nonzero entry (a joint limit's, at row.at) under N = D
+ * is not formed: W = d_at J_at e_at, |W|^2 = (d_at J_at)^2 to the bit (the
+ * row's other products are zeros, which add nothing to the sum), and its
+ * exact fold zeroes d_at (push_fold's D). Dropped, the fold is empty.
+ * Returns 0 for a damped value, having changed nothing but the free
+ * entry: the general path then takes the level. */
+static SBIK_ALWAYS_INLINE int fold_one_row(prefix_walk *w, int n, int l,
+                                           const sbik_task_record *task, sbik_vec_shape row,
+                                           const sbik_real *cached, sbik_level_state *st)
+{
+    sbik_prefix_scratch *fs = &w->s->scratch.prefix;
+    const fold_limits *lim = &w->lim;
+    int joint = row.kind == SBIK_SHAPE_UNIT && st->depth == 0;
+    sbik_real *slot = fs->entry_u + st->depth * n, s2;
+    if (joint) {
+        sbik_real x = st->d[row.at] * task->J[row.at];
+        s2 = x * x;
+    } else {
+        level_rows(w->s, n, st, task, row, cached, slot);
+        s2 = sbik_vdot(n, slot, slot);
+    }
+    int dropped = !(s2 > lim->drop2);
+    if (!dropped && !(s2 >= lim->eps2 || lim->d.lambda_max == 0)) return 0;
+    if (s2 < w->seen.min_s2) w->seen.min_s2 = s2;
+    if (dropped) { /* (classify_gain) */
+        w->out->met.damped = 1;
+        return 1;
+    }
+    if (st->orthogonal && st->rank == 1) {
+        st->rank = 0; /* (walk_level) */
+        return 1;
+    }
+    int m0 = st->depth;
+    if (joint) {
+        sbik_real *d = fs->diag[l + 1];
+        for (int i = 0; i < n; i++) d[i] = st->d[i];
+        d[row.at] = 0;
+        st->d = d;
+    } else {
+        fs->entry_c[m0] = 1 / s2;
+        st->depth++;
+    }
+    if (st->orthogonal) st->rank -= 1;
+    update_cache(n, fs, l, m0, st);
+    return 1;
+}
+
+/* The fold of a two-row level (the closed form: 2 < n) pushed straight
+ * onto st's stack where both of its values have a gain of one, as
+ * analyse_fold and push_fold would push it: the rows W = J N into the
+ * stack's two free entries, turned orthogonal there (orthogonalise_rows),
+ * the entries (u_j, 1 / |u_j|^2) of the rows not dropped, or (as many as
+ * the rank before it) the projector of rank 0 that walk_level would make.
+ * Returns 0 where a value is damped, having changed nothing but the free
+ * entries: the general path then takes the level. */
+static SBIK_ALWAYS_INLINE int fold_two_rows(prefix_walk *w, int n, int l,
+                                            const sbik_task_record *task, sbik_vec_shape row,
+                                            const sbik_real *cached, sbik_level_state *st)
+{
+    sbik_prefix_scratch *fs = &w->s->scratch.prefix;
+    const fold_limits *lim = &w->lim;
+    int m0 = st->depth;
+    sbik_real *slots = fs->entry_u + m0 * n, a2, b2;
+    level_rows(w->s, n, st, task, row, cached, slots);
+    orthogonalise_rows(n, slots, slots + n, &a2, &b2, NULL);
+    int one = lim->d.lambda_max == 0, keep_a = a2 > lim->drop2, keep_b = b2 > lim->drop2;
+    if ((keep_a && !(one || a2 >= lim->eps2)) || (keep_b && !(one || b2 >= lim->eps2))) return 0;
+    if (a2 < w->seen.min_s2) w->seen.min_s2 = a2;
+    if (b2 < w->seen.min_s2) w->seen.min_s2 = b2;
+    int kept = keep_a + keep_b;
+    if (kept < 2) w->out->met.damped = 1; /* (classify_gain) */
+    if (st->orthogonal && kept == st->rank) {
+        st->rank = 0; /* (walk_level) */
+        return 1;
+    }
+    if (kept == 0) return 1;
+    if (!keep_a) { /* (push_fold: the direction into the first free entry) */
+        SBIK_UNROLL
+        for (int i = 0; i < n; i++) slots[i] = slots[n + i];
+    }
+    fs->entry_c[m0] = 1 / (keep_a ? a2 : b2);
+    if (kept == 2) fs->entry_c[m0 + 1] = 1 / b2;
+    st->depth += kept;
+    if (st->orthogonal) st->rank -= kept;
+    update_cache(n, fs, l, m0, st);
+    return 1;
+}
+
 /* An included level: its velocity q + N y, then (when a later level
  * moves) its fold pushed. Under an orthogonal projector of rank 0 (the
  * rows above span every joint) the level and all below it have nothing
@@ -1072,6 +1165,13 @@ static SBIK_ALWAYS_INLINE void walk_level(prefix_walk *w, int n, int l, sbik_lev
     if (!folds) return; /* nothing below moves: no fold needed */
     sbik_vec_shape row = plan->row_shape[l];
     int rows = task->rows;
+    /* (in a walk for a constant joint count: the generic walk keeps to
+     * the general path, which is smaller, and tests/test_walk.c checks
+     * the two against each other to the bit) */
+    if (SBIK_IS_CONSTANT(n)) {
+        if (rows == 1 && closed_form(1, n) && fold_one_row(w, n, l, task, row, cached, st)) return;
+        if (rows == 2 && closed_form(2, n) && fold_two_rows(w, n, l, task, row, cached, st)) return;
+    }
     sbik_real *slots = s->scratch.prefix.entry_u + st->depth * n;
     const sbik_real *W = level_rows(s, n, st, task, row, cached, slots);
     sbik_fold *f = &s->scratch.prefix.fold;
@@ -1157,6 +1257,22 @@ static SBIK_ALWAYS_INLINE void walk_from(prefix_walk *w, int n, int start, uint3
         }
         walk_level(w, n, l, st, lexicographic);
     }
+}
+
+/* Whether candidate c > 0, restarting at level start from the state st
+ * saved there, is the previous candidate's velocity and evaluation, which
+ * it then shares without a walk (only its mask differs): when no level
+ * from start on can add to the velocity, whatever is decided there. Under
+ * an orthogonal projector of rank 0 (the rows above span every joint)
+ * nothing below moves; at or below the last level with a velocity of its
+ * own (plan->live_end) no level moves and none needs a fold. The candidate
+ * before it agrees with it above start and met the same: its velocity is
+ * st's too. Of a run of candidates that share, the first (walked) has the
+ * smallest mask, so a tie goes as if every one were walked. */
+static SBIK_ALWAYS_INLINE int restart_shares(const prefix_walk *w, int start,
+                                             const sbik_level_state *st)
+{
+    return st->rank == 0 || start >= w->plan->live_end;
 }
 
 /* The counts 2..8 that the configuration specialises, as one list: X(N)
