@@ -175,6 +175,7 @@ static SBIK_ALWAYS_INLINE candidate_eval method_walk(sbik_solver_impl *s, const 
             ev = evaluate_fast(s, n, w->plan, st.q);
         }
         consider_candidate(s, tree, 1, n, mask, ev, st.q, errors, shared, out);
+        w->qdot = st.q;
     }
     if (!search) {
         finish_smallest(s, &w->seen, out);

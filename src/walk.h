@@ -959,6 +959,7 @@ typedef struct {
     fold_limits lim;
     smallest_seen seen; /* the closed forms' smallest square, a held L */
     sbik_outcome *out;
+    const sbik_real *qdot; /* the last candidate's velocity (the search's: method_walk_def.h) */
 } prefix_walk;
 
 /* The rows W = J N of level l (task): where the closed forms turn them
