@@ -218,7 +218,7 @@ sbik_status sbik_controller_resync(sbik_controller *handle, const sbik_real *q,
 }
 
 /* One cycle of an admitted controller (busy set). */
-static sbik_status cycle(sbik_controller_impl *ctl, const sbik_rate_tick *tick)
+static sbik_status admitted_cycle(sbik_controller_impl *ctl, const sbik_rate_tick *tick)
 {
     /* A solver refused, or re-initialised with another n since the last
      * cycle, is not stepped: its qdot would not be this controller's. */
@@ -250,7 +250,7 @@ sbik_status sbik_controller_cycle(sbik_controller *handle, const sbik_rate_tick 
     sbik_controller_impl *ctl = sbik_controller_impl_of(handle);
     sbik_status st = sbik_entry_begin(ctl ? &ctl->head : NULL, tick != NULL);
     if (st == SBIK_OK) {
-        st = cycle(ctl, tick);
+        st = admitted_cycle(ctl, tick);
         sbik_entry_end(&ctl->head);
     }
     return st;
@@ -262,7 +262,7 @@ static int controller_cycle_fn(void *user, const sbik_rate_tick *tick)
     /* A failed cycle has already actuated a safe stop; the loop goes on so
      * the next good cycle resumes control, unless a callback re-initialised
      * the controller: that ends the run. */
-    (void)cycle(ctl, tick);
+    (void)admitted_cycle(ctl, tick);
     return !sbik_entry_still(&ctl->head);
 }
 

@@ -126,21 +126,21 @@ static sbik_real free_length(const sbik_solver_impl *s, const sbik_tree *tree, i
 }
 
 /* The decision of `decisions` that candidate qdot violates the most, or
- * -1 when there is none: the violation over |J N| where free (the grown
+ * -1 when there is none: the violation over |J N| where the task can move (the grown
  * start: free_length, the distance the levels above the task leave it to
  * be pulled back, the one an inclusion has to cover, in the candidate just
  * walked; a task they leave no freedom, |J N| <= 1e-6 |J|, only where no
  * other is violated), else over |J| (the moves, and the stacked method,
  * which keeps no projectors). */
 static int most_violated(const sbik_solver_impl *s, const sbik_tree *tree, int n,
-                         uint32_t decisions, const sbik_real *qdot, int free)
+                         uint32_t decisions, const sbik_real *qdot, int over_projected)
 {
     int most = -1, most_free = 0;
     sbik_real largest = 0;
     for (int b = 0; b < tree->nenumerated; b++) {
         if (!((decisions >> b) & 1u)) continue;
         sbik_real length = row_length(s, tree, n, b), part = length;
-        if (free) part = free_length(s, tree, n, b);
+        if (over_projected) part = free_length(s, tree, n, b);
         int is_free = part > SBIK_R(1e-6) * length;
         sbik_real v = violation_size(s, tree, n, b, qdot, is_free ? part : length);
         if (most < 0 || is_free > most_free || (is_free == most_free && v > largest)) {

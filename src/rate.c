@@ -196,8 +196,8 @@ static int run_cycle(sbik_rate_impl *rate, uint64_t release, uint64_t missed, sb
 }
 
 /* sbik_rate_run once admitted (rate->head.busy set). */
-static sbik_status run(sbik_rate_impl *rate, uint64_t cycles, sbik_rate_cycle_fn fn,
-                       sbik_rate_stop_fn stop, void *user)
+static sbik_status run_admitted(sbik_rate_impl *rate, uint64_t cycles, sbik_rate_cycle_fn fn,
+                                sbik_rate_stop_fn stop, void *user)
 {
     uint64_t done;
     uint64_t last_end;
@@ -261,7 +261,7 @@ sbik_status sbik_rate_run(sbik_rate *handle, uint64_t cycles, sbik_rate_cycle_fn
     sbik_rate_impl *rate = sbik_rate_impl_of(handle);
     sbik_status st = sbik_entry_begin(rate ? &rate->head : NULL, fn != NULL);
     if (st == SBIK_OK) {
-        st = run(rate, cycles, fn, stop, user);
+        st = run_admitted(rate, cycles, fn, stop, user);
         sbik_entry_end(&rate->head);
     }
     return st;
